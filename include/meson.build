@@ -1,0 +1,2 @@
+subdir('scm')
+scm_inc = include_directories('.', 'scm')

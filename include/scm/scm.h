@@ -1,0 +1,25 @@
+/* scm.h: libscm, simplicial configuration modeling.
+ *
+ * Include this one header. The pipeline of the paper (Ngo et al., SIGGRAPH
+ * 2000, figure 2) reads left to right through the modules:
+ *
+ *   scm_complex.h  simplicial complexes: symbols and top-level simplices
+ *   scm_space.h    state spaces: cross products of complexes, vertices, zones
+ *   scm_state.h    states: per factor an owning simplex and its weights
+ *   scm_model.h    the re-parameterization map: state -> configuration
+ *
+ * scm_common.h holds what they share: status codes, errors, allocators,
+ * limits, and the version. scm_features.h says which optional parts
+ * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE) this build has.
+ */
+#ifndef SCM_H
+#define SCM_H
+
+#include "scm_features.h"
+#include "scm_common.h"
+#include "scm_complex.h"
+#include "scm_space.h"
+#include "scm_state.h"
+#include "scm_model.h"
+
+#endif

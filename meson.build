@@ -1,0 +1,34 @@
+project('libscm', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>=1.0.0',
+  default_options: ['c_std=c99', 'warning_level=3', 'buildtype=debugoptimized'])
+
+# The ABI major version is the SONAME: bump it only when an exported
+# interface changes incompatibly (which the API rules in DESIGN.md forbid).
+version_parts = meson.project_version().split('.')
+scm_soversion = version_parts[0]
+
+cc = meson.get_compiler('c')
+have_cpp = add_languages('cpp', required: false, native: false)
+
+m_dep = cc.find_library('m', required: false)
+
+cairo_dep = dependency('cairo', required: get_option('cairo'))
+lapacke_dep = dependency('lapacke', required: get_option('lapacke'))
+if lapacke_dep.found()
+  # Debian's lapacke.pc names only -llapacke; dgesdd itself lives in liblapack.
+  lapack_dep = dependency('lapack', required: false)
+  if not lapack_dep.found()
+    lapack_dep = cc.find_library('lapack', required: get_option('lapacke'))
+  endif
+  lapacke_dep = declare_dependency(dependencies: [lapacke_dep, lapack_dep])
+endif
+
+subdir('include')
+subdir('src')
+if get_option('tests').allowed()
+  subdir('tests')
+endif
+subdir('examples')
+subdir('bench')

@@ -1,0 +1,207 @@
+/* common.c: status strings, errors, memory hooks, names, reference counts. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+static const char *const status_names[] = {
+#define SCM__NAME(name, text) "SCM_" #name,
+    SCM_STATUS_LIST(SCM__NAME)
+#undef SCM__NAME
+};
+
+static const char *const status_strings[] = {
+#define SCM__TEXT(name, text) text,
+    SCM_STATUS_LIST(SCM__TEXT)
+#undef SCM__TEXT
+};
+
+static int status_known(scm_status status)
+{
+    return (int)status >= 0 && (int)status < (int)SCM__STATUS_END;
+}
+
+const char *scm_status_name(scm_status status)
+{
+    return status_known(status) ? status_names[status] : "SCM_UNKNOWN_STATUS";
+}
+
+const char *scm_status_string(scm_status status)
+{
+    return status_known(status) ? status_strings[status] : "unknown status";
+}
+
+int scm_version(void) { return SCM_VERSION; }
+
+const char *scm_version_string(void) { return SCM_VERSION_STRING; }
+
+scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
+{
+    if (err != NULL) {
+        va_list ap;
+        err->status = status;
+        va_start(ap, fmt);
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+    }
+    return status;
+}
+
+scm_status scm__ok(scm_error *err)
+{
+    if (err != NULL) {
+        err->status = SCM_OK;
+        err->message[0] = '\0';
+    }
+    return SCM_OK;
+}
+
+void scm__append(char *buf, size_t cap, size_t *len, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    if (*len + 1 >= cap)
+        return;
+    va_start(ap, fmt);
+    n = vsnprintf(buf + *len, cap - *len, fmt, ap);
+    va_end(ap);
+    if (n > 0)
+        *len = (*len + (size_t)n < cap) ? *len + (size_t)n : cap - 1;
+}
+
+/* ---- memory ------------------------------------------------------------ */
+
+static void *default_alloc(size_t size, void *user_data)
+{
+    (void)user_data;
+    return malloc(size);
+}
+
+static void default_free(void *ptr, void *user_data)
+{
+    (void)user_data;
+    free(ptr);
+}
+
+scm_status scm__allocator_init(scm_allocator *dst, const scm_allocator *src,
+                               const char *fn, scm_error *err)
+{
+    if (src == NULL || (src->alloc == NULL && src->free == NULL)) {
+        dst->alloc = default_alloc;
+        dst->free = default_free;
+        dst->user_data = NULL;
+        return SCM_OK;
+    }
+    if (src->alloc == NULL || src->free == NULL)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
+                         "%s: allocator has %s but not %s", fn,
+                         src->alloc ? "alloc" : "free",
+                         src->alloc ? "free" : "alloc");
+    *dst = *src;
+    return SCM_OK;
+}
+
+int scm__mul(size_t a, size_t b, size_t *out)
+{
+    if (a != 0 && b > (size_t)-1 / a)
+        return 0;
+    *out = a * b;
+    return 1;
+}
+
+void *scm__calloc(const scm_allocator *a, size_t count, size_t size)
+{
+    size_t bytes;
+    void *p;
+    if (!scm__mul(count, size, &bytes))
+        return NULL;
+    if (bytes == 0)
+        bytes = 1; /* a valid, freeable pointer even for empty arrays */
+    p = a->alloc(bytes, a->user_data);
+    if (p != NULL)
+        memset(p, 0, bytes);
+    return p;
+}
+
+void scm__free(const scm_allocator *a, void *ptr)
+{
+    if (ptr != NULL)
+        a->free(ptr, a->user_data);
+}
+
+char *scm__strdup(const scm_allocator *a, const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *copy = scm__calloc(a, n, 1);
+    if (copy != NULL)
+        memcpy(copy, s, n);
+    return copy;
+}
+
+/* ---- creation options -------------------------------------------------- */
+
+scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
+                          const char *fn, scm_error *err)
+{
+    if (struct_size < min_size || struct_size > known_size)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
+                         "%s: def.struct_size is %zu, expected %zu to %zu "
+                         "(initialise it with the *_default_def() function)",
+                         fn, struct_size, min_size, known_size);
+    return SCM_OK;
+}
+
+/* ---- names ------------------------------------------------------------- */
+
+scm_status scm__check_name(const char *name, const char *what, size_t index,
+                           scm_error *err)
+{
+    size_t i, n;
+    if (name == NULL)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s %zu has no name (NULL)",
+                         what, index);
+    n = strlen(name);
+    if (n == 0)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s %zu has an empty name",
+                         what, index);
+    if (n > SCM_NAME_MAX)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
+                         "%s %zu: name '%.20s...' is %zu bytes, more than %d",
+                         what, index, name, n, SCM_NAME_MAX);
+    for (i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)name[i];
+        if (c <= ' ' || c == 0x7f || strchr(",;:={}[]", c) != NULL)
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
+                             "%s %zu: name '%s' has a forbidden character at "
+                             "byte %zu (no whitespace, control characters or "
+                             ", ; : = { } [ ])",
+                             what, index, name, i);
+    }
+    return SCM_OK;
+}
+
+/* ---- reference counts -------------------------------------------------- */
+
+/* Shared immutable objects are referenced from many threads, so the count is
+ * atomic where the compiler offers atomics; elsewhere callers must serialise
+ * reference and destroy calls on one object themselves (documented). */
+void scm__ref_init(scm__refcount *r) { r->count = 1; }
+
+void scm__ref_inc(scm__refcount *r)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    __atomic_add_fetch(&r->count, 1, __ATOMIC_RELAXED);
+#else
+    r->count++;
+#endif
+}
+
+int scm__ref_dec(scm__refcount *r)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __atomic_sub_fetch(&r->count, 1, __ATOMIC_ACQ_REL) == 0;
+#else
+    return --r->count == 0;
+#endif
+}

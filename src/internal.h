@@ -1,0 +1,82 @@
+/* internal.h: helpers shared by the modules; never installed. */
+#ifndef SCM_INTERNAL_H
+#define SCM_INTERNAL_H
+
+#include <stdarg.h>
+#include <stddef.h>
+
+#include "scm_common.h"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define SCM__PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
+#else
+#define SCM__PRINTF(fmt, args)
+#endif
+
+/* ---- errors ------------------------------------------------------------ */
+
+/* Records status and a formatted message in err (if any); returns status. */
+scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
+    SCM__PRINTF(3, 4);
+/* Resets err (if any) to success; returns SCM_OK. */
+scm_status scm__ok(scm_error *err);
+
+/* Fails with SCM_ERR_INVALID_ARGUMENT naming the NULL argument. */
+#define SCM__CHECK_ARG(err, fn, arg)                                          \
+    do {                                                                      \
+        if ((arg) == NULL)                                                    \
+            return scm__fail((err), SCM_ERR_INVALID_ARGUMENT,                 \
+                             "%s: argument '%s' is NULL", (fn), #arg);        \
+    } while (0)
+
+/* ---- memory ------------------------------------------------------------ */
+
+/* Copies the allocator (or installs malloc/free for NULL) after checking that
+ * both hooks are set or both unset. */
+scm_status scm__allocator_init(scm_allocator *dst, const scm_allocator *src,
+                               const char *fn, scm_error *err);
+/* Zero-filled allocation of count * size bytes; NULL on failure or overflow. */
+void *scm__calloc(const scm_allocator *a, size_t count, size_t size);
+void scm__free(const scm_allocator *a, void *ptr);
+/* Copy of a NUL-terminated string, or NULL. */
+char *scm__strdup(const scm_allocator *a, const char *s);
+
+/* a * b into *out; returns 0 on size_t overflow. */
+int scm__mul(size_t a, size_t b, size_t *out);
+
+/* ---- creation options -------------------------------------------------- */
+
+/* Checks a *_def struct's size against the size this library knows. A
+ * smaller struct_size comes from an older header: fields past it take their
+ * defaults. A larger one comes from a newer header and is refused. */
+scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
+                          const char *fn, scm_error *err);
+/* True when def (of struct type `type`) is long enough to hold `member`. */
+#define SCM__DEF_HAS(def, type, member)                                       \
+    ((def)->struct_size >= offsetof(type, member) + sizeof((def)->member))
+
+/* ---- names ------------------------------------------------------------- */
+
+/* Checks a name against the rules of SCM_NAME_MAX; `what` and `index` say
+ * which name it is in the message ("symbol 3"). */
+scm_status scm__check_name(const char *name, const char *what, size_t index,
+                           scm_error *err);
+
+/* ---- reference counts -------------------------------------------------- */
+
+typedef struct scm__refcount {
+    volatile long count;
+} scm__refcount;
+
+void scm__ref_init(scm__refcount *r);
+void scm__ref_inc(scm__refcount *r);
+/* Returns 1 when the count reached zero and the object must be freed. */
+int scm__ref_dec(scm__refcount *r);
+
+/* ---- formatting -------------------------------------------------------- */
+
+/* Appends formatted text to buf (capacity cap, length *len), cutting at cap. */
+void scm__append(char *buf, size_t cap, size_t *len, const char *fmt, ...)
+    SCM__PRINTF(4, 5);
+
+#endif

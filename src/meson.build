@@ -1,0 +1,33 @@
+scm_sources = files(
+  'common.c',
+  'complex.c',
+  'space.c',
+  'state.c',
+  'model.c',
+)
+
+scm_deps = [m_dep]
+
+# SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
+# default visibility and everything else is hidden.
+scm_lib = both_libraries('scm', scm_sources,
+  include_directories: scm_inc,
+  dependencies: scm_deps,
+  c_args: ['-DSCM_BUILDING_SHARED'],
+  gnu_symbol_visibility: 'hidden',
+  version: meson.project_version(),
+  soversion: scm_soversion,
+  install: true)
+
+scm_dep = declare_dependency(
+  link_with: scm_lib,
+  include_directories: scm_inc,
+  dependencies: scm_deps)
+meson.override_dependency('scm', scm_dep)
+
+pkg = import('pkgconfig')
+pkg.generate(scm_lib,
+  name: 'scm',
+  filebase: 'scm',
+  description: 'Simplicial configuration modeling: state spaces, multilinear maps, tugging',
+  libraries_private: ['-lm'])

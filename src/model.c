@@ -1,0 +1,593 @@
+/* model.c: the multilinear re-parameterization map and per-zone values. */
+#include <math.h>
+#include <string.h>
+
+#include "model.h"
+
+scm_model_def scm_model_default_def(void)
+{
+    scm_model_def def;
+    memset(&def, 0, sizeof def);
+    def.struct_size = sizeof def;
+    return def;
+}
+
+static void model_free(scm_model *m)
+{
+    size_t i;
+    scm_allocator a = m->alloc;
+    if (m->param_names != NULL)
+        for (i = 0; i < m->n_params; i++)
+            scm__free(&a, m->param_names[i]);
+    scm__free(&a, m->param_names);
+    scm__free(&a, m->configs);
+    scm__free(&a, m->discrete_default);
+    scm__free(&a, m->zone_discrete_zone);
+    scm__free(&a, m->zone_discrete_values);
+    scm_space_destroy(m->space);
+    scm__free(&a, m);
+}
+
+static scm_status check_param_names(size_t n, const char *const *names, scm_error *err)
+{
+    size_t i, j;
+    for (i = 0; i < n; i++) {
+        scm_status st = scm__check_name(names[i], "parameter", i, err);
+        if (st != SCM_OK)
+            return st;
+        for (j = 0; j < i; j++)
+            if (strcmp(names[i], names[j]) == 0)
+                return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
+                                 "parameters %zu and %zu are both named '%s'", j, i,
+                                 names[i]);
+    }
+    return SCM_OK;
+}
+
+scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n_params,
+                            const char *const *param_names, scm_model **out,
+                            scm_error *err)
+{
+    static const char fn[] = "scm_model_create";
+    scm_allocator alloc;
+    scm_model *m;
+    scm_status st;
+    size_t i, n_values, discrete = 0;
+
+    SCM__CHECK_ARG(err, fn, space);
+    SCM__CHECK_ARG(err, fn, param_names);
+    SCM__CHECK_ARG(err, fn, out);
+    if (def != NULL) {
+        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
+        if (st != SCM_OK)
+            return st;
+        if (SCM__DEF_HAS(def, scm_model_def, discrete_count))
+            discrete = def->discrete_count;
+    }
+    st = scm__allocator_init(&alloc,
+                             def && SCM__DEF_HAS(def, scm_model_def, allocator) &&
+                                     def->allocator
+                                 ? def->allocator : &space->alloc,
+                             fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (n_params == 0)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: a model needs at least one "
+                         "parameter", fn);
+    if (!scm__mul(space->vertex_count, n_params, &n_values) ||
+        !scm__mul(n_values, sizeof(double), &i) ||
+        !scm__mul(discrete, sizeof(int32_t), &i))
+        return scm__fail(err, SCM_ERR_LIMIT, "%s: %zu vertices x %zu parameters is too "
+                         "large", fn, space->vertex_count, n_params);
+    st = check_param_names(n_params, param_names, err);
+    if (st != SCM_OK)
+        return st;
+
+    m = scm__calloc(&alloc, 1, sizeof *m);
+    if (m == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    m->alloc = alloc;
+    m->space = scm_space_reference(space);
+    m->n_params = n_params;
+    m->discrete_count = discrete;
+    m->param_names = scm__calloc(&alloc, n_params, sizeof(char *));
+    m->configs = scm__calloc(&alloc, n_values, sizeof(double));
+    m->discrete_default = scm__calloc(&alloc, discrete, sizeof(int32_t));
+    st = (m->param_names && m->configs && m->discrete_default) ? SCM_OK : SCM_ERR_NO_MEMORY;
+    for (i = 0; i < n_params && st == SCM_OK; i++) {
+        m->param_names[i] = scm__strdup(&alloc, param_names[i]);
+        if (m->param_names[i] == NULL)
+            st = SCM_ERR_NO_MEMORY;
+    }
+    if (st != SCM_OK) {
+        model_free(m);
+        return scm__fail(err, st, "%s: out of memory", fn);
+    }
+    scm__ref_init(&m->refs);
+    *out = m;
+    return scm__ok(err);
+}
+
+scm_model *scm_model_reference(scm_model *m)
+{
+    if (m != NULL)
+        scm__ref_inc(&m->refs);
+    return m;
+}
+
+void scm_model_destroy(scm_model *m)
+{
+    if (m != NULL && scm__ref_dec(&m->refs))
+        model_free(m);
+}
+
+scm_space *scm_model_space(const scm_model *m) { return m ? m->space : NULL; }
+size_t scm_model_param_count(const scm_model *m) { return m ? m->n_params : 0; }
+
+const char *scm_model_param_name(const scm_model *m, size_t param)
+{
+    return (m != NULL && param < m->n_params) ? m->param_names[param] : NULL;
+}
+
+scm_status scm_model_param_index(const scm_model *m, const char *name, size_t *param,
+                                 scm_error *err)
+{
+    static const char fn[] = "scm_model_param_index";
+    size_t i;
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, name);
+    SCM__CHECK_ARG(err, fn, param);
+    for (i = 0; i < m->n_params; i++)
+        if (strcmp(m->param_names[i], name) == 0) {
+            *param = i;
+            return scm__ok(err);
+        }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'", name);
+}
+
+/* ---- vertex configurations --------------------------------------------- */
+
+/* NaN/Inf check over count configurations starting at vertex first. */
+static scm_status check_finite(const scm_model *m, const double *values, size_t count,
+                               size_t first, const char *fn, scm_error *err)
+{
+    size_t i;
+    for (i = 0; i < count * m->n_params; i++)
+        if (!isfinite(values[i]))
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: vertex %zu, parameter '%s' "
+                             "is %g", fn, first + i / m->n_params,
+                             m->param_names[i % m->n_params], values[i]);
+    return SCM_OK;
+}
+
+static scm_status check_config_len(const scm_model *m, size_t n, const char *fn,
+                                   scm_error *err)
+{
+    if (n != m->n_params)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the model has %zu parameters, %zu "
+                         "values given", fn, m->n_params, n);
+    return SCM_OK;
+}
+
+static scm_status set_vertex(scm_model *m, size_t vertex, const double *config, size_t n,
+                             const char *fn, scm_error *err)
+{
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, config);
+    st = check_config_len(m, n, fn, err);
+    if (st == SCM_OK)
+        st = check_finite(m, config, 1, vertex, fn, err);
+    if (st != SCM_OK)
+        return st;
+    memcpy(m->configs + vertex * m->n_params, config, n * sizeof(double));
+    return scm__ok(err);
+}
+
+scm_status scm_model_set_vertex(scm_model *m, const size_t *symbols, size_t n_symbols,
+                                const double *config, size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_model_set_vertex";
+    size_t vertex;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, m);
+    st = scm_space_vertex_index(m->space, symbols, n_symbols, &vertex, err);
+    if (st != SCM_OK)
+        return st;
+    return set_vertex(m, vertex, config, n, fn, err);
+}
+
+scm_status scm_model_set_vertex_named(scm_model *m, const char *const *symbols,
+                                      size_t n_symbols, const double *config, size_t n,
+                                      scm_error *err)
+{
+    static const char fn[] = "scm_model_set_vertex_named";
+    size_t vertex;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, m);
+    st = scm_space_vertex_index_named(m->space, symbols, n_symbols, &vertex, err);
+    if (st != SCM_OK)
+        return st;
+    return set_vertex(m, vertex, config, n, fn, err);
+}
+
+scm_status scm_model_set_vertices(scm_model *m, const double *configs, size_t n,
+                                  scm_error *err)
+{
+    static const char fn[] = "scm_model_set_vertices";
+    size_t total;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, configs);
+    total = m->space->vertex_count * m->n_params;
+    if (n != total)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: %zu vertices x %zu parameters = %zu "
+                         "values expected, %zu given", fn, m->space->vertex_count,
+                         m->n_params, total, n);
+    st = check_finite(m, configs, m->space->vertex_count, 0, fn, err);
+    if (st != SCM_OK)
+        return st;
+    memcpy(m->configs, configs, n * sizeof(double));
+    return scm__ok(err);
+}
+
+scm_status scm_model_get_vertex(const scm_model *m, size_t vertex, double *config,
+                                size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_model_get_vertex";
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, config);
+    if (vertex >= m->space->vertex_count)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: vertex %zu is out of range "
+                         "(%zu vertices)", fn, vertex, m->space->vertex_count);
+    st = check_config_len(m, n, fn, err);
+    if (st != SCM_OK)
+        return st;
+    memcpy(config, m->configs + vertex * m->n_params, n * sizeof(double));
+    return scm__ok(err);
+}
+
+scm_status scm_model_get_vertices(const scm_model *m, double *configs, size_t n,
+                                  scm_error *err)
+{
+    static const char fn[] = "scm_model_get_vertices";
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, configs);
+    if (n != m->space->vertex_count * m->n_params)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: %zu values expected, buffer holds %zu",
+                         fn, m->space->vertex_count * m->n_params, n);
+    memcpy(configs, m->configs, n * sizeof(double));
+    return scm__ok(err);
+}
+
+/* ---- zone kernels ------------------------------------------------------ */
+
+/* The current zone as the kernels walk it: per factor the owning simplex's
+ * symbols and weights, the corner odometer and where its columns start. */
+typedef struct zone_walk {
+    size_t k;
+    size_t size[SCM_MAX_FACTORS];
+    const size_t *symbols[SCM_MAX_FACTORS];
+    const double *weights[SCM_MAX_FACTORS];
+    size_t stride[SCM_MAX_FACTORS];
+    size_t corner[SCM_MAX_FACTORS];
+} zone_walk;
+
+static void walk_start(zone_walk *z, const scm_state *s)
+{
+    size_t i;
+    z->k = s->space->n_factors;
+    for (i = 0; i < z->k; i++) {
+        z->size[i] = SCM__STATE_SIMPLEX_SIZE(s, i);
+        z->symbols[i] = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
+        z->weights[i] = SCM__STATE_WEIGHTS(s, i);
+        z->stride[i] = s->space->vertex_stride[i];
+        z->corner[i] = 0;
+    }
+}
+
+/* Advances to the next corner; 0 after the last. */
+static int walk_next(zone_walk *z)
+{
+    size_t i = z->k;
+    while (i-- > 0) {
+        if (++z->corner[i] < z->size[i])
+            return 1;
+        z->corner[i] = 0;
+    }
+    return 0;
+}
+
+static size_t walk_vertex(const zone_walk *z)
+{
+    size_t i, v = 0;
+    for (i = 0; i < z->k; i++)
+        v += z->symbols[i][z->corner[i]] * z->stride[i];
+    return v;
+}
+
+void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
+                          size_t n, double *out)
+{
+    zone_walk z;
+    size_t i, r;
+    memset(out, 0, n * sizeof(double));
+    walk_start(&z, s);
+    do {
+        double w = 1.0;
+        const double *x;
+        for (i = 0; i < z.k; i++)
+            w *= z.weights[i][z.corner[i]];
+        if (w == 0.0)
+            continue; /* most corners, at a vertex or on a face */
+        x = m->configs + walk_vertex(&z) * m->n_params;
+        for (r = 0; r < n; r++)
+            out[r] += w * x[params ? params[r] : r];
+    } while (walk_next(&z));
+}
+
+void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
+                              const size_t *params, size_t n, double *out)
+{
+    zone_walk z;
+    size_t i, r, cols = 0, col_start[SCM_MAX_FACTORS];
+    double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
+    walk_start(&z, s);
+    for (i = 0; i < z.k; i++) {
+        col_start[i] = cols;
+        cols += z.size[i];
+    }
+    memset(out, 0, n * cols * sizeof(double));
+    do {
+        const double *x = m->configs + walk_vertex(&z) * m->n_params;
+        /* d lambda(v) / d w_i = product of the other factors' weights; prefix
+         * and suffix products avoid dividing by a weight that may be 0. */
+        prefix[0] = 1.0;
+        for (i = 0; i < z.k; i++)
+            prefix[i + 1] = prefix[i] * z.weights[i][z.corner[i]];
+        suffix[z.k] = 1.0;
+        for (i = z.k; i-- > 0;)
+            suffix[i] = suffix[i + 1] * z.weights[i][z.corner[i]];
+        for (i = 0; i < z.k; i++) {
+            double coeff = prefix[i] * suffix[i + 1];
+            double *col = out + col_start[i] + z.corner[i];
+            if (coeff == 0.0)
+                continue;
+            for (r = 0; r < n; r++)
+                col[r * cols] += coeff * x[params ? params[r] : r];
+        }
+    } while (walk_next(&z));
+}
+
+/* ---- evaluation -------------------------------------------------------- */
+
+static scm_status check_eval(const scm_model *m, const scm_state *s, const char *fn,
+                             scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, s);
+    if (s->space != m->space)
+        return scm__fail(err, SCM_ERR_MISMATCH, "%s: the state belongs to another space "
+                         "than the model", fn);
+    return SCM_OK;
+}
+
+static scm_status check_params(const scm_model *m, const size_t *params, size_t n,
+                               const char *fn, scm_error *err)
+{
+    size_t i;
+    SCM__CHECK_ARG(err, fn, params);
+    for (i = 0; i < n; i++)
+        if (params[i] >= m->n_params)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: params[%zu] = %zu, but the "
+                             "model has %zu parameters", fn, i, params[i], m->n_params);
+    return SCM_OK;
+}
+
+scm_status scm_model_eval(const scm_model *m, const scm_state *s, double *out, size_t n,
+                          scm_error *err)
+{
+    static const char fn[] = "scm_model_eval";
+    scm_status st = check_eval(m, s, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, out);
+    st = check_config_len(m, n, fn, err);
+    if (st != SCM_OK)
+        return st;
+    scm__model_eval_zone(m, s, NULL, n, out);
+    return scm__ok(err);
+}
+
+scm_status scm_model_eval_subset(const scm_model *m, const scm_state *s,
+                                 const size_t *params, size_t n, double *out,
+                                 scm_error *err)
+{
+    static const char fn[] = "scm_model_eval_subset";
+    scm_status st = check_eval(m, s, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, out);
+    st = check_params(m, params, n, fn, err);
+    if (st != SCM_OK)
+        return st;
+    scm__model_eval_zone(m, s, params, n, out);
+    return scm__ok(err);
+}
+
+scm_status scm_model_jacobian(const scm_model *m, const scm_state *s,
+                              const size_t *params, size_t n, double *out,
+                              size_t out_len, scm_error *err)
+{
+    static const char fn[] = "scm_model_jacobian";
+    size_t cols, rows;
+    scm_status st = check_eval(m, s, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, out);
+    if (params != NULL) {
+        st = check_params(m, params, n, fn, err);
+        if (st != SCM_OK)
+            return st;
+    } else if (n != m->n_params) {
+        return scm__fail(err, SCM_ERR_SIZE, "%s: params is NULL (all parameters), so n "
+                         "must be %zu, not %zu", fn, m->n_params, n);
+    }
+    rows = n;
+    cols = scm_state_zone_weight_count(s);
+    if (out_len != rows * cols)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: %zu rows x %zu columns = %zu values, "
+                         "buffer holds %zu", fn, rows, cols, rows * cols, out_len);
+    scm__model_jacobian_zone(m, s, params, n, out);
+    return scm__ok(err);
+}
+
+/* ---- discrete per-zone values ------------------------------------------ */
+
+size_t scm_model_discrete_count(const scm_model *m) { return m ? m->discrete_count : 0; }
+
+static scm_status check_discrete(const scm_model *m, const void *values, size_t n,
+                                 const char *fn, scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_ARG(err, fn, values);
+    if (n != m->discrete_count)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the model has %zu discrete values per "
+                         "zone, %zu given", fn, m->discrete_count, n);
+    return SCM_OK;
+}
+
+static scm_status check_zone(const scm_model *m, size_t zone, const char *fn,
+                             scm_error *err)
+{
+    if (zone >= m->space->zone_count)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: zone %zu is out of range (%zu "
+                         "zones)", fn, zone, m->space->zone_count);
+    return SCM_OK;
+}
+
+/* Index of zone's entry, or of where it would be inserted; *found says which. */
+static size_t find_zone_entry(const scm_model *m, size_t zone, int *found)
+{
+    size_t lo = 0, hi = m->n_zone_discrete;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (m->zone_discrete_zone[mid] < zone)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *found = lo < m->n_zone_discrete && m->zone_discrete_zone[lo] == zone;
+    return lo;
+}
+
+/* Doubles the entry arrays; leaves the model as it was on failure. */
+static int grow_zone_entries(scm_model *m)
+{
+    size_t cap = m->zone_discrete_capacity ? 2 * m->zone_discrete_capacity : 8;
+    size_t d = m->discrete_count;
+    size_t *zones = scm__calloc(&m->alloc, cap, sizeof(size_t));
+    int32_t *values = scm__calloc(&m->alloc, cap * d, sizeof(int32_t));
+    if (zones == NULL || values == NULL || cap * d / (d ? d : 1) != cap) {
+        scm__free(&m->alloc, zones);
+        scm__free(&m->alloc, values);
+        return 0;
+    }
+    if (m->n_zone_discrete > 0) {
+        memcpy(zones, m->zone_discrete_zone, m->n_zone_discrete * sizeof(size_t));
+        memcpy(values, m->zone_discrete_values, m->n_zone_discrete * d * sizeof(int32_t));
+    }
+    scm__free(&m->alloc, m->zone_discrete_zone);
+    scm__free(&m->alloc, m->zone_discrete_values);
+    m->zone_discrete_zone = zones;
+    m->zone_discrete_values = values;
+    m->zone_discrete_capacity = cap;
+    return 1;
+}
+
+scm_status scm_model_set_discrete_default(scm_model *m, const int32_t *values, size_t n,
+                                          scm_error *err)
+{
+    scm_status st = check_discrete(m, values, n, "scm_model_set_discrete_default", err);
+    if (st != SCM_OK)
+        return st;
+    memcpy(m->discrete_default, values, n * sizeof(int32_t));
+    return scm__ok(err);
+}
+
+scm_status scm_model_set_zone_discrete(scm_model *m, size_t zone, const int32_t *values,
+                                       size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_model_set_zone_discrete";
+    size_t at, d;
+    int found;
+    scm_status st = check_discrete(m, values, n, fn, err);
+    if (st == SCM_OK)
+        st = check_zone(m, zone, fn, err);
+    if (st != SCM_OK)
+        return st;
+    d = m->discrete_count;
+    at = find_zone_entry(m, zone, &found);
+    if (!found) {
+        if (m->n_zone_discrete == m->zone_discrete_capacity && !grow_zone_entries(m))
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+        memmove(m->zone_discrete_zone + at + 1, m->zone_discrete_zone + at,
+                (m->n_zone_discrete - at) * sizeof(size_t));
+        memmove(m->zone_discrete_values + (at + 1) * d, m->zone_discrete_values + at * d,
+                (m->n_zone_discrete - at) * d * sizeof(int32_t));
+        m->zone_discrete_zone[at] = zone;
+        m->n_zone_discrete++;
+    }
+    if (d > 0)
+        memcpy(m->zone_discrete_values + at * d, values, d * sizeof(int32_t));
+    return scm__ok(err);
+}
+
+scm_status scm_model_clear_zone_discrete(scm_model *m, size_t zone, scm_error *err)
+{
+    static const char fn[] = "scm_model_clear_zone_discrete";
+    size_t at, d;
+    int found;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, m);
+    st = check_zone(m, zone, fn, err);
+    if (st != SCM_OK)
+        return st;
+    d = m->discrete_count;
+    at = find_zone_entry(m, zone, &found);
+    if (found) {
+        m->n_zone_discrete--;
+        memmove(m->zone_discrete_zone + at, m->zone_discrete_zone + at + 1,
+                (m->n_zone_discrete - at) * sizeof(size_t));
+        memmove(m->zone_discrete_values + at * d, m->zone_discrete_values + (at + 1) * d,
+                (m->n_zone_discrete - at) * d * sizeof(int32_t));
+    }
+    return scm__ok(err);
+}
+
+scm_status scm_model_zone_discrete(const scm_model *m, size_t zone, int32_t *values,
+                                   size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_model_zone_discrete";
+    size_t at;
+    int found;
+    scm_status st = check_discrete(m, values, n, fn, err);
+    if (st == SCM_OK)
+        st = check_zone(m, zone, fn, err);
+    if (st != SCM_OK)
+        return st;
+    at = find_zone_entry(m, zone, &found);
+    if (n > 0)
+        memcpy(values, found ? m->zone_discrete_values + at * n : m->discrete_default,
+               n * sizeof(int32_t));
+    return scm__ok(err);
+}
+
+scm_status scm_model_discrete(const scm_model *m, const scm_state *s, int32_t *values,
+                              size_t n, scm_error *err)
+{
+    scm_status st = check_eval(m, s, "scm_model_discrete", err);
+    if (st != SCM_OK)
+        return st;
+    return scm_model_zone_discrete(m, scm_state_zone(s), values, n, err);
+}

@@ -1,0 +1,21 @@
+/* space.h: the state space's layout, shared with state and model. */
+#ifndef SCM_SPACE_INTERNAL_H
+#define SCM_SPACE_INTERNAL_H
+
+#include "complex.h"
+#include "scm_space.h"
+
+struct scm_space {
+    scm__refcount refs;
+    scm_allocator alloc;
+    size_t n_factors;
+    scm_complex *factors[SCM_MAX_FACTORS];
+    char names[SCM_MAX_FACTORS][SCM_NAME_MAX + 1];
+    size_t vertex_count, zone_count, symbol_count;
+    size_t vertex_stride[SCM_MAX_FACTORS]; /* row-major, factor 0 slowest */
+    size_t zone_stride[SCM_MAX_FACTORS];
+    size_t symbol_offset[SCM_MAX_FACTORS + 1]; /* into dense weights */
+    size_t slot_offset[SCM_MAX_FACTORS + 1];   /* into a state's local weights */
+};
+
+#endif

@@ -1,0 +1,26 @@
+/* state.h: the state's layout, shared with model (and later tugging). */
+#ifndef SCM_STATE_INTERNAL_H
+#define SCM_STATE_INTERNAL_H
+
+#include "scm_state.h"
+#include "space.h"
+
+struct scm_state {
+    scm_allocator alloc;
+    scm_space *space;
+    size_t simplex[SCM_MAX_FACTORS];
+    /* Local weights: factor i's are weights[space->slot_offset[i] + j] for the
+     * j-th symbol of its owning simplex. */
+    double *weights;
+};
+
+/* The owning simplex's size and symbols for factor i. */
+#define SCM__STATE_SIMPLEX_SIZE(s, i)                                          \
+    ((s)->space->factors[i]->simplex_start[(s)->simplex[i] + 1] -             \
+     (s)->space->factors[i]->simplex_start[(s)->simplex[i]])
+#define SCM__STATE_SIMPLEX_SYMBOLS(s, i)                                       \
+    ((s)->space->factors[i]->simplex_symbols +                                 \
+     (s)->space->factors[i]->simplex_start[(s)->simplex[i]])
+#define SCM__STATE_WEIGHTS(s, i) ((s)->weights + (s)->space->slot_offset[i])
+
+#endif

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds examples/s1xs2.c the way a user outside this tree would: against the
+# installed library through pkg-config (shared and static), and from a Meson
+# project that takes libscm as a subproject. Usage: consumer_check.sh BUILDDIR
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "$1" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+
+meson install -C "$build" --destdir "$work/root" --quiet
+pcdir=$(dirname "$(find "$work/root" -name scm.pc | head -n 1)")
+export PKG_CONFIG_PATH="$pcdir" PKG_CONFIG_SYSROOT_DIR="$work/root"
+# pkgconf prefixes the sysroot to variables too.
+libdir=$(pkg-config --variable=libdir scm)
+cp "$repo/examples/s1xs2.c" "$work/"
+
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Werror "$work/s1xs2.c" $(pkg-config --cflags --libs scm) -o "$work/shared"
+LD_LIBRARY_PATH="$libdir" "$work/shared" >/dev/null
+passed=$((passed + 1))
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Werror "$work/s1xs2.c" $(pkg-config --cflags --libs-only-L scm) \
+    -Wl,-Bstatic -lscm -Wl,-Bdynamic $(pkg-config --libs-only-l --static scm | sed 's/-lscm//') \
+    -o "$work/static"
+"$work/static" >/dev/null
+passed=$((passed + 1))
+
+mkdir -p "$work/sub/subprojects"
+ln -s "$repo" "$work/sub/subprojects/libscm"
+cp "$repo/examples/s1xs2.c" "$work/sub/"
+cat > "$work/sub/meson.build" <<'MESON'
+project('consumer', 'c')
+scm_dep = dependency('scm', fallback: ['libscm', 'scm_dep'],
+  default_options: ['tests=disabled'])
+executable('consumer', 's1xs2.c', dependencies: scm_dep)
+MESON
+meson setup "$work/sub/build" "$work/sub" --force-fallback-for=scm >/dev/null
+meson compile -C "$work/sub/build" >/dev/null
+"$work/sub/build/consumer" >/dev/null
+passed=$((passed + 1))
+echo "consumers: $passed passed, 0 failed"

@@ -1,0 +1,33 @@
+cmocka_dep = dependency('cmocka', required: get_option('tests'))
+if not cmocka_dep.found()
+  subdir_done()
+endif
+
+support_lib = static_library('scm_test_support', 'support.c',
+  dependencies: [scm_dep, cmocka_dep])
+support_dep = declare_dependency(link_with: support_lib,
+  dependencies: [scm_dep, cmocka_dep, m_dep])
+
+foreach module : ['common', 'complex', 'space', 'state', 'model']
+  exe = executable('test_' + module, 'test_' + module + '.c',
+    dependencies: support_dep)
+  test(module, exe, suite: 'unit', timeout: 120)
+endforeach
+
+# The public headers compile cleanly as strict C99 and as C++.
+strict_c = executable('test_headers_c', 'test_headers_c.c',
+  dependencies: scm_dep,
+  override_options: ['c_std=c99', 'warning_level=3', 'werror=true'])
+test('headers-c99', strict_c, suite: 'abi')
+if have_cpp
+  strict_cpp = executable('test_headers_cpp', 'test_headers_cpp.cpp',
+    dependencies: scm_dep,
+    override_options: ['cpp_std=c++11', 'warning_level=3', 'werror=true'])
+  test('headers-c++', strict_cpp, suite: 'abi')
+endif
+
+if host_machine.system() == 'linux'
+  test('exports', find_program('check_exports.sh'),
+    args: [scm_lib.get_shared_lib(), 'libscm.so.' + scm_soversion],
+    suite: 'abi')
+endif
