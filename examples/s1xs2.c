@@ -2,8 +2,9 @@
  *
  * S1 = {o,p,q,r} with simplices {o,p,q}, {q,r}; S2 = {u,v,w} with {u,v},
  * {v,w}. A model with two parameters (the x, y of a point) gets one
- * configuration per vertex, twelve in all; the program then evaluates the
- * map at the paper's states and along a path through all four zones.
+ * configuration per vertex, twelve in all; the program evaluates the map at
+ * the paper's states and along a path through all four zones, then tugs the
+ * point: drags it, as a mouse would, to places that only other zones reach.
  *
  * Build against an installed libscm with:
  *     cc s1xs2.c $(pkg-config --cflags --libs scm) -o s1xs2
@@ -72,6 +73,10 @@ int main(void)
     static const struct { size_t factor, from, to; } legs[] = {
         {1, 0, 1}, {0, 0, 2}, {0, 2, 3}, {1, 1, 2}, {0, 3, 2}, {0, 2, 1},
     };
+    /* Where to drag the point: all inside the image, in zones 0, 1, 2, 3;
+     * each drag crosses a zone boundary. */
+    static const double drags[][2] = {{1.5, 0.5}, {2.0, 1.5}, {2.8, 0.4}, {4.0, 2.5}};
+    scm_tugger *tugger = NULL;
     size_t leg;
     int ok = 0, step;
 
@@ -113,6 +118,28 @@ int main(void)
         }
     }
 
+    printf("tugging the point from (0, 0), ten drags a move:\n");
+    if (!check(scm_tugger_create(NULL, space, 2, &tugger, &err), &err) ||
+        !check(scm_state_set_vertex_index(state, 0, &err), &err))
+        goto done;
+    for (leg = 0; leg < sizeof drags / sizeof drags[0]; leg++) {
+        static const size_t xy[] = {0, 1};
+        double from[2], goal[2];
+        scm_tug_report report = scm_tug_report_init();
+        scm_model_eval(model, state, from, 2, &err);
+        for (step = 1; step <= 10; step++) {
+            goal[0] = from[0] + (drags[leg][0] - from[0]) * step / 10.0;
+            goal[1] = from[1] + (drags[leg][1] - from[1]) * step / 10.0;
+            if (!check(scm_tugger_tug_params(tugger, state, model, xy, 2, goal, NULL, NULL,
+                                             &report, &err),
+                       &err))
+                goto done;
+        }
+        printf("  to (%.2f, %.2f): residual %.1e,", drags[leg][0], drags[leg][1],
+               report.residual_after);
+        print_state_and_point(state, model);
+    }
+
     printf("bad input is refused with a reason:\n");
     {
         const double outside[] = {0.5, 0, 0, 0.5, 1, 0, 0};
@@ -121,6 +148,7 @@ int main(void)
         ok = st == SCM_ERR_NOT_IN_COMPLEX;
     }
 done:
+    scm_tugger_destroy(tugger);
     scm_state_destroy(state);
     scm_model_destroy(model);
     scm_space_destroy(space);

@@ -4,9 +4,14 @@ scm_sources = files(
   'space.c',
   'state.c',
   'model.c',
+  'pinv.c',
+  'tug.c',
 )
 
 scm_deps = [m_dep]
+if lapacke_dep.found()
+  scm_deps += lapacke_dep
+endif
 
 # SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
 # default visibility and everything else is hidden.

@@ -24,8 +24,8 @@ static void put_vertex(scm_state *s, size_t i, size_t simplex, size_t pos)
         w[j] = (j == pos) ? 1.0 : 0.0;
 }
 
-static scm_status state_alloc(const scm_allocator *requested, scm_space *space,
-                              scm_state **out, const char *fn, scm_error *err)
+scm_status scm__state_alloc(const scm_allocator *requested, scm_space *space,
+                            scm_state **out, const char *fn, scm_error *err)
 {
     scm_state *s;
     scm_status st;
@@ -63,7 +63,7 @@ scm_status scm_state_create(const scm_state_def *def, scm_space *space, scm_stat
         if (st != SCM_OK)
             return st;
     }
-    st = state_alloc(def && SCM__DEF_HAS(def, scm_state_def, allocator)
+    st = scm__state_alloc(def && SCM__DEF_HAS(def, scm_state_def, allocator)
                          ? def->allocator : NULL,
                      space, &s, fn, err);
     if (st != SCM_OK)
@@ -81,7 +81,7 @@ scm_status scm_state_clone(const scm_state *src, scm_state **out, scm_error *err
     scm_status st;
     SCM__CHECK_ARG(err, fn, src);
     SCM__CHECK_ARG(err, fn, out);
-    st = state_alloc(&src->alloc, src->space, &s, fn, err);
+    st = scm__state_alloc(&src->alloc, src->space, &s, fn, err);
     if (st != SCM_OK)
         return st;
     scm_state_copy(s, src, NULL);

@@ -23,4 +23,9 @@ struct scm_state {
      (s)->space->factors[i]->simplex_start[(s)->simplex[i]])
 #define SCM__STATE_WEIGHTS(s, i) ((s)->weights + (s)->space->slot_offset[i])
 
+/* A new state of space, its weights all 0 (not yet valid: callers set them), using
+ * `requested` or, when NULL, the space's allocator. */
+scm_status scm__state_alloc(const scm_allocator *requested, scm_space *space,
+                            scm_state **out, const char *fn, scm_error *err);
+
 #endif

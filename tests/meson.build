@@ -8,9 +8,22 @@ support_lib = static_library('scm_test_support', 'support.c',
 support_dep = declare_dependency(link_with: support_lib,
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
-foreach module : ['common', 'complex', 'space', 'state', 'model']
+foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug']
   exe = executable('test_' + module, 'test_' + module + '.c',
     dependencies: support_dep)
+  test(module, exe, suite: 'unit', timeout: 120)
+endforeach
+
+# White-box tests of internal modules link the static library, whose hidden
+# symbols the shared one does not export.
+internal_dep = declare_dependency(
+  link_with: [support_lib, scm_lib.get_static_lib()],
+  include_directories: include_directories('../src'),
+  dependencies: [cmocka_dep, m_dep, scm_deps])
+foreach module : ['pinv']
+  exe = executable('test_' + module, 'test_' + module + '.c',
+    include_directories: scm_inc,
+    dependencies: internal_dep)
   test(module, exe, suite: 'unit', timeout: 120)
 endforeach
 

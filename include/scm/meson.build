@@ -22,5 +22,6 @@ public_headers = files(
   'scm_space.h',
   'scm_state.h',
   'scm_model.h',
+  'scm_tug.h',
 )
 install_headers(public_headers, subdir: 'scm')

@@ -7,6 +7,7 @@
  *   scm_space.h    state spaces: cross products of complexes, vertices, zones
  *   scm_state.h    states: per factor an owning simplex and its weights
  *   scm_model.h    the re-parameterization map: state -> configuration
+ *   scm_tug.h      tugging: the inverse map, configuration change -> state
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
@@ -21,5 +22,6 @@
 #include "scm_space.h"
 #include "scm_state.h"
 #include "scm_model.h"
+#include "scm_tug.h"
 
 #endif

@@ -1,0 +1,158 @@
+/* scm_tug.h: tugging, the inverse of the re-parameterization map (paper
+ * section 2.6 and appendix A.1).
+ *
+ * Given tugged quantities q(state) (configuration parameters, or anything
+ * computed from them, such as a point of the picture) and a goal for them, a
+ * tug moves the state so that q approaches the goal as closely as the state
+ * space allows, following the paper:
+ *
+ *  - In a zone, the step is dlambda = J^+ dq, where J is the Jacobian with
+ *    respect to the redundant coordinates rho of each free factor
+ *    (lambda_i = rho_i + (1 - R)/k, so J = J_lambda (I - 11^T/k)) and ^+ is
+ *    the Moore-Penrose pseudo-inverse from an SVD whose small singular
+ *    values (below svd_rtol times the largest) are dropped. Steps keep each
+ *    factor's weights summing to 1 by construction.
+ *  - Multilinear maps: the call iterates such linear steps (each one halved
+ *    until it does not increase the residual) until the goal is met, no
+ *    admissible move reduces the residual, or max_iterations is reached.
+ *  - Boundary walking: a step that would leave a simplex stops at its
+ *    boundary; symbols whose weight is 0 and would go negative are dropped
+ *    and the step is recomputed in the remaining face, down to a vertex. A
+ *    dropped symbol whose Lagrange multiplier says it should come back (the
+ *    residual falls if weight flows into it) is let back in.
+ *  - Zone transitions: when the step wants to leave a simplex through a face
+ *    in some factors, the candidate zones replace those factors' simplices
+ *    by neighbours that contain the face (scm_complex_simplices_containing).
+ *    With one such factor, a neighbour is kept if one of its vertices
+ *    outside the face "improves upon" the state: (q(v) - q) . dq > 0, the
+ *    paper's test. With several, a candidate zone is kept unless the step
+ *    computed in it would leave it at once (none of a replaced simplex's new
+ *    symbols gains weight). Of the zones kept, the one whose own step leaves
+ *    the smallest residual is entered, ties going to the lowest zone index;
+ *    with none, the state walks on in the face. A simplex that was left is
+ *    not entered again until a step has reduced the residual (zone changes
+ *    alone never change it), so a call cannot loop between zones.
+ *  - Factor locking: locked factors' weights never change.
+ *
+ * Every step stays in one zone (it halts at boundaries), so hysteresis can
+ * accumulate per step. A tug call allocates nothing: the tugger holds all
+ * scratch memory, sized when it is created. Its cost depends on the current
+ * zone and the number of tugged quantities, not on the size of the complexes
+ * nor on the model's parameter count.
+ *
+ * A tugger is mutable scratch: one thread at a time.
+ */
+#ifndef SCM_TUG_H
+#define SCM_TUG_H
+
+#include "scm_model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct scm_tugger scm_tugger;
+
+typedef struct scm_tugger_def {
+    size_t struct_size;              /* sizeof(scm_tugger_def) */
+    const scm_allocator *allocator;  /* NULL: the space's allocator */
+} scm_tugger_def;
+
+SCM_API scm_tugger_def scm_tugger_default_def(void);
+
+/* Creates a tugger for states of space, for up to max_rows tugged quantities
+ * per call (at least 1). SCM_ERR_INVALID_ARGUMENT, SCM_ERR_LIMIT,
+ * SCM_ERR_NO_MEMORY. */
+SCM_API scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
+                                     size_t max_rows, scm_tugger **out,
+                                     scm_error *err);
+SCM_API void scm_tugger_destroy(scm_tugger *tugger);
+
+/* Which SVD computes the pseudo-inverse. */
+typedef enum scm_svd_backend {
+    SCM_SVD_AUTO = 0,     /* internal for small matrices (up to 6 rows or
+                             columns, where it is measured faster), LAPACKE
+                             for larger ones when built with it */
+    SCM_SVD_LAPACKE = 1,  /* dgesvd; SCM_ERR_UNSUPPORTED without LAPACKE */
+    SCM_SVD_INTERNAL = 2  /* one-sided Jacobi, always available */
+} scm_svd_backend;
+
+typedef struct scm_tug_options {
+    size_t struct_size;      /* sizeof(scm_tug_options) */
+    size_t max_iterations;   /* linear steps and zone changes; default 100 */
+    double tolerance;        /* stop when the residual is at most this; 1e-10 */
+    double svd_rtol;         /* drop singular values <= svd_rtol * largest; 1e-10 */
+    double damping;          /* > 0: damped least squares; default 0, the paper's */
+    scm_svd_backend svd;     /* default SCM_SVD_AUTO */
+    const size_t *locked_factors; /* factors that must not move; may be NULL */
+    size_t n_locked_factors;
+} scm_tug_options;
+
+SCM_API scm_tug_options scm_tug_default_options(void);
+
+/* Why a tug call stopped. */
+typedef enum scm_tug_stop {
+    SCM_TUG_CONVERGED = 0,      /* residual <= tolerance */
+    SCM_TUG_STALLED = 1,        /* no admissible move reduces the residual */
+    SCM_TUG_ITERATION_LIMIT = 2 /* max_iterations reached */
+} scm_tug_stop;
+
+/* Filled by a tug call when the caller passes one; struct_size must be set
+ * (scm_tug_report_init does it), and only the fields it covers are written. */
+typedef struct scm_tug_report {
+    size_t struct_size;
+    double residual_before;  /* weighted Euclidean norm of goal - q */
+    double residual_after;
+    size_t steps;            /* linear steps taken */
+    size_t zones_entered;    /* zone changes */
+    int on_boundary;         /* a free factor ended with a zero weight */
+    scm_tug_stop stop;
+} scm_tug_report;
+
+SCM_API scm_tug_report scm_tug_report_init(void);
+
+/* The tugged quantities: evaluate `rows` values at state and, when jacobian
+ * is not NULL, their Jacobian with respect to the state's current zone
+ * weights, row-major rows x cols, columns laid out as scm_model_jacobian
+ * lays them out (cols is scm_state_zone_weight_count(state)). Return
+ * SCM_OK or an error, which the tug call passes on. */
+typedef scm_status (*scm_tug_eval_fn)(void *user_data, const scm_state *state,
+                                      double *values, double *jacobian, size_t rows,
+                                      size_t cols, scm_error *err);
+
+typedef struct scm_tug_target {
+    size_t struct_size;          /* sizeof(scm_tug_target) */
+    size_t rows;                 /* m >= 1 quantities, at most the tugger's max_rows */
+    const double *goal;          /* m goal values */
+    const double *row_weights;   /* m weights >= 0 (NULL: all 1) */
+    scm_tug_eval_fn eval;
+    void *user_data;
+} scm_tug_target;
+
+SCM_API scm_tug_target scm_tug_target_init(void);
+
+/* Tugs state toward target's goal. opts and report may be NULL. The goal and
+ * the weights must be finite (SCM_ERR_NOT_FINITE), the state of the
+ * tugger's space (SCM_ERR_MISMATCH), locked factors in range
+ * (SCM_ERR_OUT_OF_RANGE); an error from target->eval, or a non-finite value
+ * or Jacobian entry from it, ends the call with that error. On any error the
+ * state is left exactly as it was. */
+SCM_API scm_status scm_tugger_tug(scm_tugger *tugger, scm_state *state,
+                                  const scm_tug_target *target,
+                                  const scm_tug_options *opts, scm_tug_report *report,
+                                  scm_error *err);
+
+/* Tugs n of model's parameters (indices in params, each at most once) toward
+ * goal, with optional per-row weights. */
+SCM_API scm_status scm_tugger_tug_params(scm_tugger *tugger, scm_state *state,
+                                         const scm_model *model, const size_t *params,
+                                         size_t n, const double *goal,
+                                         const double *row_weights,
+                                         const scm_tug_options *opts,
+                                         scm_tug_report *report, scm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
