@@ -5,7 +5,9 @@
  *    of them tugged by small drags along the ring. The time per call is
  *    printed for growing N as a ratio to N = 8: it should stay near 1,
  *    since a call costs what the current zone costs, not the complex.
- * 2. SVD backend: the same drags on a 3 x 3 x 3 grid of chains with the
+ * 2. Parameter count: the same ring of 8 with P = 16 to 16384 parameters,
+ *    two tugged: the ratio to P = 16 should stay near 1 too.
+ * 3. SVD backend: the same drags on a 3 x 3 x 3 grid of chains with the
  *    internal Jacobi SVD and with LAPACKE, as a ratio internal / LAPACKE.
  */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
@@ -17,6 +19,7 @@
 #include <scm/scm.h>
 
 #define P 16
+#define P_MAX 16384
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -56,10 +59,10 @@ static scm_complex *cycle_or_chain(size_t n, int closed)
 
 static const char *const *param_names(void)
 {
-    static char buf[P][8];
-    static const char *ptrs[P];
+    static char buf[P_MAX][8];
+    static const char *ptrs[P_MAX];
     size_t i;
-    for (i = 0; i < P; i++) {
+    for (i = 0; i < P_MAX; i++) {
         snprintf(buf[i], sizeof buf[i], "p%zu", i);
         ptrs[i] = buf[i];
     }
@@ -83,31 +86,31 @@ static double time_drags(scm_tugger *t, scm_state *s, const scm_model *m,
     return (now() - t0) / (double)calls;
 }
 
-static double ring_call_time(size_t n)
+static double ring_call_time(size_t n, size_t P_)
 {
     scm_complex *c = cycle_or_chain(n, 1);
     scm_space *sp = NULL;
     scm_model *m = NULL;
     scm_state *s = NULL;
     scm_tugger *t = NULL;
-    double *configs = calloc(n * P, sizeof(double)), a[2], b[2], per_call;
+    double *configs = calloc(n * P_, sizeof(double)), a[2], b[2], per_call;
     size_t i, p;
     scm_space_create(NULL, 1, &c, NULL, &sp, NULL);
-    scm_model_create(NULL, sp, P, param_names(), &m, NULL);
+    scm_model_create(NULL, sp, P_, param_names(), &m, NULL);
     for (i = 0; i < n; i++) {
-        configs[i * P] = cos(2 * M_PI * (double)i / (double)n);
-        configs[i * P + 1] = sin(2 * M_PI * (double)i / (double)n);
-        for (p = 2; p < P; p++)
-            configs[i * P + p] = (double)((i * p) % 7);
+        configs[i * P_] = cos(2 * M_PI * (double)i / (double)n);
+        configs[i * P_ + 1] = sin(2 * M_PI * (double)i / (double)n);
+        for (p = 2; p < P_; p++)
+            configs[i * P_ + p] = (double)((i * p) % 7);
     }
-    scm_model_set_vertices(m, configs, n * P, NULL);
+    scm_model_set_vertices(m, configs, n * P_, NULL);
     scm_state_create(NULL, sp, &s, NULL);
     scm_tugger_create(NULL, sp, 2, &t, NULL);
     /* A quarter edge along the ring either way from vertex 0. */
-    a[0] = 0.75 * configs[0] + 0.25 * configs[P];
-    a[1] = 0.75 * configs[1] + 0.25 * configs[P + 1];
-    b[0] = 0.75 * configs[0] + 0.25 * configs[(n - 1) * P];
-    b[1] = 0.75 * configs[1] + 0.25 * configs[(n - 1) * P + 1];
+    a[0] = 0.75 * configs[0] + 0.25 * configs[P_];
+    a[1] = 0.75 * configs[1] + 0.25 * configs[P_ + 1];
+    b[0] = 0.75 * configs[0] + 0.25 * configs[(n - 1) * P_];
+    b[1] = 0.75 * configs[1] + 0.25 * configs[(n - 1) * P_ + 1];
     per_call = time_drags(t, s, m, a, b, 20000, SCM_SVD_AUTO);
     scm_tugger_destroy(t);
     scm_state_destroy(s);
@@ -163,13 +166,21 @@ int main(void)
     static const size_t sizes[] = {8, 80, 800, 8000};
     double base = 0.0;
     size_t k;
-    ring_call_time(8); /* warm-up: caches and clock frequency */
+    static const size_t params[] = {16, 256, 4096, P_MAX};
+    ring_call_time(8, P); /* warm-up: caches and clock frequency */
     printf("%8s %12s %14s\n", "ring N", "ns/call", "ratio to N=8");
     for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
-        double per_call = ring_call_time(sizes[k]);
+        double per_call = ring_call_time(sizes[k], P);
         if (k == 0)
             base = per_call;
         printf("%8zu %12.0f %14.2f\n", sizes[k], per_call * 1e9, per_call / base);
+    }
+    printf("%8s %12s %14s\n", "P", "ns/call", "ratio to P=16");
+    for (k = 0; k < sizeof params / sizeof params[0]; k++) {
+        double per_call = ring_call_time(8, params[k]);
+        if (k == 0)
+            base = per_call;
+        printf("%8zu %12.0f %14.2f\n", params[k], per_call * 1e9, per_call / base);
     }
     backends();
     return 0;

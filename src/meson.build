@@ -6,6 +6,7 @@ scm_sources = files(
   'model.c',
   'pinv.c',
   'tug.c',
+  'tug_step.c',
 )
 
 scm_deps = [m_dep]

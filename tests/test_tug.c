@@ -593,6 +593,58 @@ static void singular_jacobian_does_not_move(void **unused)
     fixture_close(&f);
 }
 
+static void several_points_and_a_colour(void **unused)
+{
+    /* A triangle whose vertices carry two points (x0 y0 x1 y1) and a
+     * colour (r g b): any m of the 7 parameters can be tugged at once. */
+    static const char *const names[] = {"x0", "y0", "x1", "y1", "r", "g", "b"};
+    const double configs[] = {0, 0, 1, 0, 1, 0, 0,  /* vertex a: red */
+                              2, 0, 3, 1, 0, 1, 0,  /* vertex b: green */
+                              0, 2, 1, 3, 0, 0, 1}; /* vertex c: blue */
+    const size_t points[] = {0, 1, 2, 3}, colour[] = {4, 5, 6}, one[] = {3};
+    const double w[] = {0.2, 0.3, 0.5};
+    size_t sz = 3, mem[3] = {0, 1, 2}, i;
+    double goal[4], x[7];
+    scm_space *sp = space1(numbered("t", 3, 1, &sz, mem));
+    scm_model *m = NULL;
+    scm_state *s = NULL, *target = NULL;
+    scm_tugger *t = NULL;
+    scm_tug_report rep = scm_tug_report_init();
+    (void)unused;
+    expect_ok(scm_model_create(NULL, sp, 7, names, &m, NULL));
+    expect_ok(scm_model_set_vertices(m, configs, 21, NULL));
+    expect_ok(scm_state_create(NULL, sp, &s, NULL));
+    expect_ok(scm_state_create(NULL, sp, &target, NULL));
+    expect_ok(scm_tugger_create(NULL, sp, 4, &t, NULL));
+    expect_ok(scm_state_set_factor(target, 0, 0, w, 3, NULL));
+    /* Both points at once (4 rows): consistent, so exactly reached. */
+    expect_ok(scm_model_eval_subset(m, target, points, 4, goal, NULL));
+    expect_ok(scm_tugger_tug_params(t, s, m, points, 4, goal, NULL, NULL, &rep, NULL));
+    assert_true(rep.residual_after < 1e-9);
+    expect_ok(scm_model_eval(m, s, x, 7, NULL));
+    for (i = 0; i < 3; i++)
+        assert_near(x[4 + i], w[i], 1e-9); /* the colour followed */
+    /* The colour alone, toward pure blue. */
+    goal[0] = 0;
+    goal[1] = 0;
+    goal[2] = 1;
+    expect_ok(scm_tugger_tug_params(t, s, m, colour, 3, goal, NULL, NULL, &rep, NULL));
+    assert_true(rep.residual_after < 1e-9);
+    expect_ok(scm_model_eval(m, s, x, 7, NULL));
+    assert_near(x[2], 1.0, 1e-9);
+    assert_near(x[3], 3.0, 1e-9);
+    /* One row: y1 from 3 down to 1.5; the rest is free. */
+    goal[0] = 1.5;
+    expect_ok(scm_tugger_tug_params(t, s, m, one, 1, goal, NULL, NULL, &rep, NULL));
+    expect_ok(scm_model_eval(m, s, x, 7, NULL));
+    assert_near(x[3], 1.5, 1e-9);
+    scm_tugger_destroy(t);
+    scm_state_destroy(target);
+    scm_state_destroy(s);
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+}
+
 /* ---- properties over random models ------------------------------------- */
 
 static void random_models_invariants_and_stationarity(void **unused)
@@ -991,6 +1043,7 @@ int main(void)
         cmocka_unit_test(grid_of_two_chains),
         cmocka_unit_test(locked_factors_never_move),
         cmocka_unit_test(singular_jacobian_does_not_move),
+        cmocka_unit_test(several_points_and_a_colour),
         cmocka_unit_test(random_models_invariants_and_stationarity),
         cmocka_unit_test(backends_agree),
         cmocka_unit_test(damping_still_reaches),

@@ -20,9 +20,9 @@
  *    header keeps working with a newer library.
  *  - Threads: immutable objects (complexes, spaces) may be used from any
  *    number of threads at once, including taking and dropping references.
- *    Mutable objects (states, models while being edited) must be used by one
- *    thread at a time; concurrent read-only calls on a model that nobody is
- *    changing are safe.
+ *    Mutable objects (states, tuggers, models while being edited) must be
+ *    used by one thread at a time; concurrent read-only calls on a model
+ *    that nobody is changing are safe.
  */
 #ifndef SCM_COMMON_H
 #define SCM_COMMON_H
