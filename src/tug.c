@@ -305,6 +305,19 @@ static scm_status score_candidate(tug_call *c, const scm_state *s,
     return st;
 }
 
+/* Does a candidate with this score and zone beat the best so far? Scores
+ * within 1e-12 relative are a tie (mirror-image zones differ by rounding
+ * only), and ties go to the lower zone index. */
+static int ranks_before(double score, size_t zone, double best_score, size_t best_zone)
+{
+    double tie = 1e-12 * score;
+    if (best_zone == SCM__NONE)
+        return 1;
+    if (score < best_score - tie)
+        return 1;
+    return score <= best_score + tie && zone < best_zone;
+}
+
 /* At a boundary in the factors marked in exits: picks the neighbouring zone
  * to enter (copied into tg->best) or none. */
 static scm_status choose_zone(tug_call *c, const scm_state *s, const unsigned char *exits,
@@ -367,8 +380,7 @@ static scm_status choose_zone(tug_call *c, const scm_state *s, const unsigned ch
             st = score_candidate(c, s, replaced, res, &score);
             if (st != SCM_OK)
                 return st;
-            if (score < best_score || (score == best_score && zone < best_zone &&
-                                       score < HUGE_VAL)) {
+            if (score < HUGE_VAL && ranks_before(score, zone, best_score, best_zone)) {
                 best_score = score;
                 best_zone = zone;
                 scm_state_copy(tg->best, tg->candidate, NULL);

@@ -380,6 +380,7 @@ static void ring_of_eight(void **unused)
     assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
     assert_true(rep.residual_after < 1e-9);
     assert_int_equal(rep.zones_entered, 3);
+    assert_int_equal(scm_state_factor_simplex(f.s, 0), 3); /* went by r1, r2, r3 */
 
     /* Two full laps as a dragged mouse, 20 moves per edge, on the octagon. */
     for (lap = 0; lap < 2 * 8 * 20; lap++) {
@@ -422,6 +423,17 @@ static void branching_complexes(void **unused)
     assert_true(rep.residual_after < 1e-9);
     assert_int_equal(scm_state_factor_simplex(f.s, 0), 3); /* {y3, y4} */
     assert_int_equal(rep.zones_entered, 3);
+
+    /* A tie: from the tip of arm 0 to a goal straight behind the hub, as
+     * near arm 1 as arm 2. Both neighbours of the hub improve equally; the
+     * rule takes the lowest zone index, arm 1's inner edge {y0, y3}. */
+    expect_ok(scm_state_set_vertex_index(f.s, 2, NULL));
+    goal[0] = -0.5 * configs[2];
+    goal[1] = -0.5 * configs[3];
+    rep = tug(&f, 2, goal, NULL);
+    assert_int_equal(rep.stop, SCM_TUG_STALLED);
+    assert_int_equal(scm_state_factor_simplex(f.s, 0), 2);
+    assert_stationary(&f, 2, goal, 1e-9);
     fixture_close(&f);
 
     {

@@ -12,9 +12,13 @@
  *    the Moore-Penrose pseudo-inverse from an SVD whose small singular
  *    values (below svd_rtol times the largest) are dropped. Steps keep each
  *    factor's weights summing to 1 by construction.
- *  - Multilinear maps: the call iterates such linear steps (each one halved
- *    until it does not increase the residual) until the goal is met, no
- *    admissible move reduces the residual, or max_iterations is reached.
+ *  - Multilinear maps: the call iterates such linear steps until the goal
+ *    is met, no admissible move reduces the residual, or max_iterations is
+ *    reached. Each step must reduce the residual: the pseudo-inverse step is
+ *    halved a few times if it overshoots, and where it still fails (an
+ *    ill-conditioned direction dominating it), damped least-squares and
+ *    then steepest-descent steps are used, so a call only stops where no
+ *    move reduces the residual.
  *  - Boundary walking: a step that would leave a simplex stops at its
  *    boundary; symbols whose weight is 0 and would go negative are dropped
  *    and the step is recomputed in the remaining face, down to a vertex. A
@@ -28,8 +32,9 @@
  *    paper's test. With several, a candidate zone is kept unless the step
  *    computed in it would leave it at once (none of a replaced simplex's new
  *    symbols gains weight). Of the zones kept, the one whose own step leaves
- *    the smallest residual is entered, ties going to the lowest zone index;
- *    with none, the state walks on in the face. A simplex that was left is
+ *    the smallest residual is entered if that step reduces the residual at
+ *    all; ties (within 1e-12 relative) go to the lowest zone index. With
+ *    none, the state walks on in the face. A simplex that was left is
  *    not entered again until a step has reduced the residual (zone changes
  *    alone never change it), so a call cannot loop between zones.
  *  - Factor locking: locked factors' weights never change.
