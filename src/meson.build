@@ -7,6 +7,7 @@ scm_sources = files(
   'pinv.c',
   'tug.c',
   'tug_step.c',
+  'hysteresis.c',
 )
 
 scm_deps = [m_dep]

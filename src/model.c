@@ -24,6 +24,10 @@ static void model_free(scm_model *m)
     scm__free(&a, m->discrete_default);
     scm__free(&a, m->zone_discrete_zone);
     scm__free(&a, m->zone_discrete_values);
+    for (i = 0; i < m->n_hyst; i++)
+        scm__free(&a, m->hyst[i].data);
+    scm__free(&a, m->hyst);
+    scm__free(&a, m->param_mode);
     scm_space_destroy(m->space);
     scm__free(&a, m);
 }
@@ -93,7 +97,9 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
     m->param_names = scm__calloc(&alloc, n_params, sizeof(char *));
     m->configs = scm__calloc(&alloc, n_values, sizeof(double));
     m->discrete_default = scm__calloc(&alloc, discrete, sizeof(int32_t));
-    st = (m->param_names && m->configs && m->discrete_default) ? SCM_OK : SCM_ERR_NO_MEMORY;
+    m->param_mode = scm__calloc(&alloc, n_params, 1);
+    st = (m->param_names && m->configs && m->discrete_default && m->param_mode)
+             ? SCM_OK : SCM_ERR_NO_MEMORY;
     for (i = 0; i < n_params && st == SCM_OK; i++) {
         m->param_names[i] = scm__strdup(&alloc, param_names[i]);
         if (m->param_names[i] == NULL)
@@ -262,84 +268,38 @@ scm_status scm_model_get_vertices(const scm_model *m, double *configs, size_t n,
 
 /* ---- zone kernels ------------------------------------------------------ */
 
-/* The current zone as the kernels walk it: per factor the owning simplex's
- * symbols and weights, the corner odometer and where its columns start. */
-typedef struct zone_walk {
-    size_t k;
-    size_t size[SCM_MAX_FACTORS];
-    const size_t *symbols[SCM_MAX_FACTORS];
-    const double *weights[SCM_MAX_FACTORS];
-    size_t stride[SCM_MAX_FACTORS];
-    size_t corner[SCM_MAX_FACTORS];
-} zone_walk;
-
-static void walk_start(zone_walk *z, const scm_state *s)
-{
-    size_t i;
-    z->k = s->space->n_factors;
-    for (i = 0; i < z->k; i++) {
-        z->size[i] = SCM__STATE_SIMPLEX_SIZE(s, i);
-        z->symbols[i] = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
-        z->weights[i] = SCM__STATE_WEIGHTS(s, i);
-        z->stride[i] = s->space->vertex_stride[i];
-        z->corner[i] = 0;
-    }
-}
-
-/* Advances to the next corner; 0 after the last. */
-static int walk_next(zone_walk *z)
-{
-    size_t i = z->k;
-    while (i-- > 0) {
-        if (++z->corner[i] < z->size[i])
-            return 1;
-        z->corner[i] = 0;
-    }
-    return 0;
-}
-
-static size_t walk_vertex(const zone_walk *z)
-{
-    size_t i, v = 0;
-    for (i = 0; i < z->k; i++)
-        v += z->symbols[i][z->corner[i]] * z->stride[i];
-    return v;
-}
-
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
                           size_t n, double *out)
 {
-    zone_walk z;
-    size_t i, r;
+    scm__zone_walk z;
+    size_t r;
     memset(out, 0, n * sizeof(double));
-    walk_start(&z, s);
+    scm__walk_start(&z, s);
     do {
-        double w = 1.0;
+        double w = scm__walk_weight(&z);
         const double *x;
-        for (i = 0; i < z.k; i++)
-            w *= z.weights[i][z.corner[i]];
         if (w == 0.0)
             continue; /* most corners, at a vertex or on a face */
-        x = m->configs + walk_vertex(&z) * m->n_params;
+        x = m->configs + scm__walk_vertex(&z) * m->n_params;
         for (r = 0; r < n; r++)
             out[r] += w * x[params ? params[r] : r];
-    } while (walk_next(&z));
+    } while (scm__walk_next(&z));
 }
 
 void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
                               const size_t *params, size_t n, double *out)
 {
-    zone_walk z;
+    scm__zone_walk z;
     size_t i, r, cols = 0, col_start[SCM_MAX_FACTORS];
     double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
-    walk_start(&z, s);
+    scm__walk_start(&z, s);
     for (i = 0; i < z.k; i++) {
         col_start[i] = cols;
         cols += z.size[i];
     }
     memset(out, 0, n * cols * sizeof(double));
     do {
-        const double *x = m->configs + walk_vertex(&z) * m->n_params;
+        const double *x = m->configs + scm__walk_vertex(&z) * m->n_params;
         /* d lambda(v) / d w_i = product of the other factors' weights; prefix
          * and suffix products avoid dividing by a weight that may be 0. */
         prefix[0] = 1.0;
@@ -356,7 +316,7 @@ void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
             for (r = 0; r < n; r++)
                 col[r * cols] += coeff * x[params ? params[r] : r];
         }
-    } while (walk_next(&z));
+    } while (scm__walk_next(&z));
 }
 
 /* ---- evaluation -------------------------------------------------------- */

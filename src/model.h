@@ -18,7 +18,76 @@ struct scm_model {
     size_t n_zone_discrete, zone_discrete_capacity;
     size_t *zone_discrete_zone;
     int32_t *zone_discrete_values; /* discrete_count per entry */
+    /* Hysteresis (hysteresis.c): a scm_param_mode per parameter, and the
+     * zones' own data sorted by (param, zone): corner values for a
+     * semi-conservative parameter, corners x corners differences for a
+     * non-conservative one. */
+    unsigned char *param_mode;
+    size_t n_hyst, hyst_capacity;
+    struct scm__hyst_entry *hyst;
 };
+
+struct scm__hyst_entry {
+    size_t param, zone;
+    double *data;
+};
+
+/* The zone of a state as kernels walk it: per factor the owning simplex's
+ * symbols and weights, and an odometer over the zone's corners (factor 0
+ * slowest, each factor in its simplex's symbol order). The corners' visiting
+ * order is the order of per-zone corner data (hysteresis). */
+typedef struct scm__zone_walk {
+    size_t k;
+    size_t size[SCM_MAX_FACTORS];
+    const size_t *symbols[SCM_MAX_FACTORS];
+    const double *weights[SCM_MAX_FACTORS];
+    size_t stride[SCM_MAX_FACTORS];
+    size_t corner[SCM_MAX_FACTORS];
+} scm__zone_walk;
+
+static inline void scm__walk_start(scm__zone_walk *z, const scm_state *s)
+{
+    size_t i;
+    z->k = s->space->n_factors;
+    for (i = 0; i < z->k; i++) {
+        z->size[i] = SCM__STATE_SIMPLEX_SIZE(s, i);
+        z->symbols[i] = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
+        z->weights[i] = SCM__STATE_WEIGHTS(s, i);
+        z->stride[i] = s->space->vertex_stride[i];
+        z->corner[i] = 0;
+    }
+}
+
+/* Advances to the next corner; 0 after the last. */
+static inline int scm__walk_next(scm__zone_walk *z)
+{
+    size_t i = z->k;
+    while (i-- > 0) {
+        if (++z->corner[i] < z->size[i])
+            return 1;
+        z->corner[i] = 0;
+    }
+    return 0;
+}
+
+/* The current corner's vertex index in the space. */
+static inline size_t scm__walk_vertex(const scm__zone_walk *z)
+{
+    size_t i, v = 0;
+    for (i = 0; i < z->k; i++)
+        v += z->symbols[i][z->corner[i]] * z->stride[i];
+    return v;
+}
+
+/* lambda(v) of the current corner: the product of its symbols' weights. */
+static inline double scm__walk_weight(const scm__zone_walk *z)
+{
+    size_t i;
+    double w = 1.0;
+    for (i = 0; i < z->k; i++)
+        w *= z->weights[i][z->corner[i]];
+    return w;
+}
 
 /* out[i] = value of parameter params[i] (params NULL: i) for i < n, at s. */
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,

@@ -457,8 +457,9 @@ static scm_status read_target(tug_call *c, const scm_tug_target *target, scm_err
 {
     static const char fn[] = "scm_tugger_tug";
     size_t i;
-    scm_status st = scm__check_def(target->struct_size, sizeof *target, sizeof *target,
-                                   fn, err);
+    scm_status st = scm__check_def(target->struct_size,
+                                   offsetof(scm_tug_target, user_data) + sizeof(void *),
+                                   sizeof *target, fn, err);
     if (st != SCM_OK)
         return st;
     if (target->rows == 0 || target->rows > c->t->max_rows)
@@ -481,6 +482,7 @@ static scm_status read_target(tug_call *c, const scm_tug_target *target, scm_err
     }
     c->target = target;
     c->m = target->rows;
+    c->moved = SCM__DEF_HAS(target, scm_tug_target, moved) ? target->moved : NULL;
     return SCM_OK;
 }
 
@@ -541,6 +543,8 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
         for (i = 0; i < s->space->n_factors; i++)
             if (t->best->simplex[i] != s->simplex[i])
                 ban(t, i, s->simplex[i]);
+        if (c->moved != NULL)
+            c->moved(c->target->user_data, s, t->best, 1);
         scm_state_copy(s, t->best, NULL);
         rep->zones_entered++;
         st = scm__tug_evaluate(c, s, t->values, t->jac);
@@ -561,6 +565,8 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
         rep->stop = SCM_TUG_STALLED;
         return SCM_OK;
     }
+    if (c->moved != NULL)
+        c->moved(c->target->user_data, s, t->stepped, 0);
     scm_state_copy(s, t->stepped, NULL);
     rep->steps++;
     /* Progress was made: simplices left before it may be entered again.

@@ -48,6 +48,7 @@ struct scm_tugger {
 typedef struct tug_call {
     scm_tugger *t;
     const scm_tug_target *target;
+    scm_tug_moved_fn moved; /* target->moved, or NULL for older targets */
     size_t m;
     int backend; /* SCM__SVD_*, or 0 for SCM_SVD_AUTO */
     double tolerance, rtol, damping;

@@ -8,7 +8,8 @@ support_lib = static_library('scm_test_support', 'support.c',
 support_dep = declare_dependency(link_with: support_lib,
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
-foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug']
+foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
+                 'hysteresis']
   exe = executable('test_' + module, 'test_' + module + '.c',
     dependencies: support_dep)
   test(module, exe, suite: 'unit', timeout: 120)

@@ -23,5 +23,6 @@ public_headers = files(
   'scm_state.h',
   'scm_model.h',
   'scm_tug.h',
+  'scm_hysteresis.h',
 )
 install_headers(public_headers, subdir: 'scm')

@@ -8,6 +8,7 @@
  *   scm_state.h    states: per factor an owning simplex and its weights
  *   scm_model.h    the re-parameterization map: state -> configuration
  *   scm_tug.h      tugging: the inverse map, configuration change -> state
+ *   scm_hysteresis.h  relative vs actual values; model instances
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
@@ -23,5 +24,6 @@
 #include "scm_state.h"
 #include "scm_model.h"
 #include "scm_tug.h"
+#include "scm_hysteresis.h"
 
 #endif

@@ -39,8 +39,9 @@
  *    alone never change it), so a call cannot loop between zones.
  *  - Factor locking: locked factors' weights never change.
  *
- * Every step stays in one zone (it halts at boundaries), so hysteresis can
- * accumulate per step. A tug call allocates nothing: the tugger holds all
+ * Every step stays in one zone (it halts at boundaries), and every committed
+ * move is reported to the target's `moved` hook, so hysteresis accumulates
+ * per step (scm_hysteresis.h). A tug call allocates nothing: the tugger holds all
  * scratch memory, sized when it is created. Its cost depends on the current
  * zone and the number of tugged quantities, not on the size of the complexes
  * nor on the model's parameter count.
@@ -125,6 +126,13 @@ typedef scm_status (*scm_tug_eval_fn)(void *user_data, const scm_state *state,
                                       double *values, double *jacobian, size_t rows,
                                       size_t cols, scm_error *err);
 
+/* Told of every move a tug commits, just before the state changes: `from`
+ * is the state as it is, `to` what it becomes; `crossed` is 1 for a zone
+ * change (the same weights in another zone), 0 for a step within the zone.
+ * Hysteresis accumulates here (scm_instance_tug). */
+typedef void (*scm_tug_moved_fn)(void *user_data, const scm_state *from,
+                                 const scm_state *to, int crossed);
+
 typedef struct scm_tug_target {
     size_t struct_size;          /* sizeof(scm_tug_target) */
     size_t rows;                 /* m >= 1 quantities, at most the tugger's max_rows */
@@ -132,6 +140,7 @@ typedef struct scm_tug_target {
     const double *row_weights;   /* m weights >= 0 (NULL: all 1) */
     scm_tug_eval_fn eval;
     void *user_data;
+    scm_tug_moved_fn moved;      /* may be NULL */
 } scm_tug_target;
 
 SCM_API scm_tug_target scm_tug_target_init(void);
