@@ -130,6 +130,26 @@ void scm__free(const scm_allocator *a, void *ptr)
         a->free(ptr, a->user_data);
 }
 
+int scm__grow(const scm_allocator *a, void **array, size_t *capacity, size_t count,
+              size_t elem_size)
+{
+    size_t cap = *capacity ? 2 * *capacity : 8;
+    void *grown;
+    if (count < *capacity)
+        return 1;
+    if (cap < count + 1)
+        cap = count + 1;
+    grown = scm__calloc(a, cap, elem_size);
+    if (grown == NULL)
+        return 0;
+    if (count > 0)
+        memcpy(grown, *array, count * elem_size);
+    scm__free(a, *array);
+    *array = grown;
+    *capacity = cap;
+    return 1;
+}
+
 char *scm__strdup(const scm_allocator *a, const char *s)
 {
     size_t n = strlen(s) + 1;

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "scm_hysteresis.h"
+#include "hysteresis.h"
 #include "tug.h"
 
 /* ---- zone corners ------------------------------------------------------ */
@@ -488,16 +488,6 @@ static double relative_value(const scm_model *m, size_t param, const scm_state *
 
 /* ---- instances --------------------------------------------------------- */
 
-struct scm_instance {
-    scm_allocator alloc;
-    scm_model *model;
-    scm_state *state;
-    scm_state *leg_a, *leg_b; /* the two ends of a zone crossing */
-    double *actual;           /* per parameter; used for hysteretic ones */
-    double *saved;            /* actual values before a tug, for errors */
-    double *scratch;          /* one per zone weight, for aligned walks */
-};
-
 scm_instance_def scm_instance_default_def(void)
 {
     scm_instance_def def;
@@ -523,6 +513,7 @@ void scm_instance_destroy(scm_instance *inst)
     scm__free(&a, inst->actual);
     scm__free(&a, inst->saved);
     scm__free(&a, inst->scratch);
+    scm__free(&a, inst->row);
     scm_model_destroy(inst->model);
     scm__free(&a, inst);
 }
@@ -567,7 +558,9 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
     inst->saved = scm__calloc(&alloc, model->n_params, sizeof(double));
     inst->scratch = scm__calloc(&alloc, model->space->slot_offset[model->space->n_factors],
                                 sizeof(double));
-    if (st == SCM_OK && (!inst->actual || !inst->saved || !inst->scratch))
+    inst->row = scm__calloc(&alloc, model->space->slot_offset[model->space->n_factors],
+                            sizeof(double));
+    if (st == SCM_OK && (!inst->actual || !inst->saved || !inst->scratch || !inst->row))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm_instance_destroy(inst);
@@ -585,8 +578,8 @@ const scm_state *scm_instance_state(const scm_instance *inst)
     return inst ? inst->state : NULL;
 }
 
-/* Adds to every hysteretic parameter what the move from -> to adds. */
-static void accumulate(scm_instance *inst, const scm_state *from, const scm_state *to)
+void scm__instance_accumulate(scm_instance *inst, const scm_state *from,
+                              const scm_state *to)
 {
     const scm_model *m = inst->model;
     size_t p;
@@ -654,7 +647,7 @@ scm_status scm_instance_move(scm_instance *inst, const scm_state *to, scm_error 
         return scm__fail(err, SCM_ERR_MISMATCH, "%s: the state belongs to another space "
                          "than the instance's model", fn);
     if (scm_state_zone(to) == scm_state_zone(s)) {
-        accumulate(inst, s, to);
+        scm__instance_accumulate(inst, s, to);
         scm_state_copy(s, to, NULL);
         return scm__ok(err);
     }
@@ -666,8 +659,8 @@ scm_status scm_instance_move(scm_instance *inst, const scm_state *to, scm_error 
         if (s->simplex[i] != to->simplex[i])
             adjacent = face_stop(inst->leg_a, inst->leg_b, to, i);
     if (adjacent) {
-        accumulate(inst, s, inst->leg_a);
-        accumulate(inst, inst->leg_b, to);
+        scm__instance_accumulate(inst, s, inst->leg_a);
+        scm__instance_accumulate(inst, inst->leg_b, to);
     }
     scm_state_copy(s, to, NULL);
     return scm__ok(err);
@@ -765,6 +758,24 @@ scm_status scm_instance_reset_actual(scm_instance *inst, scm_error *err)
 
 /* ---- tugging an instance ----------------------------------------------- */
 
+double scm__instance_trial_value(scm_instance *inst, const scm_state *trial, size_t param,
+                                 int with_jac)
+{
+    const scm_model *m = inst->model;
+    size_t cols = scm_state_zone_weight_count(trial);
+    double value;
+    if (!is_hysteretic(m, param)) {
+        scm__model_eval_zone(m, trial, &param, 1, &value);
+        if (with_jac)
+            scm__model_jacobian_zone(m, trial, &param, 1, inst->row);
+        return value;
+    }
+    if (with_jac)
+        memset(inst->row, 0, cols * sizeof(double));
+    return inst->actual[param] + increment(m, param, inst->state, trial, inst->scratch,
+                                           with_jac ? inst->row : NULL);
+}
+
 typedef struct instance_target {
     scm_instance *inst;
     const size_t *params;
@@ -801,7 +812,7 @@ static void instance_moved(void *user_data, const scm_state *from, const scm_sta
 {
     instance_target *it = user_data;
     if (!crossed) /* crossing a zone boundary adds nothing */
-        accumulate(it->inst, from, to);
+        scm__instance_accumulate(it->inst, from, to);
 }
 
 scm_status scm_instance_tug(scm_instance *inst, scm_tugger *tugger, const size_t *params,

@@ -41,6 +41,12 @@ void scm__free(const scm_allocator *a, void *ptr);
 /* Copy of a NUL-terminated string, or NULL. */
 char *scm__strdup(const scm_allocator *a, const char *s);
 
+/* Makes room for one more element in a growable array (doubling it), so
+ * that (*array)[count] may be written; the array is unchanged on failure.
+ * Returns 0 when memory runs out. */
+int scm__grow(const scm_allocator *a, void **array, size_t *capacity, size_t count,
+              size_t elem_size);
+
 /* a * b into *out; returns 0 on size_t overflow. */
 int scm__mul(size_t a, size_t b, size_t *out);
 

@@ -8,11 +8,17 @@ scm_sources = files(
   'tug.c',
   'tug_step.c',
   'hysteresis.c',
+  'graphic.c',
+  'frames.c',
 )
 
 scm_deps = [m_dep]
 if lapacke_dep.found()
   scm_deps += lapacke_dep
+endif
+if cairo_dep.found()
+  scm_sources += files('render_cairo.c')
+  scm_deps += cairo_dep
 endif
 
 # SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
@@ -37,4 +43,6 @@ pkg.generate(scm_lib,
   name: 'scm',
   filebase: 'scm',
   description: 'Simplicial configuration modeling: state spaces, multilinear maps, tugging',
+  # scm_cairo.h includes cairo.h, so users of the library need its flags.
+  requires: cairo_dep.found() ? ['cairo'] : [],
   libraries_private: ['-lm'])

@@ -27,6 +27,7 @@ cc -std=c99 -Wall -Werror "$work/s1xs2.c" $(pkg-config --cflags --libs-only-L sc
 "$work/static" >/dev/null
 passed=$((passed + 1))
 
+unset PKG_CONFIG_PATH PKG_CONFIG_SYSROOT_DIR # the subproject uses the system's
 mkdir -p "$work/sub/subprojects"
 ln -s "$repo" "$work/sub/subprojects/libscm"
 cp "$repo/examples/s1xs2.c" "$work/sub/"
@@ -37,7 +38,7 @@ scm_dep = dependency('scm', fallback: ['libscm', 'scm_dep'],
 executable('consumer', 's1xs2.c', dependencies: scm_dep)
 MESON
 meson setup "$work/sub/build" "$work/sub" --force-fallback-for=scm >/dev/null
-meson compile -C "$work/sub/build" >/dev/null
+meson compile -C "$work/sub/build" >"$work/sub.log" 2>&1 || { cat "$work/sub.log"; exit 1; }
 "$work/sub/build/consumer" >/dev/null
 passed=$((passed + 1))
 echo "consumers: $passed passed, 0 failed"

@@ -9,7 +9,7 @@ support_dep = declare_dependency(link_with: support_lib,
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
 foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
-                 'hysteresis']
+                 'hysteresis', 'graphic']
   exe = executable('test_' + module, 'test_' + module + '.c',
     dependencies: support_dep)
   test(module, exe, suite: 'unit', timeout: 120)
@@ -44,4 +44,27 @@ if host_machine.system() == 'linux'
   test('exports', find_program('check_exports.sh'),
     args: [scm_lib.get_shared_lib(), 'libscm.so.' + scm_soversion],
     suite: 'abi')
+endif
+
+# The paper's arm: the model lives in examples/ and serves the sample too.
+arm_exe = executable('test_arm', 'test_arm.c', '../examples/arm_model.c',
+  include_directories: include_directories('../examples'),
+  dependencies: support_dep)
+test('arm', arm_exe, suite: 'unit', timeout: 120)
+
+if cairo_dep.found()
+  scenes_lib = static_library('scm_test_scenes', 'scenes.c', '../examples/arm_model.c',
+    include_directories: include_directories('../examples'),
+    dependencies: support_dep)
+  scenes_dep = declare_dependency(link_with: scenes_lib, dependencies: support_dep)
+  render_exe = executable('test_render', 'test_render.c', dependencies: scenes_dep)
+  test('render', render_exe, suite: 'unit', timeout: 120,
+    args: [meson.current_source_dir() / 'reference', meson.current_build_dir()])
+  vector_exe = executable('write_vector', 'write_vector.c', dependencies: scenes_dep)
+  python3 = find_program('python3', required: false)
+  if python3.found()
+    test('vector-outputs', python3, suite: 'unit',
+      args: [files('check_vector.py'), vector_exe.full_path()],
+      depends: vector_exe)
+  endif
 endif

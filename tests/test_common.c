@@ -26,6 +26,7 @@ static void status_names_and_strings(void **unused)
     assert_int_equal(SCM_ERR_LIMIT, 10);
     assert_int_equal(SCM_ERR_UNSUPPORTED, 11);
     assert_int_equal(SCM_ERR_NUMERIC, 12);
+    assert_int_equal(SCM_ERR_IO, 13);
 }
 
 static void every_status_has_text(void **unused)

@@ -24,5 +24,9 @@ public_headers = files(
   'scm_model.h',
   'scm_tug.h',
   'scm_hysteresis.h',
+  'scm_graphic.h',
 )
+if cairo_dep.found()
+  public_headers += files('scm_cairo.h')
+endif
 install_headers(public_headers, subdir: 'scm')

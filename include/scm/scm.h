@@ -9,6 +9,7 @@
  *   scm_model.h    the re-parameterization map: state -> configuration
  *   scm_tug.h      tugging: the inverse map, configuration change -> state
  *   scm_hysteresis.h  relative vs actual values; model instances
+ *   scm_graphic.h  the rendering map: frames, paths, display lists, tug points
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
@@ -25,5 +26,6 @@
 #include "scm_model.h"
 #include "scm_tug.h"
 #include "scm_hysteresis.h"
+#include "scm_graphic.h"
 
 #endif

@@ -61,7 +61,8 @@ extern "C" {
     X(ERR_MISMATCH, "objects belong to different state spaces")               \
     X(ERR_LIMIT, "a size limit was exceeded")                                 \
     X(ERR_UNSUPPORTED, "not supported by this build")                         \
-    X(ERR_NUMERIC, "a numerical method failed")
+    X(ERR_NUMERIC, "a numerical method failed")                              \
+    X(ERR_IO, "reading or writing failed")
 
 typedef enum scm_status {
 #define SCM__STATUS_ENUM(name, text) SCM_##name,

@@ -1,0 +1,276 @@
+/* scm_graphic.h: the rendering map (paper sections 2.1 and 3): a 2D vector
+ * graphic whose every number is a constant or a configuration parameter.
+ *
+ * A graphic reads a configuration of P parameters (a model's, usually) and
+ * produces a display list: absolute geometry and paints in draw order.
+ *
+ *  - Frames form a tree of coordinate systems. Frame 0 is the root, the
+ *    absolute coordinates of the picture (y grows downward, as in cairo and
+ *    SVG). Each other frame has a parent and a transform of one kind:
+ *      SCM_TRANSFORM_TRANSLATE  (tx, ty)
+ *      SCM_TRANSFORM_ROTATE     (angle, px, py): rotation by angle radians
+ *                               about the pivot (px, py) of the parent frame
+ *                               (a joint)
+ *      SCM_TRANSFORM_SCALE      (sx, sy, px, py): scaling about a pivot
+ *      SCM_TRANSFORM_AFFINE     (a, b, c, d, e, f): x' = a x + c y + e,
+ *                               y' = b x + d y + f (cairo's order)
+ *      SCM_TRANSFORM_RUBBER     (ox, oy, angle, stretch): the paper's rubber
+ *                               sheet (footnote 7): its origin (ox, oy) is
+ *                               in the parent frame, but it stretches by
+ *                               `stretch` along an axis at `angle` in
+ *                               absolute coordinates, whatever the parent's
+ *                               rotation or scale; chained sheets follow the
+ *                               same rule.
+ *  - Paths are move, line, cubic Bezier and close segments. Each point has
+ *    its own frame (an arm's outline has points in the forearm, upper-arm
+ *    and absolute frames). Paints are RGBA in [0, 1] (fill, stroke), a
+ *    stroke width, join, cap and opacity.
+ *  - Groups gather paths under one opacity. Nested graphics: an instance of
+ *    another graphic placed in a frame, each of its parameters bound to a
+ *    binding of this graphic.
+ *  - Top-level items (paths outside groups, groups, nested instances) are
+ *    drawn in document order, or in the order a caller gives (the per-zone
+ *    discrete value of a model, section 2.4).
+ *  - Tug points: a path point or a frame's origin, with its image position
+ *    and the analytic Jacobian with respect to the configuration, so a user
+ *    can drag the picture (scm_instance_tug_points).
+ *
+ * A graphic is built once and then only read: it is reference counted and
+ * may be rendered from several threads at once into separate display
+ * lists. Building functions must not run while it is being read.
+ */
+#ifndef SCM_GRAPHIC_H
+#define SCM_GRAPHIC_H
+
+#include "scm_hysteresis.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A number of the graphic: a constant, or configuration parameter `param`. */
+typedef struct scm_binding {
+    int64_t param; /* < 0: the constant `value`; else parameter index */
+    double value;
+} scm_binding;
+
+static inline scm_binding scm_const(double value)
+{
+    scm_binding b;
+    b.param = -1;
+    b.value = value;
+    return b;
+}
+
+static inline scm_binding scm_param(size_t param)
+{
+    scm_binding b;
+    b.param = (int64_t)param;
+    b.value = 0.0;
+    return b;
+}
+
+typedef enum scm_transform_kind {
+    SCM_TRANSFORM_TRANSLATE = 0,
+    SCM_TRANSFORM_ROTATE = 1,
+    SCM_TRANSFORM_SCALE = 2,
+    SCM_TRANSFORM_AFFINE = 3,
+    SCM_TRANSFORM_RUBBER = 4
+} scm_transform_kind;
+
+/* Path segment operations and how many points each takes. */
+typedef enum scm_path_op {
+    SCM_PATH_MOVE = 0,  /* 1 point */
+    SCM_PATH_LINE = 1,  /* 1 point */
+    SCM_PATH_CURVE = 2, /* 3 points: two control points, the end point */
+    SCM_PATH_CLOSE = 3  /* 0 points */
+} scm_path_op;
+
+typedef enum scm_line_join {
+    SCM_JOIN_MITER = 0,
+    SCM_JOIN_ROUND = 1,
+    SCM_JOIN_BEVEL = 2
+} scm_line_join;
+
+typedef enum scm_line_cap {
+    SCM_CAP_BUTT = 0,
+    SCM_CAP_ROUND = 1,
+    SCM_CAP_SQUARE = 2
+} scm_line_cap;
+
+/* The top-level group, for paths outside any group. */
+#define SCM_NO_GROUP ((size_t)-1)
+
+typedef struct scm_graphic scm_graphic;
+
+typedef struct scm_graphic_def {
+    size_t struct_size;              /* sizeof(scm_graphic_def) */
+    const scm_allocator *allocator;  /* NULL: malloc and free */
+} scm_graphic_def;
+
+SCM_API scm_graphic_def scm_graphic_default_def(void);
+
+/* Creates an empty graphic over configurations of n_params parameters (0
+ * is allowed: a fixed picture), with its root frame 0. */
+SCM_API scm_status scm_graphic_create(const scm_graphic_def *def, size_t n_params,
+                                      scm_graphic **out, scm_error *err);
+SCM_API scm_graphic *scm_graphic_reference(scm_graphic *graphic);
+SCM_API void scm_graphic_destroy(scm_graphic *graphic);
+
+SCM_API size_t scm_graphic_param_count(const scm_graphic *graphic);
+SCM_API size_t scm_graphic_frame_count(const scm_graphic *graphic);
+/* Top-level items: what a draw order permutes. */
+SCM_API size_t scm_graphic_item_count(const scm_graphic *graphic);
+
+/* Adds a frame under parent with n bindings for its kind (2, 3, 4, 6, 4 as
+ * listed above). Bindings name parameters below the graphic's count.
+ * *frame receives its index. Frames nest at most SCM_MAX_FRAME_DEPTH deep. */
+#define SCM_MAX_FRAME_DEPTH 64
+SCM_API scm_status scm_graphic_add_frame(scm_graphic *graphic, size_t parent,
+                                         scm_transform_kind kind,
+                                         const scm_binding *params, size_t n,
+                                         size_t *frame, scm_error *err);
+
+/* A path's description, from scm_path_def_init. */
+typedef struct scm_path_def {
+    size_t struct_size;
+    size_t n_ops;
+    const scm_path_op *ops;
+    size_t n_points;             /* must match the ops */
+    const scm_binding *points;   /* n_points (x, y) pairs: 2 * n_points bindings */
+    const size_t *frames;        /* n_points frames, or NULL: all in `frame` */
+    size_t frame;                /* default 0 */
+    int fill;                    /* 1: fill with fill_rgba */
+    scm_binding fill_rgba[4];
+    int stroke;                  /* 1: stroke with stroke_rgba, stroke_width */
+    scm_binding stroke_rgba[4];
+    scm_binding stroke_width;
+    scm_line_join join;
+    scm_line_cap cap;
+    scm_binding opacity;         /* default 1 */
+    size_t group;                /* default SCM_NO_GROUP */
+} scm_path_def;
+
+SCM_API scm_path_def scm_path_def_init(void);
+
+/* Adds a path; *item receives its top-level item index, or SCM_NO_GROUP
+ * when it went into a group. A path must start with a move. */
+SCM_API scm_status scm_graphic_add_path(scm_graphic *graphic, const scm_path_def *def,
+                                        size_t *item, scm_error *err);
+/* Adds a group (a top-level item) drawn with the given opacity. */
+SCM_API scm_status scm_graphic_add_group(scm_graphic *graphic, scm_binding opacity,
+                                         size_t *group, size_t *item, scm_error *err);
+/* Places an instance of child (a reference is taken) in frame, binding each
+ * of the child's n parameters (n must be its parameter count). *item
+ * receives its top-level item index. A graphic cannot contain itself. */
+SCM_API scm_status scm_graphic_add_instance(scm_graphic *graphic, size_t frame,
+                                            scm_graphic *child, const scm_binding *bind,
+                                            size_t n, size_t *item, scm_error *err);
+
+/* ---- tug points -------------------------------------------------------- */
+
+/* A named path point: point `index` of the path that is document primitive
+ * `path` (the order paths were added, from 0). *point receives its index. */
+SCM_API scm_status scm_graphic_add_tug_point(scm_graphic *graphic, const char *name,
+                                             size_t path, size_t index, size_t *point,
+                                             scm_error *err);
+/* A named frame origin. */
+SCM_API scm_status scm_graphic_add_tug_frame(scm_graphic *graphic, const char *name,
+                                             size_t frame, size_t *point, scm_error *err);
+/* A tug point of a nested instance (the top-level item `item`), by the
+ * child's own tug point index. */
+SCM_API scm_status scm_graphic_add_tug_nested(scm_graphic *graphic, const char *name,
+                                              size_t item, size_t child_point,
+                                              size_t *point, scm_error *err);
+SCM_API size_t scm_graphic_tug_point_count(const scm_graphic *graphic);
+SCM_API const char *scm_graphic_tug_point_name(const scm_graphic *graphic, size_t point);
+SCM_API scm_status scm_graphic_tug_point_index(const scm_graphic *graphic,
+                                               const char *name, size_t *point,
+                                               scm_error *err);
+
+/* A tug point may depend on at most this many parameters. */
+#define SCM_MAX_POINT_PARAMS 64
+
+/* The image position of a tug point for configuration config (n must be the
+ * graphic's parameter count) and, when jac is not NULL, its Jacobian: 2 x n
+ * row-major, d(x, y)/d(config) (jac_len must be 2n). */
+SCM_API scm_status scm_graphic_tug_point_position(const scm_graphic *graphic,
+                                                  size_t point, const double *config,
+                                                  size_t n, double xy[2], double *jac,
+                                                  size_t jac_len, scm_error *err);
+
+/* Tugs n_points of graphic's tug points toward goals (x, y per point) by
+ * moving the instance's state; the graphic reads the instance's
+ * configuration (so it must have the model's parameter count), hysteretic
+ * parameters included. row_weights: 2 per point, or NULL. See
+ * scm_instance_tug for the rest. */
+SCM_API scm_status scm_instance_tug_points(scm_instance *instance, scm_tugger *tugger,
+                                           const scm_graphic *graphic,
+                                           const size_t *points, size_t n_points,
+                                           const double *goals, const double *row_weights,
+                                           const scm_tug_options *opts,
+                                           scm_tug_report *report, scm_error *err);
+
+/* ---- display lists ----------------------------------------------------- */
+
+typedef struct scm_display_list scm_display_list;
+
+SCM_API scm_status scm_display_list_create(const scm_allocator *allocator,
+                                           scm_display_list **out, scm_error *err);
+SCM_API void scm_display_list_destroy(scm_display_list *list);
+
+/* Renders graphic for configuration config (n = its parameter count) into
+ * list, replacing what it held. order: NULL for document order, else a
+ * permutation of the top-level items (n_order = scm_graphic_item_count;
+ * values as scm_model_discrete returns them), first drawn first.
+ * SCM_ERR_INVALID_ARGUMENT names a bad permutation; SCM_ERR_NOT_FINITE a
+ * configuration value that is not finite; after such a refusal the list is
+ * as it was. Running out of memory part way leaves it empty, never half
+ * filled. The list keeps its memory from one render to the next, so steady
+ * rendering allocates nothing. */
+SCM_API scm_status scm_graphic_render(const scm_graphic *graphic, const double *config,
+                                      size_t n, const int32_t *order, size_t n_order,
+                                      scm_display_list *list, scm_error *err);
+
+typedef enum scm_item_kind {
+    SCM_ITEM_PATH = 0,
+    SCM_ITEM_GROUP_BEGIN = 1, /* items up to the matching end form a group */
+    SCM_ITEM_GROUP_END = 2
+} scm_item_kind;
+
+/* One display item, read with scm_display_list_item (struct_size set by
+ * scm_display_item_init; fields are only appended). Pointers stay valid
+ * until the list is next rendered into or destroyed. */
+typedef struct scm_display_item {
+    size_t struct_size;
+    scm_item_kind kind;
+    size_t path;                 /* document index of the path, in its graphic */
+    size_t n_ops;
+    const scm_path_op *ops;
+    size_t n_points;
+    const double *points;        /* absolute (x, y) pairs */
+    int fill;
+    double fill_rgba[4];
+    int stroke;
+    double stroke_rgba[4];
+    double stroke_width;
+    scm_line_join join;
+    scm_line_cap cap;
+    double opacity;              /* of the path, or of the group it begins */
+} scm_display_item;
+
+SCM_API scm_display_item scm_display_item_init(void);
+SCM_API size_t scm_display_list_count(const scm_display_list *list);
+SCM_API scm_status scm_display_list_item(const scm_display_list *list, size_t index,
+                                         scm_display_item *item, scm_error *err);
+/* The box of every point (control points included) grown by half the
+ * stroke width of stroked paths: x0, y0, x1, y1. An empty list gives
+ * SCM_ERR_SIZE. */
+SCM_API scm_status scm_display_list_bounds(const scm_display_list *list, double box[4],
+                                           scm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,104 @@
+/* graphic.h: the graphic's layout, shared by graphic.c (building, display
+ * lists) and frames.c (transforms, tug points). */
+#ifndef SCM_GRAPHIC_INTERNAL_H
+#define SCM_GRAPHIC_INTERNAL_H
+
+#include "internal.h"
+#include "scm_graphic.h"
+
+/* Nested graphics go at most this deep. */
+#define SCM__MAX_NEST 16
+
+typedef struct gframe {
+    size_t parent, depth;
+    scm_transform_kind kind;
+    size_t n_params;
+    scm_binding params[6];
+} gframe;
+
+typedef struct gpath {
+    size_t n_ops, n_points;
+    scm_path_op *ops;
+    scm_binding *points; /* 2 per point */
+    size_t *frames;      /* 1 per point */
+    int fill, stroke;
+    scm_binding fill_rgba[4], stroke_rgba[4], stroke_width, opacity;
+    scm_line_join join;
+    scm_line_cap cap;
+    size_t group;
+} gpath;
+
+typedef struct ggroup {
+    scm_binding opacity;
+    size_t *paths, n_paths, capacity;
+} ggroup;
+
+typedef struct ginstance {
+    size_t frame;
+    scm_graphic *child;
+    scm_binding *bind; /* one per child parameter */
+} ginstance;
+
+enum { GITEM_PATH, GITEM_GROUP, GITEM_INSTANCE };
+typedef struct gitem {
+    int kind;
+    size_t index; /* into paths, groups or instances */
+} gitem;
+
+enum { GTUG_POINT, GTUG_FRAME, GTUG_NESTED };
+typedef struct gtug {
+    char *name;
+    int kind;
+    size_t a, b; /* path and point, frame, or item and child point */
+} gtug;
+
+struct scm_graphic {
+    scm__refcount refs;
+    scm_allocator alloc;
+    size_t n_params;
+    gframe *frames;
+    size_t n_frames, frames_cap;
+    gpath *paths;
+    size_t n_paths, paths_cap;
+    ggroup *groups;
+    size_t n_groups, groups_cap;
+    ginstance *instances;
+    size_t n_instances, instances_cap;
+    gitem *items;
+    size_t n_items, items_cap;
+    gtug *tugs;
+    size_t n_tugs, tugs_cap;
+};
+
+/* Where a graphic's bindings get their numbers: the nesting of instances
+ * (a child's parameter is its instance's binding in the parent) down to the
+ * top-level configuration, given densely or as (param, value) pairs. */
+typedef struct gvalues {
+    const double *dense;
+    const size_t *keys;
+    const double *vals;
+    size_t n_keys;
+} gvalues;
+
+typedef struct gnest {
+    const scm_graphic *graphic;
+    const scm_binding *bind; /* the instance's bindings (NULL at the top) */
+    const struct gnest *outer;
+    const gvalues *values;
+} gnest;
+
+/* A binding resolved through the nesting: a constant (*param = -1) or a
+ * top-level parameter. */
+double scm__resolve(const gnest *ctx, scm_binding b, int64_t *param);
+
+/* Affine transforms: x' = t[0] x + t[2] y + t[4], y' = t[1] x + t[3] y + t[5]. */
+void scm__affine_compose(const double *a, const double *b, double *out);
+void scm__affine_apply(const double *t, double x, double y, double *out);
+/* A frame's transform relative to its parent for parameter values v, and
+ * (when dv is not NULL) its derivatives dv[k][0..5] with respect to v[k]. */
+void scm__local_transform(scm_transform_kind kind, const double *v, double *t,
+                          double (*dv)[6]);
+/* The world transform of child frame f given its parent's. */
+void scm__frame_world(const gframe *f, const double *v, const double *parent, double *out);
+
+#endif

@@ -1,0 +1,30 @@
+/* hysteresis.h: the instance's layout, shared with image-space tugging. */
+#ifndef SCM_HYSTERESIS_INTERNAL_H
+#define SCM_HYSTERESIS_INTERNAL_H
+
+#include "model.h"
+#include "scm_hysteresis.h"
+
+struct scm_instance {
+    scm_allocator alloc;
+    scm_model *model;
+    scm_state *state;
+    scm_state *leg_a, *leg_b; /* the two ends of a zone crossing */
+    double *actual;           /* per parameter; used for hysteretic ones */
+    double *saved;            /* actual values before a tug, for errors */
+    double *scratch;          /* one per zone weight, for aligned walks */
+    double *row;              /* one per zone weight: a Jacobian row */
+};
+
+/* Adds to every hysteretic parameter what the move from -> to adds. */
+void scm__instance_accumulate(scm_instance *inst, const scm_state *from,
+                              const scm_state *to);
+
+/* Parameter param's value at a trial state of a tug from the instance's
+ * state (for a hysteretic one: actual + what the move would add), and, when
+ * with_jac, its gradient with respect to the trial's zone weights, returned
+ * in inst->row (valid until the next call). */
+double scm__instance_trial_value(scm_instance *inst, const scm_state *trial, size_t param,
+                                 int with_jac);
+
+#endif

@@ -1,0 +1,213 @@
+/* test_render.c: the cairo backend against reference images. Each scene is
+ * rendered to PNG and compared with tests/reference/NAME.png: a pixel
+ * differs when a channel is off by more than TOLERANCE, and at most BUDGET
+ * of the pixels may differ. On failure NAME-diff.png (differing pixels in
+ * red) lands beside the rendered image in the output folder.
+ *
+ * Usage: test_render REFERENCE_DIR OUTPUT_DIR. With SCM_UPDATE_REFERENCES=1
+ * in the environment the rendered images replace the references (look at
+ * them before committing). */
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include <scm/scm_cairo.h>
+
+#include "scenes.h"
+
+#define SIZE 96
+#define TOLERANCE 8
+#define BUDGET 0.005
+
+static const char *reference_dir, *output_dir;
+
+static scm_display_list *render(const scene *s)
+{
+    scm_display_list *dl = NULL;
+    expect_ok(scm_display_list_create(NULL, &dl, NULL));
+    expect_ok(scm_graphic_render(s->graphic, s->config, s->n_config,
+                                 s->n_order ? s->order : NULL, s->n_order, dl, NULL));
+    return dl;
+}
+
+static scm_render_options options(const scene *s)
+{
+    scm_render_options o = scm_render_default_options();
+    o.width = o.height = SIZE;
+    o.fit = s->fit; /* most scenes are drawn in pixel units */
+    o.margin = 4;
+    o.background[0] = o.background[1] = o.background[2] = o.background[3] = 1.0;
+    return o;
+}
+
+static int channel_off(uint32_t a, uint32_t b, int shift)
+{
+    int ca = (int)((a >> shift) & 255), cb = (int)((b >> shift) & 255);
+    return abs(ca - cb) > TOLERANCE;
+}
+
+static void compare(const char *name, const char *rendered, const char *reference)
+{
+    cairo_surface_t *got = cairo_image_surface_create_from_png(rendered);
+    cairo_surface_t *want = cairo_image_surface_create_from_png(reference);
+    cairo_surface_t *diff;
+    int x, y, w, h, differing = 0;
+    char path[1024];
+    if (cairo_surface_status(want) != CAIRO_STATUS_SUCCESS)
+        fail_msg("%s: no reference image %s (render it with SCM_UPDATE_REFERENCES=1)",
+                 name, reference);
+    assert_int_equal(cairo_surface_status(got), CAIRO_STATUS_SUCCESS);
+    w = cairo_image_surface_get_width(got);
+    h = cairo_image_surface_get_height(got);
+    assert_int_equal(w, cairo_image_surface_get_width(want));
+    assert_int_equal(h, cairo_image_surface_get_height(want));
+    diff = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+    cairo_surface_flush(got);
+    cairo_surface_flush(want);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            uint32_t a, b, mark;
+            memcpy(&a, cairo_image_surface_get_data(got) +
+                           y * cairo_image_surface_get_stride(got) + 4 * x, 4);
+            memcpy(&b, cairo_image_surface_get_data(want) +
+                           y * cairo_image_surface_get_stride(want) + 4 * x, 4);
+            mark = 0xffffffffu;
+            if (channel_off(a, b, 0) || channel_off(a, b, 8) || channel_off(a, b, 16) ||
+                channel_off(a, b, 24)) {
+                differing++;
+                mark = 0xffff0000u;
+            }
+            memcpy(cairo_image_surface_get_data(diff) + y * cairo_image_surface_get_stride(diff) +
+                       4 * x,
+                   &mark, 4);
+        }
+    cairo_surface_mark_dirty(diff);
+    if (differing > BUDGET * w * h) {
+        snprintf(path, sizeof path, "%s/%s-diff.png", output_dir, name);
+        cairo_surface_write_to_png(diff, path);
+        fail_msg("%s: %d of %d pixels differ from %s by more than %d (budget %.1f%%); "
+                 "see %s", name, differing, w * h, reference, TOLERANCE, 100 * BUDGET, path);
+    }
+    cairo_surface_destroy(diff);
+    cairo_surface_destroy(got);
+    cairo_surface_destroy(want);
+}
+
+static void scenes_match_their_references(void **unused)
+{
+    const char *update = getenv("SCM_UPDATE_REFERENCES");
+    size_t i;
+    (void)unused;
+    for (i = 0; i < scene_count(); i++) {
+        scene s;
+        scm_display_list *dl;
+        scm_render_options o;
+        char rendered[1024], reference[1024];
+        scene_build(i, &s);
+        o = options(&s);
+        dl = render(&s);
+        snprintf(rendered, sizeof rendered, "%s/%s.png", output_dir, s.name);
+        snprintf(reference, sizeof reference, "%s/%s.png", reference_dir, s.name);
+        expect_ok(scm_cairo_write_file(dl, SCM_FORMAT_PNG,
+                                       update && *update == '1' ? reference : rendered, &o,
+                                       NULL));
+        if (!(update && *update == '1'))
+            compare(s.name, rendered, reference);
+        scm_display_list_destroy(dl);
+        scene_free(&s);
+    }
+}
+
+static void z_order_switches_at_the_zone_boundary(void **unused)
+{
+    /* The overlap's colour: red on top in zone 0, blue in zone 1. */
+    scene s;
+    unsigned char px[SIZE * SIZE * 4];
+    scm_render_options o;
+    int zone;
+    (void)unused;
+    for (zone = 0; zone < 2; zone++) {
+        scm_display_list *dl;
+        const unsigned char *at;
+        scene_build(3 + (size_t)zone, &s);
+        o = options(&s);
+        dl = render(&s);
+        expect_ok(scm_cairo_render_rgba(dl, &o, px, sizeof px, NULL));
+        at = px + 4 * (45 * SIZE + 40); /* inside both squares */
+        if (zone == 0)
+            assert_true(at[0] > 180 && at[2] < 60);
+        else
+            assert_true(at[2] > 180 && at[0] < 60);
+        assert_int_equal(at[3], 255);
+        scm_display_list_destroy(dl);
+        scene_free(&s);
+    }
+}
+
+static int count_bytes(void *closure, const unsigned char *data, size_t len)
+{
+    (void)data;
+    *(size_t *)closure += len;
+    return 0;
+}
+
+static int refuse(void *closure, const unsigned char *data, size_t len)
+{
+    (void)closure;
+    (void)data;
+    (void)len;
+    return 1;
+}
+
+static void streams_fit_and_errors(void **unused)
+{
+    scene s;
+    scm_display_list *dl;
+    scm_render_options o = scm_render_default_options();
+    size_t bytes = 0;
+    unsigned char small[4 * 4];
+    scm_error err;
+    (void)unused;
+    scene_build(6, &s); /* the arm, fitted into the view */
+    dl = render(&s);
+    expect_ok(scm_cairo_write(dl, SCM_FORMAT_PNG, &o, count_bytes, &bytes, NULL));
+    assert_true(bytes > 1000);
+    bytes = 0;
+    expect_ok(scm_cairo_write(dl, SCM_FORMAT_SVG, NULL, count_bytes, &bytes, NULL));
+    assert_true(bytes > 500);
+    expect_error(&err, scm_cairo_write(dl, SCM_FORMAT_PDF, NULL, refuse, NULL, &err),
+                 SCM_ERR_IO, "cairo");
+    expect_error(&err, scm_cairo_write(dl, (scm_image_format)7, NULL, count_bytes, &bytes,
+                                       &err),
+                 SCM_ERR_INVALID_ARGUMENT, "unknown image format 7");
+    o.width = 0;
+    expect_error(&err, scm_cairo_write(dl, SCM_FORMAT_PNG, &o, count_bytes, &bytes, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "size 0 x 256");
+    o = scm_render_default_options();
+    o.margin = 200;
+    expect_error(&err, scm_cairo_write(dl, SCM_FORMAT_PNG, &o, count_bytes, &bytes, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "margin");
+    o = scm_render_default_options();
+    o.width = o.height = 2;
+    o.margin = 0;
+    expect_error(&err, scm_cairo_render_rgba(dl, &o, small, 15, &err), SCM_ERR_SIZE,
+                 "16 bytes");
+    expect_error(&err, scm_cairo_write_file(dl, SCM_FORMAT_PNG, "/nonexistent/dir/x.png",
+                                            NULL, &err),
+                 SCM_ERR_IO, "cannot open");
+    scm_display_list_destroy(dl);
+    scene_free(&s);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(scenes_match_their_references),
+        cmocka_unit_test(z_order_switches_at_the_zone_boundary),
+        cmocka_unit_test(streams_fit_and_errors),
+    };
+    reference_dir = argc > 1 ? argv[1] : "tests/reference";
+    output_dir = argc > 2 ? argv[2] : ".";
+    return cmocka_run_group_tests_name("render", tests, NULL, NULL);
+}
