@@ -510,6 +510,10 @@ struct scm_display_list {
     size_t n_points, points_cap; /* in doubles */
     double *frames; /* world transforms, a stack over nesting levels */
     size_t n_frames, frames_cap; /* in doubles */
+    double *config; /* scm_instance_render's configuration */
+    size_t config_cap;
+    int32_t *order;
+    size_t order_cap;
 };
 
 scm_status scm_display_list_create(const scm_allocator *allocator, scm_display_list **out,
@@ -541,6 +545,8 @@ void scm_display_list_destroy(scm_display_list *dl)
     scm__free(&a, dl->ops);
     scm__free(&a, dl->points);
     scm__free(&a, dl->frames);
+    scm__free(&a, dl->config);
+    scm__free(&a, dl->order);
     scm__free(&a, dl);
 }
 
@@ -742,6 +748,37 @@ scm_status scm_graphic_render(const scm_graphic *g, const double *config, size_t
         return st;
     }
     return scm__ok(err);
+}
+
+scm_status scm_instance_render(const scm_instance *inst, const scm_graphic *g,
+                               scm_display_list *dl, scm_error *err)
+{
+    static const char fn[] = "scm_instance_render";
+    const scm_model *m;
+    size_t P, D;
+    int use_order;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_ARG(err, fn, dl);
+    m = scm_instance_model(inst);
+    P = scm_model_param_count(m);
+    D = scm_model_discrete_count(m);
+    if (g->n_params != P)
+        return scm__fail(err, SCM_ERR_MISMATCH, "%s: the graphic reads %zu parameters, the "
+                         "model has %zu", fn, g->n_params, P);
+    use_order = D > 0 && D == g->n_items;
+    if (!reserve(&dl->alloc, (void **)&dl->config, &dl->config_cap, 0, P, sizeof(double)) ||
+        (use_order &&
+         !reserve(&dl->alloc, (void **)&dl->order, &dl->order_cap, 0, D, sizeof(int32_t))))
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    st = scm_instance_eval(inst, dl->config, P, err);
+    if (st == SCM_OK && use_order)
+        st = scm_model_discrete(m, scm_instance_state(inst), dl->order, D, err);
+    if (st != SCM_OK)
+        return st;
+    return scm_graphic_render(g, dl->config, P, use_order ? dl->order : NULL,
+                              use_order ? D : 0, dl, err);
 }
 
 scm_display_item scm_display_item_init(void)

@@ -440,6 +440,62 @@ static void nested_positions_match_the_display_list(void **unused)
     scm_graphic_destroy(eye);
 }
 
+static void instance_render_takes_the_zone_order(void **unused)
+{
+    /* Two items; the model's per-zone value reverses them in zone 1. */
+    scm_complex *c = make_complex("a b c", "a b|b c");
+    scm_space *sp = NULL;
+    scm_model_def def = scm_model_default_def();
+    scm_model *m = NULL;
+    scm_instance *inst = NULL;
+    scm_state *s = NULL;
+    scm_graphic *g = NULL;
+    scm_display_list *dl = NULL;
+    scm_display_item it = scm_display_item_init();
+    static const char *const names[] = {"x"};
+    const int32_t back[] = {1, 0};
+    const double configs[] = {1, 2, 3};
+    double box[4];
+    (void)unused;
+    expect_ok(scm_space_create(NULL, 1, &c, NULL, &sp, NULL));
+    scm_complex_destroy(c);
+    def.discrete_count = 2;
+    expect_ok(scm_model_create(&def, sp, 1, names, &m, NULL));
+    expect_ok(scm_model_set_vertices(m, configs, 3, NULL));
+    {
+        const int32_t forward[] = {0, 1};
+        expect_ok(scm_model_set_discrete_default(m, forward, 2, NULL));
+    }
+    expect_ok(scm_model_set_zone_discrete(m, 1, back, 2, NULL));
+    expect_ok(scm_instance_create(NULL, m, &inst, NULL));
+    expect_ok(scm_graphic_create(NULL, 1, &g, NULL));
+    {
+        scm_binding tr[] = {scm_param(0), scm_const(0)};
+        size_t f;
+        expect_ok(scm_graphic_add_frame(g, 0, SCM_TRANSFORM_TRANSLATE, tr, 2, &f, NULL));
+        add_square(g, f, SCM_NO_GROUP);
+        add_square(g, 0, SCM_NO_GROUP);
+    }
+    expect_ok(scm_display_list_create(NULL, &dl, NULL));
+    expect_ok(scm_instance_render(inst, g, dl, NULL));
+    expect_ok(scm_display_list_item(dl, 0, &it, NULL));
+    assert_int_equal(it.path, 0);
+    expect_ok(scm_display_list_bounds(dl, box, NULL));
+    assert_near(box[2], 2.0, 0); /* x = 1 at vertex a: the square spans 1..2 */
+    expect_ok(scm_state_create(NULL, sp, &s, NULL));
+    expect_ok(scm_state_set_vertex_index(s, 2, NULL)); /* c: zone 1 */
+    expect_ok(scm_instance_move(inst, s, NULL));
+    expect_ok(scm_instance_render(inst, g, dl, NULL));
+    expect_ok(scm_display_list_item(dl, 0, &it, NULL));
+    assert_int_equal(it.path, 1);
+    scm_display_list_destroy(dl);
+    scm_graphic_destroy(g);
+    scm_state_destroy(s);
+    scm_instance_destroy(inst);
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+}
+
 static void rendering_allocates_only_to_grow(void **unused)
 {
     test_allocator t;
@@ -520,6 +576,7 @@ int main(void)
         cmocka_unit_test(building_errors),
         cmocka_unit_test(tug_point_jacobians_match_finite_differences),
         cmocka_unit_test(nested_positions_match_the_display_list),
+        cmocka_unit_test(instance_render_takes_the_zone_order),
         cmocka_unit_test(rendering_allocates_only_to_grow),
         cmocka_unit_test(allocation_failures),
     };

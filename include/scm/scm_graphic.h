@@ -232,6 +232,14 @@ SCM_API scm_status scm_graphic_render(const scm_graphic *graphic, const double *
                                       size_t n, const int32_t *order, size_t n_order,
                                       scm_display_list *list, scm_error *err);
 
+/* Renders graphic for an instance: its configuration (actual values for
+ * hysteretic parameters) and, when the model has a per-zone discrete value
+ * with one entry per top-level item, that value as the draw order (else
+ * document order). The graphic must read the model's parameter count. */
+SCM_API scm_status scm_instance_render(const scm_instance *instance,
+                                       const scm_graphic *graphic, scm_display_list *list,
+                                       scm_error *err);
+
 typedef enum scm_item_kind {
     SCM_ITEM_PATH = 0,
     SCM_ITEM_GROUP_BEGIN = 1, /* items up to the matching end form a group */
