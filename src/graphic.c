@@ -856,3 +856,35 @@ scm_status scm_display_list_bounds(const scm_display_list *dl, double box[4],
         return scm__fail(err, SCM_ERR_SIZE, "%s: the display list has no points", fn);
     return scm__ok(err);
 }
+
+scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,
+                                    const double *t, scm_error *err)
+{
+    size_t i, op0, pt0, it0;
+    if (src == NULL) { /* start over */
+        dst->n_items = dst->n_ops = dst->n_points = 0;
+        return SCM_OK;
+    }
+    if (!reserve(&dst->alloc, (void **)&dst->items, &dst->items_cap, dst->n_items,
+                 src->n_items, sizeof *dst->items) ||
+        !reserve(&dst->alloc, (void **)&dst->ops, &dst->ops_cap, dst->n_ops, src->n_ops,
+                 sizeof *dst->ops) ||
+        !reserve(&dst->alloc, (void **)&dst->points, &dst->points_cap, dst->n_points,
+                 src->n_points, sizeof(double)))
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_render: out of memory");
+    op0 = dst->n_ops;
+    pt0 = dst->n_points;
+    it0 = dst->n_items;
+    memcpy(dst->ops + op0, src->ops, src->n_ops * sizeof *src->ops);
+    for (i = 0; i < src->n_points; i += 2)
+        scm__affine_apply(t, src->points[i], src->points[i + 1], dst->points + pt0 + i);
+    for (i = 0; i < src->n_items; i++) {
+        dst->items[it0 + i] = src->items[i];
+        dst->items[it0 + i].op_start += op0;
+        dst->items[it0 + i].point_start += pt0;
+    }
+    dst->n_ops += src->n_ops;
+    dst->n_points += src->n_points;
+    dst->n_items += src->n_items;
+    return SCM_OK;
+}

@@ -10,6 +10,9 @@ scm_sources = files(
   'hysteresis.c',
   'graphic.c',
   'frames.c',
+  'scene.c',
+  'clip.c',
+  'behavior.c',
 )
 
 scm_deps = [m_dep]

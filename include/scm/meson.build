@@ -25,6 +25,9 @@ public_headers = files(
   'scm_tug.h',
   'scm_hysteresis.h',
   'scm_graphic.h',
+  'scm_scene.h',
+  'scm_clip.h',
+  'scm_behavior.h',
 )
 if cairo_dep.found()
   public_headers += files('scm_cairo.h')

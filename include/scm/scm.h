@@ -10,6 +10,9 @@
  *   scm_tug.h      tugging: the inverse map, configuration change -> state
  *   scm_hysteresis.h  relative vs actual values; model instances
  *   scm_graphic.h  the rendering map: frames, paths, display lists, tug points
+ *   scm_scene.h    scenes: shared factors, model instances, tugging, stepping
+ *   scm_clip.h     clip motions: keyed factor states, playback, recording
+ *   scm_behavior.h behaviours: oscillator, mass-spring, squash and stretch
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
@@ -27,5 +30,8 @@
 #include "scm_tug.h"
 #include "scm_hysteresis.h"
 #include "scm_graphic.h"
+#include "scm_scene.h"
+#include "scm_clip.h"
+#include "scm_behavior.h"
 
 #endif

@@ -1,0 +1,745 @@
+/* scene.c: scenes: shared factors, model instances, placements, tug points,
+ * tugging across models, the step, and rendering. */
+#include <math.h>
+#include <string.h>
+
+#include "graphic.h"
+#include "scene.h"
+#include "state.h"
+
+scm_scene_def scm_scene_default_def(void)
+{
+    scm_scene_def def;
+    memset(&def, 0, sizeof def);
+    def.struct_size = sizeof def;
+    return def;
+}
+
+scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out, scm_error *err)
+{
+    static const char fn[] = "scm_scene_create";
+    scm_allocator alloc;
+    scm_scene *sc;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, out);
+    if (def != NULL) {
+        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
+        if (st != SCM_OK)
+            return st;
+    }
+    st = scm__allocator_init(&alloc,
+                             def && SCM__DEF_HAS(def, scm_scene_def, allocator)
+                                 ? def->allocator : NULL,
+                             fn, err);
+    if (st != SCM_OK)
+        return st;
+    sc = scm__calloc(&alloc, 1, sizeof *sc);
+    if (sc == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    sc->alloc = alloc;
+    st = scm_display_list_create(&alloc, &sc->scratch_list, err);
+    if (st != SCM_OK) {
+        scm__free(&alloc, sc);
+        return st;
+    }
+    *out = sc;
+    return scm__ok(err);
+}
+
+void scm_scene_destroy(scm_scene *sc)
+{
+    scm_allocator a;
+    size_t i;
+    if (sc == NULL)
+        return;
+    a = sc->alloc;
+    scm__scene_free_players(sc);
+    scm__scene_free_behaviors(sc);
+    for (i = 0; i < sc->n_factors; i++) {
+        scm__free(&a, sc->factors[i].name);
+        scm_state_destroy(sc->factors[i].state);
+        scm_space_destroy(sc->factors[i].space);
+        scm_complex_destroy(sc->factors[i].complex);
+    }
+    for (i = 0; i < sc->n_models; i++) {
+        smodel *m = &sc->models[i];
+        scm__free(&a, m->name);
+        scm__free(&a, m->config);
+        scm_state_destroy(m->next);
+        scm_tugger_destroy(m->tugger);
+        scm_instance_destroy(m->inst);
+        scm_graphic_destroy(m->graphic);
+        scm_model_destroy(m->model);
+    }
+    for (i = 0; i < sc->n_points; i++)
+        scm__free(&a, sc->points[i].name);
+    scm_clip_destroy(sc->recording);
+    scm_display_list_destroy(sc->scratch_list);
+    scm__free(&a, sc->factors);
+    scm__free(&a, sc->models);
+    scm__free(&a, sc->points);
+    scm__free(&a, sc->dense);
+    scm__free(&a, sc);
+}
+
+/* ---- names ------------------------------------------------------------- */
+
+static scm_status find_name(const char *kind, const char *name, size_t count,
+                            const char *(*name_of)(const scm_scene *, size_t),
+                            const scm_scene *sc, size_t *index, scm_error *err)
+{
+    size_t i;
+    if (name != NULL)
+        for (i = 0; i < count; i++)
+            if (strcmp(name_of(sc, i), name) == 0) {
+                *index = i;
+                return SCM_OK;
+            }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no %s named '%s'", kind,
+                     name ? name : "(NULL)");
+}
+
+size_t scm_scene_factor_count(const scm_scene *sc) { return sc ? sc->n_factors : 0; }
+size_t scm_scene_model_count(const scm_scene *sc) { return sc ? sc->n_models : 0; }
+size_t scm_scene_tug_point_count(const scm_scene *sc) { return sc ? sc->n_points : 0; }
+
+const char *scm_scene_factor_name(const scm_scene *sc, size_t f)
+{
+    return (sc && f < sc->n_factors) ? sc->factors[f].name : NULL;
+}
+
+scm_complex *scm_scene_factor_complex(const scm_scene *sc, size_t f)
+{
+    return (sc && f < sc->n_factors) ? sc->factors[f].complex : NULL;
+}
+
+const char *scm_scene_model_name(const scm_scene *sc, size_t m)
+{
+    return (sc && m < sc->n_models) ? sc->models[m].name : NULL;
+}
+
+const char *scm_scene_tug_point_name(const scm_scene *sc, size_t p)
+{
+    return (sc && p < sc->n_points) ? sc->points[p].name : NULL;
+}
+
+const scm_instance *scm_scene_model_instance(const scm_scene *sc, size_t m)
+{
+    return (sc && m < sc->n_models) ? sc->models[m].inst : NULL;
+}
+
+scm_graphic *scm_scene_model_graphic(const scm_scene *sc, size_t m)
+{
+    return (sc && m < sc->n_models) ? sc->models[m].graphic : NULL;
+}
+
+scm_status scm_scene_factor_index(const scm_scene *sc, const char *name, size_t *f,
+                                  scm_error *err)
+{
+    SCM__CHECK_ARG(err, "scm_scene_factor_index", sc);
+    SCM__CHECK_ARG(err, "scm_scene_factor_index", f);
+    return find_name("factor", name, sc->n_factors, scm_scene_factor_name, sc, f, err) ==
+                   SCM_OK
+               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+}
+
+scm_status scm_scene_model_index(const scm_scene *sc, const char *name, size_t *m,
+                                 scm_error *err)
+{
+    SCM__CHECK_ARG(err, "scm_scene_model_index", sc);
+    SCM__CHECK_ARG(err, "scm_scene_model_index", m);
+    return find_name("model", name, sc->n_models, scm_scene_model_name, sc, m, err) ==
+                   SCM_OK
+               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+}
+
+scm_status scm_scene_tug_point_index(const scm_scene *sc, const char *name, size_t *p,
+                                     scm_error *err)
+{
+    SCM__CHECK_ARG(err, "scm_scene_tug_point_index", sc);
+    SCM__CHECK_ARG(err, "scm_scene_tug_point_index", p);
+    return find_name("tug point", name, sc->n_points, scm_scene_tug_point_name, sc, p,
+                     err) == SCM_OK
+               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+}
+
+/* A new distinct name for list `kind`, copied. */
+static scm_status new_name(scm_scene *sc, const char *kind, const char *name, size_t count,
+                           const char *(*name_of)(const scm_scene *, size_t), char **copy,
+                           scm_error *err)
+{
+    size_t i;
+    scm_status st = scm__check_name(name, kind, count, err);
+    if (st != SCM_OK)
+        return st;
+    for (i = 0; i < count; i++)
+        if (strcmp(name_of(sc, i), name) == 0)
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "the scene already has a %s "
+                             "named '%s'", kind, name);
+    *copy = scm__strdup(&sc->alloc, name);
+    return *copy ? SCM_OK : scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+}
+
+/* ---- factors ----------------------------------------------------------- */
+
+scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *complex,
+                                size_t *factor, scm_error *err)
+{
+    static const char fn[] = "scm_scene_add_factor";
+    sfactor f;
+    scm_space_def sdef = scm_space_default_def();
+    scm_state_def tdef = scm_state_default_def();
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, complex);
+    if (sc->n_models > 0)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: add factors before models", fn);
+    memset(&f, 0, sizeof f);
+    st = new_name(sc, "factor", name, sc->n_factors, scm_scene_factor_name, &f.name, err);
+    sdef.allocator = &sc->alloc;
+    tdef.allocator = &sc->alloc;
+    if (st == SCM_OK)
+        st = scm_space_create(&sdef, 1, &complex, &name, &f.space, err);
+    if (st == SCM_OK)
+        st = scm_state_create(&tdef, f.space, &f.state, err);
+    if (st == SCM_OK && scm_complex_symbol_count(complex) > sc->dense_cap) {
+        /* The scratch for dense weights fits the widest factor. */
+        double *wider = scm__calloc(&sc->alloc, scm_complex_symbol_count(complex),
+                                    sizeof(double));
+        if (wider == NULL) {
+            st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+        } else {
+            scm__free(&sc->alloc, sc->dense);
+            sc->dense = wider;
+            sc->dense_cap = scm_complex_symbol_count(complex);
+        }
+    }
+    if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->factors, &sc->factors_cap,
+                                   sc->n_factors, sizeof f))
+        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    if (st != SCM_OK) {
+        scm__free(&sc->alloc, f.name);
+        scm_state_destroy(f.state);
+        scm_space_destroy(f.space);
+        return st;
+    }
+    f.complex = scm_complex_reference(complex);
+    sc->factors[sc->n_factors] = f;
+    if (factor != NULL)
+        *factor = sc->n_factors;
+    sc->n_factors++;
+    return scm__ok(err);
+}
+
+static scm_status check_factor(const scm_scene *sc, size_t f, const char *fn,
+                               scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, sc);
+    if (f >= sc->n_factors)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor %zu is out of range (%zu "
+                         "factors)", fn, f, sc->n_factors);
+    return SCM_OK;
+}
+
+/* Moves every model that uses any factor marked in changed (or every model
+ * except `skip`) to the scene factors' states. */
+static scm_status sync_models(scm_scene *sc, const unsigned char *changed, size_t skip,
+                              scm_error *err)
+{
+    size_t m, i;
+    for (m = 0; m < sc->n_models; m++) {
+        smodel *mo = &sc->models[m];
+        int touched = 0;
+        if (m == skip)
+            continue;
+        for (i = 0; i < mo->n_factors; i++)
+            touched |= changed[mo->factor[i]];
+        if (!touched)
+            continue;
+        scm_state_copy(mo->next, scm_instance_state(mo->inst), NULL);
+        for (i = 0; i < mo->n_factors; i++) {
+            size_t size;
+            const scm_state *fs = sc->factors[mo->factor[i]].state;
+            const double *w = scm_state_simplex_weights(fs, 0, &size);
+            scm_status st = scm_state_set_factor(mo->next, i, scm_state_factor_simplex(fs, 0),
+                                                 w, size, err);
+            if (st != SCM_OK)
+                return st;
+        }
+        {
+            scm_status st = scm_instance_move(mo->inst, mo->next, err);
+            if (st != SCM_OK)
+                return st;
+        }
+    }
+    return SCM_OK;
+}
+
+static scm_status sync_one(scm_scene *sc, size_t f, scm_error *err)
+{
+    unsigned char changed[SCM_MAX_FACTORS * 4];
+    unsigned char *mark = changed;
+    scm_status st;
+    if (sc->n_factors > sizeof changed) {
+        mark = scm__calloc(&sc->alloc, sc->n_factors, 1);
+        if (mark == NULL)
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    }
+    memset(mark, 0, sc->n_factors);
+    mark[f] = 1;
+    st = sync_models(sc, mark, SCM__NONE_MODEL, err);
+    if (mark != changed)
+        scm__free(&sc->alloc, mark);
+    return st;
+}
+
+scm_status scm_scene_set_factor(scm_scene *sc, size_t f, size_t simplex,
+                                const double *weights, size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_scene_set_factor";
+    scm_status st = check_factor(sc, f, fn, err);
+    if (st == SCM_OK)
+        st = scm_state_set_factor(sc->factors[f].state, 0, simplex, weights, n, err);
+    if (st == SCM_OK)
+        st = sync_one(sc, f, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm__scene_set_dense(scm_scene *sc, size_t f, const double *dense,
+                                scm_error *err)
+{
+    scm_status st = scm_state_set_factor_weights(
+        sc->factors[f].state, 0, dense, scm_complex_symbol_count(sc->factors[f].complex), err);
+    if (st == SCM_OK)
+        st = sync_one(sc, f, err);
+    return st;
+}
+
+scm_status scm_scene_set_factor_weights(scm_scene *sc, size_t f, const double *weights,
+                                        size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_scene_set_factor_weights";
+    scm_status st = check_factor(sc, f, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, weights);
+    if (n != scm_complex_symbol_count(sc->factors[f].complex))
+        return scm__fail(err, SCM_ERR_SIZE, "%s: factor '%s' has %zu symbols, %zu weights "
+                         "given", fn, sc->factors[f].name,
+                         scm_complex_symbol_count(sc->factors[f].complex), n);
+    st = scm__scene_set_dense(sc, f, weights, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_get_factor(const scm_scene *sc, size_t f, size_t *simplex,
+                                double *weights, size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_scene_get_factor";
+    scm_status st = check_factor(sc, f, fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (simplex != NULL)
+        *simplex = scm_state_factor_simplex(sc->factors[f].state, 0);
+    if (weights != NULL)
+        return scm_state_factor_weights(sc->factors[f].state, 0, weights, n, err);
+    return scm__ok(err);
+}
+
+/* ---- models ------------------------------------------------------------ */
+
+static int same_structure(const scm_complex *a, const scm_complex *b)
+{
+    size_t i, j, na, nb;
+    if (a == b)
+        return 1;
+    if (scm_complex_symbol_count(a) != scm_complex_symbol_count(b) ||
+        scm_complex_simplex_count(a) != scm_complex_simplex_count(b))
+        return 0;
+    for (i = 0; i < scm_complex_symbol_count(a); i++)
+        if (strcmp(scm_complex_symbol_name(a, i), scm_complex_symbol_name(b, i)) != 0)
+            return 0;
+    for (i = 0; i < scm_complex_simplex_count(a); i++) {
+        const size_t *sa = scm_complex_simplex_symbols(a, i, &na);
+        const size_t *sb = scm_complex_simplex_symbols(b, i, &nb);
+        if (na != nb)
+            return 0;
+        for (j = 0; j < na; j++)
+            if (sa[j] != sb[j])
+                return 0;
+    }
+    return 1;
+}
+
+scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model,
+                               const char *const *factor_names, size_t n,
+                               scm_graphic *graphic, size_t *index, scm_error *err)
+{
+    static const char fn[] = "scm_scene_add_model";
+    smodel mo;
+    scm_space *sp;
+    scm_instance_def idef = scm_instance_default_def();
+    scm_tugger_def tdef = scm_tugger_default_def();
+    scm_state_def sdef = scm_state_default_def();
+    size_t i;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, model);
+    SCM__CHECK_ARG(err, fn, factor_names);
+    sp = scm_model_space(model);
+    if (n != scm_space_factor_count(sp))
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the model has %zu factors, %zu names "
+                         "given", fn, scm_space_factor_count(sp), n);
+    if (graphic != NULL && scm_graphic_param_count(graphic) != scm_model_param_count(model))
+        return scm__fail(err, SCM_ERR_MISMATCH, "%s: the graphic reads %zu parameters, the "
+                         "model has %zu", fn, scm_graphic_param_count(graphic),
+                         scm_model_param_count(model));
+    memset(&mo, 0, sizeof mo);
+    mo.n_factors = n;
+    for (i = 0; i < n; i++) {
+        st = scm_scene_factor_index(sc, factor_names[i], &mo.factor[i], err);
+        if (st != SCM_OK)
+            return scm__fail(err, st, "%s: model factor %zu: no scene factor named '%s'",
+                             fn, i, factor_names[i] ? factor_names[i] : "(NULL)");
+        if (!same_structure(scm_space_factor(sp, i), sc->factors[mo.factor[i]].complex))
+            return scm__fail(err, SCM_ERR_MISMATCH, "%s: model factor %zu and scene factor "
+                             "'%s' differ in symbols or simplices", fn, i, factor_names[i]);
+    }
+    st = new_name(sc, "model", name, sc->n_models, scm_scene_model_name, &mo.name, err);
+    idef.allocator = tdef.allocator = sdef.allocator = &sc->alloc;
+    if (st == SCM_OK)
+        st = scm_instance_create(&idef, model, &mo.inst, err);
+    if (st == SCM_OK)
+        st = scm_tugger_create(&tdef, sp, 2, &mo.tugger, err);
+    if (st == SCM_OK)
+        st = scm_state_create(&sdef, sp, &mo.next, err);
+    if (st == SCM_OK) {
+        mo.config = scm__calloc(&sc->alloc, scm_model_param_count(model), sizeof(double));
+        if (mo.config == NULL ||
+            !scm__grow(&sc->alloc, (void **)&sc->models, &sc->models_cap, sc->n_models,
+                       sizeof mo))
+            st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    }
+    if (st != SCM_OK) {
+        scm__free(&sc->alloc, mo.name);
+        scm__free(&sc->alloc, mo.config);
+        scm_state_destroy(mo.next);
+        scm_tugger_destroy(mo.tugger);
+        scm_instance_destroy(mo.inst);
+        return st;
+    }
+    mo.model = scm_model_reference(model);
+    mo.graphic = scm_graphic_reference(graphic);
+    sc->models[sc->n_models] = mo;
+    /* Start at the scene's factor states (actual values from there). */
+    {
+        unsigned char *changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
+        if (changed != NULL) {
+            memset(changed, 1, sc->n_factors);
+            sc->n_models++;
+            st = sync_models(sc, changed, SCM__NONE_MODEL, err);
+            scm__free(&sc->alloc, changed);
+            if (st == SCM_OK)
+                st = scm_instance_reset_actual(sc->models[sc->n_models - 1].inst, err);
+        } else {
+            st = SCM_ERR_NO_MEMORY;
+            sc->n_models++;
+        }
+    }
+    if (index != NULL)
+        *index = sc->n_models - 1;
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
+                              scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, sc);
+    if (m >= sc->n_models)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu is out of range (%zu "
+                         "models)", fn, m, sc->n_models);
+    return SCM_OK;
+}
+
+scm_status scm_scene_model_eval(const scm_scene *sc, size_t m, double *out, size_t n,
+                                scm_error *err)
+{
+    scm_status st = check_model(sc, m, "scm_scene_model_eval", err);
+    return st == SCM_OK ? scm_instance_eval(sc->models[m].inst, out, n, err) : st;
+}
+
+scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,
+                                   double angle, scm_error *err)
+{
+    static const char fn[] = "scm_scene_set_placement";
+    scm_status st = check_model(sc, m, fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (!isfinite(x) || !isfinite(y) || !isfinite(angle))
+        return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: placement (%g, %g, %g) of model "
+                         "'%s'", fn, x, y, angle, sc->models[m].name);
+    sc->models[m].placement[0] = x;
+    sc->models[m].placement[1] = y;
+    sc->models[m].placement[2] = angle;
+    return scm__ok(err);
+}
+
+scm_status scm_scene_get_placement(const scm_scene *sc, size_t m, double placement[3],
+                                   scm_error *err)
+{
+    static const char fn[] = "scm_scene_get_placement";
+    scm_status st = check_model(sc, m, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, placement);
+    memcpy(placement, sc->models[m].placement, 3 * sizeof(double));
+    return scm__ok(err);
+}
+
+/* The placement as an affine transform (rotate, then translate). */
+static void placement_transform(const smodel *mo, double *t)
+{
+    double c = cos(mo->placement[2]), s = sin(mo->placement[2]);
+    t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
+    t[4] = mo->placement[0], t[5] = mo->placement[1];
+}
+
+/* ---- tug points -------------------------------------------------------- */
+
+scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
+                                   size_t graphic_point, const char *const *locked,
+                                   size_t n_locked, size_t *point, scm_error *err)
+{
+    static const char fn[] = "scm_scene_add_tug_point";
+    spoint p;
+    size_t i;
+    scm_status st = check_model(sc, m, fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (sc->models[m].graphic == NULL)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: model '%s' has no graphic", fn,
+                         sc->models[m].name);
+    if (graphic_point >= scm_graphic_tug_point_count(sc->models[m].graphic))
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model '%s''s graphic has %zu tug "
+                         "points, not %zu", fn, sc->models[m].name,
+                         scm_graphic_tug_point_count(sc->models[m].graphic),
+                         graphic_point + 1);
+    if (n_locked > SCM_MAX_FACTORS)
+        return scm__fail(err, SCM_ERR_LIMIT, "%s: more than %d locked factors", fn,
+                         SCM_MAX_FACTORS);
+    if (n_locked > 0)
+        SCM__CHECK_ARG(err, fn, locked);
+    memset(&p, 0, sizeof p);
+    p.model = m;
+    p.graphic_point = graphic_point;
+    p.n_locked = n_locked;
+    for (i = 0; i < n_locked; i++) {
+        st = scm_scene_factor_index(sc, locked[i], &p.locked[i], err);
+        if (st != SCM_OK)
+            return scm__fail(err, st, "%s: locked factor '%s' is not a scene factor", fn,
+                             locked[i] ? locked[i] : "(NULL)");
+    }
+    st = new_name(sc, "tug point", name, sc->n_points, scm_scene_tug_point_name, &p.name,
+                  err);
+    if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
+                                   sc->n_points, sizeof p)) {
+        scm__free(&sc->alloc, p.name);
+        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    }
+    if (st != SCM_OK)
+        return st;
+    sc->points[sc->n_points] = p;
+    if (point != NULL)
+        *point = sc->n_points;
+    sc->n_points++;
+    return scm__ok(err);
+}
+
+static scm_status check_point(const scm_scene *sc, size_t p, const char *fn,
+                              scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, sc);
+    if (p >= sc->n_points)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range (%zu "
+                         "tug points)", fn, p, sc->n_points);
+    return SCM_OK;
+}
+
+scm_status scm_scene_tug_point_model(const scm_scene *sc, size_t p, size_t *model,
+                                     scm_error *err)
+{
+    scm_status st = check_point(sc, p, "scm_scene_tug_point_model", err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, "scm_scene_tug_point_model", model);
+    *model = sc->points[p].model;
+    return scm__ok(err);
+}
+
+scm_status scm_scene_tug_point_position(const scm_scene *sc, size_t p, double xy[2],
+                                        scm_error *err)
+{
+    static const char fn[] = "scm_scene_tug_point_position";
+    const smodel *mo;
+    double local[2], t[6];
+    size_t P;
+    scm_status st = check_point(sc, p, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, xy);
+    mo = &sc->models[sc->points[p].model];
+    P = scm_model_param_count(mo->model);
+    st = scm_instance_eval(mo->inst, mo->config, P, err);
+    if (st == SCM_OK)
+        st = scm_graphic_tug_point_position(mo->graphic, sc->points[p].graphic_point,
+                                            mo->config, P, local, NULL, 0, err);
+    if (st != SCM_OK)
+        return st;
+    placement_transform(mo, t);
+    scm__affine_apply(t, local[0], local[1], xy);
+    return scm__ok(err);
+}
+
+scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const size_t *extra,
+                          size_t n_extra, const scm_tug_options *opts,
+                          scm_tug_report *report, scm_error *err)
+{
+    const spoint *pt = &sc->points[p];
+    smodel *mo = &sc->models[pt->model];
+    scm_tug_options o = opts ? *opts : scm_tug_default_options();
+    size_t locked[SCM_MAX_FACTORS], n_locked = 0, i, j;
+    double t[6], dx, dy, local[2];
+    unsigned char *changed;
+    scm_status st;
+    if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
+        o = scm_tug_default_options();
+        memcpy(&o, opts, opts->struct_size);
+        o.struct_size = sizeof o;
+    }
+    /* The goal in the model's own coordinates: undo the placement. */
+    placement_transform(mo, t);
+    dx = goal[0] - t[4];
+    dy = goal[1] - t[5];
+    local[0] = t[0] * dx + t[1] * dy;
+    local[1] = t[2] * dx + t[3] * dy;
+    /* The model factors to lock: the point's, the caller's, the driven. */
+    for (i = 0; i < mo->n_factors; i++) {
+        size_t f = mo->factor[i];
+        int lock = sc->factors[f].driven;
+        for (j = 0; j < pt->n_locked; j++)
+            lock |= pt->locked[j] == f;
+        for (j = 0; j < n_extra; j++)
+            lock |= extra[j] == f;
+        if (lock)
+            locked[n_locked++] = i;
+    }
+    o.locked_factors = locked;
+    o.n_locked_factors = n_locked;
+    st = scm_instance_tug_points(mo->inst, mo->tugger, mo->graphic, &pt->graphic_point, 1,
+                                 local, NULL, &o, report, err);
+    if (st != SCM_OK)
+        return st;
+    /* The model's factors back into the scene, then every other model. */
+    changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
+    if (changed == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_tug: out of memory");
+    for (i = 0; i < mo->n_factors; i++) {
+        const scm_state *s = scm_instance_state(mo->inst);
+        size_t size;
+        const double *w = scm_state_simplex_weights(s, i, &size);
+        sfactor *f = &sc->factors[mo->factor[i]];
+        scm_state_set_factor(f->state, 0, scm_state_factor_simplex(s, i), w, size, NULL);
+        changed[mo->factor[i]] = 1;
+    }
+    st = sync_models(sc, changed, pt->model, err);
+    scm__free(&sc->alloc, changed);
+    return st;
+}
+
+scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
+                         const size_t *extra, size_t n_extra, const scm_tug_options *opts,
+                         scm_tug_report *report, scm_error *err)
+{
+    static const char fn[] = "scm_scene_tug";
+    size_t i;
+    scm_status st = check_point(sc, p, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, goal);
+    if (n_extra > 0)
+        SCM__CHECK_ARG(err, fn, extra);
+    for (i = 0; i < n_extra; i++)
+        if (extra[i] >= sc->n_factors)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: extra_locked[%zu] = %zu, but "
+                             "the scene has %zu factors", fn, i, extra[i], sc->n_factors);
+    st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, err);
+    if (st == SCM_OK)
+        st = scm__scene_record_key(sc, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_request_tug(scm_scene *sc, size_t p, const double goal[2],
+                                 scm_error *err)
+{
+    static const char fn[] = "scm_scene_request_tug";
+    scm_status st = check_point(sc, p, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, goal);
+    if (!isfinite(goal[0]) || !isfinite(goal[1]))
+        return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: goal (%g, %g)", fn, goal[0], goal[1]);
+    sc->points[p].pending = 1;
+    sc->points[p].goal[0] = goal[0];
+    sc->points[p].goal[1] = goal[1];
+    return scm__ok(err);
+}
+
+/* ---- time -------------------------------------------------------------- */
+
+double scm_scene_time(const scm_scene *sc) { return sc ? sc->time : 0.0; }
+
+scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
+{
+    static const char fn[] = "scm_scene_step";
+    size_t i;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, sc);
+    if (!(dt > 0 && dt <= 1))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: dt %g is not in (0, 1]", fn,
+                         dt);
+    for (i = 0; i < sc->n_factors; i++)
+        sc->factors[i].driven = 0;
+    st = scm__scene_play_clips(sc, sc->time + dt, err);
+    if (st == SCM_OK)
+        st = scm__scene_run_behaviors(sc, dt, err);
+    for (i = 0; i < sc->n_points && st == SCM_OK; i++)
+        if (sc->points[i].pending) {
+            sc->points[i].pending = 0;
+            st = scm__scene_tug(sc, i, sc->points[i].goal, NULL, 0, NULL, NULL, err);
+        }
+    if (st != SCM_OK)
+        return st;
+    sc->time += dt;
+    st = scm__scene_record_key(sc, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
+{
+    static const char fn[] = "scm_scene_render";
+    size_t m;
+    scm_status st = SCM_OK;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, dl);
+    st = scm__display_list_append(dl, NULL, NULL, err); /* empties it */
+    for (m = 0; m < sc->n_models && st == SCM_OK; m++) {
+        const smodel *mo = &sc->models[m];
+        double t[6];
+        if (mo->graphic == NULL)
+            continue;
+        st = scm_instance_render(mo->inst, mo->graphic, sc->scratch_list, err);
+        placement_transform(mo, t);
+        if (st == SCM_OK)
+            st = scm__display_list_append(dl, sc->scratch_list, t, err);
+    }
+    return st == SCM_OK ? scm__ok(err) : st;
+}

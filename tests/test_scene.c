@@ -1,0 +1,652 @@
+/* test_scene.c: scenes: factor synchronisation, tugging across models,
+ * clips (reuse, travel, record and replay), behaviours (oscillator,
+ * mass-spring, squash and stretch), hybrid stepping, determinism. */
+#include "support.h"
+
+#include <math.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static const char *const xy_names[] = {"x", "y"};
+
+/* A graphic that draws a small square at (x, y) = parameters 0 and 1, with
+ * a tug point "dot" at that place. */
+static scm_graphic *dot_graphic(void)
+{
+    static const scm_path_op ops[] = {SCM_PATH_MOVE, SCM_PATH_LINE, SCM_PATH_LINE,
+                                      SCM_PATH_LINE, SCM_PATH_CLOSE};
+    scm_graphic *g = NULL;
+    scm_binding tr[] = {scm_param(0), scm_param(1)};
+    scm_binding pts[8];
+    scm_path_def d = scm_path_def_init();
+    const double xy[] = {-2, -2, 2, -2, 2, 2, -2, 2};
+    size_t f, i;
+    expect_ok(scm_graphic_create(NULL, 2, &g, NULL));
+    expect_ok(scm_graphic_add_frame(g, 0, SCM_TRANSFORM_TRANSLATE, tr, 2, &f, NULL));
+    for (i = 0; i < 8; i++)
+        pts[i] = scm_const(xy[i]);
+    d.n_ops = 5;
+    d.ops = ops;
+    d.n_points = 4;
+    d.points = pts;
+    d.frame = f;
+    d.fill = 1;
+    expect_ok(scm_graphic_add_path(g, &d, NULL, NULL));
+    expect_ok(scm_graphic_add_tug_frame(g, "dot", f, NULL, NULL));
+    return g;
+}
+
+/* A model over the scene factors named in `factors`, with (x, y) at each
+ * vertex from f(vertex symbols, out). */
+typedef void (*vertex_fn)(const size_t *symbols, double *xy);
+
+static size_t add_dot_model(scm_scene *sc, const char *name, const char *const *factors,
+                            size_t k, vertex_fn f, size_t *point)
+{
+    scm_complex *cx[4];
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    scm_graphic *g = dot_graphic();
+    size_t i, v, idx, V;
+    double configs[2 * 64];
+    char pname[64];
+    for (i = 0; i < k; i++) {
+        size_t fi;
+        expect_ok(scm_scene_factor_index(sc, factors[i], &fi, NULL));
+        cx[i] = scm_scene_factor_complex(sc, fi);
+    }
+    expect_ok(scm_space_create(NULL, k, cx, factors, &sp, NULL));
+    V = scm_space_vertex_count(sp);
+    for (v = 0; v < V; v++) {
+        size_t sym[4];
+        expect_ok(scm_space_vertex_symbols(sp, v, sym, k, NULL));
+        f(sym, configs + 2 * v);
+    }
+    expect_ok(scm_model_create(NULL, sp, 2, xy_names, &m, NULL));
+    expect_ok(scm_model_set_vertices(m, configs, 2 * V, NULL));
+    expect_ok(scm_scene_add_model(sc, name, m, factors, k, g, &idx, NULL));
+    snprintf(pname, sizeof pname, "%s-dot", name);
+    expect_ok(scm_scene_add_tug_point(sc, pname, idx, 0, NULL, 0, point, NULL));
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_graphic_destroy(g);
+    return idx;
+}
+
+/* The beach, simplified: a sun on a chain east - noon - west, its
+ * reflection in the sea, and a castle whose shadow depends on the sun and
+ * on the castle's own chain small - big. */
+static void sun(const size_t *s, double *xy)
+{
+    xy[0] = 100.0 * (double)s[0];
+    xy[1] = s[0] == 1 ? 10.0 : 60.0;
+}
+static void reflection(const size_t *s, double *xy)
+{
+    xy[0] = 100.0 * (double)s[0];
+    xy[1] = s[0] == 1 ? 190.0 : 140.0;
+}
+static void shadow(const size_t *s, double *xy)
+{
+    xy[0] = 100.0 + (1.0 - (double)s[0]) * (30.0 + 20.0 * (double)s[1]);
+    xy[1] = 120.0;
+}
+
+typedef struct beach {
+    scm_scene *sc;
+    size_t sun_m, refl_m, shadow_m, sun_p, refl_p, shadow_p;
+} beach;
+
+static void beach_open(beach *b)
+{
+    scm_complex *sky = make_complex("east noon west", "east noon|noon west");
+    scm_complex *castle = make_complex("small big", "small big");
+    const char *sun_f[] = {"sun"}, *shadow_f[] = {"sun", "castle"};
+    expect_ok(scm_scene_create(NULL, &b->sc, NULL));
+    expect_ok(scm_scene_add_factor(b->sc, "sun", sky, NULL, NULL));
+    expect_ok(scm_scene_add_factor(b->sc, "castle", castle, NULL, NULL));
+    scm_complex_destroy(sky);
+    scm_complex_destroy(castle);
+    b->sun_m = add_dot_model(b->sc, "sun", sun_f, 1, sun, &b->sun_p);
+    b->refl_m = add_dot_model(b->sc, "reflection", sun_f, 1, reflection, &b->refl_p);
+    b->shadow_m = add_dot_model(b->sc, "shadow", shadow_f, 2, shadow, &b->shadow_p);
+}
+
+static void model_xy(const scm_scene *sc, size_t m, double *xy)
+{
+    expect_ok(scm_scene_model_eval(sc, m, xy, 2, NULL));
+}
+
+static void factor_synchronisation(void **unused)
+{
+    beach b;
+    double goal[2], xy[2];
+    scm_tug_report rep = scm_tug_report_init();
+    (void)unused;
+    beach_open(&b);
+    /* Tug the sun to the middle of its morning arc: the reflection and the
+     * castle's shadow follow. */
+    goal[0] = 50;
+    goal[1] = 35;
+    expect_ok(scm_scene_tug(b.sc, b.sun_p, goal, NULL, 0, NULL, &rep, NULL));
+    assert_true(rep.residual_after < 1e-9);
+    model_xy(b.sc, b.refl_m, xy);
+    assert_near(xy[0], 50, 1e-9);
+    assert_near(xy[1], 165, 1e-9);
+    model_xy(b.sc, b.shadow_m, xy);
+    assert_near(xy[0], 100 + 0.5 * 30, 1e-9);
+    /* Tug the shadow: the sun (a shared factor) and its reflection follow. */
+    goal[0] = 100 - 0.25 * 30; /* sun a quarter past noon, westward */
+    goal[1] = 120;
+    {
+        const char *lock[] = {"castle"};
+        size_t castle;
+        expect_ok(scm_scene_factor_index(b.sc, lock[0], &castle, NULL));
+        expect_ok(scm_scene_tug(b.sc, b.shadow_p, goal, &castle, 1, NULL, &rep, NULL));
+    }
+    assert_true(rep.residual_after < 1e-9);
+    model_xy(b.sc, b.sun_m, xy);
+    assert_near(xy[0], 125, 1e-9);
+    model_xy(b.sc, b.refl_m, xy);
+    assert_near(xy[0], 125, 1e-9);
+    /* The tug point in scene coordinates follows a placement. */
+    expect_ok(scm_scene_set_placement(b.sc, b.sun_m, 1000, 0, 0, NULL));
+    expect_ok(scm_scene_tug_point_position(b.sc, b.sun_p, xy, NULL));
+    assert_near(xy[0], 1125, 1e-9);
+    goal[0] = 1150;
+    goal[1] = 35;
+    expect_ok(scm_scene_tug(b.sc, b.sun_p, goal, NULL, 0, NULL, &rep, NULL));
+    model_xy(b.sc, b.sun_m, xy);
+    assert_near(xy[0], 150, 1e-9);
+    {
+        scm_display_list *dl = NULL;
+        double box[4];
+        expect_ok(scm_display_list_create(NULL, &dl, NULL));
+        expect_ok(scm_scene_render(b.sc, dl, NULL));
+        assert_int_equal(scm_display_list_count(dl), 3);
+        expect_ok(scm_display_list_bounds(dl, box, NULL));
+        assert_near(box[2], 1152, 1e-9); /* the sun, placed */
+        scm_display_list_destroy(dl);
+    }
+    scm_scene_destroy(b.sc);
+}
+
+/* ---- clips ------------------------------------------------------------- */
+
+static scm_clip *sweep_clip(void)
+{
+    /* a -> c along the chain a - b - c and back, over 2 seconds. */
+    scm_clip *clip = NULL;
+    scm_complex *c = make_complex("a b c", "a b|b c");
+    const double at_a[] = {1, 0}, at_c[] = {0, 1};
+    size_t t;
+    expect_ok(scm_clip_create(NULL, &clip, NULL));
+    expect_ok(scm_clip_add_track(clip, "sweep", c, &t, NULL));
+    expect_ok(scm_clip_add_key(clip, t, 0.0, 0, at_a, 2, NULL));
+    expect_ok(scm_clip_add_key(clip, t, 1.0, 1, at_c, 2, NULL));
+    expect_ok(scm_clip_add_key(clip, t, 2.0, 0, at_a, 2, NULL));
+    scm_complex_destroy(c);
+    return clip;
+}
+
+static void clip_travels_along_the_complex(void **unused)
+{
+    scm_clip *clip = sweep_clip();
+    double w[3];
+    size_t simplex;
+    int i;
+    (void)unused;
+    assert_near(scm_clip_duration(clip), 2.0, 0);
+    /* From a (in {a,b}) to c (in {b,c}): through b, at half time. */
+    expect_ok(scm_clip_sample(clip, 0, 0.5, &simplex, w, 3, NULL));
+    assert_int_equal(simplex, 0);
+    assert_near(w[1], 1.0, 1e-12);
+    expect_ok(scm_clip_sample(clip, 0, 0.75, &simplex, w, 3, NULL));
+    assert_int_equal(simplex, 1);
+    assert_near(w[1], 0.5, 1e-12);
+    assert_near(w[2], 0.5, 1e-12);
+    for (i = 0; i <= 40; i++) { /* never off the complex: a and c never together */
+        expect_ok(scm_clip_sample(clip, 0, i * 0.05, &simplex, w, 3, NULL));
+        assert_true(w[0] == 0 || w[2] == 0);
+        assert_near(w[0] + w[1] + w[2], 1.0, 1e-12);
+    }
+    expect_ok(scm_clip_sample(clip, 0, -5, &simplex, w, 3, NULL)); /* clamped */
+    assert_near(w[0], 1, 0);
+    scm_clip_destroy(clip);
+}
+
+static void one_clip_two_unrelated_models(void **unused)
+{
+    /* The same clip drives a chain named x - y - z (isomorphic, found by
+     * structure) and a longer chain p - q - r - s (a superset). */
+    scm_clip *clip = sweep_clip();
+    scm_scene *sc = NULL;
+    scm_complex *iso = make_complex("x y z", "y z|x y");
+    scm_complex *sup = make_complex("p q r s", "p q|q r|r s");
+    size_t map[3], fi, fs;
+    int isomorphic = 0;
+    double w3[3], w4[4];
+    (void)unused;
+    expect_ok(scm_complex_match(scm_clip_track_complex(clip, 0), iso, map, 3, &isomorphic,
+                                NULL));
+    assert_true(isomorphic);
+    expect_ok(scm_complex_match(scm_clip_track_complex(clip, 0), sup, map, 3, &isomorphic,
+                                NULL));
+    assert_false(isomorphic);
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "wave", iso, &fi, NULL));
+    expect_ok(scm_scene_add_factor(sc, "tide", sup, &fs, NULL));
+    {
+        const char *factors_a[] = {"wave"}, *factors_b[] = {"tide"};
+        expect_ok(scm_scene_play_clip(sc, clip, factors_a, NULL, 0.0, 1, NULL, NULL));
+        expect_ok(scm_scene_play_clip(sc, clip, factors_b, NULL, 0.0, 1, NULL, NULL));
+    }
+    expect_ok(scm_scene_step(sc, 0.75, NULL));
+    expect_ok(scm_scene_get_factor(sc, fi, NULL, w3, 3, NULL));
+    expect_ok(scm_scene_get_factor(sc, fs, NULL, w4, 4, NULL));
+    /* Both half way from the middle symbol to the far end. */
+    assert_near(w3[0] + w3[1] + w3[2], 1, 1e-12);
+    assert_true(fabs(w3[1] - 0.5) < 1e-12 || fabs(w3[0] - 0.5) < 1e-12 ||
+                fabs(w3[2] - 0.5) < 1e-12);
+    {
+        int halves = 0, k;
+        for (k = 0; k < 4; k++)
+            halves += fabs(w4[k] - 0.5) < 1e-12;
+        assert_int_equal(halves, 2);
+    }
+    {
+        /* A given symbol map, and a wrong one. */
+        scm_error err;
+        const char *map_ok[] = {"s", "r", "q"}, *map_bad[] = {"p", "r", "s"};
+        const char *const *maps_ok[] = {map_ok}, *const *maps_bad[] = {map_bad};
+        const char *factors_b[] = {"tide"};
+        expect_ok(scm_scene_play_clip(sc, clip, factors_b, maps_ok, 0.0, 0, NULL, NULL));
+        expect_error(&err, scm_scene_play_clip(sc, clip, factors_b, maps_bad, 0.0, 0, NULL,
+                                               &err),
+                     SCM_ERR_MISMATCH, "simplex 0 outside");
+    }
+    scm_complex_destroy(iso);
+    scm_complex_destroy(sup);
+    scm_scene_destroy(sc);
+    scm_clip_destroy(clip);
+}
+
+static void record_and_replay(void **unused)
+{
+    /* A dragged sun, recorded; the recording played on a fresh beach gives
+     * the same states at the same times, exactly. */
+    beach a, b;
+    scm_clip *clip = NULL;
+    double states[21][5];
+    int i;
+    (void)unused;
+    beach_open(&a);
+    expect_ok(scm_clip_create(NULL, &clip, NULL));
+    expect_ok(scm_scene_record(a.sc, clip, NULL));
+    for (i = 0; i < 20; i++) {
+        double goal[2];
+        goal[0] = 10.0 * i;
+        goal[1] = 60 - (i < 10 ? 5.0 * i : 5.0 * (20 - i));
+        expect_ok(scm_scene_request_tug(a.sc, a.sun_p, goal, NULL));
+        expect_ok(scm_scene_step(a.sc, 0.1, NULL));
+        expect_ok(scm_scene_get_factor(a.sc, 0, NULL, states[i], 3, NULL));
+        expect_ok(scm_scene_get_factor(a.sc, 1, NULL, states[i] + 3, 2, NULL));
+    }
+    expect_ok(scm_scene_stop_recording(a.sc, NULL));
+    assert_int_equal(scm_clip_key_count(clip, 0), 21);
+    beach_open(&b);
+    expect_ok(scm_scene_play_clip(b.sc, clip, NULL, NULL, 0.0, 0, NULL, NULL));
+    for (i = 0; i < 20; i++) {
+        double w[5];
+        expect_ok(scm_scene_step(b.sc, 0.1, NULL));
+        expect_ok(scm_scene_get_factor(b.sc, 0, NULL, w, 3, NULL));
+        expect_ok(scm_scene_get_factor(b.sc, 1, NULL, w + 3, 2, NULL));
+        /* Times 0.1 i accumulate the same way in both scenes. */
+        assert_memory_equal(w, states[i], sizeof w);
+    }
+    scm_scene_destroy(a.sc);
+    scm_scene_destroy(b.sc);
+    scm_clip_destroy(clip);
+}
+
+/* ---- behaviours -------------------------------------------------------- */
+
+static void oscillator_goes_round_and_back(void **unused)
+{
+    scm_scene *sc = NULL;
+    scm_complex *ring = make_complex("r0 r1 r2 r3", "r0 r1|r1 r2|r2 r3|r3 r0");
+    scm_complex *chain = make_complex("c0 c1 c2", "c0 c1|c1 c2");
+    scm_oscillator_def d = scm_oscillator_default_def();
+    size_t fr, fc;
+    double w[4];
+    (void)unused;
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "ring", ring, &fr, NULL));
+    expect_ok(scm_scene_add_factor(sc, "chain", chain, &fc, NULL));
+    d.period = 4.0;
+    expect_ok(scm_scene_add_oscillator(sc, fr, &d, NULL, NULL));
+    expect_ok(scm_scene_add_oscillator(sc, fc, &d, NULL, NULL));
+    expect_ok(scm_scene_step(sc, 1.0, NULL)); /* a quarter: ring at r1, chain at c1 */
+    expect_ok(scm_scene_get_factor(sc, fr, NULL, w, 4, NULL));
+    assert_near(w[1], 1, 1e-12);
+    expect_ok(scm_scene_get_factor(sc, fc, NULL, w, 3, NULL));
+    assert_near(w[1], 1, 1e-12);
+    expect_ok(scm_scene_step(sc, 1.0, NULL)); /* half: ring r2, chain at its end c2 */
+    expect_ok(scm_scene_get_factor(sc, fc, NULL, w, 3, NULL));
+    assert_near(w[2], 1, 1e-12);
+    expect_ok(scm_scene_step(sc, 0.75, NULL));
+    expect_ok(scm_scene_step(sc, 0.75, NULL)); /* 7/8: ring between r3 and r0 */
+    expect_ok(scm_scene_get_factor(sc, fr, NULL, w, 4, NULL));
+    assert_near(w[3], 0.5, 1e-12);
+    assert_near(w[0], 0.5, 1e-12);
+    expect_ok(scm_scene_get_factor(sc, fc, NULL, w, 3, NULL)); /* chain back near c0 */
+    assert_near(w[0], 0.5, 1e-12);
+    {
+        scm_error err;
+        scm_complex *tri = make_complex("a b c", "a b c");
+        size_t ft;
+        const char *path[] = {"a", "b", "c", "a"};
+        expect_ok(scm_scene_add_factor(sc, "tri", tri, &ft, NULL));
+        expect_error(&err, scm_scene_add_oscillator(sc, ft, NULL, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "neither a ring nor a chain");
+        d.path = path; /* round the triangle's edges */
+        d.n_path = 4;
+        expect_ok(scm_scene_add_oscillator(sc, ft, &d, NULL, NULL));
+        d.period = -1;
+        expect_error(&err, scm_scene_add_oscillator(sc, ft, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "period");
+        scm_complex_destroy(tri);
+    }
+    scm_complex_destroy(ring);
+    scm_complex_destroy(chain);
+    scm_scene_destroy(sc);
+}
+
+/* The trapeze guy, reduced: a ring of 8 (rotation about the bar) x a chain
+ * of 5 (how far the feet hang); the feet tug point is the model's. */
+static void trapeze(const size_t *s, double *xy)
+{
+    double a = M_PI / 2 + 2 * M_PI * (double)s[0] / 8, r = 40 + 10 * (double)s[1];
+    xy[0] = r * cos(a);
+    xy[1] = r * sin(a); /* y down: at s0 = 0 the feet hang below the bar */
+}
+
+static void open_trapeze(scm_scene **sc, size_t *model, size_t *point)
+{
+    scm_complex *ring = make_complex("a0 a1 a2 a3 a4 a5 a6 a7",
+                                     "a0 a1|a1 a2|a2 a3|a3 a4|a4 a5|a5 a6|a6 a7|a7 a0");
+    scm_complex *reach = make_complex("d0 d1 d2 d3 d4", "d0 d1|d1 d2|d2 d3|d3 d4");
+    const char *factors[] = {"turn", "reach"};
+    expect_ok(scm_scene_create(NULL, sc, NULL));
+    expect_ok(scm_scene_add_factor(*sc, "turn", ring, NULL, NULL));
+    expect_ok(scm_scene_add_factor(*sc, "reach", reach, NULL, NULL));
+    scm_complex_destroy(ring);
+    scm_complex_destroy(reach);
+    *model = add_dot_model(*sc, "guy", factors, 2, trapeze, point);
+}
+
+static double energy(const scm_scene *sc, size_t ms, const double *anchor)
+{
+    double p[2], v[2];
+    scm_mass_spring_def d = scm_mass_spring_default_def();
+    expect_ok(scm_scene_get_mass(sc, ms, p, v, NULL));
+    return 0.5 * d.mass * (v[0] * v[0] + v[1] * v[1]) +
+           0.5 * d.stiffness * ((p[0] - anchor[0]) * (p[0] - anchor[0]) +
+                                (p[1] - anchor[1]) * (p[1] - anchor[1]));
+}
+
+static void mass_spring_decays_and_follows(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point, ms;
+    double anchor[2], e0, e, feet[2];
+    int i;
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    expect_ok(scm_scene_add_mass_spring(sc, point, NULL, &ms, NULL));
+    /* Pull the anchor aside: the feet swing toward it. */
+    anchor[0] = 30;
+    anchor[1] = 45;
+    expect_ok(scm_scene_set_anchor(sc, ms, anchor[0], anchor[1], NULL));
+    for (i = 0; i < 60; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    assert_true(feet[0] > 10); /* the body turned toward the pull */
+    /* Without further input the energy only goes down. */
+    e0 = energy(sc, ms, anchor);
+    for (i = 0; i < 600; i++) {
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+        e = energy(sc, ms, anchor);
+        assert_true(e <= e0 * (1 + 1e-9) + 1e-9);
+        e0 = e;
+    }
+    assert_true(e < 1.0); /* near rest */
+    /* The trapeze moves (placement and anchor together): the guy follows. */
+    for (i = 0; i < 240; i++) {
+        double x = 2.0 * i;
+        expect_ok(scm_scene_set_placement(sc, model, x, 0, 0, NULL));
+        expect_ok(scm_scene_set_anchor(sc, ms, x, 45, NULL));
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+    }
+    for (i = 0; i < 600; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    assert_near(feet[0], 478, 2.0 / 478); /* hanging under the bar again */
+    {
+        scm_error err;
+        scm_mass_spring_def d = scm_mass_spring_default_def();
+        d.mass = 0;
+        expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "mass 0");
+        expect_error(&err, scm_scene_set_anchor(sc, ms, NAN, 0, &err), SCM_ERR_NOT_FINITE,
+                     "anchor");
+    }
+    scm_scene_destroy(sc);
+}
+
+/* A squash - neutral - stretch chain drives a ball's shape: height scale
+ * 0.6 squashed, 1 neutral, 1.4 stretched; the block's only by a little. */
+static void ball(const size_t *s, double *xy)
+{
+    xy[0] = 0;
+    xy[1] = s[0] == 0 ? 0.6 : (s[0] == 1 ? 1.0 : 1.4);
+}
+static void block(const size_t *s, double *xy)
+{
+    xy[0] = 0;
+    xy[1] = s[0] == 0 ? 0.95 : (s[0] == 1 ? 1.0 : 1.05);
+}
+
+static void squash_and_stretch(void **unused)
+{
+    vertex_fn shapes[] = {ball, block};
+    int which;
+    (void)unused;
+    for (which = 0; which < 2; which++) {
+        scm_scene *sc = NULL;
+        scm_complex *c = make_complex("squash neutral stretch", "squash neutral|neutral stretch");
+        scm_squash_def d = scm_squash_default_def();
+        const char *factors[] = {"shape"};
+        size_t model, point, f;
+        double xy[2], placement[3], peak_stretch = 1, least = 1;
+        int i, impacts = 0;
+        expect_ok(scm_scene_create(NULL, &sc, NULL));
+        expect_ok(scm_scene_add_factor(sc, "shape", c, &f, NULL));
+        scm_complex_destroy(c);
+        model = add_dot_model(sc, "thing", factors, 1, shapes[which], &point);
+        d.ballistic = 1;
+        d.ground = 300;
+        d.velocity[0] = 50;
+        expect_ok(scm_scene_add_squash_stretch(sc, model, f, &d, NULL, NULL));
+        for (i = 0; i < 240; i++) {
+            double before = least;
+            expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+            model_xy(sc, model, xy);
+            peak_stretch = xy[1] > peak_stretch ? xy[1] : peak_stretch;
+            least = xy[1] < least ? xy[1] : least;
+            if (least < before)
+                impacts++;
+        }
+        expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+        assert_true(placement[1] <= 300); /* never through the ground */
+        {
+            size_t stretched = 2;
+            double full[2];
+            shapes[which](&stretched, full);
+            assert_true(peak_stretch > 1.0 + 0.5 * (full[1] - 1)); /* stretched in flight */
+        }
+        assert_true(least < 1.0);         /* squashed at an impact */
+        assert_true(impacts > 0);
+        scm_scene_destroy(sc);
+    }
+}
+
+static void hybrid_driving_and_tugging(void **unused)
+{
+    /* The sun is driven by an oscillator; the user drags the shadow: the
+     * castle (not driven) moves, the sun keeps the oscillator's state. */
+    beach b;
+    scm_oscillator_def d = scm_oscillator_default_def();
+    double w_osc[3], w_after[3], c_before[2], c_after[2];
+    int i;
+    (void)unused;
+    beach_open(&b);
+    d.period = 10;
+    expect_ok(scm_scene_add_oscillator(b.sc, 0, &d, NULL, NULL));
+    expect_ok(scm_scene_step(b.sc, 1.0, NULL));
+    expect_ok(scm_scene_get_factor(b.sc, 1, NULL, c_before, 2, NULL));
+    for (i = 0; i < 10; i++) {
+        double goal[2] = {160, 120};
+        expect_ok(scm_scene_request_tug(b.sc, b.shadow_p, goal, NULL));
+        expect_ok(scm_scene_step(b.sc, 0.1, NULL));
+    }
+    expect_ok(scm_scene_get_factor(b.sc, 0, NULL, w_after, 3, NULL));
+    expect_ok(scm_scene_get_factor(b.sc, 1, NULL, c_after, 2, NULL));
+    /* What the oscillator alone gives at t = 2: a fifth of the way round. */
+    {
+        beach ref;
+        beach_open(&ref);
+        expect_ok(scm_scene_add_oscillator(ref.sc, 0, &d, NULL, NULL));
+        expect_ok(scm_scene_step(ref.sc, 1.0, NULL));
+        for (i = 0; i < 10; i++)
+            expect_ok(scm_scene_step(ref.sc, 0.1, NULL));
+        expect_ok(scm_scene_get_factor(ref.sc, 0, NULL, w_osc, 3, NULL));
+        scm_scene_destroy(ref.sc);
+    }
+    assert_memory_equal(w_after, w_osc, sizeof w_osc); /* the tug never moved it */
+    assert_true(c_after[1] != c_before[1]);             /* the castle did */
+    scm_scene_destroy(b.sc);
+}
+
+static void determinism(void **unused)
+{
+    /* The same inputs twice: bit-identical factors and masses. */
+    double out[2][7];
+    int run;
+    (void)unused;
+    for (run = 0; run < 2; run++) {
+        scm_scene *sc;
+        size_t model, point, ms;
+        int i;
+        open_trapeze(&sc, &model, &point);
+        expect_ok(scm_scene_add_mass_spring(sc, point, NULL, &ms, NULL));
+        for (i = 0; i < 300; i++) {
+            expect_ok(scm_scene_set_anchor(sc, ms, 40 * sin(i * 0.05), 45, NULL));
+            expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+        }
+        {
+            double w[8], r[5], p[2];
+            expect_ok(scm_scene_get_factor(sc, 0, NULL, w, 8, NULL));
+            expect_ok(scm_scene_get_factor(sc, 1, NULL, r, 5, NULL));
+            expect_ok(scm_scene_get_mass(sc, ms, p, NULL, NULL));
+            out[run][0] = w[0] + 2 * w[1] + 3 * w[2] + 5 * w[5];
+            memcpy(out[run] + 1, r, 4 * sizeof(double));
+            memcpy(out[run] + 5, p, 2 * sizeof(double));
+        }
+        scm_scene_destroy(sc);
+    }
+    assert_memory_equal(out[0], out[1], sizeof out[0]);
+}
+
+static void errors(void **unused)
+{
+    beach b;
+    scm_error err;
+    scm_model *m = NULL;
+    scm_space *sp = NULL;
+    scm_complex *other = make_complex("e n w", "e n|n w");
+    const char *wrong[] = {"nope"}, *sunf[] = {"sun"};
+    const double goal[] = {0, 0};
+    (void)unused;
+    beach_open(&b);
+    expect_ok(scm_space_create(NULL, 1, &other, NULL, &sp, NULL));
+    expect_ok(scm_model_create(NULL, sp, 2, xy_names, &m, NULL));
+    expect_error(&err, scm_scene_add_model(b.sc, "m", m, wrong, 1, NULL, NULL, &err),
+                 SCM_ERR_UNKNOWN_NAME, "'nope'");
+    expect_error(&err, scm_scene_add_model(b.sc, "m", m, sunf, 1, NULL, NULL, &err),
+                 SCM_ERR_MISMATCH, "differ");
+    expect_error(&err, scm_scene_add_model(b.sc, "m", m, sunf, 2, NULL, NULL, &err),
+                 SCM_ERR_SIZE, "1 factors");
+    expect_error(&err, scm_scene_add_factor(b.sc, "late", other, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "before models");
+    expect_error(&err, scm_scene_tug(b.sc, 9, goal, NULL, 0, NULL, NULL, &err),
+                 SCM_ERR_OUT_OF_RANGE, "tug point 9");
+    expect_error(&err, scm_scene_step(b.sc, 0, &err), SCM_ERR_INVALID_ARGUMENT, "dt 0");
+    expect_error(&err, scm_scene_step(b.sc, NAN, &err), SCM_ERR_INVALID_ARGUMENT, "dt");
+    expect_error(&err, scm_scene_set_placement(b.sc, 0, INFINITY, 0, 0, &err),
+                 SCM_ERR_NOT_FINITE, "'sun'");
+    expect_error(&err, scm_scene_add_tug_point(b.sc, "sun-dot", 0, 0, NULL, 0, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "already has a tug point named 'sun-dot'");
+    expect_error(&err, scm_scene_model_index(b.sc, "moon", NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "NULL");
+    {
+        size_t idx;
+        expect_error(&err, scm_scene_model_index(b.sc, "moon", &idx, &err),
+                     SCM_ERR_UNKNOWN_NAME, "'moon'");
+    }
+    {
+        scm_clip *clip = NULL;
+        scm_complex *c = make_complex("a b", "a b");
+        const double w[] = {1, 0};
+        size_t t;
+        expect_ok(scm_clip_create(NULL, &clip, NULL));
+        expect_ok(scm_clip_add_track(clip, "t", c, &t, NULL));
+        expect_ok(scm_clip_add_key(clip, t, 1.0, 0, w, 2, NULL));
+        expect_error(&err, scm_clip_add_key(clip, t, 1.0, 0, w, 2, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "not after");
+        expect_error(&err, scm_clip_add_key(clip, t, 2.0, 0, w, 1, &err), SCM_ERR_SIZE,
+                     "2 symbols");
+        expect_error(&err, scm_clip_add_track(clip, "t", c, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "already has a track named 't'");
+        expect_error(&err, scm_scene_record(b.sc, clip, &err), SCM_ERR_INVALID_ARGUMENT,
+                     "must be empty");
+        expect_error(&err, scm_scene_play_clip(b.sc, clip, NULL, NULL, 0, 0, NULL, &err),
+                     SCM_ERR_UNKNOWN_NAME, "track 't'");
+        scm_complex_destroy(c);
+        scm_clip_destroy(clip);
+    }
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_complex_destroy(other);
+    scm_scene_destroy(b.sc);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(factor_synchronisation),
+        cmocka_unit_test(clip_travels_along_the_complex),
+        cmocka_unit_test(one_clip_two_unrelated_models),
+        cmocka_unit_test(record_and_replay),
+        cmocka_unit_test(oscillator_goes_round_and_back),
+        cmocka_unit_test(mass_spring_decays_and_follows),
+        cmocka_unit_test(squash_and_stretch),
+        cmocka_unit_test(hybrid_driving_and_tugging),
+        cmocka_unit_test(determinism),
+        cmocka_unit_test(errors),
+    };
+    return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
+}
