@@ -15,6 +15,7 @@ have_cpp = add_languages('cpp', required: false, native: false)
 m_dep = cc.find_library('m', required: false)
 
 cairo_dep = dependency('cairo', required: get_option('cairo'))
+jansson_dep = dependency('jansson', required: get_option('json'))
 lapacke_dep = dependency('lapacke', required: get_option('lapacke'))
 if lapacke_dep.found()
   # Debian's lapacke.pc names only -llapacke; dgesdd itself lives in liblapack.

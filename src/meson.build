@@ -23,6 +23,10 @@ if cairo_dep.found()
   scm_sources += files('render_cairo.c')
   scm_deps += cairo_dep
 endif
+if jansson_dep.found()
+  scm_sources += files('io_json.c')
+  scm_deps += jansson_dep
+endif
 
 # SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
 # default visibility and everything else is hidden.
@@ -49,3 +53,7 @@ pkg.generate(scm_lib,
   # scm_cairo.h includes cairo.h, so users of the library need its flags.
   requires: cairo_dep.found() ? ['cairo'] : [],
   libraries_private: ['-lm'])
+
+if jansson_dep.found()
+  subdir('cli')
+endif

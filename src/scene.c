@@ -6,6 +6,9 @@
 #include "graphic.h"
 #include "scene.h"
 #include "state.h"
+#include "complex.h"
+#include <stdio.h>
+#include <stdlib.h>
 
 scm_scene_def scm_scene_default_def(void)
 {
@@ -742,4 +745,131 @@ scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
             st = scm__display_list_append(dl, sc->scratch_list, t, err);
     }
     return st == SCM_OK ? scm__ok(err) : st;
+}
+
+/* ---- state specs ------------------------------------------------------- */
+
+scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
+{
+    static const char fn[] = "scm_scene_set_spec";
+    /* Two passes: check and collect everything, then apply. */
+    double *dense = NULL;
+    size_t total = 0, f, pass;
+    scm_status st = SCM_OK;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, spec);
+    for (f = 0; f < sc->n_factors; f++)
+        total += scm_complex_symbol_count(sc->factors[f].complex);
+    dense = scm__calloc(&sc->alloc, total + sc->n_factors, sizeof(double));
+    if (dense == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    for (pass = 0; pass < 2 && st == SCM_OK; pass++) {
+        const char *p = spec;
+        while (*p != '\0' && st == SCM_OK) {
+            char name[SCM_NAME_MAX + 1];
+            size_t len = strcspn(p, ":;"), off = 0, i, fi = 0;
+            double *w, *seen;
+            if (len == 0 || len > SCM_NAME_MAX || p[len] != ':') {
+                st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: expected 'factor:' at "
+                               "\"%.20s\"", fn, p);
+                break;
+            }
+            memcpy(name, p, len);
+            name[len] = '\0';
+            if (scm_scene_factor_index(sc, name, &fi, NULL) != SCM_OK) {
+                st = scm__fail(err, SCM_ERR_UNKNOWN_NAME, "%s: no factor named '%s'", fn,
+                               name);
+                break;
+            }
+            for (i = 0; i < fi; i++)
+                off += scm_complex_symbol_count(sc->factors[i].complex);
+            w = dense + off;
+            seen = dense + total + fi; /* marks a factor the spec names */
+            p += len + 1;
+            if (pass == 0) {
+                memset(w, 0, scm_complex_symbol_count(sc->factors[fi].complex) * sizeof *w);
+                *seen = 1;
+            }
+            while (*p != '\0' && *p != ';') {
+                char sym[SCM_NAME_MAX + 1], *end;
+                size_t sl = strcspn(p, "=,;"), si;
+                double v;
+                if (sl == 0 || sl > SCM_NAME_MAX || p[sl] != '=') {
+                    st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s': expected "
+                                   "'symbol=weight' at \"%.20s\"", fn, name, p);
+                    break;
+                }
+                memcpy(sym, p, sl);
+                sym[sl] = '\0';
+                if (scm_complex_symbol_index(sc->factors[fi].complex, sym, &si, NULL) !=
+                    SCM_OK) {
+                    st = scm__fail(err, SCM_ERR_UNKNOWN_NAME, "%s: factor '%s' has no "
+                                   "symbol '%s'", fn, name, sym);
+                    break;
+                }
+                v = strtod(p + sl + 1, &end);
+                if (end == p + sl + 1 || !isfinite(v) || (*end != ',' && *end != ';' &&
+                                                          *end != '\0')) {
+                    st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s', symbol "
+                                   "'%s': bad weight \"%.20s\"", fn, name, sym, p + sl + 1);
+                    break;
+                }
+                if (pass == 0)
+                    w[si] = v;
+                p = *end == ',' ? end + 1 : end;
+            }
+            if (st != SCM_OK)
+                break;
+            if (pass == 0) { /* is it a point of the complex? */
+                size_t simplex;
+                char what[SCM_NAME_MAX + 32];
+                snprintf(what, sizeof what, "%s: factor '%s'", fn, name);
+                st = scm__complex_locate(sc->factors[fi].complex, w, SCM_WEIGHT_TOLERANCE,
+                                         SCM__NONE, what, &simplex, err);
+            } else {
+                st = scm__scene_set_dense(sc, fi, w, err);
+            }
+            if (*p == ';')
+                p++;
+        }
+    }
+    scm__free(&sc->alloc, dense);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_get_spec(const scm_scene *sc, char *buf, size_t cap, size_t *length,
+                              scm_error *err)
+{
+    static const char fn[] = "scm_scene_get_spec";
+    size_t f, j, len = 0;
+    char scratch[1];
+    SCM__CHECK_ARG(err, fn, sc);
+    if (buf == NULL || cap == 0) {
+        buf = scratch;
+        cap = 1;
+    }
+    buf[0] = '\0';
+    for (f = 0; f < sc->n_factors; f++) {
+        const sfactor *fa = &sc->factors[f];
+        size_t size;
+        const size_t *syms = scm_complex_simplex_symbols(
+            fa->complex, scm_state_factor_simplex(fa->state, 0), &size);
+        const double *w = scm_state_simplex_weights(fa->state, 0, &size);
+        int first = 1;
+        len += (size_t)snprintf(len < cap ? buf + len : NULL, len < cap ? cap - len : 0,
+                                "%s%s:", f ? ";" : "", fa->name);
+        for (j = 0; j < size; j++) {
+            if (w[j] == 0.0)
+                continue;
+            len += (size_t)snprintf(len < cap ? buf + len : NULL, len < cap ? cap - len : 0,
+                                    "%s%s=%.17g", first ? "" : ",",
+                                    scm_complex_symbol_name(fa->complex, syms[j]), w[j]);
+            first = 0;
+        }
+    }
+    if (length != NULL)
+        *length = len;
+    if (len >= cap)
+        buf[cap - 1] = '\0';
+    return scm__ok(err);
 }

@@ -68,3 +68,8 @@ if cairo_dep.found()
       depends: vector_exe)
   endif
 endif
+
+if jansson_dep.found()
+  file_exe = executable('test_file', 'test_file.c', dependencies: support_dep)
+  test('file', file_exe, suite: 'unit', args: [meson.project_source_root() / 'examples'])
+endif

@@ -44,10 +44,6 @@ typedef struct scm_render_options {
 
 SCM_API scm_render_options scm_render_default_options(void);
 
-/* Receives the bytes of a written image; returns 0 on success, non-zero to
- * stop (the call then fails with SCM_ERR_IO). */
-typedef int (*scm_write_fn)(void *closure, const unsigned char *data, size_t length);
-
 /* Writes the list as an image of the given format to fn, or to the file at
  * path. opts may be NULL. */
 SCM_API scm_status scm_cairo_write(const scm_display_list *list, scm_image_format format,

@@ -113,6 +113,10 @@ typedef struct scm_allocator {
  * this far outside [0, 1] (it is then clamped) and their sum this far from 1. */
 #define SCM_WEIGHT_TOLERANCE 1e-9
 
+/* Receives bytes a function writes (an image, a file); returns 0 on
+ * success, non-zero to stop (the writer then fails with SCM_ERR_IO). */
+typedef int (*scm_write_fn)(void *closure, const unsigned char *data, size_t length);
+
 /* SCM_VERSION of the library actually linked, and its version string. */
 SCM_API int scm_version(void);
 SCM_API const char *scm_version_string(void);

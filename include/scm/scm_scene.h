@@ -65,6 +65,17 @@ SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
                                         size_t *simplex, double *weights, size_t n,
                                         scm_error *err);
 
+/* State specs: "factor:symbol=weight,symbol=weight;factor2:symbol=1".
+ * Setting one sets each named factor (symbols not named get 0; factors not
+ * named stay) and moves the models; SCM_ERR_INVALID_ARGUMENT names the
+ * offending part of the spec. Nothing changes unless all of it is valid. */
+SCM_API scm_status scm_scene_set_spec(scm_scene *scene, const char *spec, scm_error *err);
+/* Writes every factor's state as a spec (weights printed so that they read
+ * back exactly; zero weights left out) into buf, cut to cap bytes with a
+ * NUL; *length receives the full length. */
+SCM_API scm_status scm_scene_get_spec(const scm_scene *scene, char *buf, size_t cap,
+                                      size_t *length, scm_error *err);
+
 /* ---- models ------------------------------------------------------------ */
 
 /* Adds an instance of model (named name, distinct) whose factor i is the

@@ -1,0 +1,591 @@
+/* scm: the command-line tool over libscm's scene files.
+ *
+ *   scm validate FILE
+ *   scm info FILE [--json]
+ *   scm eval FILE [--state SPEC] [--json]
+ *   scm render FILE [--state SPEC] [--size WxH] -o OUT.png|OUT.svg|OUT.pdf
+ *   scm tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--json] [-o OUT]
+ *   scm animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT
+ *
+ * Exit codes: 0 success, 1 the scene or an argument was refused (the
+ * reason on stderr, one line), 2 bad usage, 3 a file could not be read or
+ * written. */
+#define _POSIX_C_SOURCE 200809L /* popen, mkdir */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <jansson.h>
+
+#include <scm/scm.h>
+#include <scm/scm_file.h>
+#if SCM_HAS_CAIRO
+#include <scm/scm_cairo.h>
+#endif
+
+enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+typedef struct options {
+    const char *command, *file, *state, *out, *point, *clip;
+    int json, behaviors, width, height, steps;
+    double to[2], seconds, fps;
+    int have_to;
+} options;
+
+static const char *const usage_text =
+    "usage: scm COMMAND FILE [options]\n"
+    "\n"
+    "commands:\n"
+    "  validate FILE                     check a scene file; exit 0 if valid\n"
+    "  info FILE [--json]                factors, models, tug points, clips\n"
+    "  eval FILE [--state SPEC] [--json] every model's configuration\n"
+    "  render FILE [--state SPEC] [--size WxH] -o OUT.png|.svg|.pdf\n"
+    "  tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--json] [-o OUT]\n"
+    "  animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT\n"
+    "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
+    "          (.mp4, .webm, .gif) when ffmpeg is installed\n"
+    "\n"
+    "SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the\n"
+    "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr),\n"
+    "2 bad usage, 3 a file could not be read or written.\n";
+
+static int usage(const char *problem)
+{
+    if (problem != NULL)
+        fprintf(stderr, "scm: %s\n", problem);
+    fputs(usage_text, problem ? stderr : stdout);
+    return problem ? EXIT_USAGE : 0;
+}
+
+static int refused(const scm_error *err)
+{
+    fprintf(stderr, "scm: %s\n", err->message);
+    return err->status == SCM_ERR_IO ? EXIT_IO : EXIT_REFUSED;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->width = o->height = 512;
+    o->steps = 20;
+    if (argc < 2)
+        return usage("no command");
+    o->command = argv[1];
+    if (strcmp(o->command, "--help") == 0 || strcmp(o->command, "-h") == 0)
+        return usage(NULL) - 1;
+    for (i = 2; i < argc; i++) {
+        const char *a = argv[i], *next = i + 1 < argc ? argv[i + 1] : NULL;
+#define NEED_VALUE                                                              \
+    do {                                                                        \
+        if (next == NULL) {                                                     \
+            fprintf(stderr, "scm: %s needs a value\n", a);                      \
+            return EXIT_USAGE;                                                  \
+        }                                                                       \
+        i++;                                                                    \
+    } while (0)
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            return usage(NULL) - 1;
+        } else if (strcmp(a, "--json") == 0) {
+            o->json = 1;
+        } else if (strcmp(a, "--behaviors") == 0) {
+            o->behaviors = 1;
+        } else if (strcmp(a, "--state") == 0) {
+            NEED_VALUE;
+            o->state = next;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            NEED_VALUE;
+            o->out = next;
+        } else if (strcmp(a, "--point") == 0) {
+            NEED_VALUE;
+            o->point = next;
+        } else if (strcmp(a, "--clip") == 0) {
+            NEED_VALUE;
+            o->clip = next;
+        } else if (strcmp(a, "--size") == 0) {
+            NEED_VALUE;
+            if (sscanf(next, "%dx%d", &o->width, &o->height) != 2 || o->width <= 0 ||
+                o->height <= 0 || o->width > 16384 || o->height > 16384)
+                return usage("--size takes WxH, e.g. 640x480");
+        } else if (strcmp(a, "--to") == 0) {
+            NEED_VALUE;
+            if (sscanf(next, "%lf,%lf", &o->to[0], &o->to[1]) != 2 || !isfinite(o->to[0]) ||
+                !isfinite(o->to[1]))
+                return usage("--to takes X,Y, e.g. 120,40");
+            o->have_to = 1;
+        } else if (strcmp(a, "--steps") == 0) {
+            NEED_VALUE;
+            o->steps = atoi(next);
+            if (o->steps < 1 || o->steps > 100000)
+                return usage("--steps takes a whole number from 1 to 100000");
+        } else if (strcmp(a, "--seconds") == 0) {
+            NEED_VALUE;
+            o->seconds = atof(next);
+            if (!(o->seconds > 0 && o->seconds <= 3600))
+                return usage("--seconds takes a duration in (0, 3600]");
+        } else if (strcmp(a, "--fps") == 0) {
+            NEED_VALUE;
+            o->fps = atof(next);
+            if (!(o->fps >= 1 && o->fps <= 240))
+                return usage("--fps takes a frame rate from 1 to 240");
+        } else if (a[0] == '-') {
+            fprintf(stderr, "scm: unknown option %s\n", a);
+            return EXIT_USAGE;
+        } else if (o->file == NULL) {
+            o->file = a;
+        } else {
+            fprintf(stderr, "scm: unexpected argument %s\n", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (o->file == NULL)
+        return usage("no scene file given");
+    return 0;
+}
+
+static const char *mode_name(scm_param_mode m)
+{
+    return m == SCM_PARAM_SEMI_CONSERVATIVE ? "semi-conservative"
+           : m == SCM_PARAM_NON_CONSERVATIVE ? "non-conservative"
+                                              : "conservative";
+}
+
+static void print_json(json_t *v)
+{
+    char *text = json_dumps(v, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+    puts(text ? text : "null");
+    free(text);
+    json_decref(v);
+}
+
+static int info(scm_file *f, const options *o)
+{
+    scm_scene *sc = scm_file_scene(f);
+    size_t i, j, k;
+    json_t *doc = json_pack("{s:[],s:[],s:[],s:[]}", "factors", "models", "tug_points",
+                            "clips");
+    for (i = 0; i < scm_scene_factor_count(sc); i++) {
+        scm_complex *c = scm_scene_factor_complex(sc, i);
+        json_t *syms = json_array(), *simps = json_array();
+        for (j = 0; j < scm_complex_symbol_count(c); j++)
+            json_array_append_new(syms, json_string(scm_complex_symbol_name(c, j)));
+        for (j = 0; j < scm_complex_simplex_count(c); j++) {
+            size_t n;
+            const size_t *s = scm_complex_simplex_symbols(c, j, &n);
+            json_t *simplex = json_array();
+            for (k = 0; k < n; k++)
+                json_array_append_new(simplex, json_string(scm_complex_symbol_name(c, s[k])));
+            json_array_append_new(simps, simplex);
+        }
+        json_array_append_new(json_object_get(doc, "factors"),
+                              json_pack("{s:s,s:o,s:o}", "name", scm_scene_factor_name(sc, i),
+                                        "symbols", syms, "simplices", simps));
+    }
+    for (i = 0; i < scm_scene_model_count(sc); i++) {
+        const scm_model *m = scm_instance_model(scm_scene_model_instance(sc, i));
+        scm_space *sp = scm_model_space(m);
+        json_t *factors = json_array(), *params = json_array(), *modes = json_array();
+        for (j = 0; j < scm_space_factor_count(sp); j++)
+            json_array_append_new(factors, json_string(scm_space_factor_name(sp, j)));
+        for (j = 0; j < scm_model_param_count(m); j++) {
+            json_array_append_new(params, json_string(scm_model_param_name(m, j)));
+            json_array_append_new(modes, json_string(mode_name(scm_model_param_mode(m, j))));
+        }
+        json_array_append_new(json_object_get(doc, "models"),
+                              json_pack("{s:s,s:o,s:o,s:o}", "name", scm_scene_model_name(sc, i),
+                                        "factors", factors, "parameters", params, "modes",
+                                        modes));
+    }
+    for (i = 0; i < scm_scene_tug_point_count(sc); i++) {
+        size_t m = 0;
+        scm_scene_tug_point_model(sc, i, &m, NULL);
+        json_array_append_new(json_object_get(doc, "tug_points"),
+                              json_pack("{s:s,s:s}", "name", scm_scene_tug_point_name(sc, i),
+                                        "model", scm_scene_model_name(sc, m)));
+    }
+    for (i = 0; i < scm_file_clip_count(f); i++)
+        json_array_append_new(json_object_get(doc, "clips"),
+                              json_pack("{s:s,s:f}", "name", scm_file_clip_name(f, i),
+                                        "duration", scm_clip_duration(scm_file_clip(f, i))));
+    if (o->json) {
+        print_json(doc);
+        return 0;
+    }
+    for (i = 0; i < json_array_size(json_object_get(doc, "factors")); i++) {
+        json_t *fa = json_array_get(json_object_get(doc, "factors"), i);
+        char *s = json_dumps(json_object_get(fa, "simplices"), JSON_COMPACT);
+        printf("factor %s: %zu symbols, simplices %s\n",
+               json_string_value(json_object_get(fa, "name")),
+               json_array_size(json_object_get(fa, "symbols")), s);
+        free(s);
+    }
+    for (i = 0; i < scm_scene_model_count(sc); i++) {
+        json_t *mo = json_array_get(json_object_get(doc, "models"), i);
+        char *fs = json_dumps(json_object_get(mo, "factors"), JSON_COMPACT);
+        printf("model %s over %s:", json_string_value(json_object_get(mo, "name")), fs);
+        for (j = 0; j < json_array_size(json_object_get(mo, "parameters")); j++) {
+            const char *mode = json_string_value(json_array_get(json_object_get(mo, "modes"), j));
+            printf(" %s%s%s%s", json_string_value(json_array_get(json_object_get(mo, "parameters"), j)),
+                   strcmp(mode, "conservative") ? " (" : "",
+                   strcmp(mode, "conservative") ? mode : "",
+                   strcmp(mode, "conservative") ? ")" : "");
+        }
+        printf("\n");
+        free(fs);
+    }
+    for (i = 0; i < scm_scene_tug_point_count(sc); i++) {
+        json_t *p = json_array_get(json_object_get(doc, "tug_points"), i);
+        printf("tug point %s on %s\n", json_string_value(json_object_get(p, "name")),
+               json_string_value(json_object_get(p, "model")));
+    }
+    for (i = 0; i < scm_file_clip_count(f); i++)
+        printf("clip %s: %g s\n", scm_file_clip_name(f, i),
+               scm_clip_duration(scm_file_clip(f, i)));
+    json_decref(doc);
+    return 0;
+}
+
+static int eval_models(scm_file *f, const options *o)
+{
+    scm_scene *sc = scm_file_scene(f);
+    json_t *models = json_object();
+    size_t i, j;
+    for (i = 0; i < scm_scene_model_count(sc); i++) {
+        const scm_model *m = scm_instance_model(scm_scene_model_instance(sc, i));
+        size_t P = scm_model_param_count(m);
+        double *x = calloc(P ? P : 1, sizeof *x);
+        json_t *params = json_object();
+        scm_scene_model_eval(sc, i, x, P, NULL);
+        for (j = 0; j < P; j++) {
+            json_object_set_new(params, scm_model_param_name(m, j), json_real(x[j]));
+            if (!o->json)
+                printf("%s.%s = %.17g\n", scm_scene_model_name(sc, i),
+                       scm_model_param_name(m, j), x[j]);
+        }
+        json_object_set_new(models, scm_scene_model_name(sc, i), params);
+        free(x);
+    }
+    if (o->json)
+        print_json(json_pack("{s:o}", "models", models));
+    else
+        json_decref(models);
+    return 0;
+}
+
+static const char *extension(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    return dot ? dot + 1 : "";
+}
+
+static int render_to(scm_scene *sc, const char *out, const options *o)
+{
+#if SCM_HAS_CAIRO
+    scm_display_list *dl = NULL;
+    scm_render_options ro = scm_render_default_options();
+    scm_image_format format;
+    scm_error err;
+    const char *ext = extension(out);
+    int status = 0;
+    if (strcmp(ext, "png") == 0)
+        format = SCM_FORMAT_PNG;
+    else if (strcmp(ext, "svg") == 0)
+        format = SCM_FORMAT_SVG;
+    else if (strcmp(ext, "pdf") == 0)
+        format = SCM_FORMAT_PDF;
+    else
+        return usage("-o takes a .png, .svg or .pdf file");
+    ro.width = o->width;
+    ro.height = o->height;
+    ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
+    ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
+    if (scm_display_list_create(NULL, &dl, &err) != SCM_OK ||
+        scm_scene_render(sc, dl, &err) != SCM_OK ||
+        scm_cairo_write_file(dl, format, out, &ro, &err) != SCM_OK)
+        status = refused(&err);
+    scm_display_list_destroy(dl);
+    return status;
+#else
+    (void)sc;
+    (void)out;
+    (void)o;
+    fprintf(stderr, "scm: this libscm was built without cairo: cannot render\n");
+    return EXIT_REFUSED;
+#endif
+}
+
+static json_t *state_json(const scm_scene *sc)
+{
+    json_t *state = json_object();
+    size_t f, j;
+    for (f = 0; f < scm_scene_factor_count(sc); f++) {
+        scm_complex *c = scm_scene_factor_complex(sc, f);
+        size_t simplex, n = scm_complex_symbol_count(c), size;
+        double *w = calloc(n, sizeof *w);
+        const size_t *syms;
+        json_t *simplex_names = json_array(), *weights = json_object();
+        scm_scene_get_factor(sc, f, &simplex, w, n, NULL);
+        syms = scm_complex_simplex_symbols(c, simplex, &size);
+        for (j = 0; j < size; j++) {
+            json_array_append_new(simplex_names,
+                                  json_string(scm_complex_symbol_name(c, syms[j])));
+            json_object_set_new(weights, scm_complex_symbol_name(c, syms[j]),
+                                json_real(w[syms[j]]));
+        }
+        json_object_set_new(state, scm_scene_factor_name(sc, f),
+                            json_pack("{s:o,s:o}", "simplex", simplex_names, "weights",
+                                      weights));
+        free(w);
+    }
+    return state;
+}
+
+static int tug(scm_file *f, const options *o)
+{
+    scm_scene *sc = scm_file_scene(f);
+    size_t point;
+    double from[2], at[2];
+    scm_tug_report rep = scm_tug_report_init();
+    scm_error err;
+    char spec[4096];
+    int i;
+    if (o->point == NULL || !o->have_to)
+        return usage("tug needs --point NAME and --to X,Y");
+    if (scm_scene_tug_point_index(sc, o->point, &point, &err) != SCM_OK ||
+        scm_scene_tug_point_position(sc, point, from, &err) != SCM_OK)
+        return refused(&err);
+    for (i = 1; i <= o->steps; i++) { /* as a mouse drags: N equal moves */
+        double goal[2];
+        goal[0] = from[0] + (o->to[0] - from[0]) * i / o->steps;
+        goal[1] = from[1] + (o->to[1] - from[1]) * i / o->steps;
+        if (scm_scene_tug(sc, point, goal, NULL, 0, NULL, &rep, &err) != SCM_OK)
+            return refused(&err);
+    }
+    scm_scene_tug_point_position(sc, point, at, NULL);
+    if (o->json) {
+        print_json(json_pack("{s:o,s:[f,f],s:f}", "state", state_json(sc), "point", at[0],
+                             at[1], "residual", rep.residual_after));
+    } else {
+        scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL);
+        printf("%s\nresidual %.3g (point at %.6g, %.6g)\n", spec, rep.residual_after, at[0],
+               at[1]);
+    }
+    return o->out ? render_to(sc, o->out, o) : 0;
+}
+
+#if SCM_HAS_CAIRO
+/* Animated SVG: each frame's SVG (its ids made unique) shown for 1/fps s. */
+typedef struct buffer {
+    char *data;
+    size_t len, cap;
+} buffer;
+
+static int to_buffer(void *closure, const unsigned char *data, size_t len)
+{
+    buffer *b = closure;
+    if (b->len + len + 1 > b->cap) {
+        size_t cap = 2 * (b->len + len + 1);
+        char *grown = realloc(b->data, cap);
+        if (grown == NULL)
+            return 1;
+        b->data = grown;
+        b->cap = cap;
+    }
+    memcpy(b->data + b->len, data, len);
+    b->len += len;
+    b->data[b->len] = '\0';
+    return 0;
+}
+
+static void write_frame_svg(FILE *out, const char *svg, int frame, double fps, int frames)
+{
+    const char *body = strstr(svg, "<svg"), *p;
+    if (body == NULL)
+        return;
+    fprintf(out, "<g visibility=\"hidden\">\n<set attributeName=\"visibility\" to=\"visible\" "
+                 "begin=\"%gs;all.end+%gs\" dur=\"%gs\"/>\n",
+            frame / fps, frame / fps, 1 / fps);
+    (void)frames;
+    for (p = body; *p; p++) { /* ids and references get the frame's prefix */
+        if (strncmp(p, "id=\"", 4) == 0) {
+            fprintf(out, "id=\"f%d-", frame);
+            p += 3;
+        } else if (strncmp(p, "#", 1) == 0 && p > body && (p[-1] == '(' || p[-1] == '"')) {
+            fprintf(out, "#f%d-", frame);
+        } else if (strncmp(p, "<?xml", 5) == 0) {
+            p = strstr(p, "?>") ? strstr(p, "?>") + 1 : p;
+        } else {
+            fputc(*p, out);
+        }
+    }
+    fprintf(out, "</g>\n");
+}
+#endif
+
+static int animate(scm_file *f, const options *o)
+{
+#if SCM_HAS_CAIRO
+    scm_scene *sc = scm_file_scene(f);
+    scm_display_list *dl = NULL;
+    scm_render_options ro = scm_render_default_options();
+    scm_error err;
+    const char *ext;
+    FILE *pipe = NULL, *svg = NULL;
+    unsigned char *rgba = NULL;
+    int frames, i, status = 0, folder;
+    if (!o->out || !(o->fps > 0) || !(o->seconds > 0) || (!o->clip && !o->behaviors))
+        return usage("animate needs (--clip NAME | --behaviors) --seconds S --fps F -o OUT");
+    if (o->clip) {
+        size_t c;
+        if (scm_file_clip_index(f, o->clip, &c, &err) != SCM_OK ||
+            scm_scene_play_clip(sc, scm_file_clip(f, c), NULL, NULL, scm_scene_time(sc), 1,
+                                NULL, &err) != SCM_OK)
+            return refused(&err);
+    }
+    ext = extension(o->out);
+    folder = strchr(o->out, '.') == NULL || strrchr(o->out, '/') > strrchr(o->out, '.');
+    ro.width = o->width;
+    ro.height = o->height;
+    ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
+    ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
+    /* A fixed view for the whole animation: the first frame's bounds. */
+    if (scm_display_list_create(NULL, &dl, &err) != SCM_OK || scm_scene_render(sc, dl, &err) != SCM_OK)
+        return refused(&err);
+    {
+        double box[4], s;
+        if (scm_display_list_bounds(dl, box, NULL) == SCM_OK) {
+            double bw = box[2] - box[0] > 0 ? box[2] - box[0] : 1;
+            double bh = box[3] - box[1] > 0 ? box[3] - box[1] : 1;
+            s = fmin((ro.width - 2 * ro.margin) / (1.5 * bw), (ro.height - 2 * ro.margin) / (1.5 * bh));
+            ro.fit = 0;
+            ro.view[0] = ro.view[3] = s;
+            ro.view[4] = ro.width / 2.0 - s * (box[0] + box[2]) / 2;
+            ro.view[5] = ro.height / 2.0 - s * (box[1] + box[3]) / 2;
+        }
+    }
+    if (folder) {
+        if (mkdir(o->out, 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "scm: cannot create folder %s\n", o->out);
+            scm_display_list_destroy(dl);
+            return EXIT_IO;
+        }
+    } else if (strcmp(ext, "svg") == 0) {
+        svg = fopen(o->out, "w");
+        if (svg == NULL) {
+            scm_display_list_destroy(dl);
+            fprintf(stderr, "scm: cannot write %s\n", o->out);
+            return EXIT_IO;
+        }
+        fprintf(svg, "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+                     "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%d\" height=\"%d\">\n"
+                     "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s;all.end\" "
+                     "dur=\"%gs\"/>\n",
+                o->width, o->height, o->seconds);
+    } else {
+        char cmd[2048];
+        if (system("ffmpeg -version >/dev/null 2>&1") != 0) {
+            scm_display_list_destroy(dl);
+            fprintf(stderr, "scm: writing %s needs ffmpeg, which is not installed (write a "
+                            "folder of PNG frames or an .svg instead)\n", o->out);
+            return EXIT_REFUSED;
+        }
+        snprintf(cmd, sizeof cmd, "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d "
+                                  "-r %g -i - -pix_fmt yuv420p '%s'", o->width, o->height, o->fps,
+                 o->out);
+        pipe = popen(cmd, "w");
+        rgba = malloc((size_t)o->width * o->height * 4);
+        if (pipe == NULL || rgba == NULL) {
+            scm_display_list_destroy(dl);
+            fprintf(stderr, "scm: cannot start ffmpeg\n");
+            return EXIT_IO;
+        }
+    }
+    frames = (int)ceil(o->seconds * o->fps);
+    for (i = 0; i < frames && status == 0; i++) {
+        if (i > 0 && scm_scene_step(sc, 1.0 / o->fps, &err) != SCM_OK) {
+            status = refused(&err);
+            break;
+        }
+        if (scm_scene_render(sc, dl, &err) != SCM_OK) {
+            status = refused(&err);
+            break;
+        }
+        if (folder) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/frame-%05d.png", o->out, i);
+            if (scm_cairo_write_file(dl, SCM_FORMAT_PNG, path, &ro, &err) != SCM_OK)
+                status = refused(&err);
+        } else if (svg != NULL) {
+            buffer b = {NULL, 0, 0};
+            if (scm_cairo_write(dl, SCM_FORMAT_SVG, &ro, to_buffer, &b, &err) != SCM_OK)
+                status = refused(&err);
+            else
+                write_frame_svg(svg, b.data, i, o->fps, frames);
+            free(b.data);
+        } else {
+            if (scm_cairo_render_rgba(dl, &ro, rgba, (size_t)o->width * o->height * 4, &err) !=
+                SCM_OK)
+                status = refused(&err);
+            else if (fwrite(rgba, 1, (size_t)o->width * o->height * 4, pipe) !=
+                     (size_t)o->width * o->height * 4)
+                status = EXIT_IO;
+        }
+    }
+    if (svg != NULL) {
+        fprintf(svg, "</svg>\n");
+        if (fclose(svg) != 0)
+            status = EXIT_IO;
+    }
+    if (pipe != NULL && pclose(pipe) != 0 && status == 0) {
+        fprintf(stderr, "scm: ffmpeg failed writing %s\n", o->out);
+        status = EXIT_IO;
+    }
+    free(rgba);
+    scm_display_list_destroy(dl);
+    if (status == 0)
+        printf("%d frames written to %s\n", frames, o->out);
+    return status;
+#else
+    (void)f;
+    (void)o;
+    fprintf(stderr, "scm: this libscm was built without cairo: cannot animate\n");
+    return EXIT_REFUSED;
+#endif
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    scm_file *f = NULL;
+    scm_error err;
+    int status = parse_args(argc, argv, &o);
+    if (status != 0)
+        return status < 0 ? 0 : status;
+    if (strcmp(o.command, "validate") != 0 && strcmp(o.command, "info") != 0 &&
+        strcmp(o.command, "eval") != 0 && strcmp(o.command, "render") != 0 &&
+        strcmp(o.command, "tug") != 0 && strcmp(o.command, "animate") != 0)
+        return usage("unknown command");
+    if (scm_file_load(NULL, o.file, &f, &err) != SCM_OK)
+        return refused(&err);
+    if (o.state != NULL && scm_scene_set_spec(scm_file_scene(f), o.state, &err) != SCM_OK) {
+        scm_file_destroy(f);
+        return refused(&err);
+    }
+    if (strcmp(o.command, "validate") == 0)
+        printf("%s: valid\n", o.file);
+    else if (strcmp(o.command, "info") == 0)
+        status = info(f, &o);
+    else if (strcmp(o.command, "eval") == 0)
+        status = eval_models(f, &o);
+    else if (strcmp(o.command, "render") == 0)
+        status = o.out ? render_to(scm_file_scene(f), o.out, &o) : usage("render needs -o OUT");
+    else if (strcmp(o.command, "tug") == 0)
+        status = tug(f, &o);
+    else
+        status = animate(f, &o);
+    scm_file_destroy(f);
+    return status;
+}

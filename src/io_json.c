@@ -1,0 +1,1799 @@
+/* io_json.c: scene files: strict JSON loading (jansson) into scenes, and
+ * saving. Errors name the JSON path and, through a scan of the text, its
+ * line and column. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include "graphic.h"
+#include "scm_behavior.h"
+#include "scm_file.h"
+
+#define FORMAT_NAME "scm-scene"
+#define FORMAT_VERSION 1
+#define MAX_GRAPHICS 256
+
+typedef struct named_graphic {
+    const char *name;
+    scm_graphic *graphic;
+    json_t *params; /* its parameter names */
+} named_graphic;
+
+struct scm_file {
+    scm_allocator alloc;
+    json_t *root;
+    scm_scene *scene;
+    scm_clip **clips;
+    const char **clip_names;
+    size_t n_clips;
+};
+
+/* ---- errors with positions --------------------------------------------- */
+
+typedef struct loader {
+    scm_file *file;
+    const char *text, *name;
+    size_t len;
+    scm_file_def def;
+    char path[512];
+    size_t path_len;
+    named_graphic graphics[MAX_GRAPHICS];
+    size_t n_graphics;
+    scm_error *err;
+} loader;
+
+/* Scans the JSON text for the value at `want` (a path like
+ * "models[2].vertices[5]"), counting lines and columns; the text parsed
+ * already, so it is well formed. */
+typedef struct scan {
+    const char *p, *end;
+    size_t line, col;
+    const char *want;
+    int found;
+    size_t found_line, found_col;
+} scan;
+
+static void advance(scan *s)
+{
+    if (*s->p == '\n') {
+        s->line++;
+        s->col = 1;
+    } else {
+        s->col++;
+    }
+    s->p++;
+}
+
+static void skip_ws(scan *s)
+{
+    while (s->p < s->end && (*s->p == ' ' || *s->p == '\t' || *s->p == '\n' || *s->p == '\r'))
+        advance(s);
+}
+
+static void skip_string(scan *s, char *out, size_t cap)
+{
+    size_t n = 0;
+    advance(s); /* the quote */
+    while (s->p < s->end && *s->p != '"') {
+        if (*s->p == '\\') {
+            advance(s);
+            if (s->p >= s->end)
+                break;
+        }
+        if (out != NULL && n + 1 < cap)
+            out[n++] = *s->p;
+        advance(s);
+    }
+    if (out != NULL)
+        out[n] = '\0';
+    if (s->p < s->end)
+        advance(s);
+}
+
+static void scan_value(scan *s, char *path, size_t len, int depth)
+{
+    skip_ws(s);
+    if (s->found || s->p >= s->end || depth > 200)
+        return;
+    if (strcmp(path, s->want) == 0) {
+        s->found = 1;
+        s->found_line = s->line;
+        s->found_col = s->col;
+        return;
+    }
+    if (*s->p == '{') {
+        advance(s);
+        for (;;) {
+            char key[128];
+            skip_ws(s);
+            if (s->p >= s->end || *s->p == '}')
+                break;
+            skip_string(s, key, sizeof key);
+            skip_ws(s);
+            advance(s); /* the colon */
+            snprintf(path + len, 512 - len, "%s%s", len ? "." : "", key);
+            scan_value(s, path, strlen(path), depth + 1);
+            path[len] = '\0';
+            if (s->found)
+                return;
+            skip_ws(s);
+            if (s->p < s->end && *s->p == ',')
+                advance(s);
+        }
+        if (s->p < s->end)
+            advance(s);
+    } else if (*s->p == '[') {
+        size_t i = 0;
+        advance(s);
+        for (;; i++) {
+            skip_ws(s);
+            if (s->p >= s->end || *s->p == ']')
+                break;
+            snprintf(path + len, 512 - len, "[%zu]", i);
+            scan_value(s, path, strlen(path), depth + 1);
+            path[len] = '\0';
+            if (s->found)
+                return;
+            skip_ws(s);
+            if (s->p < s->end && *s->p == ',')
+                advance(s);
+        }
+        if (s->p < s->end)
+            advance(s);
+    } else if (*s->p == '"') {
+        skip_string(s, NULL, 0);
+    } else {
+        while (s->p < s->end && !strchr(",]} \t\r\n", *s->p))
+            advance(s);
+    }
+}
+
+static scm_status fail_at(loader *ld, scm_status status, const char *fmt, ...)
+    SCM__PRINTF(3, 4);
+
+static scm_status fail_at(loader *ld, scm_status status, const char *fmt, ...)
+{
+    char what[384], path[512];
+    scan s;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    memset(&s, 0, sizeof s);
+    s.p = ld->text;
+    s.end = ld->text + ld->len;
+    s.line = s.col = 1;
+    s.want = ld->path;
+    path[0] = '\0';
+    scan_value(&s, path, 0, 0);
+    if (s.found)
+        return scm__fail(ld->err, status, "%s:%zu:%zu: %s: %s", ld->name, s.found_line,
+                         s.found_col, ld->path_len ? ld->path : "(document)", what);
+    return scm__fail(ld->err, status, "%s: %s: %s", ld->name,
+                     ld->path_len ? ld->path : "(document)", what);
+}
+
+/* The path stack: enter a member or an element, leave it again. */
+static size_t enter_key(loader *ld, const char *key)
+{
+    size_t old = ld->path_len;
+    ld->path_len += (size_t)snprintf(ld->path + old, sizeof ld->path - old, "%s%s",
+                                     old ? "." : "", key);
+    if (ld->path_len >= sizeof ld->path)
+        ld->path_len = sizeof ld->path - 1;
+    return old;
+}
+
+static size_t enter_index(loader *ld, size_t i)
+{
+    size_t old = ld->path_len;
+    ld->path_len += (size_t)snprintf(ld->path + old, sizeof ld->path - old, "[%zu]", i);
+    if (ld->path_len >= sizeof ld->path)
+        ld->path_len = sizeof ld->path - 1;
+    return old;
+}
+
+static void leave(loader *ld, size_t old)
+{
+    ld->path_len = old;
+    ld->path[old] = '\0';
+}
+
+/* A building function failed: its message, behind the path. */
+static scm_status passed_on(loader *ld, scm_status st)
+{
+    char inner[SCM_ERROR_MESSAGE_SIZE];
+    snprintf(inner, sizeof inner, "%s", ld->err ? ld->err->message : "");
+    return fail_at(ld, st, "%s", inner);
+}
+
+/* ---- typed reading ----------------------------------------------------- */
+
+/* Checks that obj is an object with no field outside `allowed` (a
+ * NULL-terminated list) and all of `required`. */
+static scm_status check_object(loader *ld, json_t *obj, const char *const *allowed,
+                               const char *const *required)
+{
+    const char *key;
+    json_t *v;
+    size_t i;
+    if (!json_is_object(obj))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object");
+    json_object_foreach(obj, key, v) {
+        for (i = 0; allowed[i] && strcmp(allowed[i], key) != 0; i++)
+            ;
+        if (allowed[i] == NULL) {
+            size_t old = enter_key(ld, key);
+            scm_status st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "unknown field '%s'", key);
+            leave(ld, old);
+            return st;
+        }
+    }
+    for (i = 0; required && required[i]; i++)
+        if (json_object_get(obj, required[i]) == NULL)
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing field '%s'", required[i]);
+    return SCM_OK;
+}
+
+static scm_status get_array(loader *ld, json_t *v, size_t *n)
+{
+    *n = 0;
+    if (!json_is_array(v))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an array");
+    *n = json_array_size(v);
+    if (*n > ld->def.max_items)
+        return fail_at(ld, SCM_ERR_LIMIT, "%zu entries, more than the limit %zu", *n,
+                       ld->def.max_items);
+    return SCM_OK;
+}
+
+static scm_status get_number(loader *ld, json_t *v, double *out)
+{
+    *out = 0.0;
+    if (!json_is_number(v))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a number");
+    *out = json_number_value(v);
+    if (!isfinite(*out))
+        return fail_at(ld, SCM_ERR_NOT_FINITE, "the number is not finite");
+    return SCM_OK;
+}
+
+static scm_status get_index(loader *ld, json_t *v, size_t *out)
+{
+    double d;
+    scm_status st = get_number(ld, v, &d);
+    *out = 0;
+    if (st != SCM_OK)
+        return st;
+    if (d < 0 || d != floor(d) || d > 1e15)
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a whole number >= 0, got %g",
+                       d);
+    *out = (size_t)d;
+    return SCM_OK;
+}
+
+static scm_status get_string(loader *ld, json_t *v, const char **out)
+{
+    *out = "";
+    if (!json_is_string(v))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a string");
+    *out = json_string_value(v);
+    return SCM_OK;
+}
+
+/* Member `key` of obj (which must exist) through a reader, with the path. */
+#define MEMBER(ld, obj, key, call)                                            \
+    do {                                                                      \
+        size_t old_ = enter_key((ld), (key));                                 \
+        json_t *v_ = json_object_get((obj), (key));                           \
+        scm_status st_ = (call);                                              \
+        leave((ld), old_);                                                    \
+        if (st_ != SCM_OK)                                                    \
+            return st_;                                                       \
+    } while (0)
+
+/* n numbers from array v into out (exactly n). */
+static scm_status get_numbers(loader *ld, json_t *v, double *out, size_t n)
+{
+    size_t got, i;
+    scm_status st = get_array(ld, v, &got);
+    if (st != SCM_OK)
+        return st;
+    if (got != n)
+        return fail_at(ld, SCM_ERR_SIZE, "expected %zu numbers, got %zu", n, got);
+    for (i = 0; i < n; i++) {
+        size_t old = enter_index(ld, i);
+        st = get_number(ld, json_array_get(v, i), &out[i]);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
+    return SCM_OK;
+}
+
+/* Strings of array v as a name list (pointers into the document). */
+static scm_status get_names(loader *ld, json_t *v, const char **out, size_t cap, size_t *n)
+{
+    size_t i;
+    scm_status st = get_array(ld, v, n);
+    if (st != SCM_OK)
+        return st;
+    if (*n > cap)
+        return fail_at(ld, SCM_ERR_LIMIT, "%zu names, at most %zu here", *n, cap);
+    for (i = 0; i < *n; i++) {
+        size_t old = enter_index(ld, i);
+        st = get_string(ld, json_array_get(v, i), &out[i]);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
+    return SCM_OK;
+}
+
+/* ---- factors ----------------------------------------------------------- */
+
+static scm_status build_complex(loader *ld, json_t *obj, scm_complex **out)
+{
+    const char *symbols[4096];
+    size_t n_sym, n_simp, i, total = 0;
+    json_t *simplices;
+    size_t *sizes = NULL;
+    const char **members = NULL;
+    scm_complex_def def = scm_complex_default_def();
+    scm_status st;
+    MEMBER(ld, obj, "symbols", get_names(ld, v_, symbols, 4096, &n_sym));
+    simplices = json_object_get(obj, "simplices");
+    MEMBER(ld, obj, "simplices", get_array(ld, v_, &n_simp));
+    for (i = 0; i < n_simp; i++)
+        total += json_is_array(json_array_get(simplices, i))
+                     ? json_array_size(json_array_get(simplices, i)) : 0;
+    sizes = scm__calloc(&ld->file->alloc, n_simp, sizeof *sizes);
+    members = scm__calloc(&ld->file->alloc, total, sizeof *members);
+    if (sizes == NULL || members == NULL) {
+        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+        goto done;
+    }
+    total = 0;
+    for (i = 0; i < n_simp; i++) {
+        size_t old = enter_key(ld, "simplices"), old2 = enter_index(ld, i);
+        st = get_names(ld, json_array_get(simplices, i), members + total, SCM_MAX_SIMPLEX_SIZE,
+                       &sizes[i]);
+        leave(ld, old2);
+        leave(ld, old);
+        if (st != SCM_OK)
+            goto done;
+        total += sizes[i];
+    }
+    def.allocator = &ld->file->alloc;
+    st = scm_complex_create_named(&def, n_sym, symbols, n_simp, sizes, members, out, ld->err);
+    if (st != SCM_OK)
+        st = passed_on(ld, st);
+done:
+    scm__free(&ld->file->alloc, sizes);
+    scm__free(&ld->file->alloc, members);
+    return st;
+}
+
+static scm_status factor_state(loader *ld, size_t f, json_t *state)
+{
+    scm_scene *sc = ld->file->scene;
+    const scm_complex *c = scm_scene_factor_complex(sc, f);
+    size_t n = scm_complex_symbol_count(c), sym;
+    double *dense = scm__calloc(&ld->file->alloc, n, sizeof(double));
+    const char *key;
+    json_t *v;
+    scm_status st = SCM_OK;
+    if (dense == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if (!json_is_object(state))
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object of symbol weights");
+    json_object_foreach(state, key, v) {
+        size_t old;
+        if (st != SCM_OK)
+            break;
+        old = enter_key(ld, key);
+        if (scm_complex_symbol_index(c, key, &sym, NULL) != SCM_OK)
+            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no symbol '%s' in this factor", key);
+        else
+            st = get_number(ld, v, &dense[sym]);
+        leave(ld, old);
+    }
+    if (st == SCM_OK) {
+        st = scm_scene_set_factor_weights(sc, f, dense, n, ld->err);
+        if (st != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    scm__free(&ld->file->alloc, dense);
+    return st;
+}
+
+static scm_status load_factor(loader *ld, json_t *obj)
+{
+    static const char *const allowed[] = {"name", "symbols", "simplices", "state", NULL};
+    static const char *const required[] = {"name", "symbols", "simplices", NULL};
+    const char *name;
+    scm_complex *c = NULL;
+    size_t f;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    st = build_complex(ld, obj, &c);
+    if (st != SCM_OK)
+        return st;
+    st = scm_scene_add_factor(ld->file->scene, name, c, &f, ld->err);
+    scm_complex_destroy(c);
+    if (st != SCM_OK)
+        return passed_on(ld, st);
+    if (json_object_get(obj, "state") != NULL)
+        MEMBER(ld, obj, "state", factor_state(ld, f, v_));
+    return SCM_OK;
+}
+
+/* ---- graphics ---------------------------------------------------------- */
+
+typedef struct gbuild {
+    scm_graphic *g;
+    json_t *params;  /* parameter names, for bindings */
+    const char *frame_names[1024];
+    size_t frame_index[1024], n_frames;
+} gbuild;
+
+static scm_status get_binding(loader *ld, const gbuild *gb, json_t *v, scm_binding *b)
+{
+    size_t i;
+    if (json_is_number(v)) {
+        double d;
+        scm_status st = get_number(ld, v, &d);
+        *b = scm_const(d);
+        return st;
+    }
+    if (json_is_string(v)) {
+        for (i = 0; i < json_array_size(gb->params); i++)
+            if (strcmp(json_string_value(json_array_get(gb->params, i)), json_string_value(v)) ==
+                0) {
+                *b = scm_param(i);
+                return SCM_OK;
+            }
+        return fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'",
+                       json_string_value(v));
+    }
+    return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a number or a parameter name");
+}
+
+static scm_status get_bindings(loader *ld, const gbuild *gb, json_t *v, scm_binding *out,
+                               size_t n)
+{
+    size_t got, i;
+    scm_status st = get_array(ld, v, &got);
+    if (st != SCM_OK)
+        return st;
+    if (got != n)
+        return fail_at(ld, SCM_ERR_SIZE, "expected %zu values, got %zu", n, got);
+    for (i = 0; i < n; i++) {
+        size_t old = enter_index(ld, i);
+        st = get_binding(ld, gb, json_array_get(v, i), &out[i]);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
+    return SCM_OK;
+}
+
+static scm_status get_frame(loader *ld, const gbuild *gb, json_t *v, size_t *frame)
+{
+    const char *name;
+    size_t i;
+    scm_status st = get_string(ld, v, &name);
+    if (st != SCM_OK)
+        return st;
+    if (strcmp(name, "root") == 0) {
+        *frame = 0;
+        return SCM_OK;
+    }
+    for (i = 0; i < gb->n_frames; i++)
+        if (strcmp(gb->frame_names[i], name) == 0) {
+            *frame = gb->frame_index[i];
+            return SCM_OK;
+        }
+    return fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no frame named '%s' (frames come before the "
+                   "frames and paths that use them)", name);
+}
+
+static scm_status get_enum(loader *ld, json_t *v, const char *const *names, int *out)
+{
+    const char *s;
+    int i;
+    scm_status st = get_string(ld, v, &s);
+    *out = 0;
+    if (st != SCM_OK)
+        return st;
+    for (i = 0; names[i]; i++)
+        if (strcmp(names[i], s) == 0) {
+            *out = i;
+            return SCM_OK;
+        }
+    return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "unknown value '%s'", s);
+}
+
+static scm_status load_frame(loader *ld, gbuild *gb, json_t *obj)
+{
+    static const char *const allowed[] = {"name", "parent", "kind", "params", NULL};
+    static const char *const required[] = {"name", "kind", "params", NULL};
+    static const char *const kinds[] = {"translate", "rotate", "scale", "affine", "rubber",
+                                        NULL};
+    static const size_t counts[] = {2, 3, 4, 6, 4};
+    const char *name;
+    size_t parent = 0, f;
+    int kind;
+    scm_binding params[6];
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    if (json_object_get(obj, "parent"))
+        MEMBER(ld, obj, "parent", get_frame(ld, gb, v_, &parent));
+    MEMBER(ld, obj, "kind", get_enum(ld, v_, kinds, &kind));
+    MEMBER(ld, obj, "params", get_bindings(ld, gb, v_, params, counts[kind]));
+    if (gb->n_frames == 1024)
+        return fail_at(ld, SCM_ERR_LIMIT, "more than 1024 frames");
+    st = scm_graphic_add_frame(gb->g, parent, (scm_transform_kind)kind, params, counts[kind],
+                               &f, ld->err);
+    if (st != SCM_OK)
+        return passed_on(ld, st);
+    gb->frame_names[gb->n_frames] = name;
+    gb->frame_index[gb->n_frames++] = f;
+    return SCM_OK;
+}
+
+static scm_status parse_ops(loader *ld, json_t *v, scm_path_op *ops, size_t cap, size_t *n,
+                            size_t *points)
+{
+    const char *s, *p;
+    scm_status st;
+    *n = *points = 0;
+    st = get_string(ld, v, &s);
+    if (st != SCM_OK)
+        return st;
+    for (p = s; *p; p++) {
+        scm_path_op op;
+        switch (*p) {
+        case ' ':
+            continue;
+        case 'M':
+            op = SCM_PATH_MOVE, *points += 1;
+            break;
+        case 'L':
+            op = SCM_PATH_LINE, *points += 1;
+            break;
+        case 'C':
+            op = SCM_PATH_CURVE, *points += 3;
+            break;
+        case 'Z':
+            op = SCM_PATH_CLOSE;
+            break;
+        default:
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "unknown segment '%c' (M, L, C or Z)",
+                           *p);
+        }
+        if (*n == cap)
+            return fail_at(ld, SCM_ERR_LIMIT, "more than %zu segments", cap);
+        ops[(*n)++] = op;
+    }
+    return SCM_OK;
+}
+
+static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
+{
+    static const char *const allowed[] = {"ops",  "points", "frame", "frames",  "fill",
+                                          "stroke", "width", "join",  "cap", "opacity", NULL};
+    static const char *const required[] = {"ops", "points", NULL};
+    static const char *const joins[] = {"miter", "round", "bevel", NULL};
+    static const char *const caps[] = {"butt", "round", "square", NULL};
+    enum { MAX_SEG = 4096 };
+    scm_path_op *ops = scm__calloc(&ld->file->alloc, MAX_SEG, sizeof *ops);
+    scm_binding *pts = scm__calloc(&ld->file->alloc, 6 * MAX_SEG, sizeof *pts);
+    size_t *frames = scm__calloc(&ld->file->alloc, 3 * MAX_SEG, sizeof *frames);
+    scm_path_def d = scm_path_def_init();
+    size_t n_ops = 0, n_points = 0, i, got = 0;
+    int e;
+    json_t *points = json_object_get(obj, "points");
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (ops == NULL || pts == NULL || frames == NULL)
+        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+#define TRY(call)                                                                 \
+    do {                                                                          \
+        if (st == SCM_OK)                                                         \
+            st = (call);                                                          \
+    } while (0)
+#define TRY_MEMBER(key, call)                                                     \
+    do {                                                                          \
+        if (st == SCM_OK) {                                                       \
+            size_t old_ = enter_key(ld, (key));                                   \
+            json_t *v_ = json_object_get(obj, (key));                             \
+            st = (call);                                                          \
+            leave(ld, old_);                                                      \
+        }                                                                         \
+    } while (0)
+    TRY_MEMBER("ops", parse_ops(ld, v_, ops, MAX_SEG, &n_ops, &n_points));
+    TRY_MEMBER("points", get_array(ld, v_, &got));
+    if (st == SCM_OK && got != n_points) {
+        size_t old = enter_key(ld, "points");
+        st = fail_at(ld, SCM_ERR_SIZE, "the segments take %zu points, got %zu", n_points, got);
+        leave(ld, old);
+    }
+    for (i = 0; i < n_points && st == SCM_OK; i++) {
+        size_t old = enter_key(ld, "points"), old2 = enter_index(ld, i);
+        st = get_bindings(ld, gb, json_array_get(points, i), pts + 2 * i, 2);
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    d.frame = 0;
+    if (json_object_get(obj, "frame"))
+        TRY_MEMBER("frame", get_frame(ld, gb, v_, &d.frame));
+    if (st == SCM_OK && json_object_get(obj, "frames")) {
+        json_t *fr = json_object_get(obj, "frames");
+        TRY_MEMBER("frames", get_array(ld, v_, &got));
+        if (st == SCM_OK && got != n_points) {
+            size_t old = enter_key(ld, "frames");
+            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu frames, got %zu", n_points, got);
+            leave(ld, old);
+        }
+        for (i = 0; i < n_points && st == SCM_OK; i++) {
+            size_t old = enter_key(ld, "frames"), old2 = enter_index(ld, i);
+            st = get_frame(ld, gb, json_array_get(fr, i), &frames[i]);
+            leave(ld, old2);
+            leave(ld, old);
+        }
+        d.frames = frames;
+    }
+    if (json_object_get(obj, "fill")) {
+        d.fill = 1;
+        TRY_MEMBER("fill", get_bindings(ld, gb, v_, d.fill_rgba, 4));
+    }
+    if (json_object_get(obj, "stroke")) {
+        d.stroke = 1;
+        TRY_MEMBER("stroke", get_bindings(ld, gb, v_, d.stroke_rgba, 4));
+    }
+    if (json_object_get(obj, "width"))
+        TRY_MEMBER("width", get_binding(ld, gb, v_, &d.stroke_width));
+    if (json_object_get(obj, "opacity"))
+        TRY_MEMBER("opacity", get_binding(ld, gb, v_, &d.opacity));
+    if (json_object_get(obj, "join")) {
+        TRY_MEMBER("join", get_enum(ld, v_, joins, &e));
+        d.join = (scm_line_join)e;
+    }
+    if (json_object_get(obj, "cap")) {
+        TRY_MEMBER("cap", get_enum(ld, v_, caps, &e));
+        d.cap = (scm_line_cap)e;
+    }
+    if (st == SCM_OK) {
+        d.n_ops = n_ops;
+        d.ops = ops;
+        d.n_points = n_points;
+        d.points = pts;
+        d.group = group;
+        st = scm_graphic_add_path(gb->g, &d, NULL, ld->err);
+        if (st != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    scm__free(&ld->file->alloc, ops);
+    scm__free(&ld->file->alloc, pts);
+    scm__free(&ld->file->alloc, frames);
+    return st;
+}
+
+static const named_graphic *find_graphic(const loader *ld, const char *name)
+{
+    size_t i;
+    for (i = 0; i < ld->n_graphics; i++)
+        if (strcmp(ld->graphics[i].name, name) == 0)
+            return &ld->graphics[i];
+    return NULL;
+}
+
+static scm_status load_instance(loader *ld, gbuild *gb, json_t *obj)
+{
+    static const char *const allowed[] = {"graphic", "frame", "bind", NULL};
+    static const char *const required[] = {"graphic", "bind", NULL};
+    const char *name;
+    const named_graphic *child;
+    size_t frame = 0, n;
+    scm_binding bind[1024];
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "graphic", get_string(ld, v_, &name));
+    child = find_graphic(ld, name);
+    if (child == NULL) {
+        size_t old = enter_key(ld, "graphic");
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no graphic named '%s' (graphics come before "
+                     "the ones that use them)", name);
+        leave(ld, old);
+        return st;
+    }
+    if (json_object_get(obj, "frame"))
+        MEMBER(ld, obj, "frame", get_frame(ld, gb, v_, &frame));
+    n = scm_graphic_param_count(child->graphic);
+    if (n > 1024)
+        return fail_at(ld, SCM_ERR_LIMIT, "a nested graphic of more than 1024 parameters");
+    MEMBER(ld, obj, "bind", get_bindings(ld, gb, v_, bind, n));
+    st = scm_graphic_add_instance(gb->g, frame, child->graphic, bind, n, NULL, ld->err);
+    return st == SCM_OK ? SCM_OK : passed_on(ld, st);
+}
+
+static scm_status load_item(loader *ld, gbuild *gb, json_t *obj)
+{
+    static const char *const allowed[] = {"path", "group", "instance", NULL};
+    static const char *const group_allowed[] = {"opacity", "paths", NULL};
+    scm_status st = check_object(ld, obj, allowed, NULL);
+    if (st != SCM_OK)
+        return st;
+    if (json_object_size(obj) != 1)
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "an item is one of path, group or "
+                       "instance");
+    if (json_object_get(obj, "path"))
+        MEMBER(ld, obj, "path", load_path(ld, gb, v_, SCM_NO_GROUP));
+    if (json_object_get(obj, "instance"))
+        MEMBER(ld, obj, "instance", load_instance(ld, gb, v_));
+    if (json_object_get(obj, "group")) {
+        size_t old = enter_key(ld, "group"), group, n, i;
+        json_t *gobj = json_object_get(obj, "group"), *paths;
+        scm_binding opacity = scm_const(1);
+        st = check_object(ld, gobj, group_allowed, NULL);
+        if (st == SCM_OK && json_object_get(gobj, "opacity")) {
+            size_t o = enter_key(ld, "opacity");
+            st = get_binding(ld, gb, json_object_get(gobj, "opacity"), &opacity);
+            leave(ld, o);
+        }
+        if (st == SCM_OK) {
+            st = scm_graphic_add_group(gb->g, opacity, &group, NULL, ld->err);
+            if (st != SCM_OK)
+                st = passed_on(ld, st);
+        }
+        paths = json_object_get(gobj, "paths");
+        if (st == SCM_OK && paths != NULL) {
+            size_t o = enter_key(ld, "paths");
+            st = get_array(ld, paths, &n);
+            for (i = 0; i < n && st == SCM_OK; i++) {
+                size_t o2 = enter_index(ld, i);
+                st = load_path(ld, gb, json_array_get(paths, i), group);
+                leave(ld, o2);
+            }
+            leave(ld, o);
+        }
+        leave(ld, old);
+    }
+    return st;
+}
+
+static scm_status load_graphic_tug(loader *ld, gbuild *gb, json_t *obj)
+{
+    static const char *const allowed[] = {"name", "frame", "path", "point", "item", NULL};
+    static const char *const required[] = {"name", NULL};
+    const char *name;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    if (json_object_get(obj, "frame")) {
+        size_t frame;
+        MEMBER(ld, obj, "frame", get_frame(ld, gb, v_, &frame));
+        st = scm_graphic_add_tug_frame(gb->g, name, frame, NULL, ld->err);
+    } else if (json_object_get(obj, "path")) {
+        size_t path, point;
+        MEMBER(ld, obj, "path", get_index(ld, v_, &path));
+        MEMBER(ld, obj, "point", get_index(ld, v_, &point));
+        st = scm_graphic_add_tug_point(gb->g, name, path, point, NULL, ld->err);
+    } else if (json_object_get(obj, "item")) {
+        size_t item, child_point;
+        const char *child_name;
+        MEMBER(ld, obj, "item", get_index(ld, v_, &item));
+        MEMBER(ld, obj, "point", get_string(ld, v_, &child_name));
+        /* The child's tug point by name, in the item's own graphic. */
+        if (item >= gb->g->n_items || gb->g->items[item].kind != GITEM_INSTANCE ||
+            scm_graphic_tug_point_index(gb->g->instances[gb->g->items[item].index].child,
+                                        child_name, &child_point, NULL) != SCM_OK)
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "item %zu is no instance with a tug "
+                           "point '%s'", item, child_name);
+        st = scm_graphic_add_tug_nested(gb->g, name, item, child_point, NULL, ld->err);
+    } else {
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "a tug point needs frame, path or item");
+    }
+    return st == SCM_OK ? SCM_OK : passed_on(ld, st);
+}
+
+/* Builds a graphic reading the parameters named in params. */
+static scm_status load_graphic(loader *ld, json_t *obj, json_t *params, scm_graphic **out)
+{
+    static const char *const allowed[] = {"name", "parameters", "frames", "items",
+                                          "tug_points", NULL};
+    gbuild *gb = scm__calloc(&ld->file->alloc, 1, sizeof *gb);
+    scm_graphic_def def = scm_graphic_default_def();
+    static const char *const lists[] = {"frames", "items", "tug_points"};
+    size_t l, i, n;
+    scm_status st;
+    if (gb == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    st = check_object(ld, obj, allowed, NULL);
+    def.allocator = &ld->file->alloc;
+    if (st == SCM_OK) {
+        st = scm_graphic_create(&def, json_array_size(params), &gb->g, ld->err);
+        if (st != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    gb->params = params;
+    for (l = 0; l < 3 && st == SCM_OK; l++) {
+        json_t *list = json_object_get(obj, lists[l]);
+        size_t old;
+        if (list == NULL)
+            continue;
+        old = enter_key(ld, lists[l]);
+        st = get_array(ld, list, &n);
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            size_t old2 = enter_index(ld, i);
+            json_t *e = json_array_get(list, i);
+            st = l == 0 ? load_frame(ld, gb, e)
+                 : l == 1 ? load_item(ld, gb, e)
+                          : load_graphic_tug(ld, gb, e);
+            leave(ld, old2);
+        }
+        leave(ld, old);
+    }
+    if (st == SCM_OK)
+        *out = gb->g;
+    else
+        scm_graphic_destroy(gb->g);
+    scm__free(&ld->file->alloc, gb);
+    return st;
+}
+
+static scm_status load_named_graphic(loader *ld, json_t *obj)
+{
+    const char *name;
+    json_t *params = json_object_get(obj, "parameters");
+    size_t n, i;
+    scm_status st;
+    if (!json_is_object(obj))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object");
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    if (params == NULL)
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing field 'parameters'");
+    MEMBER(ld, obj, "parameters", get_array(ld, v_, &n));
+    for (i = 0; i < n; i++)
+        if (!json_is_string(json_array_get(params, i))) {
+            size_t old = enter_key(ld, "parameters"), old2 = enter_index(ld, i);
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a parameter name");
+            leave(ld, old2);
+            leave(ld, old);
+            return st;
+        }
+    if (find_graphic(ld, name))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two graphics named '%s'", name);
+    if (ld->n_graphics == MAX_GRAPHICS)
+        return fail_at(ld, SCM_ERR_LIMIT, "more than %d graphics", MAX_GRAPHICS);
+    st = load_graphic(ld, obj, params, &ld->graphics[ld->n_graphics].graphic);
+    if (st != SCM_OK)
+        return st;
+    ld->graphics[ld->n_graphics].name = name;
+    ld->graphics[ld->n_graphics].params = params;
+    ld->n_graphics++;
+    return SCM_OK;
+}
+
+/* ---- models ------------------------------------------------------------ */
+
+static scm_status zone_of(loader *ld, const scm_space *sp, json_t *v, size_t *zone)
+{
+    size_t simplices[SCM_MAX_FACTORS], n, i;
+    scm_status st = get_array(ld, v, &n);
+    if (st != SCM_OK)
+        return st;
+    if (n != scm_space_factor_count(sp))
+        return fail_at(ld, SCM_ERR_SIZE, "expected %zu simplex indices (one per factor), "
+                       "got %zu", scm_space_factor_count(sp), n);
+    for (i = 0; i < n; i++) {
+        size_t old = enter_index(ld, i);
+        st = get_index(ld, json_array_get(v, i), &simplices[i]);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
+    st = scm_space_zone_index(sp, simplices, n, zone, ld->err);
+    return st == SCM_OK ? SCM_OK : passed_on(ld, st);
+}
+
+static scm_status load_discrete(loader *ld, scm_model *m, json_t *obj)
+{
+    static const char *const allowed[] = {"count", "default", "zones", NULL};
+    static const char *const zone_allowed[] = {"zone", "values", NULL};
+    size_t D = scm_model_discrete_count(m), n, i, j;
+    double values[1024];
+    int32_t iv[1024];
+    json_t *zones = json_object_get(obj, "zones");
+    scm_status st = check_object(ld, obj, allowed, NULL);
+    if (st != SCM_OK)
+        return st;
+    if (json_object_get(obj, "default")) {
+        MEMBER(ld, obj, "default", get_numbers(ld, v_, values, D));
+        for (j = 0; j < D; j++)
+            iv[j] = (int32_t)values[j];
+        st = scm_model_set_discrete_default(m, iv, D, ld->err);
+        if (st != SCM_OK)
+            return passed_on(ld, st);
+    }
+    if (zones == NULL)
+        return SCM_OK;
+    MEMBER(ld, obj, "zones", get_array(ld, v_, &n));
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t old = enter_key(ld, "zones"), old2 = enter_index(ld, i), zone;
+        json_t *z = json_array_get(zones, i);
+        st = check_object(ld, z, zone_allowed, zone_allowed);
+        if (st == SCM_OK) {
+            size_t o = enter_key(ld, "zone");
+            st = zone_of(ld, scm_model_space(m), json_object_get(z, "zone"), &zone);
+            leave(ld, o);
+        }
+        if (st == SCM_OK) {
+            size_t o = enter_key(ld, "values");
+            st = get_numbers(ld, json_object_get(z, "values"), values, D);
+            leave(ld, o);
+        }
+        for (j = 0; j < D && st == SCM_OK; j++)
+            iv[j] = (int32_t)values[j];
+        if (st == SCM_OK && (st = scm_model_set_zone_discrete(m, zone, iv, D, ld->err)))
+            st = passed_on(ld, st);
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    return st;
+}
+
+static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
+{
+    static const char *const allowed[] = {"parameter", "zone", "relative", "differences",
+                                          NULL};
+    static const char *const required[] = {"parameter", "zone", NULL};
+    const char *pname;
+    size_t param, zone, corners, i;
+    double *values;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "parameter", get_string(ld, v_, &pname));
+    if (scm_model_param_index(m, pname, &param, NULL) != SCM_OK) {
+        size_t old = enter_key(ld, "parameter");
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'", pname);
+        leave(ld, old);
+        return st;
+    }
+    MEMBER(ld, obj, "zone", zone_of(ld, scm_model_space(m), v_, &zone));
+    corners = scm_space_zone_corner_count(scm_model_space(m), zone);
+    values = scm__calloc(&ld->file->alloc, corners * corners, sizeof(double));
+    if (values == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if (json_object_get(obj, "relative")) {
+        size_t old = enter_key(ld, "relative");
+        st = get_numbers(ld, json_object_get(obj, "relative"), values, corners);
+        leave(ld, old);
+        if (st == SCM_OK &&
+            (st = scm_model_set_zone_relative(m, param, zone, values, corners, ld->err)))
+            st = passed_on(ld, st);
+    } else if (json_object_get(obj, "differences")) {
+        json_t *rows = json_object_get(obj, "differences");
+        size_t old = enter_key(ld, "differences"), n;
+        st = get_array(ld, rows, &n);
+        if (st == SCM_OK && n != corners)
+            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu rows (one per corner), got %zu",
+                         corners, n);
+        for (i = 0; i < corners && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            st = get_numbers(ld, json_array_get(rows, i), values + i * corners, corners);
+            leave(ld, o);
+        }
+        if (st == SCM_OK && (st = scm_model_set_zone_differences(m, param, zone, values,
+                                                                 corners * corners, ld->err)))
+            st = passed_on(ld, st);
+        leave(ld, old);
+    } else {
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "needs 'relative' or 'differences'");
+    }
+    scm__free(&ld->file->alloc, values);
+    return st;
+}
+
+static scm_status load_model(loader *ld, json_t *obj)
+{
+    static const char *const allowed[] = {"name",    "factors",    "parameters", "vertices",
+                                          "discrete", "hysteresis", "graphic",    "placement",
+                                          NULL};
+    static const char *const required[] = {"name", "factors", "parameters", "vertices", NULL};
+    static const char *const modes[] = {"conservative", "semi-conservative",
+                                        "non-conservative", NULL};
+    scm_scene *sc = ld->file->scene;
+    const char *name, *factor_names[SCM_MAX_FACTORS];
+    scm_complex *complexes[SCM_MAX_FACTORS];
+    json_t *params = json_object_get(obj, "parameters"), *names = NULL;
+    json_t *vertices = json_object_get(obj, "vertices");
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    scm_graphic *g = NULL;
+    scm_model_def mdef = scm_model_default_def();
+    scm_space_def sdef = scm_space_default_def();
+    size_t k, P, V, i, index;
+    double *configs = NULL;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    MEMBER(ld, obj, "factors", get_names(ld, v_, factor_names, SCM_MAX_FACTORS, &k));
+    for (i = 0; i < k; i++) {
+        size_t f;
+        if (scm_scene_factor_index(sc, factor_names[i], &f, NULL) != SCM_OK) {
+            size_t old = enter_key(ld, "factors"), old2 = enter_index(ld, i);
+            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no factor named '%s'", factor_names[i]);
+            leave(ld, old2);
+            leave(ld, old);
+            return st;
+        }
+        complexes[i] = scm_scene_factor_complex(sc, f);
+    }
+    MEMBER(ld, obj, "parameters", get_array(ld, v_, &P));
+    names = json_array();
+    if (names == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (i = 0; i < P; i++) { /* "x" or {"name": "x", "mode": ...} */
+        json_t *p = json_array_get(params, i);
+        size_t old = enter_key(ld, "parameters"), old2 = enter_index(ld, i);
+        if (json_is_object(p)) {
+            static const char *const pa[] = {"name", "mode", NULL};
+            st = check_object(ld, p, pa, pa);
+            if (st == SCM_OK && !json_is_string(json_object_get(p, "name")))
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a string name");
+            if (st == SCM_OK)
+                json_array_append(names, json_object_get(p, "name"));
+        } else if (json_is_string(p)) {
+            json_array_append(names, p);
+        } else {
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a name or {name, mode}");
+        }
+        leave(ld, old2);
+        leave(ld, old);
+        if (st != SCM_OK)
+            goto done;
+    }
+    sdef.allocator = mdef.allocator = &ld->file->alloc;
+    st = scm_space_create(&sdef, k, complexes, factor_names, &sp, ld->err);
+    if (st != SCM_OK) {
+        st = passed_on(ld, st);
+        goto done;
+    }
+    if (json_object_get(obj, "discrete")) {
+        json_t *c = json_object_get(json_object_get(obj, "discrete"), "count");
+        size_t old = enter_key(ld, "discrete"), old2 = enter_key(ld, "count");
+        if (c == NULL)
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing field 'count'");
+        else
+            st = get_index(ld, c, &mdef.discrete_count);
+        if (st == SCM_OK && mdef.discrete_count > 1024)
+            st = fail_at(ld, SCM_ERR_LIMIT, "more than 1024 values");
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    if (st == SCM_OK) {
+        const char **pnames = scm__calloc(&ld->file->alloc, P ? P : 1, sizeof *pnames);
+        for (i = 0; pnames && i < P; i++)
+            pnames[i] = json_string_value(json_array_get(names, i));
+        st = pnames ? scm_model_create(&mdef, sp, P, pnames, &m, ld->err) : SCM_ERR_NO_MEMORY;
+        scm__free(&ld->file->alloc, pnames);
+        if (st != SCM_OK) {
+            size_t old = enter_key(ld, "parameters");
+            st = passed_on(ld, st);
+            leave(ld, old);
+        }
+    }
+    for (i = 0; i < P && st == SCM_OK; i++) { /* modes */
+        json_t *p = json_array_get(params, i);
+        if (json_is_object(p)) {
+            int mode;
+            size_t old = enter_key(ld, "parameters"), old2 = enter_index(ld, i);
+            size_t old3 = enter_key(ld, "mode");
+            st = get_enum(ld, json_object_get(p, "mode"), modes, &mode);
+            if (st == SCM_OK)
+                scm_model_set_param_mode(m, i, (scm_param_mode)mode, NULL);
+            leave(ld, old3);
+            leave(ld, old2);
+            leave(ld, old);
+        }
+    }
+    if (st != SCM_OK)
+        goto done;
+    V = scm_space_vertex_count(sp);
+    {
+        size_t n, old = enter_key(ld, "vertices");
+        st = get_array(ld, vertices, &n);
+        if (st == SCM_OK && n != V)
+            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu vertex configurations (one per "
+                         "vertex of the space), got %zu", V, n);
+        configs = st == SCM_OK ? scm__calloc(&ld->file->alloc, V * P + 1, sizeof(double))
+                               : NULL;
+        if (st == SCM_OK && configs == NULL)
+            st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+        for (i = 0; i < V && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            st = get_numbers(ld, json_array_get(vertices, i), configs + i * P, P);
+            leave(ld, o);
+        }
+        leave(ld, old);
+    }
+    if (st == SCM_OK && (st = scm_model_set_vertices(m, configs, V * P, ld->err)))
+        st = passed_on(ld, st);
+    if (st == SCM_OK && json_object_get(obj, "discrete")) {
+        size_t old = enter_key(ld, "discrete");
+        st = load_discrete(ld, m, json_object_get(obj, "discrete"));
+        leave(ld, old);
+    }
+    if (st == SCM_OK && json_object_get(obj, "hysteresis")) {
+        json_t *h = json_object_get(obj, "hysteresis");
+        size_t n, old = enter_key(ld, "hysteresis");
+        st = get_array(ld, h, &n);
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            st = load_hysteresis(ld, m, json_array_get(h, i));
+            leave(ld, o);
+        }
+        leave(ld, old);
+    }
+    if (st == SCM_OK && json_object_get(obj, "graphic")) {
+        size_t old = enter_key(ld, "graphic");
+        st = load_graphic(ld, json_object_get(obj, "graphic"), names, &g);
+        leave(ld, old);
+    }
+    if (st == SCM_OK) {
+        st = scm_scene_add_model(sc, name, m, factor_names, k, g, &index, ld->err);
+        if (st != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    if (st == SCM_OK && json_object_get(obj, "placement")) {
+        double pl[3];
+        size_t old = enter_key(ld, "placement");
+        st = get_numbers(ld, json_object_get(obj, "placement"), pl, 3);
+        if (st == SCM_OK)
+            scm_scene_set_placement(sc, index, pl[0], pl[1], pl[2], NULL);
+        leave(ld, old);
+    }
+done:
+    scm__free(&ld->file->alloc, configs);
+    scm_graphic_destroy(g);
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    json_decref(names);
+    return st;
+}
+
+/* ---- tug points, clips, behaviours ------------------------------------- */
+
+static scm_status find_model(loader *ld, json_t *obj, const char *key, size_t *model)
+{
+    const char *name;
+    scm_status st;
+    MEMBER(ld, obj, key, get_string(ld, v_, &name));
+    if (scm_scene_model_index(ld->file->scene, name, model, NULL) == SCM_OK)
+        return SCM_OK;
+    {
+        size_t old = enter_key(ld, key);
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no model named '%s'", name);
+        leave(ld, old);
+    }
+    return st;
+}
+
+static scm_status find_factor(loader *ld, json_t *obj, const char *key, size_t *factor)
+{
+    const char *name;
+    scm_status st;
+    MEMBER(ld, obj, key, get_string(ld, v_, &name));
+    if (scm_scene_factor_index(ld->file->scene, name, factor, NULL) == SCM_OK)
+        return SCM_OK;
+    {
+        size_t old = enter_key(ld, key);
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no factor named '%s'", name);
+        leave(ld, old);
+    }
+    return st;
+}
+
+static scm_status load_tug_point(loader *ld, json_t *obj)
+{
+    static const char *const allowed[] = {"name", "model", "point", "locked", NULL};
+    static const char *const required[] = {"name", "model", "point", NULL};
+    const char *name, *point, *locked[SCM_MAX_FACTORS];
+    size_t model, gp, n_locked = 0;
+    scm_graphic *g;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    st = find_model(ld, obj, "model", &model);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "point", get_string(ld, v_, &point));
+    g = scm_scene_model_graphic(ld->file->scene, model);
+    if (g == NULL || scm_graphic_tug_point_index(g, point, &gp, NULL) != SCM_OK) {
+        size_t old = enter_key(ld, "point");
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "the model's graphic has no tug point '%s'",
+                     point);
+        leave(ld, old);
+        return st;
+    }
+    if (json_object_get(obj, "locked"))
+        MEMBER(ld, obj, "locked", get_names(ld, v_, locked, SCM_MAX_FACTORS, &n_locked));
+    st = scm_scene_add_tug_point(ld->file->scene, name, model, gp, locked, n_locked, NULL,
+                                 ld->err);
+    return st == SCM_OK ? SCM_OK : passed_on(ld, st);
+}
+
+static scm_status load_track(loader *ld, scm_clip *clip, json_t *obj, const char **factor)
+{
+    static const char *const allowed[] = {"factor", "keys", NULL};
+    static const char *const key_allowed[] = {"time", "simplex", "weights", NULL};
+    size_t f, t, n, i;
+    json_t *keys = json_object_get(obj, "keys");
+    scm_complex *c;
+    scm_status st = check_object(ld, obj, allowed, allowed);
+    if (st != SCM_OK)
+        return st;
+    st = find_factor(ld, obj, "factor", &f);
+    if (st != SCM_OK)
+        return st;
+    *factor = scm_scene_factor_name(ld->file->scene, f);
+    c = scm_scene_factor_complex(ld->file->scene, f);
+    st = scm_clip_add_track(clip, *factor, c, &t, ld->err);
+    if (st != SCM_OK)
+        return passed_on(ld, st);
+    MEMBER(ld, obj, "keys", get_array(ld, v_, &n));
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t old = enter_key(ld, "keys"), old2 = enter_index(ld, i), simplex = 0;
+        json_t *k = json_array_get(keys, i);
+        double time = 0, w[SCM_MAX_SIMPLEX_SIZE];
+        st = check_object(ld, k, key_allowed, key_allowed);
+        if (st == SCM_OK) {
+            size_t o = enter_key(ld, "time");
+            st = get_number(ld, json_object_get(k, "time"), &time);
+            leave(ld, o);
+        }
+        if (st == SCM_OK) {
+            size_t o = enter_key(ld, "simplex");
+            st = get_index(ld, json_object_get(k, "simplex"), &simplex);
+            if (st == SCM_OK && simplex >= scm_complex_simplex_count(c))
+                st = fail_at(ld, SCM_ERR_OUT_OF_RANGE, "the factor has no simplex %zu",
+                             simplex);
+            leave(ld, o);
+        }
+        if (st == SCM_OK) {
+            size_t o = enter_key(ld, "weights");
+            st = get_numbers(ld, json_object_get(k, "weights"), w,
+                             scm_complex_simplex_size(c, simplex));
+            leave(ld, o);
+        }
+        if (st == SCM_OK && (st = scm_clip_add_key(clip, t, time, simplex, w,
+                                                   scm_complex_simplex_size(c, simplex),
+                                                   ld->err)))
+            st = passed_on(ld, st);
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    return st;
+}
+
+static scm_status load_clip(loader *ld, json_t *obj, size_t index)
+{
+    static const char *const allowed[] = {"name", "tracks", "play", NULL};
+    static const char *const required[] = {"name", "tracks", NULL};
+    static const char *const play_allowed[] = {"start", "loop", NULL};
+    scm_file *file = ld->file;
+    json_t *tracks = json_object_get(obj, "tracks"), *play = json_object_get(obj, "play");
+    const char *name, *factors[SCM_MAX_FACTORS * 4];
+    size_t n, i;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    for (i = 0; i < index; i++)
+        if (strcmp(file->clip_names[i], name) == 0)
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two clips named '%s'", name);
+    st = scm_clip_create(&file->alloc, &file->clips[index], ld->err);
+    if (st != SCM_OK)
+        return passed_on(ld, st);
+    file->clip_names[index] = name;
+    file->n_clips = index + 1;
+    MEMBER(ld, obj, "tracks", get_array(ld, v_, &n));
+    if (n > SCM_MAX_FACTORS * 4)
+        return fail_at(ld, SCM_ERR_LIMIT, "more than %d tracks", SCM_MAX_FACTORS * 4);
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t old = enter_key(ld, "tracks"), old2 = enter_index(ld, i);
+        st = load_track(ld, file->clips[index], json_array_get(tracks, i), &factors[i]);
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    if (st == SCM_OK && play != NULL) {
+        double start = 0;
+        int loop = 0;
+        size_t old = enter_key(ld, "play");
+        st = check_object(ld, play, play_allowed, NULL);
+        if (st == SCM_OK && json_object_get(play, "start")) {
+            size_t o = enter_key(ld, "start");
+            st = get_number(ld, json_object_get(play, "start"), &start);
+            leave(ld, o);
+        }
+        if (st == SCM_OK && json_object_get(play, "loop")) {
+            size_t o = enter_key(ld, "loop");
+            if (!json_is_boolean(json_object_get(play, "loop")))
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected true or false");
+            loop = json_is_true(json_object_get(play, "loop"));
+            leave(ld, o);
+        }
+        if (st == SCM_OK && (st = scm_scene_play_clip(file->scene, file->clips[index], factors,
+                                                      NULL, start, loop, NULL, ld->err)))
+            st = passed_on(ld, st);
+        leave(ld, old);
+    }
+    return st;
+}
+
+/* Optional number fields of a behaviour's object into a def. */
+typedef struct number_field {
+    const char *name;
+    double *target;
+} number_field;
+
+static scm_status read_numbers(loader *ld, json_t *obj, const number_field *fields)
+{
+    size_t i;
+    for (i = 0; fields[i].name; i++)
+        if (json_object_get(obj, fields[i].name))
+            MEMBER(ld, obj, fields[i].name, get_number(ld, v_, fields[i].target));
+    return SCM_OK;
+}
+
+static scm_status load_behavior(loader *ld, json_t *obj)
+{
+    static const char *const kinds[] = {"oscillator", "mass_spring", "squash_stretch", NULL};
+    static const char *const osc_allowed[] = {"kind", "factor", "period", "phase", "path",
+                                              "ping_pong", NULL};
+    static const char *const ms_allowed[] = {"kind", "tug_point", "mass", "stiffness",
+                                             "damping", "viscosity", "substep", NULL};
+    static const char *const sq_allowed[] = {"kind",        "model",   "factor",    "squash",
+                                             "neutral",     "stretch", "full_speed", "ground",
+                                             "radius",      "impact_time", "ballistic",
+                                             "gravity",     "restitution", "velocity",
+                                             "substep",     NULL};
+    scm_scene *sc = ld->file->scene;
+    int kind;
+    scm_status st;
+    if (!json_is_object(obj))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object");
+    MEMBER(ld, obj, "kind", get_enum(ld, v_, kinds, &kind));
+    if (kind == 0) {
+        scm_oscillator_def d = scm_oscillator_default_def();
+        const char *path[4096];
+        size_t factor;
+        double pp = -1;
+        number_field fields[] = {{"period", &d.period}, {"phase", &d.phase},
+                                 {"ping_pong", &pp}, {NULL, NULL}};
+        st = check_object(ld, obj, osc_allowed, NULL);
+        if (st == SCM_OK)
+            st = find_factor(ld, obj, "factor", &factor);
+        if (st == SCM_OK)
+            st = read_numbers(ld, obj, fields);
+        if (st == SCM_OK && json_object_get(obj, "path")) {
+            MEMBER(ld, obj, "path", get_names(ld, v_, path, 4096, &d.n_path));
+            d.path = path;
+        }
+        d.ping_pong = (int)pp;
+        if (st == SCM_OK && (st = scm_scene_add_oscillator(sc, factor, &d, NULL, ld->err)))
+            st = passed_on(ld, st);
+        return st;
+    }
+    if (kind == 1) {
+        scm_mass_spring_def d = scm_mass_spring_default_def();
+        const char *pname;
+        size_t point;
+        number_field fields[] = {{"mass", &d.mass},         {"stiffness", &d.stiffness},
+                                 {"damping", &d.damping},   {"viscosity", &d.viscosity},
+                                 {"substep", &d.substep},   {NULL, NULL}};
+        st = check_object(ld, obj, ms_allowed, NULL);
+        if (st != SCM_OK)
+            return st;
+        MEMBER(ld, obj, "tug_point", get_string(ld, v_, &pname));
+        if (scm_scene_tug_point_index(sc, pname, &point, NULL) != SCM_OK) {
+            size_t old = enter_key(ld, "tug_point");
+            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no tug point named '%s'", pname);
+            leave(ld, old);
+            return st;
+        }
+        st = read_numbers(ld, obj, fields);
+        if (st == SCM_OK && (st = scm_scene_add_mass_spring(sc, point, &d, NULL, ld->err)))
+            st = passed_on(ld, st);
+        return st;
+    }
+    {
+        scm_squash_def d = scm_squash_default_def();
+        size_t model, factor;
+        double ballistic = 0;
+        number_field fields[] = {{"full_speed", &d.full_speed}, {"ground", &d.ground},
+                                 {"radius", &d.radius},         {"impact_time", &d.impact_time},
+                                 {"gravity", &d.gravity},       {"restitution", &d.restitution},
+                                 {"substep", &d.substep},       {NULL, NULL}};
+        st = check_object(ld, obj, sq_allowed, NULL);
+        if (st == SCM_OK)
+            st = find_model(ld, obj, "model", &model);
+        if (st == SCM_OK)
+            st = find_factor(ld, obj, "factor", &factor);
+        if (st == SCM_OK)
+            st = read_numbers(ld, obj, fields);
+        if (st == SCM_OK && json_object_get(obj, "velocity"))
+            MEMBER(ld, obj, "velocity", get_numbers(ld, v_, d.velocity, 2));
+        if (st == SCM_OK && json_object_get(obj, "ballistic")) {
+            json_t *b = json_object_get(obj, "ballistic");
+            ballistic = json_is_true(b);
+            if (!json_is_boolean(b)) {
+                size_t old = enter_key(ld, "ballistic");
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected true or false");
+                leave(ld, old);
+            }
+        }
+        if (st == SCM_OK && json_object_get(obj, "squash"))
+            MEMBER(ld, obj, "squash", get_string(ld, v_, &d.squash));
+        if (st == SCM_OK && json_object_get(obj, "neutral"))
+            MEMBER(ld, obj, "neutral", get_string(ld, v_, &d.neutral));
+        if (st == SCM_OK && json_object_get(obj, "stretch"))
+            MEMBER(ld, obj, "stretch", get_string(ld, v_, &d.stretch));
+        d.ballistic = ballistic != 0;
+        if (st == SCM_OK &&
+            (st = scm_scene_add_squash_stretch(sc, model, factor, &d, NULL, ld->err)))
+            st = passed_on(ld, st);
+        return st;
+    }
+}
+
+/* ---- loading ----------------------------------------------------------- */
+
+scm_file_def scm_file_default_def(void)
+{
+    scm_file_def d;
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    d.max_bytes = (size_t)64 << 20;
+    d.max_depth = 32;
+    d.max_items = (size_t)1 << 20;
+    return d;
+}
+
+static size_t depth_of(json_t *v)
+{
+    size_t deepest = 0, i;
+    const char *key;
+    json_t *e;
+    if (json_is_array(v)) {
+        json_array_foreach(v, i, e) {
+            size_t d = depth_of(e);
+            deepest = d > deepest ? d : deepest;
+        }
+        return deepest + 1;
+    }
+    if (json_is_object(v)) {
+        json_object_foreach(v, key, e) {
+            size_t d = depth_of(e);
+            deepest = d > deepest ? d : deepest;
+        }
+        return deepest + 1;
+    }
+    return 0;
+}
+
+/* Each top-level section through its loader, entry by entry. */
+static scm_status load_section(loader *ld, const char *key,
+                               scm_status (*each)(loader *, json_t *, size_t))
+{
+    json_t *list = json_object_get(ld->file->root, key);
+    size_t n, i, old;
+    scm_status st = SCM_OK;
+    if (list == NULL)
+        return SCM_OK;
+    old = enter_key(ld, key);
+    st = get_array(ld, list, &n);
+    if (st == SCM_OK && strcmp(key, "clips") == 0) {
+        ld->file->clips = scm__calloc(&ld->file->alloc, n + 1, sizeof *ld->file->clips);
+        ld->file->clip_names = scm__calloc(&ld->file->alloc, n + 1, sizeof(char *));
+        if (!ld->file->clips || !ld->file->clip_names)
+            st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    }
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t o = enter_index(ld, i);
+        st = each(ld, json_array_get(list, i), i);
+        leave(ld, o);
+    }
+    leave(ld, old);
+    return st;
+}
+
+static scm_status each_factor(loader *ld, json_t *v, size_t i) { (void)i; return load_factor(ld, v); }
+static scm_status each_graphic(loader *ld, json_t *v, size_t i) { (void)i; return load_named_graphic(ld, v); }
+static scm_status each_model(loader *ld, json_t *v, size_t i) { (void)i; return load_model(ld, v); }
+static scm_status each_point(loader *ld, json_t *v, size_t i) { (void)i; return load_tug_point(ld, v); }
+static scm_status each_clip(loader *ld, json_t *v, size_t i) { return load_clip(ld, v, i); }
+static scm_status each_behavior(loader *ld, json_t *v, size_t i) { (void)i; return load_behavior(ld, v); }
+
+static scm_status load_document(loader *ld)
+{
+    static const char *const allowed[] = {"format", "version", "factors", "graphics",
+                                          "models", "tug_points", "clips", "behaviors", NULL};
+    static const char *const required[] = {"format", "version", NULL};
+    const char *format;
+    double version;
+    scm_status st = check_object(ld, ld->file->root, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, ld->file->root, "format", get_string(ld, v_, &format));
+    if (strcmp(format, FORMAT_NAME) != 0) {
+        size_t old = enter_key(ld, "format");
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected \"%s\", got \"%s\"", FORMAT_NAME,
+                     format);
+        leave(ld, old);
+        return st;
+    }
+    MEMBER(ld, ld->file->root, "version", get_number(ld, v_, &version));
+    if (version != FORMAT_VERSION) {
+        size_t old = enter_key(ld, "version");
+        st = fail_at(ld, SCM_ERR_UNSUPPORTED, "version %g; this libscm reads version %d",
+                     version, FORMAT_VERSION);
+        leave(ld, old);
+        return st;
+    }
+    if ((st = load_section(ld, "factors", each_factor)) != SCM_OK ||
+        (st = load_section(ld, "graphics", each_graphic)) != SCM_OK ||
+        (st = load_section(ld, "models", each_model)) != SCM_OK ||
+        (st = load_section(ld, "tug_points", each_point)) != SCM_OK ||
+        (st = load_section(ld, "clips", each_clip)) != SCM_OK ||
+        (st = load_section(ld, "behaviors", each_behavior)) != SCM_OK)
+        return st;
+    return SCM_OK;
+}
+
+void scm_file_destroy(scm_file *f)
+{
+    scm_allocator a;
+    size_t i;
+    if (f == NULL)
+        return;
+    a = f->alloc;
+    for (i = 0; i < f->n_clips; i++)
+        scm_clip_destroy(f->clips[i]);
+    scm__free(&a, f->clips);
+    scm__free(&a, f->clip_names);
+    scm_scene_destroy(f->scene);
+    json_decref(f->root);
+    scm__free(&a, f);
+}
+
+scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_t len,
+                                const char *name, scm_file **out, scm_error *err)
+{
+    static const char fn[] = "scm_file_load_buffer";
+    loader *ld;
+    scm_allocator alloc;
+    json_error_t jerr;
+    scm_scene_def sdef = scm_scene_default_def();
+    scm_status st;
+    size_t i;
+    SCM__CHECK_ARG(err, fn, data);
+    SCM__CHECK_ARG(err, fn, out);
+    if (name == NULL)
+        name = "(buffer)";
+    {
+        scm_file_def d = scm_file_default_def();
+        if (def != NULL) {
+            st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
+            if (st != SCM_OK)
+                return st;
+            memcpy(&d, def, def->struct_size);
+            d.struct_size = sizeof d;
+        }
+        st = scm__allocator_init(&alloc, d.allocator, fn, err);
+        if (st != SCM_OK)
+            return st;
+        if (len > d.max_bytes)
+            return scm__fail(err, SCM_ERR_LIMIT, "%s: %zu bytes, more than the limit %zu",
+                             name, len, d.max_bytes);
+        ld = scm__calloc(&alloc, 1, sizeof *ld);
+        if (ld == NULL)
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+        ld->def = d;
+    }
+    ld->text = data;
+    ld->len = len;
+    ld->name = name;
+    ld->err = err;
+    ld->file = scm__calloc(&alloc, 1, sizeof *ld->file);
+    if (ld->file == NULL) {
+        scm__free(&alloc, ld);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    }
+    ld->file->alloc = alloc;
+    ld->file->root = json_loadb(data, len, JSON_REJECT_DUPLICATES, &jerr);
+    if (ld->file->root == NULL) {
+        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s", name, jerr.line,
+                       jerr.column, jerr.text);
+    } else if (depth_of(ld->file->root) > ld->def.max_depth) {
+        st = scm__fail(err, SCM_ERR_LIMIT, "%s: nested deeper than the limit %zu", name,
+                       ld->def.max_depth);
+    } else {
+        sdef.allocator = &alloc;
+        st = scm_scene_create(&sdef, &ld->file->scene, err);
+        if (st == SCM_OK)
+            st = load_document(ld);
+    }
+    for (i = 0; i < ld->n_graphics; i++) /* the models hold what they use */
+        scm_graphic_destroy(ld->graphics[i].graphic);
+    if (st == SCM_OK) {
+        *out = ld->file;
+        scm__ok(err);
+    } else {
+        scm_file_destroy(ld->file);
+    }
+    scm__free(&alloc, ld);
+    return st;
+}
+
+scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **out,
+                         scm_error *err)
+{
+    static const char fn[] = "scm_file_load";
+    FILE *f;
+    char *data;
+    long size;
+    size_t limit = def && def->struct_size >= offsetof(scm_file_def, max_bytes) +
+                                                 sizeof(size_t) && def->max_bytes
+                       ? def->max_bytes : scm_file_default_def().max_bytes;
+    scm_allocator alloc;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, path);
+    st = scm__allocator_init(&alloc, def && def->struct_size >= offsetof(scm_file_def,
+                                                                          allocator) +
+                                                                     sizeof(void *)
+                                         ? def->allocator : NULL,
+                             fn, err);
+    if (st != SCM_OK)
+        return st;
+    f = fopen(path, "rb");
+    if (f == NULL)
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);
+    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        fclose(f);
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
+    }
+    if ((size_t)size > limit) {
+        fclose(f);
+        return scm__fail(err, SCM_ERR_LIMIT, "%s: %ld bytes, more than the limit %zu", path,
+                         size, limit);
+    }
+    data = scm__calloc(&alloc, (size_t)size + 1, 1);
+    if (data == NULL) {
+        fclose(f);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    }
+    if (fread(data, 1, (size_t)size, f) != (size_t)size) {
+        fclose(f);
+        scm__free(&alloc, data);
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
+    }
+    fclose(f);
+    st = scm_file_load_buffer(def, data, (size_t)size, path, out, err);
+    scm__free(&alloc, data);
+    return st;
+}
+
+scm_scene *scm_file_scene(const scm_file *f) { return f ? f->scene : NULL; }
+size_t scm_file_clip_count(const scm_file *f) { return f ? f->n_clips : 0; }
+
+scm_clip *scm_file_clip(const scm_file *f, size_t i)
+{
+    return (f && i < f->n_clips) ? f->clips[i] : NULL;
+}
+
+const char *scm_file_clip_name(const scm_file *f, size_t i)
+{
+    return (f && i < f->n_clips) ? f->clip_names[i] : NULL;
+}
+
+scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip,
+                               scm_error *err)
+{
+    size_t i;
+    SCM__CHECK_ARG(err, "scm_file_clip_index", f);
+    SCM__CHECK_ARG(err, "scm_file_clip_index", name);
+    SCM__CHECK_ARG(err, "scm_file_clip_index", clip);
+    for (i = 0; i < f->n_clips; i++)
+        if (strcmp(f->clip_names[i], name) == 0) {
+            *clip = i;
+            return scm__ok(err);
+        }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no clip named '%s'", name);
+}
+
+/* ---- saving ------------------------------------------------------------ */
+
+typedef struct dump_target {
+    scm_write_fn fn;
+    void *closure;
+} dump_target;
+
+static int dump_to(const char *buffer, size_t size, void *data)
+{
+    const dump_target *t = data;
+    return t->fn(t->closure, (const unsigned char *)buffer, size) == 0 ? 0 : -1;
+}
+
+scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error *err)
+{
+    static const char fn_name[] = "scm_file_write";
+    json_t *factors;
+    size_t i, j;
+    SCM__CHECK_ARG(err, fn_name, f);
+    SCM__CHECK_ARG(err, fn_name, fn);
+    factors = json_object_get(f->root, "factors");
+    for (i = 0; i < json_array_size(factors); i++) { /* the current states */
+        json_t *fo = json_array_get(factors, i), *state = json_object();
+        const scm_complex *c = scm_scene_factor_complex(f->scene, i);
+        size_t n = scm_complex_symbol_count(c);
+        double *w = scm__calloc(&f->alloc, n, sizeof(double));
+        if (state == NULL || w == NULL) {
+            json_decref(state);
+            scm__free(&f->alloc, w);
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
+        }
+        scm_scene_get_factor(f->scene, i, NULL, w, n, NULL);
+        for (j = 0; j < n; j++)
+            if (w[j] != 0.0)
+                json_object_set_new(state, scm_complex_symbol_name(c, j), json_real(w[j]));
+        json_object_set_new(fo, "state", state);
+        scm__free(&f->alloc, w);
+    }
+    {
+        dump_target t;
+        t.fn = fn;
+        t.closure = closure;
+        if (json_dump_callback(f->root, dump_to, &t,
+                               JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
+            return scm__fail(err, SCM_ERR_IO, "%s: writing failed", fn_name);
+    }
+    return scm__ok(err);
+}
+
+static int write_file(void *closure, const unsigned char *data, size_t len)
+{
+    return fwrite(data, 1, len, (FILE *)closure) == len ? 0 : 1;
+}
+
+scm_status scm_file_save(scm_file *f, const char *path, scm_error *err)
+{
+    static const char fn[] = "scm_file_save";
+    FILE *out;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, f);
+    SCM__CHECK_ARG(err, fn, path);
+    out = fopen(path, "wb");
+    if (out == NULL)
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing", fn, path);
+    st = scm_file_write(f, write_file, out, err);
+    if (fputc('\n', out) == EOF || fclose(out) != 0) {
+        if (st == SCM_OK)
+            st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed", fn, path);
+    }
+    if (st != SCM_OK)
+        remove(path);
+    return st;
+}

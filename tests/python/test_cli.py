@@ -1,0 +1,121 @@
+"""The scm command-line tool: every subcommand on the bundled examples, the
+--json shapes, exit codes and one-line errors."""
+import json
+import subprocess
+import xml.etree.ElementTree as ET
+
+import pytest
+
+
+def run(tool, *args, check=True):
+    p = subprocess.run([tool, *map(str, args)], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError(f"scm {' '.join(map(str, args))}: exit {p.returncode}: {p.stderr}")
+    return p
+
+
+@pytest.mark.parametrize("name", ["s1xs2", "arm", "wheel", "walker"])
+def test_validate_examples(scm_tool, examples, name):
+    p = run(scm_tool, "validate", examples / f"{name}.json")
+    assert "valid" in p.stdout
+
+
+def test_info_json(scm_tool, examples):
+    doc = json.loads(run(scm_tool, "info", examples / "arm.json", "--json").stdout)
+    assert set(doc) >= {"factors", "models", "tug_points", "clips"}
+    assert doc["factors"][0] == {"name": "elbow", "symbols": ["e1", "e2", "e3"],
+                                 "simplices": [["e1", "e2"], ["e2", "e3"]]}
+    assert doc["models"][0]["factors"] == ["elbow", "shoulder"]
+    assert doc["models"][0]["parameters"][:2] == ["shoulder", "elbow"]
+    assert doc["tug_points"] == [{"name": "hand", "model": "arm"}]
+    walker = json.loads(run(scm_tool, "info", examples / "walker.json", "--json").stdout)
+    assert walker["models"][0]["modes"][0] == "non-conservative"
+    assert walker["clips"][0]["name"] == "stroll"
+
+
+def test_eval_paper_state(scm_tool, examples):
+    doc = json.loads(run(scm_tool, "eval", examples / "s1xs2.json", "--json").stdout)
+    assert doc == {"models": {"point": {"x": 1.0, "y": 4 / 7}}}
+    doc = json.loads(run(scm_tool, "eval", examples / "s1xs2.json", "--state",
+                         "S1:q=1;S2:v=1", "--json").stdout)
+    assert doc["models"]["point"] == {"x": 2.0, "y": 1.0}
+
+
+def test_tug_json_and_spec(scm_tool, examples, tmp_path):
+    out = tmp_path / "arm.png"
+    doc = json.loads(run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+                         "150,200", "--steps", "10", "--json", "-o", out).stdout)
+    assert doc["residual"] < 1e-9
+    assert doc["point"] == pytest.approx([150, 200], abs=1e-8)
+    assert set(doc["state"]) == {"elbow", "shoulder"}
+    for factor in doc["state"].values():
+        assert sum(factor["weights"].values()) == pytest.approx(1)
+        assert set(factor["weights"]) == set(factor["simplex"])
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    text = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+               "150,200").stdout
+    spec = text.splitlines()[0]
+    again = json.loads(run(scm_tool, "eval", examples / "arm.json", "--state", spec,
+                           "--json").stdout)
+    assert again["models"]["arm"]["elbow"] > 1  # the spec reads back
+
+
+@pytest.mark.parametrize("ext", ["png", "svg", "pdf"])
+def test_render_formats(scm_tool, examples, tmp_path, ext):
+    out = tmp_path / f"wheel.{ext}"
+    run(scm_tool, "render", examples / "wheel.json", "--size", "300x200", "-o", out)
+    data = out.read_bytes()
+    if ext == "png":
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    elif ext == "svg":
+        assert ET.fromstring(data).tag.endswith("svg")
+    else:
+        assert data.startswith(b"%PDF-")
+
+
+def test_animate_frames_and_svg(scm_tool, examples, tmp_path):
+    frames = tmp_path / "frames"
+    run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds", "1",
+        "--fps", "6", "-o", frames)
+    assert len(list(frames.glob("frame-*.png"))) == 6
+    svg = tmp_path / "walk.svg"
+    run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds", "1",
+        "--fps", "4", "-o", svg)
+    root = ET.parse(svg).getroot()
+    assert len(root.findall("{http://www.w3.org/2000/svg}g")) == 4
+    run(scm_tool, "animate", examples / "walker.json", "--behaviors", "--seconds", "0.5",
+        "--fps", "4", "-o", tmp_path / "b")
+
+
+@pytest.mark.parametrize("args,code,fragment", [
+    (["validate", "/nonexistent.json"], 3, "cannot open"),
+    (["eval", "EX/s1xs2.json", "--state", "S1:o=0.5,r=0.5"], 1, "lie in no simplex"),
+    (["eval", "EX/s1xs2.json", "--state", "S7:o=1"], 1, "no factor named 'S7'"),
+    (["tug", "EX/arm.json", "--point", "foot", "--to", "1,2"], 1, "no tug point named 'foot'"),
+    (["tug", "EX/arm.json", "--point", "hand"], 2, "--to"),
+    (["render", "EX/arm.json", "-o", "x.gif"], 2, ".png, .svg or .pdf"),
+    (["frobnicate", "EX/arm.json"], 2, "unknown command"),
+    (["eval", "EX/arm.json", "--bogus"], 2, "unknown option"),
+])
+def test_errors(scm_tool, examples, tmp_path, args, code, fragment):
+    args = [a.replace("EX", str(examples)) for a in args]
+    p = run(scm_tool, *args, check=False)
+    assert p.returncode == code
+    assert fragment in p.stderr
+    assert p.stderr.count("\n") >= 1
+
+
+def test_invalid_file_one_line(scm_tool, tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "scm-scene", "version": 1, "factors": [{"name": "S"}]}\n')
+    p = run(scm_tool, "validate", bad, check=False)
+    assert p.returncode == 1
+    assert p.stderr.strip().count("\n") == 0
+    assert "bad.json:1:" in p.stderr and "factors[0]" in p.stderr
+
+
+def test_help(scm_tool):
+    p = run(scm_tool, "--help")
+    for command in ["validate", "info", "eval", "render", "tug", "animate"]:
+        assert command in p.stdout
+    assert run(scm_tool, "tug", "--help").returncode == 0

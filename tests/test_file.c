@@ -1,0 +1,234 @@
+/* test_file.c: scene files: the bundled examples load, load-save-load is
+ * identical, and malformed documents are refused with their JSON path and
+ * line and column. Usage: test_file EXAMPLES_DIR */
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include <scm/scm_file.h>
+
+static const char *examples;
+static const char *const names[] = {"s1xs2.json", "arm.json", "wheel.json", "walker.json"};
+
+typedef struct buffer {
+    char *data;
+    size_t len, cap;
+} buffer;
+
+static int to_buffer(void *closure, const unsigned char *data, size_t len)
+{
+    buffer *b = closure;
+    if (b->len + len + 1 > b->cap) {
+        b->cap = 2 * (b->len + len + 1);
+        b->data = realloc(b->data, b->cap);
+    }
+    memcpy(b->data + b->len, data, len);
+    b->len += len;
+    b->data[b->len] = '\0';
+    return 0;
+}
+
+static scm_file *load(const char *name)
+{
+    char path[1024];
+    scm_file *f = NULL;
+    scm_error err;
+    snprintf(path, sizeof path, "%s/%s", examples, name);
+    if (scm_file_load(NULL, path, &f, &err) != SCM_OK)
+        fail_msg("%s", err.message);
+    return f;
+}
+
+static void examples_load(void **unused)
+{
+    size_t i;
+    (void)unused;
+    for (i = 0; i < 4; i++) {
+        scm_file *f = load(names[i]);
+        scm_scene *sc = scm_file_scene(f);
+        assert_true(scm_scene_model_count(sc) >= 1);
+        assert_true(scm_scene_tug_point_count(sc) >= 1);
+        scm_file_destroy(f);
+    }
+}
+
+static void save_then_load_is_identical(void **unused)
+{
+    size_t i;
+    (void)unused;
+    for (i = 0; i < 4; i++) {
+        scm_file *a = load(names[i]), *b = NULL;
+        buffer first = {NULL, 0, 0}, second = {NULL, 0, 0};
+        char spec_a[4096], spec_b[4096];
+        size_t m;
+        /* Move the state first, so saving has something of its own. */
+        {
+            scm_scene *sc = scm_file_scene(a);
+            double goal[2], xy[2];
+            expect_ok(scm_scene_tug_point_position(sc, 0, xy, NULL));
+            goal[0] = xy[0] + 3.0 / 7.0;
+            goal[1] = xy[1] - 1.0 / 3.0;
+            expect_ok(scm_scene_tug(sc, 0, goal, NULL, 0, NULL, NULL, NULL));
+        }
+        expect_ok(scm_file_write(a, to_buffer, &first, NULL));
+        expect_ok(scm_file_load_buffer(NULL, first.data, first.len, "saved", &b, NULL));
+        expect_ok(scm_file_write(b, to_buffer, &second, NULL));
+        assert_int_equal(first.len, second.len);
+        assert_memory_equal(first.data, second.data, first.len);
+        expect_ok(scm_scene_get_spec(scm_file_scene(a), spec_a, sizeof spec_a, NULL, NULL));
+        expect_ok(scm_scene_get_spec(scm_file_scene(b), spec_b, sizeof spec_b, NULL, NULL));
+        assert_string_equal(spec_a, spec_b); /* doubles exactly */
+        for (m = 0; m < scm_scene_model_count(scm_file_scene(a)); m++) {
+            const scm_model *ma = scm_instance_model(scm_scene_model_instance(scm_file_scene(a), m));
+            const scm_model *mb = scm_instance_model(scm_scene_model_instance(scm_file_scene(b), m));
+            size_t n = scm_space_vertex_count(scm_model_space(ma)) * scm_model_param_count(ma);
+            double *va = malloc(n * sizeof *va), *vb = malloc(n * sizeof *vb);
+            expect_ok(scm_model_get_vertices(ma, va, n, NULL));
+            expect_ok(scm_model_get_vertices(mb, vb, n, NULL));
+            assert_memory_equal(va, vb, n * sizeof *va);
+            free(va);
+            free(vb);
+        }
+        free(first.data);
+        free(second.data);
+        scm_file_destroy(a);
+        scm_file_destroy(b);
+    }
+}
+
+/* A small valid document, and ways to break it. */
+static const char base[] =
+    "{\n"
+    "  \"format\": \"scm-scene\",\n"
+    "  \"version\": 1,\n"
+    "  \"factors\": [\n"
+    "    {\"name\": \"S\", \"symbols\": [\"a\", \"b\", \"c\"],\n"
+    "     \"simplices\": [[\"a\", \"b\"], [\"b\", \"c\"]]}\n"
+    "  ],\n"
+    "  \"models\": [\n"
+    "    {\"name\": \"m\", \"factors\": [\"S\"], \"parameters\": [\"x\", \"y\"],\n"
+    "     \"vertices\": [[0, 0], [1, 0], [2, 1]]}\n"
+    "  ]\n"
+    "}\n";
+
+typedef struct breakage {
+    const char *find, *replace;
+    scm_status status;
+    const char *fragments[3];
+} breakage;
+
+static void refused_with_path_and_position(void **unused)
+{
+    static const breakage cases[] = {
+        {"[2, 1]", "[2]", SCM_ERR_SIZE, {"models[0].vertices[2]", "expected 2 numbers, got 1", ":10:"}},
+        {"\"version\": 1", "\"version\": 1, \"colour\": 3", SCM_ERR_INVALID_ARGUMENT,
+         {"test:3:", "colour: unknown field", NULL}},
+        {"\"factors\": [\"S\"]", "\"factors\": [\"T\"]", SCM_ERR_UNKNOWN_NAME,
+         {"models[0].factors[0]", "no factor named 'T'", ":9:"}},
+        {"[\"b\", \"c\"]]", "[\"b\", \"c\"], [\"c\", \"b\"]]", SCM_ERR_INVALID_COMPLEX,
+         {"factors[0]", "repeats simplex 1", NULL}},
+        {"[1, 0]", "[1, 0, ]", SCM_ERR_INVALID_ARGUMENT, {"test:10:", NULL, NULL}},
+        {"[1, 0]", "[1e999, 0]", SCM_ERR_INVALID_ARGUMENT, {"test:10:", NULL, NULL}},
+        {"\"version\": 1", "\"version\": 2", SCM_ERR_UNSUPPORTED, {"version", "version 2", ":3:"}},
+        {"\"scm-scene\"", "\"svg\"", SCM_ERR_INVALID_ARGUMENT, {"format", "expected \"scm-scene\"", NULL}},
+        {"\"name\": \"m\"", "\"name\": \"m x\"", SCM_ERR_INVALID_ARGUMENT, {"models[0]", "forbidden", NULL}},
+        {"{\"name\": \"S\",", "{\"name\": \"S\", \"name\": \"S2\",", SCM_ERR_INVALID_ARGUMENT,
+         {"duplicate", NULL, NULL}},
+        {"\"vertices\"", "\"vertexes\"", SCM_ERR_INVALID_ARGUMENT, {"models[0]", "unknown field 'vertexes'", NULL}},
+        {"\"parameters\": [\"x\", \"y\"]", "\"parameters\": [\"x\", {\"name\": \"y\", \"mode\": \"sticky\"}]",
+         SCM_ERR_INVALID_ARGUMENT, {"models[0].parameters[1].mode", "unknown value 'sticky'", NULL}},
+    };
+    size_t i;
+    (void)unused;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char doc[2048];
+        const char *at = strstr(base, cases[i].find);
+        scm_file *f = NULL;
+        scm_error err;
+        size_t k;
+        scm_status st;
+        assert_non_null(at);
+        snprintf(doc, sizeof doc, "%.*s%s%s", (int)(at - base), base, cases[i].replace,
+                 at + strlen(cases[i].find));
+        st = scm_file_load_buffer(NULL, doc, strlen(doc), "test", &f, &err);
+        if (st != cases[i].status)
+            fail_msg("case %zu: expected %s, got %s: %s", i, scm_status_name(cases[i].status),
+                     scm_status_name(st), err.message);
+        for (k = 0; k < 3 && cases[i].fragments[k]; k++)
+            if (strstr(err.message, cases[i].fragments[k]) == NULL)
+                fail_msg("case %zu: \"%s\" lacks \"%s\"", i, err.message,
+                         cases[i].fragments[k]);
+        assert_null(f);
+    }
+}
+
+static void limits(void **unused)
+{
+    scm_file_def def = scm_file_default_def();
+    scm_file *f = NULL;
+    scm_error err;
+    char deep[512];
+    size_t i;
+    (void)unused;
+    def.max_bytes = 100;
+    expect_error(&err, scm_file_load_buffer(&def, base, strlen(base), "t", &f, &err),
+                 SCM_ERR_LIMIT, "more than the limit 100");
+    def = scm_file_default_def();
+    def.max_items = 2;
+    expect_error(&err, scm_file_load_buffer(&def, base, strlen(base), "t", &f, &err),
+                 SCM_ERR_LIMIT, "3 entries");
+    for (i = 0; i < 100; i++)
+        deep[i] = '[';
+    for (i = 0; i < 100; i++)
+        deep[100 + i] = ']';
+    deep[200] = '\0';
+    expect_error(&err, scm_file_load_buffer(NULL, deep, 200, "deep", &f, &err), SCM_ERR_LIMIT,
+                 "deeper than the limit 32");
+    expect_error(&err, scm_file_load(NULL, "/nonexistent/scene.json", &f, &err), SCM_ERR_IO,
+                 "cannot open");
+    expect_ok(scm_file_load_buffer(NULL, base, strlen(base), "t", &f, NULL));
+    expect_error(&err, scm_file_save(f, "/nonexistent/dir/x.json", &err), SCM_ERR_IO,
+                 "cannot open");
+    expect_error(&err, scm_file_clip_index(f, "none", &i, &err), SCM_ERR_UNKNOWN_NAME, "'none'");
+    scm_file_destroy(f);
+}
+
+static void specs(void **unused)
+{
+    scm_file *f = load("s1xs2.json");
+    scm_scene *sc = scm_file_scene(f);
+    scm_error err;
+    char spec[256];
+    double x[2];
+    (void)unused;
+    expect_ok(scm_scene_set_spec(sc, "S1:q=0.5,r=0.5;S2:w=1", NULL));
+    expect_ok(scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL));
+    assert_string_equal(spec, "S1:q=0.5,r=0.5;S2:w=1");
+    expect_ok(scm_scene_model_eval(sc, 0, x, 2, NULL));
+    assert_near(x[0], 0.5 * 2 + 0.5 * 4.5, 1e-12);
+    expect_error(&err, scm_scene_set_spec(sc, "S1:o=0.5,r=0.5", &err), SCM_ERR_NOT_IN_COMPLEX,
+                 "{o,r}");
+    expect_error(&err, scm_scene_set_spec(sc, "S9:o=1", &err), SCM_ERR_UNKNOWN_NAME, "'S9'");
+    expect_error(&err, scm_scene_set_spec(sc, "S1:zz=1", &err), SCM_ERR_UNKNOWN_NAME, "'zz'");
+    expect_error(&err, scm_scene_set_spec(sc, "S1:o=abc", &err), SCM_ERR_INVALID_ARGUMENT,
+                 "bad weight");
+    expect_error(&err, scm_scene_set_spec(sc, "S2:w=1;S1:o", &err), SCM_ERR_INVALID_ARGUMENT,
+                 "symbol=weight");
+    expect_ok(scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL));
+    assert_string_equal(spec, "S1:q=0.5,r=0.5;S2:w=1"); /* all or nothing */
+    scm_file_destroy(f);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(examples_load),
+        cmocka_unit_test(save_then_load_is_identical),
+        cmocka_unit_test(refused_with_path_and_position),
+        cmocka_unit_test(limits),
+        cmocka_unit_test(specs),
+    };
+    examples = argc > 1 ? argv[1] : "examples";
+    return cmocka_run_group_tests_name("file", tests, NULL, NULL);
+}
