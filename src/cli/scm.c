@@ -30,7 +30,7 @@ enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
 typedef struct options {
     const char *command, *file, *state, *out, *point, *clip;
-    int json, behaviors, width, height, steps;
+    int json, behaviors, width, height, steps, no_fit;
     double to[2], seconds, fps;
     int have_to;
 } options;
@@ -42,7 +42,8 @@ static const char *const usage_text =
     "  validate FILE                     check a scene file; exit 0 if valid\n"
     "  info FILE [--json]                factors, models, tug points, clips\n"
     "  eval FILE [--state SPEC] [--json] every model's configuration\n"
-    "  render FILE [--state SPEC] [--size WxH] -o OUT.png|.svg|.pdf\n"
+    "  render FILE [--state SPEC] [--size WxH] [--no-fit] -o OUT.png|.svg|.pdf\n"
+    "          (fitted into the view, or with --no-fit one unit a pixel)\n"
     "  tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--json] [-o OUT]\n"
     "  animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
@@ -91,6 +92,8 @@ static int parse_args(int argc, char **argv, options *o)
             return usage(NULL) - 1;
         } else if (strcmp(a, "--json") == 0) {
             o->json = 1;
+        } else if (strcmp(a, "--no-fit") == 0) {
+            o->no_fit = 1;
         } else if (strcmp(a, "--behaviors") == 0) {
             o->behaviors = 1;
         } else if (strcmp(a, "--state") == 0) {
@@ -301,6 +304,7 @@ static int render_to(scm_scene *sc, const char *out, const options *o)
     ro.width = o->width;
     ro.height = o->height;
     ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
+    ro.fit = !o->no_fit; /* --no-fit: one unit a pixel, as drawn */
     ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK ||
         scm_scene_render(sc, dl, &err) != SCM_OK ||
