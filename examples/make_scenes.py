@@ -200,7 +200,45 @@ def walker():
     }
 
 
+def trapeze():
+    """The trapeze guy (section 4): a ring of 8 (rotation about the bar) x a
+    chain of 5 (how far his feet hang); a mass-spring hangs the feet from an
+    anchor on the trapeze, which a host (or scm-play's script) moves."""
+    turn = [f"a{i}" for i in range(8)]
+    reach = [f"d{i}" for i in range(5)]
+    vertices = []
+    for i in range(8):
+        for j in range(5):
+            angle = math.pi / 2 + 2 * math.pi * i / 8
+            r = 40 + 6 * j
+            vertices.append([r * math.cos(angle), r * math.sin(angle), 14 + 2 * j])
+    body = {"path": {"ops": "M L", "points": [[0, 0], ["fx", "fy"]],
+                     "stroke": [0.2, 0.3, 0.7, 1], "width": "thick", "cap": "round"}}
+    bar = {"path": {"ops": "M L", "points": [[-30, 0], [30, 0]],
+                    "stroke": [0.4, 0.25, 0.1, 1], "width": 4, "cap": "round"}}
+    return {
+        "format": "scm-scene", "version": 1,
+        "factors": [
+            {"name": "turn", "symbols": turn,
+             "simplices": [[turn[i], turn[(i + 1) % 8]] for i in range(8)]},
+            {"name": "reach", "symbols": reach,
+             "simplices": [[reach[i], reach[i + 1]] for i in range(4)]},
+        ],
+        "models": [{"name": "guy", "factors": ["turn", "reach"],
+                    "parameters": ["fx", "fy", "thick"], "vertices": vertices,
+                    "graphic": {"frames": [{"name": "feet", "kind": "translate",
+                                            "params": ["fx", "fy"]}],
+                                "items": [bar, body],
+                                "tug_points": [{"name": "feet", "frame": "feet"}]},
+                    "placement": [160, 60, 0]}],
+        "tug_points": [{"name": "feet", "model": "guy", "point": "feet"}],
+        "behaviors": [{"kind": "mass_spring", "tug_point": "feet", "mass": 1, "stiffness": 30,
+                       "damping": 1, "viscosity": 0.3}],
+    }
+
+
 if __name__ == "__main__":
+    write("trapeze.json", trapeze())
     write("s1xs2.json", s1xs2())
     write("arm.json", arm())
     write("wheel.json", wheel())

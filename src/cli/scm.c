@@ -24,6 +24,8 @@
 #include <scm/scm_file.h>
 #if SCM_HAS_CAIRO
 #include <scm/scm_cairo.h>
+
+#include "view.h"
 #endif
 
 enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
@@ -458,18 +460,7 @@ static int animate(scm_file *f, const options *o)
     /* A fixed view for the whole animation: the first frame's bounds. */
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK || scm_scene_render(sc, dl, &err) != SCM_OK)
         return refused(&err);
-    {
-        double box[4], s;
-        if (scm_display_list_bounds(dl, box, NULL) == SCM_OK) {
-            double bw = box[2] - box[0] > 0 ? box[2] - box[0] : 1;
-            double bh = box[3] - box[1] > 0 ? box[3] - box[1] : 1;
-            s = fmin((ro.width - 2 * ro.margin) / (1.5 * bw), (ro.height - 2 * ro.margin) / (1.5 * bh));
-            ro.fit = 0;
-            ro.view[0] = ro.view[3] = s;
-            ro.view[4] = ro.width / 2.0 - s * (box[0] + box[2]) / 2;
-            ro.view[5] = ro.height / 2.0 - s * (box[1] + box[3]) / 2;
-        }
-    }
+    fixed_view(dl, &ro);
     if (folder) {
         if (mkdir(o->out, 0777) != 0 && errno != EEXIST) {
             fprintf(stderr, "scm: cannot create folder %s\n", o->out);
