@@ -33,3 +33,6 @@ if get_option('tests').allowed()
 endif
 subdir('examples')
 subdir('bench')
+if get_option('python').enabled()
+  subdir('bindings/python')
+endif

@@ -1,0 +1,35 @@
+# The Python package: a cffi extension (API mode, out of line) over the
+# static library, and the pure-Python layer. Built by meson-python
+# (pip install .), which sets -Dpython=enabled.
+py = import('python').find_installation(pure: false)
+
+cffi_source = custom_target('scm-cffi-source',
+  input: 'build_cffi.py',
+  output: '_scm_cffi.c',
+  depend_files: public_headers,
+  command: [py, '@INPUT@', ' '.join(cc.cmd_array()),
+            meson.project_source_root() / 'include',
+            meson.project_build_root() / 'include', '@OUTPUT@'])
+
+py.extension_module('_scm_cffi', cffi_source,
+  include_directories: scm_inc,
+  link_with: scm_lib.get_static_lib(),
+  dependencies: [py.dependency(), scm_deps],
+  # A declaration that disagrees with the header is a compile error.
+  c_args: ['-Werror=incompatible-pointer-types', '-Werror=int-conversion',
+           '-Wno-unused-parameter', '-Wno-missing-field-initializers'],
+  override_options: ['warning_level=1'],
+  gnu_symbol_visibility: 'hidden',
+  install: true,
+  install_tag: 'python-runtime',
+  subdir: 'scm')
+
+py.install_sources(
+  'src/scm/__init__.py',
+  'src/scm/__main__.py',
+  'src/scm/_core.py',
+  'src/scm/_graphic.py',
+  'src/scm/_scene.py',
+  'src/scm/svg_import.py',
+  'src/scm/py.typed',
+  subdir: 'scm')

@@ -1,0 +1,31 @@
+"""libscm for Python: simplicial configuration modeling.
+
+Build a state space from simplicial complexes, put a configuration at each
+vertex (a Model), evaluate any state (driving), drag points of the picture
+and let the library find the state that follows (tugging), and render
+through cairo. Scene files (docs/format.md) load with scm.File.
+
+    >>> import scm
+    >>> ring = scm.Complex(["a", "b", "c"], [["a", "b"], ["b", "c"], ["c", "a"]])
+    >>> space = scm.Space([ring])
+    >>> space.vertex_count
+    3
+
+See docs/tutorial.md for the paper's S1 x S2 example."""
+from ._core import (Complex, Error, InvalidArgument, InvalidComplex, IOFailure, LimitExceeded,
+                    Instance, Mismatch, Model, NoMemory, NotFinite, NotInComplex, NumericError,
+                    OutOfRange, Report, SizeMismatch, Space, State, Tugger, UnknownName,
+                    Unsupported, live_allocations)
+from ._graphic import HAS_CAIRO, DisplayItem, DisplayList, Graphic, param
+from ._scene import HAS_JSON, Clip, File, Scene
+from ._scm_cffi import ffi as _ffi, lib as _lib
+
+__version__ = _ffi.string(_lib.scm_version_string()).decode()
+HAS_LAPACKE = bool(_lib.SCM_HAS_LAPACKE)
+
+__all__ = ["Complex", "Space", "State", "Model", "Tugger", "Report", "Instance", "Graphic",
+           "param", "DisplayList", "DisplayItem", "Scene", "Clip", "File", "Error",
+           "InvalidArgument", "NoMemory", "SizeMismatch", "NotFinite", "UnknownName",
+           "OutOfRange", "InvalidComplex", "NotInComplex", "Mismatch", "LimitExceeded",
+           "Unsupported", "NumericError", "IOFailure", "live_allocations", "HAS_CAIRO",
+           "HAS_JSON", "HAS_LAPACKE", "__version__"]

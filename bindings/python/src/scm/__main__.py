@@ -1,0 +1,274 @@
+"""python -m scm: the scm command (src/cli/scm.c) over the Python bindings,
+with the same commands, options, output and exit codes."""
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+from . import Error, File, IOFailure
+from ._graphic import HAS_CAIRO
+
+EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
+COMMANDS = ("validate", "info", "eval", "render", "tug", "animate")
+
+
+class Usage(Exception):
+    pass
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="python -m scm", description="scene files: check, "
+                                "inspect, evaluate, render, tug and animate")
+    p.add_argument("command", choices=COMMANDS)
+    p.add_argument("file")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--no-fit", action="store_true")
+    p.add_argument("--behaviors", action="store_true")
+    p.add_argument("--state")
+    p.add_argument("-o", "--output")
+    p.add_argument("--point")
+    p.add_argument("--clip")
+    p.add_argument("--size", default="512x512")
+    p.add_argument("--to")
+    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--seconds", type=float)
+    p.add_argument("--fps", type=float)
+    return p
+
+
+def _size(text):
+    m = re.fullmatch(r"(\d+)x(\d+)", text)
+    if not m or not (0 < int(m[1]) <= 16384 and 0 < int(m[2]) <= 16384):
+        raise Usage("--size takes WxH, e.g. 640x480")
+    return int(m[1]), int(m[2])
+
+
+def _mode_suffix(mode):
+    return "" if mode == "conservative" else f" ({mode})"
+
+
+def info(f, args):
+    sc = f.scene
+    doc = {"factors": [], "models": [], "tug_points": [], "clips": []}
+    for name in sc.factors:
+        c = sc.factor_complex(name)
+        doc["factors"].append({"name": name, "symbols": list(c.symbols),
+                               "simplices": [list(s) for s in c.simplices]})
+    for name in sc.models:
+        m = sc.model(name)
+        doc["models"].append({"name": name, "factors": list(m.space.factor_names),
+                              "parameters": list(m.param_names),
+                              "modes": [m.mode(p) for p in range(m.param_count)]})
+    for i, name in enumerate(sc.tug_points):
+        doc["tug_points"].append({"name": name, "model": sc.models[sc.tug_point_model(i)]})
+    for name, clip in f.clips.items():
+        doc["clips"].append({"name": name, "duration": clip.duration})
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    for fa in doc["factors"]:
+        print(f"factor {fa['name']}: {len(fa['symbols'])} symbols, simplices "
+              f"{json.dumps(fa['simplices'], separators=(',', ':'))}")
+    for mo in doc["models"]:
+        params = "".join(f" {p}{_mode_suffix(m)}" for p, m in zip(mo["parameters"], mo["modes"]))
+        print(f"model {mo['name']} over {json.dumps(mo['factors'], separators=(',', ':'))}:"
+              f"{params}")
+    for p in doc["tug_points"]:
+        print(f"tug point {p['name']} on {p['model']}")
+    for c in doc["clips"]:
+        print(f"clip {c['name']}: {c['duration']:g} s")
+    return 0
+
+
+def evaluate(f, args):
+    sc = f.scene
+    models = {}
+    for name in sc.models:
+        x = sc.eval(name)
+        models[name] = dict(zip(sc.model(name).param_names, x.tolist()))
+        if not args.json:
+            for p, v in models[name].items():
+                print(f"{name}.{p} = {v:.17g}")
+    if args.json:
+        print(json.dumps({"models": models}, indent=2))
+    return 0
+
+
+def _render_options(args):
+    w, h = _size(args.size)
+    return dict(width=w, height=h, margin=0.05 * min(w, h), fit=not args.no_fit,
+                background=(1, 1, 1, 1))
+
+
+def render_to(scene, out, args):
+    if not HAS_CAIRO:
+        print("scm: this libscm was built without cairo: cannot render", file=sys.stderr)
+        return EXIT_REFUSED
+    if out.rsplit(".", 1)[-1] not in ("png", "svg", "pdf"):
+        raise Usage("-o takes a .png, .svg or .pdf file")
+    try:
+        scene.render().save(out, **_render_options(args))
+    except OSError as e:
+        print(f"scm: cannot write {out}: {e.strerror}", file=sys.stderr)
+        return EXIT_IO
+    return 0
+
+
+def _state_json(sc):
+    state = {}
+    for name in sc.factors:
+        c = sc.factor_complex(name)
+        simplex, w = sc.factor(name)
+        members = c.simplices[simplex]
+        state[name] = {"simplex": list(members),
+                       "weights": {s: float(w[c.symbols.index(s)]) for s in members}}
+    return state
+
+
+def tug(f, args):
+    if args.point is None or args.to is None:
+        raise Usage("tug needs --point NAME and --to X,Y")
+    try:
+        to = [float(v) for v in args.to.split(",")]
+    except ValueError:
+        to = []
+    if len(to) != 2 or not all(math.isfinite(v) for v in to):
+        raise Usage("--to takes X,Y, e.g. 120,40")
+    if not 1 <= args.steps <= 100000:
+        raise Usage("--steps takes a whole number from 1 to 100000")
+    sc = f.scene
+    start = sc.tug_point_position(args.point)
+    report = None
+    for i in range(1, args.steps + 1):  # as a mouse drags: N equal moves
+        goal = start + (to - start) * i / args.steps
+        report = sc.tug(args.point, goal)
+    at = sc.tug_point_position(args.point)
+    if args.json:
+        print(json.dumps({"state": _state_json(sc), "point": at.tolist(),
+                          "residual": report.residual_after}, indent=2))
+    else:
+        print(f"{sc.spec}\nresidual {report.residual_after:.3g} (point at {at[0]:.6g}, "
+              f"{at[1]:.6g})")
+    return render_to(sc, args.output, args) if args.output else 0
+
+
+def _fixed_view(dl, o):
+    """A view for the whole animation from the first frame's bounds (as
+    src/cli/view.h)."""
+    x0, y0, x1, y1 = dl.bounds
+    bw = x1 - x0 if x1 - x0 > 0 else 1
+    bh = y1 - y0 if y1 - y0 > 0 else 1
+    s = min((o["width"] - 2 * o["margin"]) / (1.5 * bw), (o["height"] - 2 * o["margin"]) / (1.5 * bh))
+    o["fit"] = False
+    o["view"] = (s, 0, 0, s, o["width"] / 2 - s * (x0 + x1) / 2, o["height"] / 2 - s * (y0 + y1) / 2)
+
+
+def _frame_svg(svg, frame, fps):
+    """One frame of an animated SVG: shown for 1/fps s, ids made unique."""
+    body = svg[svg.index("<svg"):]
+    body = re.sub(r'id="', f'id="f{frame}-', body)
+    body = re.sub(r'([("])#', rf'\1#f{frame}-', body)
+    return (f'<g visibility="hidden">\n<set attributeName="visibility" to="visible" '
+            f'begin="{frame / fps:g}s;all.end+{frame / fps:g}s" dur="{1 / fps:g}s"/>\n'
+            f"{body}</g>\n")
+
+
+def animate(f, args):
+    if not HAS_CAIRO:
+        print("scm: this libscm was built without cairo: cannot animate", file=sys.stderr)
+        return EXIT_REFUSED
+    if not args.output or not (args.fps and args.fps > 0) or \
+            not (args.seconds and args.seconds > 0) or (not args.clip and not args.behaviors):
+        raise Usage("animate needs (--clip NAME | --behaviors) --seconds S --fps F -o OUT")
+    if not 0 < args.seconds <= 3600:
+        raise Usage("--seconds takes a duration in (0, 3600]")
+    if not 1 <= args.fps <= 240:
+        raise Usage("--fps takes a frame rate from 1 to 240")
+    sc, out = f.scene, args.output
+    if args.clip:
+        sc.play_clip(f.clip(args.clip), start=sc.time, loop=True)
+    o = _render_options(args)
+    _fixed_view(sc.render(), o)
+    base = os.path.basename(out)
+    folder = "." not in base
+    ext = out.rsplit(".", 1)[-1]
+    video = None
+    if folder:
+        os.makedirs(out, exist_ok=True)
+    elif ext == "svg":
+        svg = [f'<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
+               f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{o["width"]}" '
+               f'height="{o["height"]}">\n<animate id="all" attributeName="x" from="0" to="0" '
+               f'begin="0s;all.end" dur="{args.seconds:g}s"/>\n']
+    else:
+        if shutil.which("ffmpeg") is None:
+            print(f"scm: writing {out} needs ffmpeg, which is not installed (write a folder "
+                  "of PNG frames or an .svg instead)", file=sys.stderr)
+            return EXIT_REFUSED
+        video = subprocess.Popen(["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo",
+                                  "-pix_fmt", "rgba", "-s", f"{o['width']}x{o['height']}",
+                                  "-r", f"{args.fps:g}", "-i", "-", "-pix_fmt", "yuv420p", out],
+                                 stdin=subprocess.PIPE)
+    frames = math.ceil(args.seconds * args.fps)
+    for i in range(frames):
+        if i > 0:
+            sc.step(1 / args.fps)
+        dl = sc.render()
+        if folder:
+            dl.save(os.path.join(out, f"frame-{i:05d}.png"), **o)
+        elif video is None:
+            svg.append(_frame_svg(dl.to_svg(**o), i, args.fps))
+        else:
+            video.stdin.write(dl.to_rgba(**o).tobytes())
+    if video is not None:
+        video.stdin.close()
+        if video.wait() != 0:
+            print(f"scm: ffmpeg failed writing {out}", file=sys.stderr)
+            return EXIT_IO
+    elif not folder:
+        with open(out, "w") as fh:
+            fh.write("".join(svg) + "</svg>\n")
+    print(f"{frames} frames written to {out}")
+    return 0
+
+
+def main(argv=None):
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return EXIT_USAGE if e.code else 0
+    try:
+        f = File(args.file)
+        if args.state is not None:
+            f.scene.spec = args.state
+        if args.command == "validate":
+            print(f"{args.file}: valid")
+            return 0
+        if args.command == "render":
+            if not args.output:
+                raise Usage("render needs -o OUT")
+            return render_to(f.scene, args.output, args)
+        return {"info": info, "eval": evaluate, "tug": tug, "animate": animate}[args.command](
+            f, args)
+    except Usage as e:
+        print(f"scm: {e}", file=sys.stderr)
+        parser.print_usage(sys.stderr)
+        return EXIT_USAGE
+    except IOFailure as e:
+        print(f"scm: {e}", file=sys.stderr)
+        return EXIT_IO
+    except Error as e:
+        print(f"scm: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    except OSError as e:
+        print(f"scm: {e}", file=sys.stderr)
+        return EXIT_IO
+
+
+if __name__ == "__main__":
+    sys.exit(main())

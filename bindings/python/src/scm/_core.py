@@ -1,0 +1,542 @@
+"""Errors, complexes, state spaces, states, models, tugging and instances:
+the Python layer over libscm's core. Arrays cross into C without copies
+(numpy buffers through ffi.from_buffer); every object keeps alive what it
+depends on, so objects can be dropped in any order."""
+from dataclasses import dataclass
+from typing import Optional, Sequence, Union
+
+import numpy as np
+
+from ._scm_cffi import ffi, lib
+
+__all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
+           "live_allocations"]
+
+
+class Error(Exception):
+    """A call that libscm refused. `status` is the C status name
+    ("SCM_ERR_NOT_FINITE"), the message the library's own."""
+
+    def __init__(self, message: str, status: str):
+        super().__init__(message)
+        self.status = status
+
+
+class InvalidArgument(Error, ValueError): pass
+class NoMemory(Error, MemoryError): pass
+class SizeMismatch(Error, ValueError): pass
+class NotFinite(Error, ValueError): pass
+class UnknownName(Error, KeyError):
+    def __str__(self):  # KeyError would quote the message
+        return self.args[0]
+class OutOfRange(Error, IndexError): pass
+class InvalidComplex(Error, ValueError): pass
+class NotInComplex(Error, ValueError): pass
+class Mismatch(Error, ValueError): pass
+class LimitExceeded(Error, ValueError): pass
+class Unsupported(Error, NotImplementedError): pass
+class NumericError(Error, ArithmeticError): pass
+class IOFailure(Error, OSError): pass
+
+
+_CLASSES = {
+    lib.SCM_ERR_INVALID_ARGUMENT: InvalidArgument, lib.SCM_ERR_NO_MEMORY: NoMemory,
+    lib.SCM_ERR_SIZE: SizeMismatch, lib.SCM_ERR_NOT_FINITE: NotFinite,
+    lib.SCM_ERR_UNKNOWN_NAME: UnknownName, lib.SCM_ERR_OUT_OF_RANGE: OutOfRange,
+    lib.SCM_ERR_INVALID_COMPLEX: InvalidComplex, lib.SCM_ERR_NOT_IN_COMPLEX: NotInComplex,
+    lib.SCM_ERR_MISMATCH: Mismatch, lib.SCM_ERR_LIMIT: LimitExceeded,
+    lib.SCM_ERR_UNSUPPORTED: Unsupported, lib.SCM_ERR_NUMERIC: NumericError,
+    lib.SCM_ERR_IO: IOFailure,
+}
+
+
+def _err():
+    return ffi.new("scm_error *")
+
+
+def _check(status, err):
+    if status != lib.SCM_OK:
+        name = ffi.string(lib.scm_status_name(status)).decode()
+        raise _CLASSES.get(status, Error)(ffi.string(err.message).decode(), name)
+
+
+def _call(fn, *args):
+    """fn(*args, err), raising on failure."""
+    err = _err()
+    _check(fn(*args, err), err)
+
+
+def live_allocations() -> int:
+    """Allocations the bindings made through libscm and have not freed yet."""
+    return lib.scm_py_live_allocations()
+
+
+def _names(strings):
+    """char*[] for names, and the buffers that must outlive the call."""
+    keep = [ffi.new("char[]", s.encode("utf-8")) for s in strings]
+    return ffi.new("char *[]", keep), keep
+
+
+def _string(cdata):
+    return ffi.string(cdata).decode("utf-8") if cdata != ffi.NULL else None
+
+
+def _in(array, name: str, length: Optional[int] = None):
+    """A float64 C-contiguous buffer for C to read: numpy arrays are used
+    in place (refused if of another dtype or not contiguous), sequences are
+    converted. Returns (array, pointer)."""
+    if isinstance(array, np.ndarray):
+        if array.dtype != np.float64:
+            raise TypeError(f"{name}: expected a float64 array, got {array.dtype}")
+        if not array.flags.c_contiguous:
+            raise ValueError(f"{name}: the array is not C-contiguous (use np.ascontiguousarray)")
+    else:
+        array = np.asarray(array, dtype=np.float64)
+    if length is not None and array.size != length:
+        raise ValueError(f"{name}: expected {length} numbers, got {array.size}")
+    return array, ffi.cast("double *", ffi.from_buffer(array)) if array.size else ffi.NULL
+
+
+def _out(out, shape, name: str):
+    """A writable float64 buffer: `out` if given (checked), else new."""
+    if out is None:
+        out = np.empty(shape, dtype=np.float64)
+    else:
+        if not isinstance(out, np.ndarray) or out.dtype != np.float64:
+            raise TypeError(f"{name}: expected a float64 numpy array")
+        if not out.flags.c_contiguous or not out.flags.writeable:
+            raise ValueError(f"{name}: the array must be C-contiguous and writeable")
+        if out.size != int(np.prod(shape)):
+            raise ValueError(f"{name}: expected {int(np.prod(shape))} numbers, got {out.size}")
+    return out, ffi.cast("double *", ffi.from_buffer(out, require_writable=True))
+
+
+def _def(ctype):
+    """A default-initialised def struct with the counting allocator."""
+    d = ffi.new(ctype + " *")
+    d.struct_size = ffi.sizeof(ctype)
+    d.allocator = lib.scm_py_allocator()
+    return d
+
+
+class Complex:
+    """A simplicial complex: named symbols and top-level simplices (section
+    2.3). Immutable."""
+
+    def __init__(self, symbols: Sequence[str], simplices: Sequence[Sequence[str]]):
+        sym, keep1 = _names(symbols)
+        members = [m for s in simplices for m in s]
+        mem, keep2 = _names(members)
+        sizes = ffi.new("size_t[]", [len(s) for s in simplices] or [0])
+        out = ffi.new("scm_complex **")
+        _call(lib.scm_complex_create_named, _def("scm_complex_def"), len(symbols), sym,
+              len(simplices), sizes, mem, out)
+        self._ptr = ffi.gc(out[0], lib.scm_complex_destroy)
+
+    @classmethod
+    def _borrow(cls, ptr):
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(lib.scm_complex_reference(ptr), lib.scm_complex_destroy)
+        return self
+
+    @property
+    def symbols(self):
+        return tuple(_string(lib.scm_complex_symbol_name(self._ptr, i))
+                     for i in range(lib.scm_complex_symbol_count(self._ptr)))
+
+    @property
+    def simplices(self):
+        names = self.symbols
+        out = []
+        for s in range(lib.scm_complex_simplex_count(self._ptr)):
+            n = ffi.new("size_t *")
+            syms = lib.scm_complex_simplex_symbols(self._ptr, s, n)
+            out.append(tuple(names[syms[i]] for i in range(n[0])))
+        return tuple(out)
+
+    def locate(self, weights, tolerance: float = 1e-9) -> int:
+        """The simplex holding a point of the standard embedding."""
+        w, p = _in(weights, "weights")
+        out = ffi.new("size_t *")
+        _call(lib.scm_complex_locate, self._ptr, p, w.size, tolerance, out)
+        return out[0]
+
+    def simplices_containing(self, face: Sequence[str]):
+        symbols = self.symbols
+        for s in face:
+            if s not in symbols:
+                raise UnknownName(f"face: no symbol named '{s}'", "SCM_ERR_UNKNOWN_NAME")
+        index = [symbols.index(s) for s in face]
+        f = ffi.new("size_t[]", index)
+        count = ffi.new("size_t *")
+        _call(lib.scm_complex_simplices_containing, self._ptr, f, len(index), ffi.NULL, 0, count)
+        out = ffi.new("size_t[]", max(count[0], 1))
+        _call(lib.scm_complex_simplices_containing, self._ptr, f, len(index), out, count[0],
+              count)
+        return [out[i] for i in range(count[0])]
+
+    def __repr__(self):
+        return f"Complex(symbols={list(self.symbols)}, simplices={[list(s) for s in self.simplices]})"
+
+
+class Space:
+    """A state space: the cross product of complexes (its factors)."""
+
+    def __init__(self, factors: Sequence[Complex], names: Optional[Sequence[str]] = None):
+        self._factors = list(factors)
+        arr = ffi.new("scm_complex *[]", [f._ptr for f in self._factors])
+        nm, keep = _names(names) if names is not None else (ffi.NULL, None)
+        out = ffi.new("scm_space **")
+        _call(lib.scm_space_create, _def("scm_space_def"), len(self._factors), arr, nm, out)
+        self._ptr = ffi.gc(out[0], lib.scm_space_destroy)
+
+    @classmethod
+    def _borrow(cls, ptr):
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(lib.scm_space_reference(ptr), lib.scm_space_destroy)
+        self._factors = [Complex._borrow(lib.scm_space_factor(ptr, i))
+                         for i in range(lib.scm_space_factor_count(ptr))]
+        return self
+
+    factors = property(lambda self: tuple(self._factors))
+    vertex_count = property(lambda self: lib.scm_space_vertex_count(self._ptr))
+    zone_count = property(lambda self: lib.scm_space_zone_count(self._ptr))
+    symbol_count = property(lambda self: lib.scm_space_symbol_count(self._ptr))
+
+    @property
+    def factor_names(self):
+        return tuple(_string(lib.scm_space_factor_name(self._ptr, i))
+                     for i in range(len(self._factors)))
+
+    def factor_index(self, factor: Union[int, str]) -> int:
+        if isinstance(factor, int):
+            return factor
+        out = ffi.new("size_t *")
+        _call(lib.scm_space_factor_index, self._ptr, factor.encode(), out)
+        return out[0]
+
+    def vertex_index(self, symbols: Sequence[str]) -> int:
+        nm, keep = _names(symbols)
+        out = ffi.new("size_t *")
+        _call(lib.scm_space_vertex_index_named, self._ptr, nm, len(symbols), out)
+        return out[0]
+
+    def zone_corners(self, zone: int):
+        n = lib.scm_space_zone_corner_count(self._ptr, zone)
+        out = ffi.new("size_t[]", max(n, 1))
+        _call(lib.scm_space_zone_corners, self._ptr, zone, out, n)
+        return [out[i] for i in range(n)]
+
+    def __repr__(self):
+        return f"Space({list(self.factor_names)}, {self.vertex_count} vertices, {self.zone_count} zones)"
+
+
+class State:
+    """A point of a space: per factor an owning simplex and its weights."""
+
+    def __init__(self, space: Space):
+        self.space = space
+        out = ffi.new("scm_state **")
+        _call(lib.scm_state_create, _def("scm_state_def"), space._ptr, out)
+        self._ptr = ffi.gc(out[0], lib.scm_state_destroy)
+
+    @classmethod
+    def _clone(cls, ptr, space):
+        self = cls.__new__(cls)
+        self.space = space
+        out = ffi.new("scm_state **")
+        _call(lib.scm_state_clone, ptr, out)
+        self._ptr = ffi.gc(out[0], lib.scm_state_destroy)
+        return self
+
+    def copy(self) -> "State":
+        return State._clone(self._ptr, self.space)
+
+    @property
+    def weights(self) -> np.ndarray:
+        """Dense weights of all factors, one after another (a copy)."""
+        out, p = _out(None, (self.space.symbol_count,), "weights")
+        _call(lib.scm_state_get_weights, self._ptr, p, out.size)
+        return out
+
+    @weights.setter
+    def weights(self, values):
+        w, p = _in(values, "weights", self.space.symbol_count)
+        _call(lib.scm_state_set_weights, self._ptr, p, w.size)
+
+    def set_factor(self, factor, simplex: int, weights):
+        w, p = _in(weights, "weights")
+        _call(lib.scm_state_set_factor, self._ptr, self.space.factor_index(factor), simplex, p,
+              w.size)
+
+    def set_factor_weights(self, factor, weights):
+        w, p = _in(weights, "weights")
+        _call(lib.scm_state_set_factor_weights, self._ptr, self.space.factor_index(factor), p,
+              w.size)
+
+    def set_vertex(self, symbols: Sequence[str]):
+        _call(lib.scm_state_set_vertex_index, self._ptr, self.space.vertex_index(symbols))
+
+    def factor_simplex(self, factor) -> int:
+        return lib.scm_state_factor_simplex(self._ptr, self.space.factor_index(factor))
+
+    @property
+    def zone(self) -> int:
+        return lib.scm_state_zone(self._ptr)
+
+    def check(self):
+        _call(lib.scm_state_check, self._ptr)
+
+    def __repr__(self):
+        return f"State(zone={self.zone}, weights={self.weights.tolist()})"
+
+
+_MODES = {"conservative": 0, "semi-conservative": 1, "non-conservative": 2}
+
+
+class Model:
+    """The re-parameterization map: one configuration per vertex of a space,
+    multilinear in each zone (section 2.4), with hysteresis modes (A.2)."""
+
+    def __init__(self, space: Space, params: Sequence[str], discrete: int = 0):
+        self.space = space
+        d = _def("scm_model_def")
+        d.discrete_count = discrete
+        nm, keep = _names(params)
+        out = ffi.new("scm_model **")
+        _call(lib.scm_model_create, d, space._ptr, len(params), nm, out)
+        self._ptr = ffi.gc(out[0], lib.scm_model_destroy)
+
+    @classmethod
+    def _borrow(cls, ptr):
+        self = cls.__new__(cls)
+        self._ptr = ffi.gc(lib.scm_model_reference(ptr), lib.scm_model_destroy)
+        self.space = Space._borrow(lib.scm_model_space(ptr))
+        return self
+
+    param_count = property(lambda self: lib.scm_model_param_count(self._ptr))
+
+    @property
+    def param_names(self):
+        return tuple(_string(lib.scm_model_param_name(self._ptr, i))
+                     for i in range(self.param_count))
+
+    def param_index(self, param: Union[int, str]) -> int:
+        if isinstance(param, (int, np.integer)):
+            return int(param)
+        out = ffi.new("size_t *")
+        _call(lib.scm_model_param_index, self._ptr, param.encode(), out)
+        return out[0]
+
+    def _params(self, params):
+        idx = [self.param_index(p) for p in (range(self.param_count) if params is None
+                                             else params)]
+        return ffi.new("size_t[]", idx or [0]), len(idx)
+
+    @property
+    def vertices(self) -> np.ndarray:
+        """(vertices, parameters) configurations (a copy)."""
+        out, p = _out(None, (self.space.vertex_count, self.param_count), "vertices")
+        _call(lib.scm_model_get_vertices, self._ptr, p, out.size)
+        return out
+
+    @vertices.setter
+    def vertices(self, values):
+        v, p = _in(values, "vertices", self.space.vertex_count * self.param_count)
+        _call(lib.scm_model_set_vertices, self._ptr, p, v.size)
+
+    def set_vertex(self, symbols: Sequence[str], config):
+        nm, keep = _names(symbols)
+        c, p = _in(config, "config")
+        _call(lib.scm_model_set_vertex_named, self._ptr, nm, len(symbols), p, c.size)
+
+    def eval(self, state: State, out: Optional[np.ndarray] = None) -> np.ndarray:
+        out, p = _out(out, (self.param_count,), "out")
+        _call(lib.scm_model_eval, self._ptr, state._ptr, p, out.size)
+        return out
+
+    def eval_subset(self, state: State, params, out=None) -> np.ndarray:
+        idx, n = self._params(params)
+        out, p = _out(out, (n,), "out")
+        _call(lib.scm_model_eval_subset, self._ptr, state._ptr, idx, n, p)
+        return out
+
+    def jacobian(self, state: State, params=None, out=None) -> np.ndarray:
+        """(params, zone weights) Jacobian at state."""
+        idx, n = self._params(params)
+        cols = lib.scm_state_zone_weight_count(state._ptr)
+        out, p = _out(out, (n, cols), "out")
+        _call(lib.scm_model_jacobian, self._ptr, state._ptr, idx, n, p, out.size)
+        return out
+
+    def mode(self, param) -> str:
+        m = lib.scm_model_param_mode(self._ptr, self.param_index(param))
+        return {v: k for k, v in _MODES.items()}[m]
+
+    def set_mode(self, param, mode: str):
+        if mode not in _MODES:
+            raise ValueError(f"mode: expected one of {list(_MODES)}, got {mode!r}")
+        _call(lib.scm_model_set_param_mode, self._ptr, self.param_index(param), _MODES[mode])
+
+    def set_zone_relative(self, param, zone: int, values):
+        v, p = _in(values, "values")
+        _call(lib.scm_model_set_zone_relative, self._ptr, self.param_index(param), zone, p, v.size)
+
+    def set_zone_differences(self, param, zone: int, dx):
+        v, p = _in(dx, "dx")
+        _call(lib.scm_model_set_zone_differences, self._ptr, self.param_index(param), zone, p,
+              v.size)
+
+    @property
+    def discrete_count(self) -> int:
+        return lib.scm_model_discrete_count(self._ptr)
+
+    def set_zone_discrete(self, zone: Optional[int], values: Sequence[int]):
+        """The zone's discrete value (zone None: the default)."""
+        arr = ffi.new("int32_t[]", list(values) or [0])
+        if zone is None:
+            _call(lib.scm_model_set_discrete_default, self._ptr, arr, len(values))
+        else:
+            _call(lib.scm_model_set_zone_discrete, self._ptr, zone, arr, len(values))
+
+    def discrete(self, state: State):
+        n = self.discrete_count
+        arr = ffi.new("int32_t[]", max(n, 1))
+        _call(lib.scm_model_discrete, self._ptr, state._ptr, arr, n)
+        return [arr[i] for i in range(n)]
+
+    def __repr__(self):
+        return f"Model({list(self.param_names)} over {self.space!r})"
+
+
+_STOPS = {0: "converged", 1: "stalled", 2: "iteration_limit"}
+_SVD = {"auto": 0, "lapacke": 1, "internal": 2}
+
+
+@dataclass
+class Report:
+    """What a tug did."""
+    residual_before: float
+    residual_after: float
+    steps: int
+    zones_entered: int
+    on_boundary: bool
+    stop: str
+
+
+def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=None,
+             svd=None, locked=()):
+    o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
+    keep = None
+    if max_iterations is not None:
+        o.max_iterations = max_iterations
+    if tolerance is not None:
+        o.tolerance = tolerance
+    if svd_rtol is not None:
+        o.svd_rtol = svd_rtol
+    if damping is not None:
+        o.damping = damping
+    if svd is not None:
+        if svd not in _SVD:
+            raise ValueError(f"svd: expected one of {list(_SVD)}, got {svd!r}")
+        o.svd = _SVD[svd]
+    if locked:
+        keep = ffi.new("size_t[]", [space.factor_index(f) for f in locked])
+        o.locked_factors = keep
+        o.n_locked_factors = len(locked)
+    return o, keep
+
+
+def _tug(fn, head, goal, weights, n, space, options) -> Report:
+    """fn(*head, goal, row weights, options, report): the tugging calls."""
+    g, gp = _in(goal, "goal", n)
+    wp = ffi.NULL
+    if weights is not None:
+        w, wp = _in(weights, "weights", n)
+    o, keep = _options(space, **options)
+    rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+    _call(fn, *head, gp, wp, o, rep)
+    return _report(rep)
+
+
+def _report(r) -> Report:
+    return Report(r.residual_before, r.residual_after, r.steps, r.zones_entered,
+                  bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)))
+
+
+class Tugger:
+    """Scratch for tugging states of a space (appendix A.1)."""
+
+    def __init__(self, space: Space, max_rows: int = 4):
+        self.space = space
+        out = ffi.new("scm_tugger **")
+        _call(lib.scm_tugger_create, _def("scm_tugger_def"), space._ptr, max_rows, out)
+        self._ptr = ffi.gc(out[0], lib.scm_tugger_destroy)
+
+    def tug(self, state: State, model: Model, params, goal, weights=None, **options) -> Report:
+        """Moves state so that the model's params approach goal."""
+        idx, n = model._params(params)
+        return _tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
+                    goal, weights, n, self.space, options)
+
+
+class Instance:
+    """A model's state and the actual values of its hysteretic parameters."""
+
+    def __init__(self, model: Model):
+        self.model = model
+        out = ffi.new("scm_instance **")
+        _call(lib.scm_instance_create, _def("scm_instance_def"), model._ptr, out)
+        self._ptr = ffi.gc(out[0], lib.scm_instance_destroy)
+
+    @property
+    def state(self) -> State:
+        """A copy of the instance's state."""
+        return State._clone(lib.scm_instance_state(self._ptr), self.model.space)
+
+    def move(self, state: State):
+        _call(lib.scm_instance_move, self._ptr, state._ptr)
+
+    def eval(self, out=None) -> np.ndarray:
+        out, p = _out(out, (self.model.param_count,), "out")
+        _call(lib.scm_instance_eval, self._ptr, p, out.size)
+        return out
+
+    def actual(self, param) -> float:
+        v = ffi.new("double *")
+        _call(lib.scm_instance_get_actual, self._ptr, self.model.param_index(param), v)
+        return v[0]
+
+    def set_actual(self, param, value: float):
+        _call(lib.scm_instance_set_actual, self._ptr, self.model.param_index(param), value)
+
+    def reset_actual(self):
+        _call(lib.scm_instance_reset_actual, self._ptr)
+
+    def jacobian(self, params=None, out=None) -> np.ndarray:
+        idx, n = self.model._params(params)
+        cols = lib.scm_state_zone_weight_count(lib.scm_instance_state(self._ptr))
+        out, p = _out(out, (n, cols), "out")
+        _call(lib.scm_instance_jacobian, self._ptr, idx, n, p, out.size)
+        return out
+
+    def tug(self, tugger: Tugger, params, goal, weights=None, **options) -> Report:
+        idx, n = self.model._params(params)
+        return _tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights, n,
+                    self.model.space, options)
+
+    def tug_points(self, tugger: Tugger, graphic, points, goals, weights=None,
+                   **options) -> Report:
+        """Tugs tug points of graphic (names or indices) toward goals
+        ((x, y) per point): image-space tugging."""
+        idx = [graphic.tug_point_index(p) for p in points]
+        pts = ffi.new("size_t[]", idx or [0])
+        return _tug(lib.scm_instance_tug_points,
+                    (self._ptr, tugger._ptr, graphic._ptr, pts, len(idx)), goals, weights,
+                    2 * len(idx), self.model.space, options)
+
+    def render(self, graphic):
+        from ._graphic import DisplayList
+        dl = DisplayList()
+        _call(lib.scm_instance_render, self._ptr, graphic._ptr, dl._ptr)
+        return dl

@@ -1,0 +1,367 @@
+"""Graphics (the rendering map), display lists, and writing them as PNG,
+SVG, PDF or a numpy RGBA array through the cairo backend."""
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from ._core import _call, _def, _in, _out, _string, ffi, lib
+
+__all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
+
+HAS_CAIRO = bool(lib.SCM_HAS_CAIRO)
+
+
+class param:
+    """A binding to configuration parameter `index` (plain numbers are
+    constants; strings name a parameter of the graphic)."""
+
+    def __init__(self, index: int):
+        self.index = int(index)
+
+    def __repr__(self):
+        return f"param({self.index})"
+
+
+Number = Union[float, int, str, param]
+
+_KINDS = {"translate": (lib.SCM_TRANSFORM_TRANSLATE, 2), "rotate": (lib.SCM_TRANSFORM_ROTATE, 3),
+          "scale": (lib.SCM_TRANSFORM_SCALE, 4), "affine": (lib.SCM_TRANSFORM_AFFINE, 6),
+          "rubber": (lib.SCM_TRANSFORM_RUBBER, 4)}
+_OPS = {"M": (lib.SCM_PATH_MOVE, 1), "L": (lib.SCM_PATH_LINE, 1), "C": (lib.SCM_PATH_CURVE, 3),
+        "Z": (lib.SCM_PATH_CLOSE, 0)}
+_OP_LETTER = {v[0]: k for k, v in _OPS.items()}
+_JOINS = {"miter": lib.SCM_JOIN_MITER, "round": lib.SCM_JOIN_ROUND, "bevel": lib.SCM_JOIN_BEVEL}
+_CAPS = {"butt": lib.SCM_CAP_BUTT, "round": lib.SCM_CAP_ROUND, "square": lib.SCM_CAP_SQUARE}
+_ITEM_KINDS = {lib.SCM_ITEM_PATH: "path", lib.SCM_ITEM_GROUP_BEGIN: "group_begin",
+               lib.SCM_ITEM_GROUP_END: "group_end"}
+NO_GROUP = ffi.cast("size_t", -1)
+
+
+def _choice(table, value, name):
+    if value not in table:
+        raise ValueError(f"{name}: expected one of {list(table)}, got {value!r}")
+    return table[value]
+
+
+class Graphic:
+    """A 2D vector graphic whose numbers are constants or configuration
+    parameters (paper sections 2.1 and 3). `params` is the parameter count
+    or their names (names can then be used in bindings and match a
+    model's parameters)."""
+
+    def __init__(self, params: Union[int, Sequence[str]] = 0):
+        self.param_names = None if isinstance(params, int) else tuple(params)
+        n = params if isinstance(params, int) else len(params)
+        out = ffi.new("scm_graphic **")
+        _call(lib.scm_graphic_create, _def("scm_graphic_def"), n, out)
+        self._ptr = ffi.gc(out[0], lib.scm_graphic_destroy)
+        self.preview: Optional[np.ndarray] = None  # configuration _repr_png_ shows
+
+    @classmethod
+    def _borrow(cls, ptr):
+        self = cls.__new__(cls)
+        self.param_names = None
+        self._ptr = ffi.gc(lib.scm_graphic_reference(ptr), lib.scm_graphic_destroy)
+        self.preview = None
+        return self
+
+    param_count = property(lambda self: lib.scm_graphic_param_count(self._ptr))
+    frame_count = property(lambda self: lib.scm_graphic_frame_count(self._ptr))
+    item_count = property(lambda self: lib.scm_graphic_item_count(self._ptr))
+
+    def _binding(self, value: Number, where: str):
+        b = ffi.new("scm_binding *")
+        if isinstance(value, param):
+            b.param = value.index
+        elif isinstance(value, str):
+            if self.param_names is None or value not in self.param_names:
+                raise KeyError(f"{where}: the graphic has no parameter named '{value}'")
+            b.param = self.param_names.index(value)
+        else:
+            b.param, b.value = -1, float(value)
+        return b[0]
+
+    def _bindings(self, values: Sequence[Number], where: str):
+        arr = ffi.new("scm_binding[]", max(len(values), 1))
+        for i, v in enumerate(values):
+            arr[i] = self._binding(v, f"{where}[{i}]")
+        return arr
+
+    def add_frame(self, kind: str, params: Sequence[Number], parent: int = 0) -> int:
+        """A frame under parent: "translate" (tx, ty), "rotate" (angle, px,
+        py), "scale" (sx, sy, px, py), "affine" (a, b, c, d, e, f) or
+        "rubber" (ox, oy, angle, stretch). Returns its index."""
+        k, count = _choice(_KINDS, kind, "kind")
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_frame, self._ptr, parent, k, self._bindings(params, kind),
+              len(params), out)
+        return out[0]
+
+    def add_path(self, commands: Sequence[tuple], frames: Optional[Sequence[int]] = None,
+                 frame: int = 0, fill=None, stroke=None, stroke_width: Number = 1.0,
+                 join: str = "miter", cap: str = "butt", opacity: Number = 1.0,
+                 group: Optional[int] = None) -> Optional[int]:
+        """A path from commands ("M", x, y), ("L", x, y), ("C", x1, y1, x2,
+        y2, x, y), ("Z",); fill and stroke are RGBA 4-tuples or None.
+        `frames` gives each point's frame (else all in `frame`). Returns
+        its top-level item index, or None inside a group."""
+        ops, coords = [], []
+        for c in commands:
+            op, count = _choice(_OPS, c[0], "command")
+            if len(c) != 1 + 2 * count:
+                raise ValueError(f"command {c[0]}: expected {2 * count} numbers, got {len(c) - 1}")
+            ops.append(op)
+            coords.extend(c[1:])
+        d = ffi.new("scm_path_def *", lib.scm_path_def_init())
+        keep = [ffi.new("scm_path_op[]", ops or [0]), self._bindings(coords, "points")]
+        d.n_ops, d.ops = len(ops), keep[0]
+        d.n_points, d.points = len(coords) // 2, keep[1]
+        if frames is not None:
+            keep.append(ffi.new("size_t[]", list(frames) or [0]))
+            if len(frames) != d.n_points:
+                raise ValueError(f"frames: expected {d.n_points}, got {len(frames)}")
+            d.frames = keep[-1]
+        d.frame = frame
+        for enabled, rgba, name in ((fill, d.fill_rgba, "fill"), (stroke, d.stroke_rgba, "stroke")):
+            if enabled is not None:
+                if len(enabled) != 4:
+                    raise ValueError(f"{name}: expected RGBA (4 numbers)")
+                for i, v in enumerate(enabled):
+                    rgba[i] = self._binding(v, f"{name}[{i}]")
+        d.fill, d.stroke = fill is not None, stroke is not None
+        d.stroke_width = self._binding(stroke_width, "stroke_width")
+        d.join, d.cap = _choice(_JOINS, join, "join"), _choice(_CAPS, cap, "cap")
+        d.opacity = self._binding(opacity, "opacity")
+        if group is not None:
+            d.group = group
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_path, self._ptr, d, out)
+        return None if out[0] == NO_GROUP else out[0]
+
+    def add_group(self, opacity: Number = 1.0) -> Tuple[int, int]:
+        """A group: returns (group index for add_path, top-level item)."""
+        group, item = ffi.new("size_t *"), ffi.new("size_t *")
+        _call(lib.scm_graphic_add_group, self._ptr, self._binding(opacity, "opacity"), group,
+              item)
+        return group[0], item[0]
+
+    def add_instance(self, child: "Graphic", bindings: Sequence[Number] = (),
+                     frame: int = 0) -> int:
+        """Places child in frame, its parameters bound to bindings of this
+        graphic. The C graphic keeps its own reference to child."""
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_instance, self._ptr, frame, child._ptr,
+              self._bindings(bindings, "bindings"), len(bindings), out)
+        return out[0]
+
+    def add_tug_point(self, name: str, path: int, index: int) -> int:
+        """Names point `index` of document path `path` as a tug point."""
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_tug_point, self._ptr, name.encode(), path, index, out)
+        return out[0]
+
+    def add_tug_frame(self, name: str, frame: int) -> int:
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_tug_frame, self._ptr, name.encode(), frame, out)
+        return out[0]
+
+    def add_tug_nested(self, name: str, item: int, child_point: int) -> int:
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_add_tug_nested, self._ptr, name.encode(), item, child_point, out)
+        return out[0]
+
+    @property
+    def tug_points(self) -> Tuple[str, ...]:
+        return tuple(_string(lib.scm_graphic_tug_point_name(self._ptr, i))
+                     for i in range(lib.scm_graphic_tug_point_count(self._ptr)))
+
+    def tug_point_index(self, point: Union[int, str]) -> int:
+        if isinstance(point, (int, np.integer)):
+            return int(point)
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_tug_point_index, self._ptr, point.encode(), out)
+        return out[0]
+
+    def tug_point_position(self, point, config, jacobian: bool = False):
+        """The point's (x, y) for config; with jacobian, also d(x, y)/d(config)
+        as a (2, params) array."""
+        c, cp = _in(config, "config", self.param_count)
+        xy = ffi.new("double[2]")
+        jac, jp = (None, ffi.NULL)
+        if jacobian:
+            jac, jp = _out(None, (2, self.param_count), "jacobian")
+        _call(lib.scm_graphic_tug_point_position, self._ptr, self.tug_point_index(point), cp,
+              c.size, xy, jp, 0 if jac is None else jac.size)
+        pos = np.array([xy[0], xy[1]])
+        return (pos, jac) if jacobian else pos
+
+    def render(self, config=None, order: Optional[Sequence[int]] = None) -> "DisplayList":
+        """The display list for config (zeros if None), items in document
+        order or in `order` (a permutation of the top-level items)."""
+        if config is None:
+            config = np.zeros(self.param_count)
+        c, cp = _in(config, "config", self.param_count)
+        op, n = ffi.NULL, 0
+        if order is not None:
+            op, n = ffi.new("int32_t[]", list(order) or [0]), len(order)
+        dl = DisplayList()
+        _call(lib.scm_graphic_render, self._ptr, cp, c.size, op, n, dl._ptr)
+        return dl
+
+    def _repr_png_(self):
+        return self.render(self.preview).to_png() if HAS_CAIRO else None
+
+    def _repr_svg_(self):
+        return self.render(self.preview).to_svg() if HAS_CAIRO else None
+
+    def __repr__(self):
+        return (f"Graphic({self.param_count} params, {self.frame_count} frames, "
+                f"{self.item_count} items, tug points {list(self.tug_points)})")
+
+
+@dataclass
+class DisplayItem:
+    """One entry of a display list: a path with absolute geometry and its
+    paints, or the beginning or end of a group."""
+    kind: str
+    path: int
+    commands: List[tuple]
+    points: np.ndarray
+    fill: Optional[Tuple[float, float, float, float]]
+    stroke: Optional[Tuple[float, float, float, float]]
+    stroke_width: float
+    join: str
+    cap: str
+    opacity: float
+
+
+@ffi.def_extern(error=1)  # an exception in Python stops the writer
+def scm_py_write(closure, data, length):
+    ffi.from_handle(closure).append(bytes(ffi.buffer(data, length)))
+    return 0
+
+
+def _render_options(width, height, fit, margin, view, background):
+    o = ffi.new("scm_render_options *", lib.scm_render_default_options())
+    o.width, o.height, o.fit, o.margin = width, height, bool(fit), margin
+    if view is not None:
+        v, _ = _in(view, "view", 6)
+        for i in range(6):
+            o.view[i] = v[i]
+    if background is not None:
+        b, _ = _in(background, "background", 4)
+        for i in range(4):
+            o.background[i] = b[i]
+    return o
+
+
+def _need_cairo():
+    if not HAS_CAIRO:
+        from ._core import Unsupported
+        raise Unsupported("libscm was built without cairo (-Dcairo=disabled)",
+                          "SCM_ERR_UNSUPPORTED")
+
+
+class DisplayList:
+    """Absolute geometry and paints in draw order, from Graphic.render,
+    Instance.render or Scene.render. Sequence of DisplayItem."""
+
+    def __init__(self):
+        out = ffi.new("scm_display_list **")
+        _call(lib.scm_display_list_create, lib.scm_py_allocator(), out)
+        self._ptr = ffi.gc(out[0], lib.scm_display_list_destroy)
+
+    def __len__(self):
+        return lib.scm_display_list_count(self._ptr)
+
+    def __getitem__(self, index: int) -> DisplayItem:
+        if index < 0:
+            index += len(self)
+        it = ffi.new("scm_display_item *", lib.scm_display_item_init())
+        _call(lib.scm_display_list_item, self._ptr, index, it)
+        pts = np.array(ffi.unpack(it.points, 2 * it.n_points) if it.n_points else [],
+                       dtype=np.float64).reshape(-1, 2)
+        commands, p = [], 0
+        for i in range(it.n_ops):
+            letter = _OP_LETTER[it.ops[i]]
+            count = _OPS[letter][1]
+            commands.append((letter,) + tuple(pts[p:p + count].ravel().tolist()))
+            p += count
+        return DisplayItem(_ITEM_KINDS[it.kind], it.path, commands, pts,
+                           tuple(it.fill_rgba) if it.fill else None,
+                           tuple(it.stroke_rgba) if it.stroke else None, it.stroke_width,
+                           {v: k for k, v in _JOINS.items()}[it.join],
+                           {v: k for k, v in _CAPS.items()}[it.cap], it.opacity)
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """x0, y0, x1, y1 of every point, grown by half the stroke width."""
+        box = np.empty(4)
+        _call(lib.scm_display_list_bounds, self._ptr,
+              ffi.cast("double *", ffi.from_buffer(box, require_writable=True)))
+        return box
+
+    def _write(self, format, width, height, fit, margin, view, background) -> bytes:
+        _need_cairo()
+        chunks: List[bytes] = []
+        handle = ffi.new_handle(chunks)
+        _call(lib.scm_cairo_write, self._ptr, format,
+              _render_options(width, height, fit, margin, view, background),
+              lib.scm_py_write, handle)
+        return b"".join(chunks)
+
+    def to_png(self, width=256, height=256, fit=True, margin=8.0, view=None,
+               background=None) -> bytes:
+        """PNG bytes. fit scales the bounds into the image; else `view` (an
+        affine a, b, c, d, e, f) maps picture to pixels."""
+        return self._write(lib.SCM_FORMAT_PNG, width, height, fit, margin, view, background)
+
+    def to_svg(self, width=256, height=256, fit=True, margin=8.0, view=None,
+               background=None) -> str:
+        return self._write(lib.SCM_FORMAT_SVG, width, height, fit, margin, view,
+                           background).decode("utf-8")
+
+    def to_pdf(self, width=256, height=256, fit=True, margin=8.0, view=None,
+               background=None) -> bytes:
+        return self._write(lib.SCM_FORMAT_PDF, width, height, fit, margin, view, background)
+
+    def to_rgba(self, width=256, height=256, fit=True, margin=8.0, view=None,
+                background=None, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """(height, width, 4) uint8 straight RGBA, written in place into
+        `out` when given."""
+        _need_cairo()
+        if out is None:
+            out = np.zeros((height, width, 4), dtype=np.uint8)
+        elif out.dtype != np.uint8 or out.shape != (height, width, 4):
+            raise ValueError(f"out: expected a uint8 array of shape {(height, width, 4)}")
+        elif not out.flags.c_contiguous or not out.flags.writeable:
+            raise ValueError("out: the array must be C-contiguous and writeable")
+        _call(lib.scm_cairo_render_rgba, self._ptr,
+              _render_options(width, height, fit, margin, view, background),
+              ffi.cast("unsigned char *", ffi.from_buffer(out, require_writable=True)), out.size)
+        return out
+
+    def save(self, path: str, **options):
+        """Writes a PNG, SVG or PDF file, chosen by the path's extension."""
+        _need_cairo()
+        ext = str(path).rsplit(".", 1)[-1].lower()
+        fmt = _choice({"png": lib.SCM_FORMAT_PNG, "svg": lib.SCM_FORMAT_SVG,
+                       "pdf": lib.SCM_FORMAT_PDF}, ext, "extension")
+        args = {k: options.get(k, d) for k, d in (("width", 256), ("height", 256), ("fit", True),
+                                                  ("margin", 8.0), ("view", None),
+                                                  ("background", None))}
+        with open(path, "wb") as f:
+            f.write(self._write(fmt, **args))
+
+    def _repr_png_(self):
+        return self.to_png() if HAS_CAIRO else None
+
+    def _repr_svg_(self):
+        return self.to_svg() if HAS_CAIRO else None
+
+    def __repr__(self):
+        return f"DisplayList({len(self)} items)"

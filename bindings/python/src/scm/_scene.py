@@ -1,0 +1,463 @@
+"""Scenes (shared factors, tug points, time), clips, behaviours and scene
+files. Objects borrowed from a scene or file keep it alive."""
+import os
+from typing import Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from ._core import (Complex, Model, State, _call, _def, _in, _names, _options, _out, _report,
+                    _string, ffi, lib, Report, Unsupported)
+from ._graphic import DisplayList, Graphic, HAS_CAIRO
+
+__all__ = ["Scene", "Clip", "File", "HAS_JSON"]
+
+HAS_JSON = bool(lib.SCM_HAS_JSON)
+
+
+def _defaults(ctype, default_fn):
+    d = ffi.new(ctype + " *", default_fn())
+    if hasattr(d, "allocator"):
+        d.allocator = lib.scm_py_allocator()
+    return d
+
+
+def _index(index_fn, ptr, key):
+    """key itself if an index, else the index of the name."""
+    if isinstance(key, (int, np.integer)):
+        return int(key)
+    out = ffi.new("size_t *")
+    _call(index_fn, ptr, key.encode(), out)
+    return out[0]
+
+
+class Clip:
+    """Keyed factor states over time: a track per factor (section 2.6)."""
+
+    def __init__(self):
+        out = ffi.new("scm_clip **")
+        _call(lib.scm_clip_create, lib.scm_py_allocator(), out)
+        self._ptr = ffi.gc(out[0], lib.scm_clip_destroy)
+        self._owner = None
+
+    @classmethod
+    def _borrow(cls, ptr, owner):
+        self = cls.__new__(cls)
+        self._ptr, self._owner = ptr, owner
+        return self
+
+    def add_track(self, name: str, complex: Complex) -> int:
+        out = ffi.new("size_t *")
+        _call(lib.scm_clip_add_track, self._ptr, name.encode(), complex._ptr, out)
+        return out[0]
+
+    @property
+    def tracks(self):
+        return tuple(_string(lib.scm_clip_track_name(self._ptr, i))
+                     for i in range(lib.scm_clip_track_count(self._ptr)))
+
+    def track_complex(self, track: int) -> Complex:
+        if not 0 <= track < lib.scm_clip_track_count(self._ptr):
+            raise IndexError(f"track {track}: the clip has {len(self.tracks)} tracks")
+        return Complex._borrow(lib.scm_clip_track_complex(self._ptr, track))
+
+    def _track(self, track):
+        return self.tracks.index(track) if isinstance(track, str) and track in self.tracks \
+            else track
+
+    def add_key(self, track, time: float, simplex: int, weights):
+        """A key after the track's last: the owning simplex and its weights."""
+        w, p = _in(weights, "weights")
+        _call(lib.scm_clip_add_key, self._ptr, self._track(track), time, simplex, p, w.size)
+
+    def key_count(self, track) -> int:
+        return lib.scm_clip_key_count(self._ptr, self._track(track))
+
+    def _symbols(self, track):
+        return lib.scm_complex_symbol_count(lib.scm_clip_track_complex(self._ptr, track))
+
+    def key(self, track, key: int):
+        """(time, simplex, dense weights) of a key."""
+        track = self._track(track)
+        if not 0 <= track < lib.scm_clip_track_count(self._ptr):
+            raise IndexError(f"track {track}: the clip has {len(self.tracks)} tracks")
+        t, s = ffi.new("double *"), ffi.new("size_t *")
+        w, p = _out(None, (self._symbols(track),), "weights")
+        _call(lib.scm_clip_get_key, self._ptr, track, key, t, s, p, w.size)
+        return t[0], s[0], w
+
+    def sample(self, track, t: float):
+        """(simplex, dense weights) of the track at time t."""
+        track = self._track(track)
+        if not 0 <= track < lib.scm_clip_track_count(self._ptr):
+            raise IndexError(f"track {track}: the clip has {len(self.tracks)} tracks")
+        s = ffi.new("size_t *")
+        w, p = _out(None, (self._symbols(track),), "weights")
+        _call(lib.scm_clip_sample, self._ptr, track, t, s, p, w.size)
+        return s[0], w
+
+    @property
+    def duration(self) -> float:
+        return lib.scm_clip_duration(self._ptr)
+
+    def __repr__(self):
+        return f"Clip(tracks={list(self.tracks)}, duration={self.duration})"
+
+
+class Scene:
+    """Named factors shared by model instances, tug points on their
+    pictures, clips and behaviours, advanced by step(dt) (sections 2.5-2.6)."""
+
+    def __init__(self):
+        out = ffi.new("scm_scene **")
+        _call(lib.scm_scene_create, _def("scm_scene_def"), out)
+        self._ptr = ffi.gc(out[0], lib.scm_scene_destroy)
+        self._owner = None
+
+    @classmethod
+    def _borrow(cls, ptr, owner):
+        self = cls.__new__(cls)
+        self._ptr, self._owner = ptr, owner
+        return self
+
+    # ---- factors
+    def add_factor(self, name: str, complex: Complex) -> int:
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_factor, self._ptr, name.encode(), complex._ptr, out)
+        return out[0]
+
+    @property
+    def factors(self):
+        return tuple(_string(lib.scm_scene_factor_name(self._ptr, i))
+                     for i in range(lib.scm_scene_factor_count(self._ptr)))
+
+    def factor_index(self, factor: Union[int, str]) -> int:
+        return _index(lib.scm_scene_factor_index, self._ptr, factor)
+
+    def factor_complex(self, factor) -> Complex:
+        f = self.factor_index(factor)
+        if not 0 <= f < lib.scm_scene_factor_count(self._ptr):
+            raise IndexError(f"factor {f}: the scene has {len(self.factors)} factors")
+        return Complex._borrow(lib.scm_scene_factor_complex(self._ptr, f))
+
+    def set_factor(self, factor, simplex: int, weights):
+        w, p = _in(weights, "weights")
+        _call(lib.scm_scene_set_factor, self._ptr, self.factor_index(factor), simplex, p, w.size)
+
+    def set_factor_weights(self, factor, weights):
+        w, p = _in(weights, "weights")
+        _call(lib.scm_scene_set_factor_weights, self._ptr, self.factor_index(factor), p, w.size)
+
+    def factor(self, factor):
+        """(owning simplex, dense weights) of a factor."""
+        f = self.factor_index(factor)
+        n = len(self.factor_complex(f).symbols)
+        s = ffi.new("size_t *")
+        w, p = _out(None, (n,), "weights")
+        _call(lib.scm_scene_get_factor, self._ptr, f, s, p, n)
+        return s[0], w
+
+    @property
+    def spec(self) -> str:
+        """Every factor's state as text ("pose: up 0.25 down 0.75; ...")."""
+        n = ffi.new("size_t *")
+        _call(lib.scm_scene_get_spec, self._ptr, ffi.NULL, 0, n)
+        buf = ffi.new("char[]", n[0] + 1)
+        _call(lib.scm_scene_get_spec, self._ptr, buf, n[0] + 1, n)
+        return ffi.string(buf).decode("utf-8")
+
+    @spec.setter
+    def spec(self, text: str):
+        _call(lib.scm_scene_set_spec, self._ptr, text.encode("utf-8"))
+
+    # ---- models
+    def add_model(self, name: str, model: Model, factors: Sequence[str],
+                  graphic: Optional[Graphic] = None) -> int:
+        """Binds model's factors (in order) to the named scene factors."""
+        nm, keep = _names(factors)
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_model, self._ptr, name.encode(), model._ptr, nm, len(factors),
+              graphic._ptr if graphic is not None else ffi.NULL, out)
+        return out[0]
+
+    @property
+    def models(self):
+        return tuple(_string(lib.scm_scene_model_name(self._ptr, i))
+                     for i in range(lib.scm_scene_model_count(self._ptr)))
+
+    def model_index(self, model: Union[int, str]) -> int:
+        return _index(lib.scm_scene_model_index, self._ptr, model)
+
+    def _model_checked(self, model):
+        m = self.model_index(model)
+        if not 0 <= m < lib.scm_scene_model_count(self._ptr):
+            raise IndexError(f"model {m}: the scene has {len(self.models)} models")
+        return m
+
+    def model(self, model) -> Model:
+        m = self._model_checked(model)
+        return Model._borrow(lib.scm_instance_model(lib.scm_scene_model_instance(self._ptr, m)))
+
+    def model_graphic(self, model) -> Optional[Graphic]:
+        ptr = lib.scm_scene_model_graphic(self._ptr, self._model_checked(model))
+        return Graphic._borrow(ptr) if ptr != ffi.NULL else None
+
+    def model_state(self, model) -> State:
+        """A copy of the model's state (over its own space)."""
+        m = self._model_checked(model)
+        inst = lib.scm_scene_model_instance(self._ptr, m)
+        return State._clone(lib.scm_instance_state(inst), self.model(m).space)
+
+    def eval(self, model, out=None) -> np.ndarray:
+        """The model's configuration, hysteretic values included."""
+        m = self._model_checked(model)
+        n = lib.scm_model_param_count(lib.scm_instance_model(
+            lib.scm_scene_model_instance(self._ptr, m)))
+        out, p = _out(out, (n,), "out")
+        _call(lib.scm_scene_model_eval, self._ptr, m, p, out.size)
+        return out
+
+    def set_placement(self, model, x: float, y: float, angle: float = 0.0):
+        _call(lib.scm_scene_set_placement, self._ptr, self.model_index(model), x, y, angle)
+
+    def placement(self, model) -> np.ndarray:
+        """(x, y, angle) of the model's picture."""
+        out, p = _out(None, (3,), "placement")
+        _call(lib.scm_scene_get_placement, self._ptr, self.model_index(model), p)
+        return out
+
+    # ---- tug points
+    def add_tug_point(self, name: str, model, graphic_point: Union[int, str],
+                      locked: Sequence[str] = ()) -> int:
+        m = self.model_index(model)
+        graphic = self.model_graphic(m) if 0 <= m < len(self.models) else None
+        gp = graphic.tug_point_index(graphic_point) if graphic is not None else graphic_point
+        nm, keep = _names(locked)
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_tug_point, self._ptr, name.encode(), m, gp, nm, len(locked), out)
+        return out[0]
+
+    @property
+    def tug_points(self):
+        return tuple(_string(lib.scm_scene_tug_point_name(self._ptr, i))
+                     for i in range(lib.scm_scene_tug_point_count(self._ptr)))
+
+    def tug_point_index(self, point: Union[int, str]) -> int:
+        return _index(lib.scm_scene_tug_point_index, self._ptr, point)
+
+    def tug_point_model(self, point) -> int:
+        """Index of the model whose picture carries the point."""
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_tug_point_model, self._ptr, self.tug_point_index(point), out)
+        return out[0]
+
+    def tug_point_position(self, point) -> np.ndarray:
+        out, p = _out(None, (2,), "xy")
+        _call(lib.scm_scene_tug_point_position, self._ptr, self.tug_point_index(point), p)
+        return out
+
+    def tug(self, point, goal, locked: Sequence[str] = (), **options) -> Report:
+        """Tugs a point toward goal now; models sharing the factors follow."""
+        g, gp = _in(goal, "goal", 2)
+        extra = [self.factor_index(f) for f in locked]
+        ep = ffi.new("size_t[]", extra or [0])
+        o, keep = _options(None, **options)
+        rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+        _call(lib.scm_scene_tug, self._ptr, self.tug_point_index(point), gp, ep, len(extra), o,
+              rep)
+        return _report(rep)
+
+    def request_tug(self, point, goal):
+        """Queues a tug for the next step (a dragged mouse)."""
+        g, gp = _in(goal, "goal", 2)
+        _call(lib.scm_scene_request_tug, self._ptr, self.tug_point_index(point), gp)
+
+    # ---- time, clips, behaviours
+    @property
+    def time(self) -> float:
+        return lib.scm_scene_time(self._ptr)
+
+    def step(self, dt: float):
+        _call(lib.scm_scene_step, self._ptr, dt)
+
+    def play_clip(self, clip: Clip, factors: Optional[Sequence[str]] = None,
+                  symbol_maps: Optional[Sequence[Optional[Dict[str, str]]]] = None,
+                  start: Optional[float] = None, loop: bool = False) -> int:
+        """Plays clip's tracks (in order) on the named factors (None: the
+        factors named like the tracks) from `start` (default now).
+        symbol_maps: per track None (match by structure) or {track symbol:
+        factor symbol}."""
+        nm, keep = _names(factors) if factors is not None else (ffi.NULL, [])
+        maps = ffi.NULL
+        if symbol_maps is not None:
+            if len(symbol_maps) != len(clip.tracks):
+                raise ValueError(f"symbol_maps: expected {len(clip.tracks)} entries, one a track")
+            rows = []
+            for t, m in enumerate(symbol_maps):
+                if m is None:
+                    rows.append(ffi.NULL)
+                    continue
+                track = clip.track_complex(t).symbols
+                row, k = _names([m[s] for s in track])
+                keep.extend(k)
+                keep.append(row)
+                rows.append(row)
+            maps = ffi.new("char **[]", rows)
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_play_clip, self._ptr, clip._ptr, nm, maps,
+              self.time if start is None else start, int(loop), out)
+        self._keep_clip(clip)
+        return out[0]
+
+    def _keep_clip(self, clip):
+        # The scene takes no reference to a clip it plays or records into,
+        # so the Python scene keeps the Python clip.
+        if not hasattr(self, "_clips"):
+            self._clips = []
+        self._clips.append(clip)
+
+    def stop_clip(self, player: int):
+        _call(lib.scm_scene_stop_clip, self._ptr, player)
+
+    def record(self, clip: Clip):
+        _call(lib.scm_scene_record, self._ptr, clip._ptr)
+        self._keep_clip(clip)
+
+    def stop_recording(self):
+        _call(lib.scm_scene_stop_recording, self._ptr)
+
+    def add_oscillator(self, factor, period: float = 2.0, phase: float = 0.0,
+                       path: Optional[Sequence[str]] = None,
+                       ping_pong: Optional[bool] = None) -> int:
+        """Cycles a factor along a ring, a chain, or a path of symbols."""
+        d = _defaults("scm_oscillator_def", lib.scm_oscillator_default_def)
+        d.period, d.phase = period, phase
+        keep = None
+        if path is not None:
+            keep = _names(path)
+            d.path, d.n_path = keep[0], len(path)
+        if ping_pong is not None:
+            d.ping_pong = int(ping_pong)
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_oscillator, self._ptr, self.factor_index(factor), d, out)
+        return out[0]
+
+    def add_mass_spring(self, point, mass: float = 1.0, stiffness: float = 40.0,
+                        damping: float = 2.0, viscosity: float = 0.5,
+                        substep: float = 1 / 240) -> int:
+        """A mass on a spring whose anchor the host moves (set_anchor); the
+        mass tugs the point every step (a trapeze, a hanging toy)."""
+        d = _defaults("scm_mass_spring_def", lib.scm_mass_spring_default_def)
+        d.mass, d.stiffness, d.damping, d.viscosity, d.substep = \
+            mass, stiffness, damping, viscosity, substep
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_mass_spring, self._ptr, self.tug_point_index(point), d, out)
+        return out[0]
+
+    def set_anchor(self, behavior: int, x: float, y: float):
+        _call(lib.scm_scene_set_anchor, self._ptr, behavior, x, y)
+
+    def mass(self, behavior: int):
+        """(position, velocity) of a mass-spring behaviour's mass."""
+        pos, pp = _out(None, (2,), "position")
+        vel, vp = _out(None, (2,), "velocity")
+        _call(lib.scm_scene_get_mass, self._ptr, behavior, pp, vp)
+        return pos, vel
+
+    def add_squash_stretch(self, model, factor, squash: str = "squash",
+                           neutral: str = "neutral", stretch: str = "stretch",
+                           full_speed: float = 400.0, ground: Optional[float] = None,
+                           radius: float = 0.0, impact_time: float = 0.2,
+                           ballistic: bool = False, gravity: float = 980.0,
+                           restitution: float = 0.75, velocity=(0.0, 0.0),
+                           substep: float = 1 / 240) -> int:
+        """Stretches a factor with the model's speed and squashes it on
+        impact with the ground; ballistic also flies the model."""
+        d = _defaults("scm_squash_def", lib.scm_squash_default_def)
+        keep = [ffi.new("char[]", s.encode()) for s in (squash, neutral, stretch)]
+        d.squash, d.neutral, d.stretch = keep
+        d.full_speed, d.radius, d.impact_time = full_speed, radius, impact_time
+        if ground is not None:
+            d.ground = ground
+        d.ballistic, d.gravity, d.restitution, d.substep = int(ballistic), gravity, \
+            restitution, substep
+        v, _ = _in(velocity, "velocity", 2)
+        d.velocity[0], d.velocity[1] = v[0], v[1]
+        out = ffi.new("size_t *")
+        _call(lib.scm_scene_add_squash_stretch, self._ptr, self.model_index(model),
+              self.factor_index(factor), d, out)
+        return out[0]
+
+    @property
+    def behavior_count(self) -> int:
+        return lib.scm_scene_behavior_count(self._ptr)
+
+    # ---- pictures
+    def render(self) -> DisplayList:
+        dl = DisplayList()
+        _call(lib.scm_scene_render, self._ptr, dl._ptr)
+        return dl
+
+    def _repr_png_(self):
+        return self.render().to_png() if HAS_CAIRO else None
+
+    def _repr_svg_(self):
+        return self.render().to_svg() if HAS_CAIRO else None
+
+    def __repr__(self):
+        return (f"Scene(factors={list(self.factors)}, models={list(self.models)}, "
+                f"tug_points={list(self.tug_points)}, time={self.time})")
+
+
+class File:
+    """A scene file (docs/format.md): its scene and named clips. save()
+    writes the document back with the scene's current factor states."""
+
+    def __init__(self, path: Union[str, os.PathLike], max_bytes: Optional[int] = None):
+        self._open(lambda d, out: _call(lib.scm_file_load, d, os.fsencode(path), out),
+                   max_bytes)
+
+    @classmethod
+    def loads(cls, text: Union[str, bytes], name: str = "<string>",
+              max_bytes: Optional[int] = None) -> "File":
+        data = text.encode("utf-8") if isinstance(text, str) else bytes(text)
+        self = cls.__new__(cls)
+        self._open(lambda d, out: _call(lib.scm_file_load_buffer, d, data, len(data),
+                                        name.encode(), out), max_bytes)
+        return self
+
+    def _open(self, load, max_bytes):
+        if not HAS_JSON:
+            raise Unsupported("libscm was built without scene files (-Djson=disabled)",
+                              "SCM_ERR_UNSUPPORTED")
+        d = _defaults("scm_file_def", lib.scm_file_default_def)
+        if max_bytes is not None:
+            d.max_bytes = max_bytes
+        out = ffi.new("scm_file **")
+        load(d, out)
+        self._ptr = ffi.gc(out[0], lib.scm_file_destroy)
+        self.scene = Scene._borrow(lib.scm_file_scene(self._ptr), self)
+
+    @property
+    def clips(self) -> Dict[str, Clip]:
+        return {_string(lib.scm_file_clip_name(self._ptr, i)):
+                Clip._borrow(lib.scm_file_clip(self._ptr, i), self)
+                for i in range(lib.scm_file_clip_count(self._ptr))}
+
+    def clip(self, name: str) -> Clip:
+        out = ffi.new("size_t *")
+        _call(lib.scm_file_clip_index, self._ptr, name.encode(), out)
+        return Clip._borrow(lib.scm_file_clip(self._ptr, out[0]), self)
+
+    def dumps(self) -> str:
+        chunks: List[bytes] = []
+        _call(lib.scm_file_write, self._ptr, lib.scm_py_write, ffi.new_handle(chunks))
+        return b"".join(chunks).decode("utf-8")
+
+    def save(self, path: Union[str, os.PathLike]):
+        _call(lib.scm_file_save, self._ptr, os.fsencode(path))
+
+    def _repr_png_(self):
+        return self.scene._repr_png_()
+
+    def __repr__(self):
+        return f"File({self.scene!r}, clips={list(self.clips)})"

@@ -1,0 +1,1 @@
+/* a stand-in: cffi knows the standard types */

@@ -1,0 +1,95 @@
+"""python -m scm mirrors the scm command: same output, files and exit
+codes. scm-import-svg is a console entry point of the package."""
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import scm
+from conftest import EXAMPLES, ROOT
+
+TOOL = pathlib.Path(os.environ.get("SCM_TOOL", ROOT / "build" / "src" / "cli" / "scm"))
+needs_tool = pytest.mark.skipif(not TOOL.exists(), reason=f"the scm tool is not built at {TOOL}")
+
+
+def py(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "scm", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+def c(*args):
+    return subprocess.run([str(TOOL), *map(str, args)], capture_output=True, text=True)
+
+
+@needs_tool
+@pytest.mark.parametrize("args", [
+    ["info", "arm.json"], ["info", "walker.json"], ["eval", "wheel.json"],
+    ["eval", "s1xs2.json", "--state", "S1:o=0.25,p=0.5,q=0.25;S2:u=0.5,v=0.5"],
+    ["tug", "arm.json", "--point", "hand", "--to", "150,200"],
+    ["tug", "s1xs2.json", "--point", "point", "--to", "60,40", "--steps", "5"],
+    ["validate", "trapeze.json"],
+])
+def test_same_text_output(args):
+    args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
+    a, b = py(*args), c(*args)
+    assert (a.returncode, a.stdout) == (b.returncode, b.stdout), a.stderr
+
+
+@needs_tool
+@pytest.mark.parametrize("args", [["info", "wheel.json", "--json"], ["eval", "arm.json", "--json"],
+                                  ["tug", "wheel.json", "--point", "rim", "--to", "0,0", "--json"]])
+def test_same_json_output(args):
+    args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
+    assert json.loads(py(*args).stdout) == json.loads(c(*args).stdout)
+
+
+@needs_tool
+@pytest.mark.parametrize("args", [
+    ["info", "missing.json"],                       # 3: cannot read
+    ["eval", "arm.json", "--state", "elbow:zz=1"],  # 1: refused
+    ["tug", "arm.json", "--point", "hand"],         # 2: usage
+    ["tug", "arm.json", "--point", "foot", "--to", "1,2"],
+    ["render", "arm.json", "-o", "x.bmp"],
+    ["frobnicate", "arm.json"],
+])
+def test_same_exit_codes(args, tmp_path):
+    args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
+    a, b = py(*args, cwd=tmp_path), c(*args)
+    assert a.returncode == b.returncode != 0
+    assert a.stderr.startswith("scm: ") or a.returncode == 2
+
+
+@needs_tool
+@pytest.mark.skipif(not scm.HAS_CAIRO, reason="built without cairo")
+def test_same_pictures(tmp_path):
+    for ext in ("png", "svg"):
+        py("render", EXAMPLES / "wheel.json", "--size", "200x120", "-o", tmp_path / f"p.{ext}")
+        c("render", EXAMPLES / "wheel.json", "--size", "200x120", "-o", tmp_path / f"c.{ext}")
+        assert (tmp_path / f"p.{ext}").read_bytes() == (tmp_path / f"c.{ext}").read_bytes()
+    args = ["animate", EXAMPLES / "walker.json", "--clip", "stroll", "--seconds", "0.5",
+            "--fps", "8", "--size", "64x64"]
+    pa = py(*args, "-o", tmp_path / "pf")
+    ca = c(*args, "-o", tmp_path / "cf")
+    assert pa.returncode == ca.returncode == 0
+    frames = sorted(p.name for p in (tmp_path / "pf").iterdir())
+    assert frames == sorted(p.name for p in (tmp_path / "cf").iterdir()) and len(frames) == 4
+    for name in frames:
+        assert (tmp_path / "pf" / name).read_bytes() == (tmp_path / "cf" / name).read_bytes()
+    py(*args, "-o", tmp_path / "p.svg")
+    c(*args, "-o", tmp_path / "c.svg")
+    assert (tmp_path / "p.svg").read_text() == (tmp_path / "c.svg").read_text()
+
+
+def test_help_and_import_svg_entry_point(tmp_path):
+    assert py("--help").returncode == 0
+    exe = shutil.which("scm-import-svg", path=os.path.dirname(sys.executable))
+    assert exe is not None, "scm-import-svg is not installed next to the interpreter"
+    out = tmp_path / "blob.json"
+    r = subprocess.run([exe, ROOT / "tests" / "python" / "data" / "blob.svg", "-o", out],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "pose" in scm.File(out).scene.factors

@@ -1,0 +1,192 @@
+"""Scenes, clips, behaviours and scene files through the bindings."""
+import math
+
+import numpy as np
+import pytest
+
+import scm
+from conftest import EXAMPLES
+
+pytestmark = pytest.mark.skipif(not scm.HAS_JSON, reason="built without scene files")
+
+
+def two_models_sharing_a_factor():
+    """The paper's beach (section 2.5): a wave model and a boat model share
+    the factor `waves`; the boat has its own `mood`."""
+    waves = scm.Complex(["calm", "storm"], [["calm", "storm"]])
+    mood = scm.Complex(["happy", "sad"], [["happy", "sad"]])
+    sea = scm.Model(scm.Space([waves], names=["waves"]), ["height"])
+    sea.vertices = [[0], [10]]
+    boat = scm.Model(scm.Space([waves, mood], names=["waves", "mood"]), ["tilt", "y"])
+    boat.vertices = [[0, 0], [0, 5], [1, 20], [1, 25]]
+    g = scm.Graphic(["tilt", "y"])
+    g.add_path([("M", 0, "y"), ("L", 10, "y")], stroke=(0, 0, 0, 1))
+    g.add_tug_point("bow", 0, 1)
+    scene = scm.Scene()
+    scene.add_factor("waves", waves)
+    scene.add_factor("mood", mood)
+    scene.add_model("sea", sea, ["waves"])
+    scene.add_model("boat", boat, ["waves", "mood"], graphic=g)
+    return scene
+
+
+def test_shared_factor_moves_every_model():
+    scene = two_models_sharing_a_factor()
+    assert scene.factors == ("waves", "mood") and scene.models == ("sea", "boat")
+    scene.set_factor_weights("waves", [0.5, 0.5])
+    assert np.allclose(scene.eval("sea"), [5])
+    assert np.allclose(scene.eval("boat"), [0.5, 10])
+    scene.spec = "waves:storm=1;mood:sad=1"
+    assert np.allclose(scene.eval("sea"), [10]) and np.allclose(scene.eval("boat"), [1, 25])
+    assert scene.spec == "waves:storm=1;mood:sad=1"
+    simplex, w = scene.factor("mood")
+    assert simplex == 0 and np.array_equal(w, [0, 1])
+    assert scene.model_state("boat").weights.tolist() == [0, 1, 0, 1]
+
+
+def test_scene_tug_points_and_placement():
+    scene = two_models_sharing_a_factor()
+    scene.add_tug_point("bow", "boat", "bow")
+    scene.set_placement("boat", 100, 0)
+    assert np.allclose(scene.placement("boat"), [100, 0, 0])
+    assert np.allclose(scene.tug_point_position("bow"), [110, 0])
+    report = scene.tug("bow", [110, 15])
+    assert report.residual_after < 1e-9
+    assert np.allclose(scene.eval("boat")[1], 15)
+    # The sea shares `waves` and followed.
+    assert np.isclose(scene.eval("sea")[0], 10 * scene.factor("waves")[1][1])
+    before = scene.factor("waves")
+    scene.tug("bow", [110, 2], locked=["waves"])
+    assert np.array_equal(scene.factor("waves")[1], before[1])
+    assert scene.tug_point_model("bow") == 1
+    assert scene._repr_png_().startswith(b"\x89PNG")
+
+
+def test_clip_keys_sampling_and_playback():
+    scene = two_models_sharing_a_factor()
+    clip = scm.Clip()
+    clip.add_track("waves", scene.factor_complex("waves"))
+    clip.add_key("waves", 0.0, 0, [1, 0])
+    clip.add_key("waves", 1.0, 0, [0, 1])
+    assert clip.tracks == ("waves",) and clip.duration == 1.0 and clip.key_count(0) == 2
+    t, s, w = clip.key(0, 1)
+    assert (t, s) == (1.0, 0) and np.array_equal(w, [0, 1])
+    assert np.allclose(clip.sample("waves", 0.25)[1], [0.75, 0.25])
+    scene.play_clip(clip)
+    for _ in range(5):
+        scene.step(0.1)
+    assert math.isclose(scene.time, 0.5)
+    assert np.allclose(scene.factor("waves")[1], [0.5, 0.5])
+    with pytest.raises(scm.Error):
+        clip.add_key("waves", 0.5, 0, [1, 0])  # not after the last key
+
+
+def test_record_and_replay_exactly():
+    scene = two_models_sharing_a_factor()
+    scene.add_oscillator("waves", period=1.0)
+    recorded = scm.Clip()
+    scene.record(recorded)
+    states = []
+    for _ in range(12):
+        scene.step(1 / 24)
+        states.append(scene.factor("waves")[1])
+    scene.stop_recording()
+    replay = two_models_sharing_a_factor()
+    replay.play_clip(recorded)
+    for s in states:
+        replay.step(1 / 24)
+        assert np.array_equal(replay.factor("waves")[1], s)
+
+
+def test_behaviours_from_files_are_deterministic():
+    def run():
+        f = scm.File(EXAMPLES / "trapeze.json")
+        sc = f.scene
+        sc.set_anchor(0, *(sc.tug_point_position("feet") + [40, 0]))
+        out = []
+        for _ in range(60):
+            sc.step(1 / 60)
+            out.append(sc.mass(0)[0])
+        return np.array(out)
+    a, b = run(), run()
+    assert np.array_equal(a, b)
+    assert np.ptp(a[:, 0]) > 1  # the mass moved toward the anchor
+
+
+def test_mass_spring_and_squash_built_in_python():
+    scene = two_models_sharing_a_factor()
+    scene.add_tug_point("bow", "boat", "bow")
+    b = scene.add_mass_spring("bow", stiffness=30)
+    pos, vel = scene.mass(b)
+    assert np.allclose(pos, scene.tug_point_position("bow")) and np.allclose(vel, 0)
+    scene.set_anchor(b, 10, 20)
+    for _ in range(120):
+        scene.step(1 / 60)
+    assert scene.behavior_count == 1
+    assert scene.tug_point_position("bow")[1] > 5  # pulled down toward y = 20
+    shape = scm.Complex(["squash", "neutral", "stretch"],
+                        [["squash", "neutral"], ["neutral", "stretch"]])
+    ball = scm.Model(scm.Space([shape], names=["shape"]), ["sy"])
+    ball.vertices = [[0.5], [1], [1.5]]
+    s2 = scm.Scene()
+    s2.add_factor("shape", shape)
+    s2.add_model("ball", ball, ["shape"])
+    s2.spec = "shape:neutral=1"
+    s2.add_squash_stretch("ball", "shape", ground=100, ballistic=True, velocity=(0, 0))
+    seen = []
+    for _ in range(120):
+        s2.step(1 / 60)
+        seen.append(s2.eval("ball")[0])
+    assert max(seen) > 1.05 and min(seen) < 0.95  # stretched falling, squashed landing
+    with pytest.raises(scm.Error):
+        s2.add_oscillator("shape", period=-1)
+
+
+def test_file_round_trips(tmp_path):
+    path = EXAMPLES / "walker.json"
+    f = scm.File(path)
+    text = f.dumps()
+    assert scm.File.loads(text).dumps() == text  # saving a saved file: the same bytes
+    f.scene.spec = "phase:p1=0.25,p2=0.75;gait:walk=1"
+    f.save(tmp_path / "w.json")
+    g = scm.File(tmp_path / "w.json")
+    assert g.scene.spec == f.scene.spec
+    assert scm.File.loads(g.dumps()).scene.spec == f.scene.spec
+    assert list(f.clips) == ["stroll"] and f.clip("stroll").duration == 2
+    assert "walker" in repr(f)
+
+
+def test_file_errors_name_the_place(tmp_path):
+    with pytest.raises(scm.IOFailure, match="missing.json"):
+        scm.File(tmp_path / "missing.json")
+    with pytest.raises(scm.Error, match=r"bad.json:2:"):
+        scm.File.loads('{"format": "scm-scene",\n "version": [}', name="bad.json")
+    with pytest.raises(scm.Error, match="more than the limit 10"):
+        scm.File(EXAMPLES / "arm.json", max_bytes=10)
+    with pytest.raises(scm.UnknownName, match="nope"):
+        scm.File(EXAMPLES / "walker.json").clip("nope")
+
+
+def test_borrowed_scene_keeps_its_file_alive():
+    import gc
+    scene = scm.File(EXAMPLES / "arm.json").scene
+    gc.collect()
+    scene.tug("hand", [150, 200])
+    assert len(scene.render()) > 0
+
+
+def test_scene_errors():
+    scene = two_models_sharing_a_factor()
+    with pytest.raises(scm.UnknownName, match="wind"):
+        scene.set_factor_weights("wind", [1, 0])
+    with pytest.raises(scm.NotInComplex):
+        scene.set_factor_weights("waves", [0.7, 0.7])
+    with pytest.raises(scm.Error):
+        scene.add_factor("waves", scene.factor_complex("mood"))  # duplicate name
+    with pytest.raises(scm.Error):
+        scene.step(0)
+    with pytest.raises(scm.Error):
+        scene.spec = "waves:gale=1"
+    with pytest.raises(IndexError):
+        scene.model(7)
+    assert scene.factors == ("waves", "mood")

@@ -1,0 +1,120 @@
+"""Tugging through the bindings: the paper's drags, options and reports,
+and invariants as hypothesis properties over random complexes, models and
+targets (the state stays valid, the residual never grows)."""
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import scm
+
+# Complexes the properties draw from: an edge, a triangle, a chain, a ring,
+# a triangle with a tail, two triangles sharing an edge.
+SHAPES = [
+    (["a", "b"], [["a", "b"]]),
+    (["a", "b", "c"], [["a", "b", "c"]]),
+    (["a", "b", "c"], [["a", "b"], ["b", "c"]]),
+    (["a", "b", "c"], [["a", "b"], ["b", "c"], ["c", "a"]]),
+    (["a", "b", "c", "d"], [["a", "b", "c"], ["c", "d"]]),
+    (["a", "b", "c", "d"], [["a", "b", "c"], ["b", "c", "d"]]),
+]
+
+
+def test_paper_drags_reach_every_zone(s1xs2):
+    space, model = s1xs2
+    state = scm.State(space)
+    tugger = scm.Tugger(space, max_rows=2)
+    state.set_vertex(["o", "u"])
+    zones = set()
+    for target in ([1.5, 0.5], [2.0, 1.5], [2.8, 0.4], [4.0, 2.5]):
+        start = model.eval(state)
+        for step in range(1, 11):
+            report = tugger.tug(state, model, ["x", "y"], start + (np.array(target) - start) * step / 10)
+        assert np.allclose(model.eval(state), target, atol=1e-6), target
+        assert report.residual_after < 1e-6 and report.stop == "converged"
+        zones.add(state.zone)
+        state.check()
+    assert zones == {0, 1, 2, 3}
+
+
+def test_options_locking_and_report(s1xs2):
+    space, model = s1xs2
+    state = scm.State(space)
+    state.set_vertex(["p", "v"])
+    s2_before = state.weights[4:]
+    tugger = scm.Tugger(space, 2)
+    report = tugger.tug(state, model, ["x", "y"], [1.5, 2.0], locked=["S2"], svd="internal",
+                        max_iterations=50)
+    assert np.array_equal(state.weights[4:], s2_before)  # S2 did not move
+    assert np.isclose(model.eval(state)[0], 1.5) and report.residual_before > report.residual_after
+    assert isinstance(report, scm.Report) and report.steps >= 1
+    with pytest.raises(ValueError, match="svd"):
+        tugger.tug(state, model, ["x"], [1.0], svd="magic")
+    with pytest.raises(scm.NotFinite):
+        tugger.tug(state, model, ["x"], [np.inf])
+    with pytest.raises(ValueError, match="goal"):
+        tugger.tug(state, model, ["x", "y"], [1.0])
+
+
+@st.composite
+def problems(draw):
+    n_factors = draw(st.integers(1, 3))
+    factors = [scm.Complex(*SHAPES[draw(st.integers(0, len(SHAPES) - 1))])
+               for _ in range(n_factors)]
+    space = scm.Space(factors)
+    n_params = draw(st.integers(1, 3))
+    model = scm.Model(space, [f"p{i}" for i in range(n_params)])
+    values = draw(st.lists(st.floats(-10, 10), min_size=space.vertex_count * n_params,
+                           max_size=space.vertex_count * n_params))
+    model.vertices = np.array(values).reshape(space.vertex_count, n_params)
+    start = draw(st.integers(0, space.vertex_count - 1))
+    goal = draw(st.lists(st.floats(-12, 12), min_size=n_params, max_size=n_params))
+    return space, model, start, np.array(goal)
+
+
+def at_vertex(space, index):
+    """A state at vertex `index` (factor 0 slowest)."""
+    names = []
+    for f in reversed(space.factors):
+        names.append(f.symbols[index % len(f.symbols)])
+        index //= len(f.symbols)
+    state = scm.State(space)
+    state.set_vertex(list(reversed(names)))
+    return state
+
+
+def weights_are_valid(space, state):
+    w, at = state.weights, 0
+    for f in space.factors:
+        n = len(f.symbols)
+        part = w[at:at + n]
+        assert np.all(part >= 0) and abs(part.sum() - 1) < 1e-9
+        f.locate(part)  # inside the complex
+        at += n
+
+
+@settings(max_examples=150, deadline=None)
+@given(problems())
+def test_tugging_keeps_the_state_valid_and_never_worsens(problem):
+    space, model, start, goal = problem
+    state = at_vertex(space, start)
+    tugger = scm.Tugger(space, max_rows=3)
+    before = np.sum((model.eval(state) - goal) ** 2)
+    report = tugger.tug(state, model, None, goal)
+    state.check()
+    weights_are_valid(space, state)
+    after = np.sum((model.eval(state) - goal) ** 2)
+    assert after <= before + 1e-9
+    assert np.isclose(np.sqrt(before), report.residual_before, atol=1e-9)
+    assert np.isclose(np.sqrt(after), report.residual_after, atol=1e-9)  # a Euclidean norm
+
+
+@settings(max_examples=80, deadline=None)
+@given(problems())
+def test_tugging_to_where_it_is_stays_put(problem):
+    space, model, start, _ = problem
+    state = at_vertex(space, start)
+    here = model.eval(state)
+    w = state.weights
+    scm.Tugger(space).tug(state, model, None, here)
+    assert np.allclose(model.eval(state), here, atol=1e-9)
+    assert np.allclose(state.weights, w, atol=1e-9)

@@ -1,0 +1,57 @@
+"""docs/tutorial.md is run: its C program is compiled against the build
+tree and its output checked against the printed output; its Python blocks
+run in order in one namespace."""
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+
+import pytest
+
+import scm
+from conftest import ROOT
+
+TUTORIAL = ROOT / "docs" / "tutorial.md"
+BUILD = pathlib.Path(os.environ.get("SCM_BUILD_DIR", ROOT / "build"))
+
+
+def blocks(language):
+    return re.findall(rf"^```{language}\n(.*?)^```", TUTORIAL.read_text(), re.S | re.M)
+
+
+@pytest.mark.skipif(not (BUILD / "src" / "libscm.so").exists(),
+                    reason=f"the C library is not built in {BUILD}")
+@pytest.mark.skipif(not scm.HAS_CAIRO, reason="built without cairo")
+def test_c_program_compiles_runs_and_prints_what_the_tutorial_says(tmp_path):
+    (program,) = blocks("c")
+    (expected,) = blocks("text")
+    (tmp_path / "tutorial.c").write_text(program)
+    cairo = subprocess.run(["pkg-config", "--cflags", "--libs", "cairo"], capture_output=True,
+                           text=True, check=True).stdout.split()
+    cc = shutil.which("cc") or "gcc"
+    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "tutorial.c",
+                    "-I", ROOT / "include", "-I", BUILD / "include" / "scm", "-L", BUILD / "src",
+                    f"-Wl,-rpath,{BUILD / 'src'}", "-lscm", *cairo, "-o", "tutorial"],
+                   cwd=tmp_path, check=True)
+    out = subprocess.run(["./tutorial"], cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    got, want = out.stdout.splitlines(), expected.splitlines()
+    assert len(got) == len(want), out.stdout
+    for g, w in zip(got, want):
+        prefix = w.split("...")[0]
+        assert g == w if "..." not in w else g.startswith(prefix), (g, w)
+    assert (tmp_path / "tutorial-c.png").read_bytes().startswith(b"\x89PNG")
+
+
+@pytest.mark.skipif(not scm.HAS_CAIRO, reason="built without cairo")
+def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    for i, code in enumerate(blocks("python")):
+        exec(compile(code, f"{TUTORIAL}:python block {i + 1}", "exec"), namespace)
+    printed = capsys.readouterr().out
+    assert "12 vertices, 4 zones" in printed and "zone 0: x = 1.0000, y = 0.5714" in printed
+    assert "SCM_ERR_NOT_IN_COMPLEX" in printed
+    assert (tmp_path / "tutorial-py.png").read_bytes().startswith(b"\x89PNG")
