@@ -190,3 +190,18 @@ def test_scene_errors():
     with pytest.raises(IndexError):
         scene.model(7)
     assert scene.factors == ("waves", "mood")
+
+
+def test_a_playing_clip_outlives_its_python_objects():
+    import gc
+    source = scm.File(EXAMPLES / "walker.json")
+    target = scm.File(EXAMPLES / "walker.json")
+    target.scene.play_clip(source.clip("stroll"), loop=True)
+    expected = source.clip("stroll").sample("phase", 0.5)[1]
+    del source  # the scene holds its own reference to the clip
+    gc.collect()
+    for _ in range(5):
+        target.scene.step(0.1)
+    assert np.allclose(target.scene.factor("phase")[1], expected)
+    with pytest.raises(scm.UnknownName, match="nowhere"):
+        scm.Clip().key_count("nowhere")

@@ -5,7 +5,7 @@ from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._core import _call, _def, _in, _out, _string, ffi, lib
+from ._core import UnknownName, Unsupported, _call, _def, _in, _out, _string, ffi, lib
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
 
@@ -76,7 +76,8 @@ class Graphic:
             b.param = value.index
         elif isinstance(value, str):
             if self.param_names is None or value not in self.param_names:
-                raise KeyError(f"{where}: the graphic has no parameter named '{value}'")
+                raise UnknownName(f"{where}: the graphic has no parameter named '{value}'",
+                                  "SCM_ERR_UNKNOWN_NAME")
             b.param = self.param_names.index(value)
         else:
             b.param, b.value = -1, float(value)
@@ -258,7 +259,6 @@ def _render_options(width, height, fit, margin, view, background):
 
 def _need_cairo():
     if not HAS_CAIRO:
-        from ._core import Unsupported
         raise Unsupported("libscm was built without cairo (-Dcairo=disabled)",
                           "SCM_ERR_UNSUPPORTED")
 
@@ -278,6 +278,8 @@ class DisplayList:
     def __getitem__(self, index: int) -> DisplayItem:
         if index < 0:
             index += len(self)
+        if index < 0:
+            raise IndexError(f"index: the display list has {len(self)} items")
         it = ffi.new("scm_display_item *", lib.scm_display_item_init())
         _call(lib.scm_display_list_item, self._ptr, index, it)
         pts = np.array(ffi.unpack(it.points, 2 * it.n_points) if it.n_points else [],

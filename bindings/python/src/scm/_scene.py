@@ -6,7 +6,7 @@ from typing import Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from ._core import (Complex, Model, State, _call, _def, _in, _names, _options, _out, _report,
-                    _string, ffi, lib, Report, Unsupported)
+                    _string, ffi, lib, Report, UnknownName, Unsupported)
 from ._graphic import DisplayList, Graphic, HAS_CAIRO
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
@@ -60,9 +60,13 @@ class Clip:
             raise IndexError(f"track {track}: the clip has {len(self.tracks)} tracks")
         return Complex._borrow(lib.scm_clip_track_complex(self._ptr, track))
 
-    def _track(self, track):
-        return self.tracks.index(track) if isinstance(track, str) and track in self.tracks \
-            else track
+    def _track(self, track) -> int:
+        if not isinstance(track, str):
+            return int(track)
+        if track not in self.tracks:
+            raise UnknownName(f"track: the clip has no track named '{track}'",
+                              "SCM_ERR_UNKNOWN_NAME")
+        return self.tracks.index(track)
 
     def add_key(self, track, time: float, simplex: int, weights):
         """A key after the track's last: the owning simplex and its weights."""
@@ -305,22 +309,13 @@ class Scene:
         out = ffi.new("size_t *")
         _call(lib.scm_scene_play_clip, self._ptr, clip._ptr, nm, maps,
               self.time if start is None else start, int(loop), out)
-        self._keep_clip(clip)
         return out[0]
-
-    def _keep_clip(self, clip):
-        # The scene takes no reference to a clip it plays or records into,
-        # so the Python scene keeps the Python clip.
-        if not hasattr(self, "_clips"):
-            self._clips = []
-        self._clips.append(clip)
 
     def stop_clip(self, player: int):
         _call(lib.scm_scene_stop_clip, self._ptr, player)
 
     def record(self, clip: Clip):
         _call(lib.scm_scene_record, self._ptr, clip._ptr)
-        self._keep_clip(clip)
 
     def stop_recording(self):
         _call(lib.scm_scene_stop_recording, self._ptr)
