@@ -1175,34 +1175,34 @@ done:
 
 /* ---- tug points, clips, behaviours ------------------------------------- */
 
-static scm_status find_model(loader *ld, json_t *obj, const char *key, size_t *model)
+typedef scm_status (*scene_index_fn)(const scm_scene *scene, const char *name, size_t *index,
+                                     scm_error *err);
+
+/* The index of the scene's model, factor or tug point named by obj[key]. */
+static scm_status find_in_scene(loader *ld, json_t *obj, const char *key, const char *what,
+                                scene_index_fn index_of, size_t *index)
 {
     const char *name;
     scm_status st;
     MEMBER(ld, obj, key, get_string(ld, v_, &name));
-    if (scm_scene_model_index(ld->file->scene, name, model, NULL) == SCM_OK)
+    if (index_of(ld->file->scene, name, index, NULL) == SCM_OK)
         return SCM_OK;
     {
         size_t old = enter_key(ld, key);
-        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no model named '%s'", name);
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no %s named '%s'", what, name);
         leave(ld, old);
     }
     return st;
 }
 
+static scm_status find_model(loader *ld, json_t *obj, const char *key, size_t *model)
+{
+    return find_in_scene(ld, obj, key, "model", scm_scene_model_index, model);
+}
+
 static scm_status find_factor(loader *ld, json_t *obj, const char *key, size_t *factor)
 {
-    const char *name;
-    scm_status st;
-    MEMBER(ld, obj, key, get_string(ld, v_, &name));
-    if (scm_scene_factor_index(ld->file->scene, name, factor, NULL) == SCM_OK)
-        return SCM_OK;
-    {
-        size_t old = enter_key(ld, key);
-        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no factor named '%s'", name);
-        leave(ld, old);
-    }
-    return st;
+    return find_in_scene(ld, obj, key, "factor", scm_scene_factor_index, factor);
 }
 
 static scm_status load_tug_point(loader *ld, json_t *obj)
@@ -1399,21 +1399,16 @@ static scm_status load_behavior(loader *ld, json_t *obj)
     }
     if (kind == 1) {
         scm_mass_spring_def d = scm_mass_spring_default_def();
-        const char *pname;
         size_t point;
         number_field fields[] = {{"mass", &d.mass},         {"stiffness", &d.stiffness},
                                  {"damping", &d.damping},   {"viscosity", &d.viscosity},
                                  {"substep", &d.substep},   {NULL, NULL}};
         st = check_object(ld, obj, ms_allowed, NULL);
+        if (st == SCM_OK)
+            st = find_in_scene(ld, obj, "tug_point", "tug point", scm_scene_tug_point_index,
+                               &point);
         if (st != SCM_OK)
             return st;
-        MEMBER(ld, obj, "tug_point", get_string(ld, v_, &pname));
-        if (scm_scene_tug_point_index(sc, pname, &point, NULL) != SCM_OK) {
-            size_t old = enter_key(ld, "tug_point");
-            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no tug point named '%s'", pname);
-            leave(ld, old);
-            return st;
-        }
         st = read_numbers(ld, obj, fields);
         if (st == SCM_OK && (st = scm_scene_add_mass_spring(sc, point, &d, NULL, ld->err)))
             st = passed_on(ld, st);

@@ -138,6 +138,13 @@ static void refused_with_path_and_position(void **unused)
         {"\"vertices\"", "\"vertexes\"", SCM_ERR_INVALID_ARGUMENT, {"models[0]", "unknown field 'vertexes'", NULL}},
         {"\"parameters\": [\"x\", \"y\"]", "\"parameters\": [\"x\", {\"name\": \"y\", \"mode\": \"sticky\"}]",
          SCM_ERR_INVALID_ARGUMENT, {"models[0].parameters[1].mode", "unknown value 'sticky'", NULL}},
+        /* Names of the scene: a behaviour's factor, model and tug point. */
+        {"[2, 1]]}\n  ]", "[2, 1]]}\n  ],\n  \"behaviors\": [{\"kind\": \"oscillator\", \"factor\": \"Q\"}]",
+         SCM_ERR_UNKNOWN_NAME, {"behaviors[0].factor", "no factor named 'Q'", ":12:"}},
+        {"[2, 1]]}\n  ]", "[2, 1]]}\n  ],\n  \"behaviors\": [{\"kind\": \"squash_stretch\", \"model\": \"n\", \"factor\": \"S\"}]",
+         SCM_ERR_UNKNOWN_NAME, {"behaviors[0].model", "no model named 'n'", ":12:"}},
+        {"[2, 1]]}\n  ]", "[2, 1]]}\n  ],\n  \"behaviors\": [{\"kind\": \"mass_spring\", \"tug_point\": \"tip\"}]",
+         SCM_ERR_UNKNOWN_NAME, {"behaviors[0].tug_point", "no tug point named 'tip'", ":12:"}},
     };
     size_t i;
     (void)unused;
