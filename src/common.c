@@ -172,6 +172,23 @@ scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size
     return SCM_OK;
 }
 
+scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *allocator,
+                              size_t known_size, const scm_allocator *fallback,
+                              scm_allocator *alloc, const char *fn, scm_error *err)
+{
+    const scm_allocator *chosen = fallback;
+    if (allocator != NULL) {
+        scm_status st = scm__check_def(struct_size, sizeof(size_t), known_size, fn, err);
+        if (st != SCM_OK)
+            return st;
+        /* allocator follows struct_size in every def; an older, shorter
+         * def may end before it. */
+        if (struct_size >= sizeof(size_t) + sizeof *allocator && *allocator != NULL)
+            chosen = *allocator;
+    }
+    return scm__allocator_init(alloc, chosen, fn, err);
+}
+
 /* ---- names ------------------------------------------------------------- */
 
 scm_status scm__check_name(const char *name, const char *what, size_t index,

@@ -208,15 +208,7 @@ scm_status scm_complex_create(const scm_complex_def *def, size_t n_symbols,
     size_t s, total = 0;
 
     SCM__CHECK_ARG(err, FN_CREATE, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, FN_CREATE, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_complex_def, allocator)
-                                 ? def->allocator : NULL,
-                             FN_CREATE, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, FN_CREATE, err);
     if (st != SCM_OK)
         return st;
     if (n_symbols == 0)
@@ -286,15 +278,7 @@ scm_status scm_complex_create_named(const scm_complex_def *def, size_t n_symbols
                              "(%d)", s, simplex_sizes[s], SCM_MAX_SIMPLEX_SIZE);
         total += simplex_sizes[s];
     }
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_complex_def, allocator)
-                                 ? def->allocator : NULL,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     indices = scm__calloc(&alloc, total, sizeof(size_t));

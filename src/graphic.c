@@ -65,15 +65,7 @@ scm_status scm_graphic_create(const scm_graphic_def *def, size_t n_params,
     scm_graphic *g;
     scm_status st;
     SCM__CHECK_ARG(err, fn, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_graphic_def, allocator)
-                                 ? def->allocator : NULL,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     if (n_params > ((size_t)1 << 40))

@@ -529,16 +529,7 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
     size_t i;
     SCM__CHECK_ARG(err, fn, model);
     SCM__CHECK_ARG(err, fn, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_instance_def, allocator) &&
-                                     def->allocator
-                                 ? def->allocator : &model->alloc,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, &model->alloc, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     inst = scm__calloc(&alloc, 1, sizeof *inst);

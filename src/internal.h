@@ -61,6 +61,18 @@ scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size
 #define SCM__DEF_HAS(def, type, member)                                       \
     ((def)->struct_size >= offsetof(type, member) + sizeof((def)->member))
 
+/* Every object's def starts with struct_size and allocator. Checks an
+ * optional def (NULL: all defaults) and initialises *alloc from its
+ * allocator, or from fallback when it gives none (fallback NULL: malloc
+ * and free). */
+scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *allocator,
+                              size_t known_size, const scm_allocator *fallback,
+                              scm_allocator *alloc, const char *fn, scm_error *err);
+#define SCM__DEF_ALLOCATOR(def, fallback, alloc, fn, err)                     \
+    scm__def_allocator((def) ? (def)->struct_size : 0,                        \
+                       (def) ? &(def)->allocator : NULL, sizeof *(def),       \
+                       (fallback), (alloc), (fn), (err))
+
 /* ---- names ------------------------------------------------------------- */
 
 /* Checks a name against the rules of SCM_NAME_MAX; `what` and `index` say

@@ -1650,19 +1650,15 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
     FILE *f;
     char *data;
     long size;
-    size_t limit = def && def->struct_size >= offsetof(scm_file_def, max_bytes) +
-                                                 sizeof(size_t) && def->max_bytes
-                       ? def->max_bytes : scm_file_default_def().max_bytes;
+    size_t limit = scm_file_default_def().max_bytes;
     scm_allocator alloc;
     scm_status st;
     SCM__CHECK_ARG(err, fn, path);
-    st = scm__allocator_init(&alloc, def && def->struct_size >= offsetof(scm_file_def,
-                                                                          allocator) +
-                                                                     sizeof(void *)
-                                         ? def->allocator : NULL,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
+    if (def != NULL && SCM__DEF_HAS(def, scm_file_def, max_bytes) && def->max_bytes)
+        limit = def->max_bytes;
     f = fopen(path, "rb");
     if (f == NULL)
         return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);

@@ -61,20 +61,11 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
     SCM__CHECK_ARG(err, fn, space);
     SCM__CHECK_ARG(err, fn, param_names);
     SCM__CHECK_ARG(err, fn, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-        if (SCM__DEF_HAS(def, scm_model_def, discrete_count))
-            discrete = def->discrete_count;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_model_def, allocator) &&
-                                     def->allocator
-                                 ? def->allocator : &space->alloc,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, &space->alloc, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
+    if (def != NULL && SCM__DEF_HAS(def, scm_model_def, discrete_count))
+        discrete = def->discrete_count;
     if (n_params == 0)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: a model needs at least one "
                          "parameter", fn);

@@ -25,15 +25,7 @@ scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out, scm_error
     scm_scene *sc;
     scm_status st;
     SCM__CHECK_ARG(err, fn, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_scene_def, allocator)
-                                 ? def->allocator : NULL,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     sc = scm__calloc(&alloc, 1, sizeof *sc);

@@ -73,15 +73,7 @@ scm_status scm_space_create(const scm_space_def *def, size_t n_factors,
 
     SCM__CHECK_ARG(err, fn, out);
     SCM__CHECK_ARG(err, fn, factors);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_space_def, allocator)
-                                 ? def->allocator : NULL,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     if (n_factors == 0)

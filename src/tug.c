@@ -124,16 +124,7 @@ scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
     scm_status st;
     SCM__CHECK_ARG(err, fn, space);
     SCM__CHECK_ARG(err, fn, out);
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    st = scm__allocator_init(&alloc,
-                             def && SCM__DEF_HAS(def, scm_tugger_def, allocator) &&
-                                     def->allocator
-                                 ? def->allocator : &space->alloc,
-                             fn, err);
+    st = SCM__DEF_ALLOCATOR(def, &space->alloc, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
     if (max_rows == 0)
