@@ -107,7 +107,8 @@ class Graphic:
         y2, x, y), ("Z",); fill and stroke are RGBA 4-tuples or None.
         `frames` gives each point's frame (else all in `frame`). Returns
         its top-level item index, or None inside a group."""
-        ops, coords = [], []
+        ops: List[int] = []
+        coords: List[Number] = []
         for c in commands:
             op, count = _choice(_OPS, c[0], "command")
             if len(c) != 1 + 2 * count:
