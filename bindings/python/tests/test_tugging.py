@@ -28,7 +28,8 @@ def test_paper_drags_reach_every_zone(s1xs2):
     for target in ([1.5, 0.5], [2.0, 1.5], [2.8, 0.4], [4.0, 2.5]):
         start = model.eval(state)
         for step in range(1, 11):
-            report = tugger.tug(state, model, ["x", "y"], start + (np.array(target) - start) * step / 10)
+            goal = start + (np.array(target) - start) * step / 10
+            report = tugger.tug(state, model, ["x", "y"], goal)
         assert np.allclose(model.eval(state), target, atol=1e-6), target
         assert report.residual_after < 1e-6 and report.stop == "converged"
         zones.add(state.zone)

@@ -162,9 +162,10 @@ def _fixed_view(dl, o):
     x0, y0, x1, y1 = dl.bounds
     bw = x1 - x0 if x1 - x0 > 0 else 1
     bh = y1 - y0 if y1 - y0 > 0 else 1
-    s = min((o["width"] - 2 * o["margin"]) / (1.5 * bw), (o["height"] - 2 * o["margin"]) / (1.5 * bh))
+    w, h, margin = o["width"], o["height"], o["margin"]
+    s = min((w - 2 * margin) / (1.5 * bw), (h - 2 * margin) / (1.5 * bh))
     o["fit"] = False
-    o["view"] = (s, 0, 0, s, o["width"] / 2 - s * (x0 + x1) / 2, o["height"] / 2 - s * (y0 + y1) / 2)
+    o["view"] = (s, 0, 0, s, w / 2 - s * (x0 + x1) / 2, h / 2 - s * (y0 + y1) / 2)
 
 
 def _frame_svg(svg, frame, fps):

@@ -22,21 +22,59 @@ class Error(Exception):
         self.status = status
 
 
-class InvalidArgument(Error, ValueError): pass
-class NoMemory(Error, MemoryError): pass
-class SizeMismatch(Error, ValueError): pass
-class NotFinite(Error, ValueError): pass
+class InvalidArgument(Error, ValueError):
+    """An argument is missing, malformed or out of its domain."""
+
+
+class NoMemory(Error, MemoryError):
+    """An allocation failed; nothing changed."""
+
+
+class SizeMismatch(Error, ValueError):
+    """An array has the wrong number of elements."""
+
+
+class NotFinite(Error, ValueError):
+    """A number is NaN or infinite."""
+
+
 class UnknownName(Error, KeyError):
+    """No symbol, factor, parameter or point has that name."""
+
     def __str__(self):  # KeyError would quote the message
         return self.args[0]
-class OutOfRange(Error, IndexError): pass
-class InvalidComplex(Error, ValueError): pass
-class NotInComplex(Error, ValueError): pass
-class Mismatch(Error, ValueError): pass
-class LimitExceeded(Error, ValueError): pass
-class Unsupported(Error, NotImplementedError): pass
-class NumericError(Error, ArithmeticError): pass
-class IOFailure(Error, OSError): pass
+
+
+class OutOfRange(Error, IndexError):
+    """An index is past the end."""
+
+
+class InvalidComplex(Error, ValueError):
+    """Symbols and simplices do not form a valid complex."""
+
+
+class NotInComplex(Error, ValueError):
+    """Weights describe no point of the complex."""
+
+
+class Mismatch(Error, ValueError):
+    """Two objects do not fit together (spaces, structures)."""
+
+
+class LimitExceeded(Error, ValueError):
+    """A size is past one of the library's limits."""
+
+
+class Unsupported(Error, NotImplementedError):
+    """This build or version cannot do that."""
+
+
+class NumericError(Error, ArithmeticError):
+    """A numerical routine failed (an SVD that did not converge)."""
+
+
+class IOFailure(Error, OSError):
+    """A file or stream could not be read or written."""
 
 
 _CLASSES = {
@@ -141,11 +179,13 @@ class Complex:
 
     @property
     def symbols(self):
+        """Symbol names, in index order."""
         return tuple(_string(lib.scm_complex_symbol_name(self._ptr, i))
                      for i in range(lib.scm_complex_symbol_count(self._ptr)))
 
     @property
     def simplices(self):
+        """Top-level simplices as tuples of symbol names."""
         names = self.symbols
         out = []
         for s in range(lib.scm_complex_simplex_count(self._ptr)):
@@ -162,6 +202,7 @@ class Complex:
         return out[0]
 
     def simplices_containing(self, face: Sequence[str]):
+        """Indices of the top-level simplices that contain face (symbol names)."""
         symbols = self.symbols
         for s in face:
             if s not in symbols:
@@ -176,7 +217,8 @@ class Complex:
         return [out[i] for i in range(count[0])]
 
     def __repr__(self):
-        return f"Complex(symbols={list(self.symbols)}, simplices={[list(s) for s in self.simplices]})"
+        simplices = [list(s) for s in self.simplices]
+        return f"Complex(symbols={list(self.symbols)}, simplices={simplices})"
 
 
 class Space:
@@ -205,10 +247,12 @@ class Space:
 
     @property
     def factor_names(self):
+        """The factors' names (NULL-named factors read None)."""
         return tuple(_string(lib.scm_space_factor_name(self._ptr, i))
                      for i in range(len(self._factors)))
 
     def factor_index(self, factor: Union[int, str]) -> int:
+        """The index of a factor given by name or index."""
         if isinstance(factor, int):
             return factor
         out = ffi.new("size_t *")
@@ -216,19 +260,22 @@ class Space:
         return out[0]
 
     def vertex_index(self, symbols: Sequence[str]) -> int:
+        """The vertex with one symbol per factor (factor 0 slowest)."""
         nm, keep = _names(symbols)
         out = ffi.new("size_t *")
         _call(lib.scm_space_vertex_index_named, self._ptr, nm, len(symbols), out)
         return out[0]
 
     def zone_corners(self, zone: int):
+        """The zone's corner vertices, in the order zone data uses."""
         n = lib.scm_space_zone_corner_count(self._ptr, zone)
         out = ffi.new("size_t[]", max(n, 1))
         _call(lib.scm_space_zone_corners, self._ptr, zone, out, n)
         return [out[i] for i in range(n)]
 
     def __repr__(self):
-        return f"Space({list(self.factor_names)}, {self.vertex_count} vertices, {self.zone_count} zones)"
+        return (f"Space({list(self.factor_names)}, {self.vertex_count} vertices, "
+                f"{self.zone_count} zones)")
 
 
 class State:
@@ -250,6 +297,7 @@ class State:
         return self
 
     def copy(self) -> "State":
+        """An independent copy of this state."""
         return State._clone(self._ptr, self.space)
 
     @property
@@ -265,26 +313,32 @@ class State:
         _call(lib.scm_state_set_weights, self._ptr, p, w.size)
 
     def set_factor(self, factor, simplex: int, weights):
+        """Sets a factor to a simplex (by index) and its weights in simplex order."""
         w, p = _in(weights, "weights")
         _call(lib.scm_state_set_factor, self._ptr, self.space.factor_index(factor), simplex, p,
               w.size)
 
     def set_factor_weights(self, factor, weights):
+        """Sets a factor from dense weights (one per symbol)."""
         w, p = _in(weights, "weights")
         _call(lib.scm_state_set_factor_weights, self._ptr, self.space.factor_index(factor), p,
               w.size)
 
     def set_vertex(self, symbols: Sequence[str]):
+        """Moves to the vertex with these symbols (one per factor)."""
         _call(lib.scm_state_set_vertex_index, self._ptr, self.space.vertex_index(symbols))
 
     def factor_simplex(self, factor) -> int:
+        """The index of the simplex that owns the factor's weights."""
         return lib.scm_state_factor_simplex(self._ptr, self.space.factor_index(factor))
 
     @property
     def zone(self) -> int:
+        """The index of the zone the state is in."""
         return lib.scm_state_zone(self._ptr)
 
     def check(self):
+        """Raises if the state's invariants do not hold (they always should)."""
         _call(lib.scm_state_check, self._ptr)
 
     def __repr__(self):
@@ -318,10 +372,12 @@ class Model:
 
     @property
     def param_names(self):
+        """Parameter names, in index order."""
         return tuple(_string(lib.scm_model_param_name(self._ptr, i))
                      for i in range(self.param_count))
 
     def param_index(self, param: Union[int, str]) -> int:
+        """The index of a parameter given by name or index."""
         if isinstance(param, (int, np.integer)):
             return int(param)
         out = ffi.new("size_t *")
@@ -346,16 +402,19 @@ class Model:
         _call(lib.scm_model_set_vertices, self._ptr, p, v.size)
 
     def set_vertex(self, symbols: Sequence[str], config):
+        """Sets the configuration of the vertex with these symbols."""
         nm, keep = _names(symbols)
         c, p = _in(config, "config")
         _call(lib.scm_model_set_vertex_named, self._ptr, nm, len(symbols), p, c.size)
 
     def eval(self, state: State, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """The configuration at state (into out when given)."""
         out, p = _out(out, (self.param_count,), "out")
         _call(lib.scm_model_eval, self._ptr, state._ptr, p, out.size)
         return out
 
     def eval_subset(self, state: State, params, out=None) -> np.ndarray:
+        """The configuration's params (names or indices) at state."""
         idx, n = self._params(params)
         out, p = _out(out, (n,), "out")
         _call(lib.scm_model_eval_subset, self._ptr, state._ptr, idx, n, p)
@@ -370,25 +429,31 @@ class Model:
         return out
 
     def mode(self, param) -> str:
+        """The parameter's hysteresis mode: conservative, semi-conservative or non-conservative."""
         m = lib.scm_model_param_mode(self._ptr, self.param_index(param))
         return {v: k for k, v in _MODES.items()}[m]
 
     def set_mode(self, param, mode: str):
+        """Sets the parameter's hysteresis mode (appendix A.2)."""
         if mode not in _MODES:
             raise ValueError(f"mode: expected one of {list(_MODES)}, got {mode!r}")
         _call(lib.scm_model_set_param_mode, self._ptr, self.param_index(param), _MODES[mode])
 
     def set_zone_relative(self, param, zone: int, values):
+        """Semi-conservative: the zone's relative values at its corners."""
         v, p = _in(values, "values")
         _call(lib.scm_model_set_zone_relative, self._ptr, self.param_index(param), zone, p, v.size)
 
     def set_zone_differences(self, param, zone: int, dx):
+        """Non-conservative: the zone's corner-to-corner differences
+        (corners x corners, row-major)."""
         v, p = _in(dx, "dx")
         _call(lib.scm_model_set_zone_differences, self._ptr, self.param_index(param), zone, p,
               v.size)
 
     @property
     def discrete_count(self) -> int:
+        """Integers per zone of the discrete value (a draw order, say)."""
         return lib.scm_model_discrete_count(self._ptr)
 
     def set_zone_discrete(self, zone: Optional[int], values: Sequence[int]):
@@ -400,6 +465,7 @@ class Model:
             _call(lib.scm_model_set_zone_discrete, self._ptr, zone, arr, len(values))
 
     def discrete(self, state: State):
+        """The discrete value of the state's zone."""
         n = self.discrete_count
         arr = ffi.new("int32_t[]", max(n, 1))
         _call(lib.scm_model_discrete, self._ptr, state._ptr, arr, n)
@@ -495,25 +561,31 @@ class Instance:
         return State._clone(lib.scm_instance_state(self._ptr), self.model.space)
 
     def move(self, state: State):
+        """Moves to state, accumulating hysteretic parameters along the way."""
         _call(lib.scm_instance_move, self._ptr, state._ptr)
 
     def eval(self, out=None) -> np.ndarray:
+        """The configuration with the actual values of hysteretic parameters."""
         out, p = _out(out, (self.model.param_count,), "out")
         _call(lib.scm_instance_eval, self._ptr, p, out.size)
         return out
 
     def actual(self, param) -> float:
+        """The accumulated actual value of a parameter."""
         v = ffi.new("double *")
         _call(lib.scm_instance_get_actual, self._ptr, self.model.param_index(param), v)
         return v[0]
 
     def set_actual(self, param, value: float):
+        """Sets the actual value of a hysteretic parameter."""
         _call(lib.scm_instance_set_actual, self._ptr, self.model.param_index(param), value)
 
     def reset_actual(self):
+        """Resets every actual value to the map's relative value."""
         _call(lib.scm_instance_reset_actual, self._ptr)
 
     def jacobian(self, params=None, out=None) -> np.ndarray:
+        """The Jacobian of params (actual values) with respect to the zone's weights."""
         idx, n = self.model._params(params)
         cols = lib.scm_state_zone_weight_count(lib.scm_instance_state(self._ptr))
         out, p = _out(out, (n, cols), "out")
@@ -521,6 +593,7 @@ class Instance:
         return out
 
     def tug(self, tugger: Tugger, params, goal, weights=None, **options) -> Report:
+        """Tugs params toward goal, accumulating hysteretic values as it moves."""
         idx, n = self.model._params(params)
         return _tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights, n,
                     self.model.space, options)
@@ -536,6 +609,7 @@ class Instance:
                     2 * len(idx), self.model.space, options)
 
     def render(self, graphic):
+        """The display list of graphic at the instance's configuration and zone's draw order."""
         from ._graphic import DisplayList
         dl = DisplayList()
         _call(lib.scm_instance_render, self._ptr, graphic._ptr, dl._ptr)

@@ -164,21 +164,25 @@ class Graphic:
         return out[0]
 
     def add_tug_frame(self, name: str, frame: int) -> int:
+        """Names a frame's origin as a tug point."""
         out = ffi.new("size_t *")
         _call(lib.scm_graphic_add_tug_frame, self._ptr, name.encode(), frame, out)
         return out[0]
 
     def add_tug_nested(self, name: str, item: int, child_point: int) -> int:
+        """Names a nested instance's tug point (item: its top-level item)."""
         out = ffi.new("size_t *")
         _call(lib.scm_graphic_add_tug_nested, self._ptr, name.encode(), item, child_point, out)
         return out[0]
 
     @property
     def tug_points(self) -> Tuple[str, ...]:
+        """Tug point names, in index order."""
         return tuple(_string(lib.scm_graphic_tug_point_name(self._ptr, i))
                      for i in range(lib.scm_graphic_tug_point_count(self._ptr)))
 
     def tug_point_index(self, point: Union[int, str]) -> int:
+        """The index of a tug point given by name or index."""
         if isinstance(point, (int, np.integer)):
             return int(point)
         out = ffi.new("size_t *")
@@ -325,11 +329,13 @@ class DisplayList:
 
     def to_svg(self, width=256, height=256, fit=True, margin=8.0, view=None,
                background=None) -> str:
+        """An SVG document (options as to_png, in points)."""
         return self._write(lib.SCM_FORMAT_SVG, width, height, fit, margin, view,
                            background).decode("utf-8")
 
     def to_pdf(self, width=256, height=256, fit=True, margin=8.0, view=None,
                background=None) -> bytes:
+        """PDF bytes (options as to_png, in points)."""
         return self._write(lib.SCM_FORMAT_PDF, width, height, fit, margin, view, background)
 
     def to_rgba(self, width=256, height=256, fit=True, margin=8.0, view=None,

@@ -46,16 +46,19 @@ class Clip:
         return self
 
     def add_track(self, name: str, complex: Complex) -> int:
+        """Adds a track (its name distinct) over a complex; returns its index."""
         out = ffi.new("size_t *")
         _call(lib.scm_clip_add_track, self._ptr, name.encode(), complex._ptr, out)
         return out[0]
 
     @property
     def tracks(self):
+        """Track names, in index order."""
         return tuple(_string(lib.scm_clip_track_name(self._ptr, i))
                      for i in range(lib.scm_clip_track_count(self._ptr)))
 
     def track_complex(self, track: int) -> Complex:
+        """The complex a track's keys live on."""
         if not 0 <= track < lib.scm_clip_track_count(self._ptr):
             raise IndexError(f"track {track}: the clip has {len(self.tracks)} tracks")
         return Complex._borrow(lib.scm_clip_track_complex(self._ptr, track))
@@ -74,6 +77,7 @@ class Clip:
         _call(lib.scm_clip_add_key, self._ptr, self._track(track), time, simplex, p, w.size)
 
     def key_count(self, track) -> int:
+        """How many keys a track has."""
         return lib.scm_clip_key_count(self._ptr, self._track(track))
 
     def _symbols(self, track):
@@ -101,6 +105,7 @@ class Clip:
 
     @property
     def duration(self) -> float:
+        """The time of the last key over all tracks (0 for an empty clip)."""
         return lib.scm_clip_duration(self._ptr)
 
     def __repr__(self):
@@ -125,29 +130,35 @@ class Scene:
 
     # ---- factors
     def add_factor(self, name: str, complex: Complex) -> int:
+        """Adds a named factor over a complex; returns its index."""
         out = ffi.new("size_t *")
         _call(lib.scm_scene_add_factor, self._ptr, name.encode(), complex._ptr, out)
         return out[0]
 
     @property
     def factors(self):
+        """Factor names, in index order."""
         return tuple(_string(lib.scm_scene_factor_name(self._ptr, i))
                      for i in range(lib.scm_scene_factor_count(self._ptr)))
 
     def factor_index(self, factor: Union[int, str]) -> int:
+        """The index of a factor given by name or index."""
         return _index(lib.scm_scene_factor_index, self._ptr, factor)
 
     def factor_complex(self, factor) -> Complex:
+        """The factor's complex."""
         f = self.factor_index(factor)
         if not 0 <= f < lib.scm_scene_factor_count(self._ptr):
             raise IndexError(f"factor {f}: the scene has {len(self.factors)} factors")
         return Complex._borrow(lib.scm_scene_factor_complex(self._ptr, f))
 
     def set_factor(self, factor, simplex: int, weights):
+        """Sets a factor to a simplex and its weights; every model using it follows."""
         w, p = _in(weights, "weights")
         _call(lib.scm_scene_set_factor, self._ptr, self.factor_index(factor), simplex, p, w.size)
 
     def set_factor_weights(self, factor, weights):
+        """Sets a factor from dense weights; every model using it follows."""
         w, p = _in(weights, "weights")
         _call(lib.scm_scene_set_factor_weights, self._ptr, self.factor_index(factor), p, w.size)
 
@@ -185,10 +196,12 @@ class Scene:
 
     @property
     def models(self):
+        """Model names, in the order they were added (and are drawn)."""
         return tuple(_string(lib.scm_scene_model_name(self._ptr, i))
                      for i in range(lib.scm_scene_model_count(self._ptr)))
 
     def model_index(self, model: Union[int, str]) -> int:
+        """The index of a model given by name or index."""
         return _index(lib.scm_scene_model_index, self._ptr, model)
 
     def _model_checked(self, model):
@@ -198,10 +211,12 @@ class Scene:
         return m
 
     def model(self, model) -> Model:
+        """The model (the scene keeps its own reference)."""
         m = self._model_checked(model)
         return Model._borrow(lib.scm_instance_model(lib.scm_scene_model_instance(self._ptr, m)))
 
     def model_graphic(self, model) -> Optional[Graphic]:
+        """The model's graphic, or None."""
         ptr = lib.scm_scene_model_graphic(self._ptr, self._model_checked(model))
         return Graphic._borrow(ptr) if ptr != ffi.NULL else None
 
@@ -221,6 +236,7 @@ class Scene:
         return out
 
     def set_placement(self, model, x: float, y: float, angle: float = 0.0):
+        """Rotates the model's picture by angle radians, then moves it by (x, y)."""
         _call(lib.scm_scene_set_placement, self._ptr, self.model_index(model), x, y, angle)
 
     def placement(self, model) -> np.ndarray:
@@ -232,6 +248,7 @@ class Scene:
     # ---- tug points
     def add_tug_point(self, name: str, model, graphic_point: Union[int, str],
                       locked: Sequence[str] = ()) -> int:
+        """A scene tug point on a model's graphic tug point; locked factors stay put."""
         m = self.model_index(model)
         graphic = self.model_graphic(m) if 0 <= m < len(self.models) else None
         gp = graphic.tug_point_index(graphic_point) if graphic is not None else graphic_point
@@ -242,10 +259,12 @@ class Scene:
 
     @property
     def tug_points(self):
+        """Scene tug point names, in index order."""
         return tuple(_string(lib.scm_scene_tug_point_name(self._ptr, i))
                      for i in range(lib.scm_scene_tug_point_count(self._ptr)))
 
     def tug_point_index(self, point: Union[int, str]) -> int:
+        """The index of a scene tug point given by name or index."""
         return _index(lib.scm_scene_tug_point_index, self._ptr, point)
 
     def tug_point_model(self, point) -> int:
@@ -255,6 +274,7 @@ class Scene:
         return out[0]
 
     def tug_point_position(self, point) -> np.ndarray:
+        """The point's position in scene coordinates."""
         out, p = _out(None, (2,), "xy")
         _call(lib.scm_scene_tug_point_position, self._ptr, self.tug_point_index(point), p)
         return out
@@ -278,9 +298,11 @@ class Scene:
     # ---- time, clips, behaviours
     @property
     def time(self) -> float:
+        """Seconds the scene has been stepped."""
         return lib.scm_scene_time(self._ptr)
 
     def step(self, dt: float):
+        """Advances dt seconds: clips, behaviours, requested tugs, recording."""
         _call(lib.scm_scene_step, self._ptr, dt)
 
     def play_clip(self, clip: Clip, factors: Optional[Sequence[str]] = None,
@@ -312,12 +334,15 @@ class Scene:
         return out[0]
 
     def stop_clip(self, player: int):
+        """Stops a playback; the factors keep their states."""
         _call(lib.scm_scene_stop_clip, self._ptr, player)
 
     def record(self, clip: Clip):
+        """Records the scene into an empty clip, a key after every step and tug."""
         _call(lib.scm_scene_record, self._ptr, clip._ptr)
 
     def stop_recording(self):
+        """Stops recording."""
         _call(lib.scm_scene_stop_recording, self._ptr)
 
     def add_oscillator(self, factor, period: float = 2.0, phase: float = 0.0,
@@ -349,6 +374,7 @@ class Scene:
         return out[0]
 
     def set_anchor(self, behavior: int, x: float, y: float):
+        """Moves a mass-spring behaviour's anchor."""
         _call(lib.scm_scene_set_anchor, self._ptr, behavior, x, y)
 
     def mass(self, behavior: int):
@@ -384,10 +410,12 @@ class Scene:
 
     @property
     def behavior_count(self) -> int:
+        """How many behaviours the scene runs."""
         return lib.scm_scene_behavior_count(self._ptr)
 
     # ---- pictures
     def render(self) -> DisplayList:
+        """Every model's picture, with its placement, in one display list."""
         dl = DisplayList()
         _call(lib.scm_scene_render, self._ptr, dl._ptr)
         return dl
@@ -414,6 +442,7 @@ class File:
     @classmethod
     def loads(cls, text: Union[str, bytes], name: str = "<string>",
               max_bytes: Optional[int] = None) -> "File":
+        """Loads a scene file from a string or bytes (name is used in messages)."""
         data = text.encode("utf-8") if isinstance(text, str) else bytes(text)
         self = cls.__new__(cls)
         self._open(lambda d, out: _call(lib.scm_file_load_buffer, d, data, len(data),
@@ -434,21 +463,25 @@ class File:
 
     @property
     def clips(self) -> Dict[str, Clip]:
+        """The file's named clips."""
         return {_string(lib.scm_file_clip_name(self._ptr, i)):
                 Clip._borrow(lib.scm_file_clip(self._ptr, i), self)
                 for i in range(lib.scm_file_clip_count(self._ptr))}
 
     def clip(self, name: str) -> Clip:
+        """The clip with this name."""
         out = ffi.new("size_t *")
         _call(lib.scm_file_clip_index, self._ptr, name.encode(), out)
         return Clip._borrow(lib.scm_file_clip(self._ptr, out[0]), self)
 
     def dumps(self) -> str:
+        """The document with the scene's current factor states."""
         chunks: List[bytes] = []
         _call(lib.scm_file_write, self._ptr, lib.scm_py_write, ffi.new_handle(chunks))
         return b"".join(chunks).decode("utf-8")
 
     def save(self, path: Union[str, os.PathLike]):
+        """Writes the document with the scene's current factor states."""
         _call(lib.scm_file_save, self._ptr, os.fsencode(path))
 
     def _repr_png_(self):
