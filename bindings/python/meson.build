@@ -11,6 +11,10 @@ cffi_source = custom_target('scm-cffi-source',
             meson.project_source_root() / 'include',
             meson.project_build_root() / 'include', '@OUTPUT@'])
 
+# The static library's scm_* symbols stay inside the module, so it cannot
+# clash with a libscm.so that the same process loads.
+hide_static = cc.get_supported_link_arguments('-Wl,--exclude-libs,ALL')
+
 py.extension_module('_scm_cffi', cffi_source,
   include_directories: scm_inc,
   link_with: scm_lib.get_static_lib(),
@@ -20,6 +24,7 @@ py.extension_module('_scm_cffi', cffi_source,
            '-Wno-unused-parameter', '-Wno-missing-field-initializers'],
   override_options: ['warning_level=1'],
   gnu_symbol_visibility: 'hidden',
+  link_args: hide_static,
   install: true,
   install_tag: 'python-runtime',
   subdir: 'scm')

@@ -174,3 +174,16 @@ def test_reprs(s1xs2):
     assert "Complex(symbols=['o', 'p', 'q', 'r']" in repr(space.factors[0])
     assert repr(model).startswith("Model(['x', 'y']")
     assert "zone=" in repr(scm.State(space))
+
+
+def test_extension_keeps_the_c_symbols_inside():
+    """The module links libscm statically and exports only its init, so a
+    host that also loads libscm.so sees no clash."""
+    import ctypes
+    import scm._scm_cffi as ext
+    so = ctypes.CDLL(ext.__file__)
+    assert hasattr(so, "PyInit__scm_cffi")
+    for name in ("scm_version", "scm_complex_create_named", "scm_py_allocator"):
+        with pytest.raises(AttributeError):
+            getattr(so, name)
+    assert scm.__version__ == "0.1.0"
