@@ -186,4 +186,5 @@ def test_extension_keeps_the_c_symbols_inside():
     for name in ("scm_version", "scm_complex_create_named", "scm_py_allocator"):
         with pytest.raises(AttributeError):
             getattr(so, name)
-    assert scm.__version__ == "0.1.0"
+    from importlib.metadata import version
+    assert scm.__version__ == version("libscm")  # the C library's and the package's agree
