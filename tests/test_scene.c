@@ -472,7 +472,7 @@ static void squash_and_stretch(void **unused)
         const char *factors[] = {"shape"};
         size_t model, point, f;
         double xy[2], placement[3], peak_stretch = 1, least = 1;
-        int i, impacts = 0;
+        int i, impacts = 0, oriented = 0;
         expect_ok(scm_scene_create(NULL, &sc, NULL));
         expect_ok(scm_scene_add_factor(sc, "shape", c, &f, NULL));
         scm_complex_destroy(c);
@@ -482,8 +482,18 @@ static void squash_and_stretch(void **unused)
         d.velocity[0] = 50;
         expect_ok(scm_scene_add_squash_stretch(sc, model, f, &d, NULL, NULL));
         for (i = 0; i < 240; i++) {
-            double before = least;
+            double before = least, was[3];
+            expect_ok(scm_scene_get_placement(sc, model, was, NULL));
             expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+            expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+            if (placement[2] != 0) { /* in flight: the y axis along the motion */
+                double dx = placement[0] - was[0], dy = placement[1] - was[1];
+                double along = atan2(dy, dx) - M_PI / 2 - placement[2];
+                along = fabs(atan2(sin(along), cos(along)));
+                if (along > 0.2)
+                    fail_msg("step %d: turned %g rad away from the flight", i, along);
+                oriented++;
+            }
             model_xy(sc, model, xy);
             peak_stretch = xy[1] > peak_stretch ? xy[1] : peak_stretch;
             least = xy[1] < least ? xy[1] : least;
@@ -500,6 +510,7 @@ static void squash_and_stretch(void **unused)
         }
         assert_true(least < 1.0);         /* squashed at an impact */
         assert_true(impacts > 0);
+        assert_true(oriented > 100);      /* most steps are in flight */
         scm_scene_destroy(sc);
     }
 }
