@@ -40,6 +40,9 @@ static void scm_py_fail_allocation(long n) { scm_py_fail_at = n; }
 """
 EXTRA_CDEF = """
 extern "Python" int scm_py_write(void *, const unsigned char *, size_t);
+extern "Python" scm_status scm_py_tug_eval(void *, const scm_state *, double *, double *,
+                                           size_t, size_t, scm_error *);
+extern "Python" void scm_py_tug_moved(void *, const scm_state *, const scm_state *, int);
 const scm_allocator *scm_py_allocator(void);
 long scm_py_live_allocations(void);
 long scm_py_total_allocations(void);

@@ -151,3 +151,20 @@ def test_graphic_errors():
     with pytest.raises(scm.OutOfRange):
         g.render([0])[3]
     assert g.frame_count == 1 and g.item_count == 0  # refusals added nothing
+
+
+def test_draw_on_a_host_cairo_context():
+    cairo = pytest.importorskip("cairocffi")
+    g = scm.Graphic()
+    g.add_path([("M", 2, 2), ("L", 8, 2), ("L", 8, 8), ("Z",)], fill=RED)
+    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, 10, 10)
+    ctx = cairo.Context(surface)
+    ctx.set_source_rgb(0, 0, 1)
+    ctx.paint()  # the host's own drawing stays under the picture
+    g.render().draw(ctx)
+    surface.flush()
+    pixels = np.frombuffer(surface.get_data(), dtype=np.uint8).reshape(10, 10, 4)
+    assert tuple(pixels[3, 6]) == (0, 0, 255, 255)  # BGRA: red inside the triangle
+    assert tuple(pixels[7, 1]) == (255, 0, 0, 255)  # blue outside
+    with pytest.raises(TypeError, match="cairocffi"):
+        g.render().draw(object())

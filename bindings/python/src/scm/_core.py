@@ -3,7 +3,7 @@ the Python layer over libscm's core. Arrays cross into C without copies
 (numpy buffers through ffi.from_buffer); every object keeps alive what it
 depends on, so objects can be dropped in any order."""
 from dataclasses import dataclass
-from typing import Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -194,6 +194,27 @@ class Complex:
             out.append(tuple(names[syms[i]] for i in range(n[0])))
         return tuple(out)
 
+    def symbol_index(self, name: str) -> int:
+        """The index of a symbol."""
+        out = ffi.new("size_t *")
+        _call(lib.scm_complex_symbol_index, self._ptr, name.encode(), out)
+        return out[0]
+
+    def match(self, other: "Complex") -> Optional[Tuple[Dict[str, str], bool]]:
+        """A map of this complex's symbols onto other's under which every
+        simplex lies inside one of other's (by names when they fit, else by
+        structure), and whether it is an isomorphism; None when there is
+        none. Clips play on factors that match their tracks."""
+        n = len(self.symbols)
+        out, iso = ffi.new("size_t[]", n), ffi.new("int *")
+        err = _err()
+        status = lib.scm_complex_match(self._ptr, other._ptr, out, n, iso, err)
+        if status == lib.SCM_ERR_MISMATCH:
+            return None
+        _check(status, err)
+        theirs = other.symbols
+        return {s: theirs[out[i]] for i, s in enumerate(self.symbols)}, bool(iso[0])
+
     def locate(self, weights, tolerance: float = 1e-9) -> int:
         """The simplex holding a point of the standard embedding."""
         w, p = _in(weights, "weights")
@@ -266,6 +287,34 @@ class Space:
         _call(lib.scm_space_vertex_index_named, self._ptr, nm, len(symbols), out)
         return out[0]
 
+    def vertex_symbols(self, vertex: int) -> Tuple[str, ...]:
+        """The vertex's symbol in each factor."""
+        n = len(self._factors)
+        out = ffi.new("size_t[]", n)
+        _call(lib.scm_space_vertex_symbols, self._ptr, vertex, out, n)
+        return tuple(f.symbols[out[i]] for i, f in enumerate(self._factors))
+
+    def zone_simplices(self, zone: int) -> List[int]:
+        """The zone's simplex in each factor."""
+        n = len(self._factors)
+        out = ffi.new("size_t[]", n)
+        _call(lib.scm_space_zone_simplices, self._ptr, zone, out, n)
+        return [out[i] for i in range(n)]
+
+    def zone_index(self, simplices: Sequence[int]) -> int:
+        """The zone with these simplices, one a factor."""
+        arr = ffi.new("size_t[]", list(simplices) or [0])
+        out = ffi.new("size_t *")
+        _call(lib.scm_space_zone_index, self._ptr, arr, len(simplices), out)
+        return out[0]
+
+    def symbol_offset(self, factor) -> int:
+        """Where the factor's symbols start in a state's dense weights."""
+        f = self.factor_index(factor)
+        if not 0 <= f < len(self._factors):
+            raise IndexError(f"factor {f}: the space has {len(self._factors)} factors")
+        return lib.scm_space_symbol_offset(self._ptr, f)
+
     def zone_corners(self, zone: int):
         """The zone's corner vertices, in the order zone data uses."""
         n = lib.scm_space_zone_corner_count(self._ptr, zone)
@@ -295,6 +344,25 @@ class State:
         _call(lib.scm_state_clone, ptr, out)
         self._ptr = ffi.gc(out[0], lib.scm_state_destroy)
         return self
+
+    def assign(self, other: "State"):
+        """Makes this state equal to other (of the same space), in place."""
+        _call(lib.scm_state_copy, self._ptr, other._ptr)
+
+    def factor_weights(self, factor) -> np.ndarray:
+        """Dense weights of one factor (one per symbol)."""
+        f = self.space.factor_index(factor)
+        if not 0 <= f < len(self.space.factors):
+            raise IndexError(f"factor {f}: the space has {len(self.space.factors)} factors")
+        out, p = _out(None, (len(self.space.factors[f].symbols),), "weights")
+        _call(lib.scm_state_factor_weights, self._ptr, f, p, out.size)
+        return out
+
+    def set_factor_named(self, factor: str, weights: Dict[str, float]):
+        """Sets a factor from {symbol: weight} (the symbols of one simplex)."""
+        nm, keep = _names(list(weights))
+        w, p = _in(list(weights.values()), "weights")
+        _call(lib.scm_state_set_factor_named, self._ptr, factor.encode(), len(weights), nm, p)
 
     def copy(self) -> "State":
         """An independent copy of this state."""
@@ -331,6 +399,11 @@ class State:
     def factor_simplex(self, factor) -> int:
         """The index of the simplex that owns the factor's weights."""
         return lib.scm_state_factor_simplex(self._ptr, self.space.factor_index(factor))
+
+    @property
+    def zone_weight_count(self) -> int:
+        """Weights of the current zone: the columns of a Jacobian."""
+        return lib.scm_state_zone_weight_count(self._ptr)
 
     @property
     def zone(self) -> int:
@@ -407,6 +480,13 @@ class Model:
         c, p = _in(config, "config")
         _call(lib.scm_model_set_vertex_named, self._ptr, nm, len(symbols), p, c.size)
 
+    def vertex(self, vertex: Union[int, Sequence[str]]) -> np.ndarray:
+        """The configuration at a vertex (index or one symbol a factor)."""
+        v = vertex if isinstance(vertex, (int, np.integer)) else self.space.vertex_index(vertex)
+        out, p = _out(None, (self.param_count,), "config")
+        _call(lib.scm_model_get_vertex, self._ptr, v, p, out.size)
+        return out
+
     def eval(self, state: State, out: Optional[np.ndarray] = None) -> np.ndarray:
         """The configuration at state (into out when given)."""
         out, p = _out(out, (self.param_count,), "out")
@@ -450,6 +530,52 @@ class Model:
         v, p = _in(dx, "dx")
         _call(lib.scm_model_set_zone_differences, self._ptr, self.param_index(param), zone, p,
               v.size)
+
+    def _corners(self, zone):
+        return lib.scm_space_zone_corner_count(self.space._ptr, zone)
+
+    def zone_relative(self, param, zone: int) -> Tuple[np.ndarray, bool]:
+        """Semi-conservative data of a zone: (values at its corners, whether
+        the zone has its own data rather than the vertex fallback)."""
+        own = ffi.new("int *")
+        out, p = _out(None, (self._corners(zone),), "values")
+        _call(lib.scm_model_get_zone_relative, self._ptr, self.param_index(param), zone, p,
+              out.size, own)
+        return out, bool(own[0])
+
+    def zone_differences(self, param, zone: int) -> Tuple[np.ndarray, bool]:
+        """Non-conservative data of a zone: ((corners, corners) differences,
+        whether the zone has its own data)."""
+        n = self._corners(zone)
+        own = ffi.new("int *")
+        out, p = _out(None, (n, n), "dx")
+        _call(lib.scm_model_get_zone_differences, self._ptr, self.param_index(param), zone, p,
+              out.size, own)
+        return out, bool(own[0])
+
+    def clear_zone_data(self, param, zone: int):
+        """Makes the zone fall back on the vertex configurations again."""
+        _call(lib.scm_model_clear_zone_data, self._ptr, self.param_index(param), zone)
+
+    def data_zones(self, param) -> List[int]:
+        """The zones with their own hysteresis data for param."""
+        count = ffi.new("size_t *")
+        i = self.param_index(param)
+        _call(lib.scm_model_data_zones, self._ptr, i, ffi.NULL, 0, count)
+        out = ffi.new("size_t[]", max(count[0], 1))
+        _call(lib.scm_model_data_zones, self._ptr, i, out, count[0], count)
+        return [out[k] for k in range(count[0])]
+
+    def zone_discrete(self, zone: int) -> List[int]:
+        """The zone's discrete value: its own or the default."""
+        n = self.discrete_count
+        arr = ffi.new("int32_t[]", max(n, 1))
+        _call(lib.scm_model_zone_discrete, self._ptr, zone, arr, n)
+        return [arr[i] for i in range(n)]
+
+    def clear_zone_discrete(self, zone: int):
+        """Makes the zone's discrete value fall back on the default."""
+        _call(lib.scm_model_clear_zone_discrete, self._ptr, zone)
 
     @property
     def discrete_count(self) -> int:
@@ -530,6 +656,57 @@ def _report(r) -> Report:
                   bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)))
 
 
+class _Target:
+    """A Python target of Tugger.tug_target, and the first exception its
+    callbacks raised (C cannot carry it)."""
+
+    def __init__(self, fn, moved, space):
+        self.fn, self.moved, self.space = fn, moved, space
+        self.error: Optional[BaseException] = None
+
+
+def _c_array(pointer, shape):
+    """A numpy view of C doubles (valid while C holds them)."""
+    size = 8 * int(np.prod(shape))
+    return np.frombuffer(ffi.buffer(pointer, size), dtype=np.float64).reshape(shape)
+
+
+@ffi.def_extern(error=lib.SCM_ERR_INVALID_ARGUMENT)
+def scm_py_tug_eval(user, state, values, jacobian, rows, cols, err):
+    target = ffi.from_handle(user)
+    try:
+        vals, jac = target.fn(State._clone(state, target.space))
+        vals = np.asarray(vals, dtype=np.float64)
+        if vals.shape != (rows,):
+            raise ValueError(f"returned {vals.size} values, expected {rows}")
+        _c_array(values, (rows,))[:] = vals
+        if jacobian != ffi.NULL:
+            jac = np.asarray(jac, dtype=np.float64)
+            if jac.shape != (rows, cols):
+                raise ValueError(f"returned a Jacobian of shape {jac.shape}, "
+                                 f"expected {(rows, cols)}")
+            _c_array(jacobian, (rows, cols))[:] = jac
+        return lib.SCM_OK
+    except BaseException as e:  # noqa: B902 - handed back to Python after the C call
+        target.error = target.error or e
+        message = f"target: {type(e).__name__}: {e}".encode("utf-8")[:len(err.message) - 1]
+        ffi.memmove(err.message, message + b"\0", len(message) + 1)
+        err.status = lib.SCM_ERR_INVALID_ARGUMENT
+        return lib.SCM_ERR_INVALID_ARGUMENT
+
+
+@ffi.def_extern()
+def scm_py_tug_moved(user, before, after, crossed):
+    target = ffi.from_handle(user)
+    if target.moved is None or target.error is not None:
+        return
+    try:
+        target.moved(State._clone(before, target.space), State._clone(after, target.space),
+                     bool(crossed))
+    except BaseException as e:  # noqa: B902
+        target.error = e
+
+
 class Tugger:
     """Scratch for tugging states of a space (appendix A.1)."""
 
@@ -538,6 +715,37 @@ class Tugger:
         out = ffi.new("scm_tugger **")
         _call(lib.scm_tugger_create, _def("scm_tugger_def"), space._ptr, max_rows, out)
         self._ptr = ffi.gc(out[0], lib.scm_tugger_destroy)
+
+    def tug_target(self, state: State, fn: Callable[[State], Tuple[Any, Any]], goal,
+                   weights=None, moved: Optional[Callable[[State, State, bool], None]] = None,
+                   **options) -> Report:
+        """Tugs any quantities: fn(state) returns (values, jacobian), the
+        len(goal) values at state and their Jacobian with respect to the
+        state's zone weights ((rows, state.zone_weight_count), columns as
+        Model.jacobian lays them out). moved(before, after, crossed), if
+        given, is told of every move the tug commits. An exception in fn
+        ends the call, leaves the state as it was and is raised; one in
+        moved is raised when the call returns (the state has moved)."""
+        g, gp = _in(goal, "goal")
+        target = _Target(fn, moved, self.space)
+        handle = ffi.new_handle(target)
+        t = ffi.new("scm_tug_target *", lib.scm_tug_target_init())
+        t.rows, t.goal, t.eval, t.user_data = g.size, gp, lib.scm_py_tug_eval, handle
+        t.moved = lib.scm_py_tug_moved
+        if weights is not None:
+            w, wp = _in(weights, "weights", g.size)
+            t.row_weights = wp
+        o, keep = _options(self.space, **options)
+        rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+        try:
+            _call(lib.scm_tugger_tug, self._ptr, state._ptr, t, o, rep)
+        except Error as e:
+            if target.error is not None:
+                raise target.error from e
+            raise
+        if target.error is not None:
+            raise target.error
+        return _report(rep)
 
     def tug(self, state: State, model: Model, params, goal, weights=None, **options) -> Report:
         """Moves state so that the model's params approach goal."""

@@ -354,6 +354,18 @@ class DisplayList:
               ffi.cast("unsigned char *", ffi.from_buffer(out, require_writable=True)), out.size)
         return out
 
+    def draw(self, context) -> None:
+        """Draws on a cairocffi Context in its current user space (picture
+        coordinates): how a host composes scm pictures with its own
+        drawing. The context must use the same libcairo as libscm."""
+        _need_cairo()
+        pointer = getattr(context, "_pointer", None)
+        if pointer is None:
+            raise TypeError("context: expected a cairocffi.Context")
+        import cairocffi
+        address = int(cairocffi.ffi.cast("uintptr_t", pointer))
+        _call(lib.scm_cairo_draw, self._ptr, ffi.cast("cairo_t *", address))
+
     def save(self, path: str, **options):
         """Writes a PNG, SVG or PDF file, chosen by the path's extension."""
         _need_cairo()
