@@ -7,7 +7,6 @@ import pytest
 import scm
 
 
-
 def xy_target(model):
     return lambda state: (model.eval(state), model.jacobian(state))
 
