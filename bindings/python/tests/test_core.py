@@ -188,3 +188,14 @@ def test_extension_keeps_the_c_symbols_inside():
             getattr(so, name)
     from importlib.metadata import version
     assert scm.__version__ == version("libscm")  # the C library's and the package's agree
+
+
+def test_state_weights_into_a_callers_array(s1xs2):
+    space, model = s1xs2
+    state = scm.State(space)
+    state.set_vertex(["q", "w"])
+    buf = np.full(7, -1.0)
+    assert state.get_weights(out=buf) is buf
+    assert np.array_equal(buf, [0, 0, 1, 0, 0, 0, 1])
+    with pytest.raises(ValueError, match="expected 7 numbers"):
+        state.get_weights(out=np.zeros(6))

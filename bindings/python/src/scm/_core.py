@@ -370,15 +370,20 @@ class State:
 
     @property
     def weights(self) -> np.ndarray:
-        """Dense weights of all factors, one after another (a copy)."""
-        out, p = _out(None, (self.space.symbol_count,), "weights")
-        _call(lib.scm_state_get_weights, self._ptr, p, out.size)
-        return out
+        """Dense weights of all factors, one after another (a copy; see
+        get_weights to fill an array of yours)."""
+        return self.get_weights()
 
     @weights.setter
     def weights(self, values):
         w, p = _in(values, "weights", self.space.symbol_count)
         _call(lib.scm_state_set_weights, self._ptr, p, w.size)
+
+    def get_weights(self, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """Dense weights of all factors, written into out when given."""
+        out, p = _out(out, (self.space.symbol_count,), "out")
+        _call(lib.scm_state_get_weights, self._ptr, p, out.size)
+        return out
 
     def set_factor(self, factor, simplex: int, weights):
         """Sets a factor to a simplex (by index) and its weights in simplex order."""
