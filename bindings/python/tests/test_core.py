@@ -174,6 +174,8 @@ def test_reprs(s1xs2):
     assert "Complex(symbols=['o', 'p', 'q', 'r']" in repr(space.factors[0])
     assert repr(model).startswith("Model(['x', 'y']")
     assert "zone=" in repr(scm.State(space))
+    assert repr(scm.Tugger(space)).startswith("Tugger(Space(")
+    assert repr(scm.Instance(model)) == "Instance(zone=0, config=[0.0, 0.0])"
 
 
 def test_extension_keeps_the_c_symbols_inside():

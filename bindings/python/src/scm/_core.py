@@ -721,6 +721,9 @@ class Tugger:
         _call(lib.scm_tugger_create, _def("scm_tugger_def"), space._ptr, max_rows, out)
         self._ptr = ffi.gc(out[0], lib.scm_tugger_destroy)
 
+    def __repr__(self):
+        return f"Tugger({self.space!r})"
+
     def tug_target(self, state: State, fn: Callable[[State], Tuple[Any, Any]], goal,
                    weights=None, moved: Optional[Callable[[State, State, bool], None]] = None,
                    **options) -> Report:
@@ -767,6 +770,10 @@ class Instance:
         out = ffi.new("scm_instance **")
         _call(lib.scm_instance_create, _def("scm_instance_def"), model._ptr, out)
         self._ptr = ffi.gc(out[0], lib.scm_instance_destroy)
+
+    def __repr__(self):
+        return f"Instance(zone={lib.scm_state_zone(lib.scm_instance_state(self._ptr))}, " \
+               f"config={self.eval().tolist()})"
 
     @property
     def state(self) -> State:
