@@ -119,6 +119,12 @@ def _string(cdata):
     return ffi.string(cdata).decode("utf-8") if cdata != ffi.NULL else None
 
 
+def _name_list(count_fn, name_fn, ptr) -> Tuple[str, ...]:
+    """The names of an object's symbols, factors, parameters or points
+    (every index below the count has one)."""
+    return tuple(ffi.string(name_fn(ptr, i)).decode("utf-8") for i in range(count_fn(ptr)))
+
+
 def _in(array, name: str, length: Optional[int] = None):
     """A float64 C-contiguous buffer for C to read: numpy arrays are used
     in place (refused if of another dtype or not contiguous), sequences are
@@ -180,8 +186,7 @@ class Complex:
     @property
     def symbols(self):
         """Symbol names, in index order."""
-        return tuple(_string(lib.scm_complex_symbol_name(self._ptr, i))
-                     for i in range(lib.scm_complex_symbol_count(self._ptr)))
+        return _name_list(lib.scm_complex_symbol_count, lib.scm_complex_symbol_name, self._ptr)
 
     @property
     def simplices(self):
@@ -268,9 +273,8 @@ class Space:
 
     @property
     def factor_names(self):
-        """The factors' names (NULL-named factors read None)."""
-        return tuple(_string(lib.scm_space_factor_name(self._ptr, i))
-                     for i in range(len(self._factors)))
+        """The factors' names (S1, S2, ... when none were given)."""
+        return _name_list(lib.scm_space_factor_count, lib.scm_space_factor_name, self._ptr)
 
     def factor_index(self, factor: Union[int, str]) -> int:
         """The index of a factor given by name or index."""
@@ -451,8 +455,7 @@ class Model:
     @property
     def param_names(self):
         """Parameter names, in index order."""
-        return tuple(_string(lib.scm_model_param_name(self._ptr, i))
-                     for i in range(self.param_count))
+        return _name_list(lib.scm_model_param_count, lib.scm_model_param_name, self._ptr)
 
     def param_index(self, param: Union[int, str]) -> int:
         """The index of a parameter given by name or index."""

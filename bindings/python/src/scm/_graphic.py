@@ -5,7 +5,7 @@ from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._core import UnknownName, Unsupported, _call, _def, _in, _out, _string, ffi, lib
+from ._core import UnknownName, Unsupported, _call, _def, _in, _name_list, _out, ffi, lib
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
 
@@ -178,8 +178,7 @@ class Graphic:
     @property
     def tug_points(self) -> Tuple[str, ...]:
         """Tug point names, in index order."""
-        return tuple(_string(lib.scm_graphic_tug_point_name(self._ptr, i))
-                     for i in range(lib.scm_graphic_tug_point_count(self._ptr)))
+        return _name_list(lib.scm_graphic_tug_point_count, lib.scm_graphic_tug_point_name, self._ptr)
 
     def tug_point_index(self, point: Union[int, str]) -> int:
         """The index of a tug point given by name or index."""

@@ -5,8 +5,8 @@ from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import (Complex, Model, State, _call, _def, _in, _names, _options, _out, _report,
-                    _string, ffi, lib, Report, UnknownName, Unsupported)
+from ._core import (Complex, Model, Report, State, UnknownName, Unsupported, _call, _def, _in,
+                    _name_list, _names, _options, _out, _report, _string, ffi, lib)
 from ._graphic import DisplayList, Graphic, HAS_CAIRO
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
@@ -54,8 +54,7 @@ class Clip:
     @property
     def tracks(self):
         """Track names, in index order."""
-        return tuple(_string(lib.scm_clip_track_name(self._ptr, i))
-                     for i in range(lib.scm_clip_track_count(self._ptr)))
+        return _name_list(lib.scm_clip_track_count, lib.scm_clip_track_name, self._ptr)
 
     def track_complex(self, track: int) -> Complex:
         """The complex a track's keys live on."""
@@ -138,8 +137,7 @@ class Scene:
     @property
     def factors(self):
         """Factor names, in index order."""
-        return tuple(_string(lib.scm_scene_factor_name(self._ptr, i))
-                     for i in range(lib.scm_scene_factor_count(self._ptr)))
+        return _name_list(lib.scm_scene_factor_count, lib.scm_scene_factor_name, self._ptr)
 
     def factor_index(self, factor: Union[int, str]) -> int:
         """The index of a factor given by name or index."""
@@ -197,8 +195,7 @@ class Scene:
     @property
     def models(self):
         """Model names, in the order they were added (and are drawn)."""
-        return tuple(_string(lib.scm_scene_model_name(self._ptr, i))
-                     for i in range(lib.scm_scene_model_count(self._ptr)))
+        return _name_list(lib.scm_scene_model_count, lib.scm_scene_model_name, self._ptr)
 
     def model_index(self, model: Union[int, str]) -> int:
         """The index of a model given by name or index."""
@@ -260,8 +257,7 @@ class Scene:
     @property
     def tug_points(self):
         """Scene tug point names, in index order."""
-        return tuple(_string(lib.scm_scene_tug_point_name(self._ptr, i))
-                     for i in range(lib.scm_scene_tug_point_count(self._ptr)))
+        return _name_list(lib.scm_scene_tug_point_count, lib.scm_scene_tug_point_name, self._ptr)
 
     def tug_point_index(self, point: Union[int, str]) -> int:
         """The index of a scene tug point given by name or index."""
