@@ -156,10 +156,11 @@ def _out(out, shape, name: str):
 
 
 def _def(ctype):
-    """A default-initialised def struct with the counting allocator."""
-    d = ffi.new(ctype + " *")
-    d.struct_size = ffi.sizeof(ctype)
-    d.allocator = lib.scm_py_allocator()
+    """A def struct from the library's own scm_X_default_def(), with the
+    counting allocator where it takes one."""
+    d = ffi.new(ctype + " *", getattr(lib, ctype[:-len("_def")] + "_default_def")())
+    if hasattr(d, "allocator"):
+        d.allocator = lib.scm_py_allocator()
     return d
 
 

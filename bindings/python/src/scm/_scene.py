@@ -14,13 +14,6 @@ __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
 HAS_JSON = bool(lib.SCM_HAS_JSON)
 
 
-def _defaults(ctype, default_fn):
-    d = ffi.new(ctype + " *", default_fn())
-    if hasattr(d, "allocator"):
-        d.allocator = lib.scm_py_allocator()
-    return d
-
-
 def _index(index_fn, ptr, key):
     """key itself if an index, else the index of the name."""
     if isinstance(key, (int, np.integer)):
@@ -345,7 +338,7 @@ class Scene:
                        path: Optional[Sequence[str]] = None,
                        ping_pong: Optional[bool] = None) -> int:
         """Cycles a factor along a ring, a chain, or a path of symbols."""
-        d = _defaults("scm_oscillator_def", lib.scm_oscillator_default_def)
+        d = _def("scm_oscillator_def")
         d.period, d.phase = period, phase
         keep = None
         if path is not None:
@@ -362,7 +355,7 @@ class Scene:
                         substep: float = 1 / 240) -> int:
         """A mass on a spring whose anchor the host moves (set_anchor); the
         mass tugs the point every step (a trapeze, a hanging toy)."""
-        d = _defaults("scm_mass_spring_def", lib.scm_mass_spring_default_def)
+        d = _def("scm_mass_spring_def")
         d.mass, d.stiffness, d.damping, d.viscosity, d.substep = \
             mass, stiffness, damping, viscosity, substep
         out = ffi.new("size_t *")
@@ -389,7 +382,7 @@ class Scene:
                            substep: float = 1 / 240) -> int:
         """Stretches a factor with the model's speed and squashes it on
         impact with the ground; ballistic also flies the model."""
-        d = _defaults("scm_squash_def", lib.scm_squash_default_def)
+        d = _def("scm_squash_def")
         keep = [ffi.new("char[]", s.encode()) for s in (squash, neutral, stretch)]
         d.squash, d.neutral, d.stretch = keep
         d.full_speed, d.radius, d.impact_time = full_speed, radius, impact_time
@@ -449,7 +442,7 @@ class File:
         if not HAS_JSON:
             raise Unsupported("libscm was built without scene files (-Djson=disabled)",
                               "SCM_ERR_UNSUPPORTED")
-        d = _defaults("scm_file_def", lib.scm_file_default_def)
+        d = _def("scm_file_def")
         if max_bytes is not None:
             d.max_bytes = max_bytes
         out = ffi.new("scm_file **")
