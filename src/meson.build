@@ -7,6 +7,7 @@ scm_sources = files(
   'pinv.c',
   'tug.c',
   'tug_step.c',
+  'tug_zone.c',
   'hysteresis.c',
   'graphic.c',
   'frames.c',

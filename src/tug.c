@@ -23,6 +23,8 @@ scm_tug_options scm_tug_default_options(void)
     o.svd_rtol = 1e-10;
     o.damping = 0.0;
     o.svd = SCM_SVD_AUTO;
+    o.max_face_moves = 0;
+    o.stationarity_tol = 1e-7;
     return o;
 }
 
@@ -72,8 +74,19 @@ void scm_tugger_destroy(scm_tugger *t)
     scm__free(&a, t->trial_free);
     scm__free(&a, t->trial_blocked);
     scm__free(&a, t->mask);
+    scm__free(&a, t->fresh);
     scm__free(&a, t->cand_resid);
     scm__free(&a, t->ban_stamp);
+    scm__free(&a, t->hold_stamp);
+    scm__free(&a, t->hold_parent);
+    scm__free(&a, t->hold_via);
+    scm__free(&a, t->hold_queue);
+    scm__free(&a, t->plus);
+    scm__free(&a, t->minus);
+    scm__free(&a, t->hess);
+    scm__free(&a, t->hess_s);
+    scm__free(&a, t->chol);
+    scm__free(&a, t->ngrad);
     scm__svd_work_free(&t->svd, &a);
     scm_space_destroy(t->space);
     scm__free(&a, t);
@@ -82,13 +95,25 @@ void scm_tugger_destroy(scm_tugger *t)
 static int alloc_buffers(scm_tugger *t)
 {
     const scm_allocator *a = &t->alloc;
-    size_t m = t->max_rows, n = t->max_cols, mn, i, simplices = 0;
-    if (!scm__mul(m, n, &mn))
+    size_t m = t->max_rows, n = t->max_cols, mn, nn, i, simplices = 0, symbols = 0;
+    if (!scm__mul(m, n, &mn) || !scm__mul(n, n, &nn))
         return 0;
     for (i = 0; i < t->space->n_factors; i++) {
         t->ban_offset[i] = simplices;
         simplices += t->space->factors[i]->n_simplices;
+        if (t->space->factors[i]->n_symbols > symbols)
+            symbols = t->space->factors[i]->n_symbols;
     }
+    t->hold_stamp = scm__calloc(a, symbols, sizeof(unsigned long));
+    t->hold_parent = scm__calloc(a, symbols, sizeof(size_t));
+    t->hold_via = scm__calloc(a, symbols, sizeof(size_t));
+    t->hold_queue = scm__calloc(a, symbols, sizeof(size_t));
+    t->plus = scm__calloc(a, n, sizeof(size_t));
+    t->minus = scm__calloc(a, n, sizeof(size_t));
+    t->hess = scm__calloc(a, nn, sizeof(double));
+    t->hess_s = scm__calloc(a, nn, sizeof(double));
+    t->chol = scm__calloc(a, nn, sizeof(double));
+    t->ngrad = scm__calloc(a, n, sizeof(double));
     t->values = scm__calloc(a, m, sizeof(double));
     t->trial_values = scm__calloc(a, m, sizeof(double));
     t->sqrt_w = scm__calloc(a, m, sizeof(double));
@@ -107,12 +132,15 @@ static int alloc_buffers(scm_tugger *t)
     t->trial_free = scm__calloc(a, n, 1);
     t->trial_blocked = scm__calloc(a, n, 1);
     t->mask = scm__calloc(a, n, 1);
+    t->fresh = scm__calloc(a, n, 1);
     t->cand_resid = scm__calloc(a, m, sizeof(double));
     t->ban_stamp = scm__calloc(a, simplices, sizeof(unsigned long));
     return t->values && t->trial_values && t->sqrt_w && t->resid && t->trial_resid &&
            t->grad && t->jac && t->trial_jac && t->a && t->x && t->step &&
            t->trial_step && t->prev && t->free_col && t->blocked_col && t->trial_free &&
-           t->trial_blocked && t->mask && t->cand_resid && t->ban_stamp;
+           t->trial_blocked && t->mask && t->fresh && t->cand_resid && t->ban_stamp &&
+           t->hold_stamp && t->hold_parent && t->hold_via && t->hold_queue && t->plus &&
+           t->minus && t->hess && t->hess_s && t->chol && t->ngrad;
 }
 
 scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
@@ -159,231 +187,6 @@ scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
     return scm__ok(err);
 }
 
-/* ---- zone transitions -------------------------------------------------- */
-
-static int is_banned(const scm_tugger *t, size_t factor, size_t simplex)
-{
-    return t->ban_stamp[t->ban_offset[factor] + simplex] == t->generation;
-}
-
-/* True when every positive weight of factor i in s lies in simplex. */
-static int holds_support(const scm_state *s, size_t i, size_t simplex)
-{
-    const scm_complex *cx = s->space->factors[i];
-    size_t j, size = SCM__STATE_SIMPLEX_SIZE(s, i);
-    const size_t *symbols = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
-    const double *w = SCM__STATE_WEIGHTS(s, i);
-    for (j = 0; j < size; j++)
-        if (w[j] > ZERO_WEIGHT && scm__simplex_position(cx, simplex, symbols[j]) == SCM__NONE)
-            return 0;
-    return 1;
-}
-
-/* Moves factor i of dst (a copy of src) into simplex, keeping the weights
- * of the support; the simplex's other symbols get 0. */
-static void move_owner(scm_state *dst, const scm_state *src, size_t i, size_t simplex)
-{
-    const scm_complex *cx = src->space->factors[i];
-    size_t j, size = cx->simplex_start[simplex + 1] - cx->simplex_start[simplex];
-    const size_t *symbols = cx->simplex_symbols + cx->simplex_start[simplex];
-    double *w = SCM__STATE_WEIGHTS(dst, i);
-    const double *old = SCM__STATE_WEIGHTS(src, i);
-    double sum = 0.0;
-    for (j = 0; j < size; j++) {
-        size_t pos = scm__simplex_position(cx, src->simplex[i], symbols[j]);
-        w[j] = pos == SCM__NONE ? 0.0 : old[pos];
-        sum += w[j];
-    }
-    /* Weights at or below ZERO_WEIGHT left behind: renormalise. */
-    if (sum != 1.0)
-        for (j = 0; j < size; j++)
-            w[j] /= sum;
-    dst->simplex[i] = simplex;
-}
-
-/* The simplices of factor i that hold the state's support, other than the
- * owner and those banned; written to out (capacity cap), count returned. */
-static size_t neighbours(const tug_call *c, const scm_state *s, size_t i, size_t *out,
-                         size_t cap)
-{
-    const scm_complex *cx = s->space->factors[i];
-    const size_t *symbols = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
-    const double *w = SCM__STATE_WEIGHTS(s, i);
-    size_t j, first = SCM__NONE, n = 0, size = SCM__STATE_SIMPLEX_SIZE(s, i);
-    for (j = 0; j < size && first == SCM__NONE; j++)
-        if (w[j] > ZERO_WEIGHT)
-            first = symbols[j];
-    for (j = cx->incidence_start[first]; j < cx->incidence_start[first + 1] && n < cap;
-         j++) {
-        size_t t = cx->incidence[j];
-        if (t != s->simplex[i] && !is_banned(c->t, i, t) && holds_support(s, i, t))
-            out[n++] = t;
-    }
-    return n;
-}
-
-/* The paper's one-factor test: does some vertex of simplex t outside the
- * face improve upon s, (q(v) - q) . dq > 0 with the other factors fixed? */
-static scm_status some_vertex_improves(tug_call *c, const scm_state *s, size_t i,
-                                       size_t t, int *improves)
-{
-    scm_tugger *tg = c->t;
-    const scm_complex *cx = s->space->factors[i];
-    size_t j, row, size = cx->simplex_start[t + 1] - cx->simplex_start[t];
-    const size_t *symbols = cx->simplex_symbols + cx->simplex_start[t];
-    *improves = 0;
-    for (j = 0; j < size && !*improves; j++) {
-        double dot = 0.0, *w;
-        size_t pos = scm__simplex_position(cx, s->simplex[i], symbols[j]);
-        scm_status st;
-        if (pos != SCM__NONE && SCM__STATE_WEIGHTS(s, i)[pos] > ZERO_WEIGHT)
-            continue; /* on the face */
-        scm_state_copy(tg->candidate, s, NULL);
-        tg->candidate->simplex[i] = t;
-        w = SCM__STATE_WEIGHTS(tg->candidate, i);
-        memset(w, 0, size * sizeof(double));
-        w[j] = 1.0;
-        st = scm__tug_evaluate(c, tg->candidate, tg->trial_values, NULL);
-        if (st != SCM_OK)
-            return st;
-        for (row = 0; row < c->m; row++) /* dq is sqrt(w)-weighted in resid */
-            dot += tg->sqrt_w[row] * (tg->trial_values[row] - tg->values[row]) *
-                   tg->resid[row];
-        *improves = dot > STEP_EPS;
-    }
-    return SCM_OK;
-}
-
-/* Scores the candidate zone in tg->candidate by the residual its own step
- * leaves; +inf (not a candidate) when the step would leave it at once (no
- * new symbol of a replaced factor gains weight, the paper's local test) or
- * cannot reduce the residual res at all. */
-static scm_status score_candidate(tug_call *c, const scm_state *s,
-                                  const unsigned char *replaced, double res,
-                                  double *score)
-{
-    scm_tugger *tg = c->t;
-    size_t col_start[SCM_MAX_FACTORS], cols, i, j;
-    int accepted;
-    scm_status st = scm__tug_evaluate(c, tg->candidate, tg->trial_values, tg->trial_jac);
-    *score = HUGE_VAL;
-    if (st != SCM_OK)
-        return st;
-    scm__tug_residual(c, tg->trial_values, tg->cand_resid);
-    st = scm__tug_active_step(c, tg->candidate, tg->trial_jac, tg->cand_resid, tg->trial_free,
-                     tg->trial_blocked, tg->trial_step);
-    if (st != SCM_OK)
-        return st;
-    scm__tug_zone_layout(tg->candidate, col_start, &cols);
-    for (i = 0; i < s->space->n_factors; i++) {
-        int enters = 0;
-        const scm_complex *cx = s->space->factors[i];
-        size_t size = SCM__STATE_SIMPLEX_SIZE(tg->candidate, i);
-        const size_t *symbols = SCM__STATE_SIMPLEX_SYMBOLS(tg->candidate, i);
-        if (!replaced[i])
-            continue;
-        for (j = 0; j < size; j++)
-            if (scm__simplex_position(cx, s->simplex[i], symbols[j]) == SCM__NONE &&
-                tg->trial_step[col_start[i] + j] > STEP_EPS)
-                enters = 1;
-        if (!enters)
-            return SCM_OK;
-    }
-    st = scm__tug_descend(c, tg->candidate, tg->trial_jac, tg->cand_resid, tg->trial_free,
-                 tg->trial_step, res, &accepted, score);
-    if (st == SCM_OK && !accepted)
-        *score = HUGE_VAL;
-    return st;
-}
-
-/* Does a candidate with this score and zone beat the best so far? Scores
- * within 1e-12 relative are a tie (mirror-image zones differ by rounding
- * only), and ties go to the lower zone index. */
-static int ranks_before(double score, size_t zone, double best_score, size_t best_zone)
-{
-    double tie = 1e-12 * score;
-    if (best_zone == SCM__NONE)
-        return 1;
-    if (score < best_score - tie)
-        return 1;
-    return score <= best_score + tie && zone < best_zone;
-}
-
-/* At a boundary in the factors marked in exits: picks the neighbouring zone
- * to enter (copied into tg->best) or none. */
-static scm_status choose_zone(tug_call *c, const scm_state *s, const unsigned char *exits,
-                              double res, int *chosen)
-{
-    scm_tugger *tg = c->t;
-    size_t options[SCM_MAX_FACTORS][MAX_CANDIDATES + 1], n_options[SCM_MAX_FACTORS];
-    size_t pick[SCM_MAX_FACTORS], i, n_exit = 0, examined = 0;
-    size_t best_zone = SCM__NONE;
-    double best_score = HUGE_VAL;
-    int more = 0;
-    *chosen = 0;
-    for (i = 0; i < s->space->n_factors; i++) {
-        n_options[i] = 1;
-        options[i][0] = s->simplex[i];
-        pick[i] = 0;
-        if (!exits[i])
-            continue;
-        n_exit++;
-        n_options[i] += neighbours(c, s, i, options[i] + 1, MAX_CANDIDATES);
-        more |= n_options[i] > 1;
-    }
-    if (!more)
-        return SCM_OK;
-    /* Odometer over the exit factors' options; pick all 0 is the current
-     * zone itself and is skipped. */
-    for (;;) {
-        unsigned char replaced[SCM_MAX_FACTORS];
-        size_t k = s->space->n_factors;
-        int any = 0, keep = 1;
-        scm_status st;
-        while (k-- > 0) {
-            if (++pick[k] < n_options[k])
-                break;
-            pick[k] = 0;
-        }
-        if (k == (size_t)-1)
-            break;
-        scm_state_copy(tg->candidate, s, NULL);
-        for (i = 0; i < s->space->n_factors; i++) {
-            replaced[i] = pick[i] != 0;
-            any |= replaced[i];
-            if (replaced[i])
-                move_owner(tg->candidate, s, i, options[i][pick[i]]);
-        }
-        if (!any)
-            continue;
-        if (n_exit == 1) {
-            for (i = 0; !replaced[i]; i++)
-                ;
-            st = some_vertex_improves(c, s, i, options[i][pick[i]], &keep);
-            if (st != SCM_OK)
-                return st;
-            scm_state_copy(tg->candidate, s, NULL); /* the test used it */
-            move_owner(tg->candidate, s, i, options[i][pick[i]]);
-        }
-        if (keep) {
-            double score;
-            size_t zone = scm_state_zone(tg->candidate);
-            st = score_candidate(c, s, replaced, res, &score);
-            if (st != SCM_OK)
-                return st;
-            if (score < HUGE_VAL && ranks_before(score, zone, best_score, best_zone)) {
-                best_score = score;
-                best_zone = zone;
-                scm_state_copy(tg->best, tg->candidate, NULL);
-            }
-        }
-        if (++examined == MAX_CANDIDATES)
-            break;
-    }
-    *chosen = best_zone != SCM__NONE;
-    return SCM_OK;
-}
-
 /* ---- the call ---------------------------------------------------------- */
 
 static scm_status read_options(tug_call *c, const scm_tug_options *o, scm_error *err)
@@ -409,6 +212,9 @@ static scm_status read_options(tug_call *c, const scm_tug_options *o, scm_error 
     if (!(d.damping >= 0.0) || !isfinite(d.damping))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: damping %g is not a finite "
                          "number >= 0", fn, d.damping);
+    if (!(d.stationarity_tol >= 0.0 && d.stationarity_tol < 1.0))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: stationarity_tol %g is not in "
+                         "[0, 1)", fn, d.stationarity_tol);
     switch (d.svd) {
     case SCM_SVD_AUTO:
         c->backend = 0; /* chosen per solve, by the matrix's shape */
@@ -438,6 +244,15 @@ static scm_status read_options(tug_call *c, const scm_tug_options *o, scm_error 
         c->locked[d.locked_factors[i]] = 1;
     }
     c->max_iterations = d.max_iterations;
+    c->max_face_moves = d.max_face_moves;
+    if (c->max_face_moves == 0) { /* room to cross every simplex a few times */
+        size_t simplices = 100;
+        for (i = 0; i < c->t->space->n_factors; i++)
+            if (!c->locked[i])
+                simplices += 4 * c->t->space->factors[i]->n_simplices;
+        c->max_face_moves = simplices;
+    }
+    c->stationarity_tol = d.stationarity_tol;
     c->tolerance = d.tolerance;
     c->rtol = d.svd_rtol;
     c->damping = d.damping;
@@ -477,11 +292,6 @@ static scm_status read_target(tug_call *c, const scm_tug_target *target, scm_err
     return SCM_OK;
 }
 
-static void ban(scm_tugger *t, size_t factor, size_t simplex)
-{
-    t->ban_stamp[t->ban_offset[factor] + simplex] = t->generation;
-}
-
 static int any_on_boundary(const tug_call *c, const scm_state *s)
 {
     size_t i, j;
@@ -496,77 +306,169 @@ static int any_on_boundary(const tug_call *c, const scm_state *s)
     return 0;
 }
 
-/* One iteration: a zone change or a linear step. Sets *done with the reason
- * when the call should stop. */
-static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report *rep,
-                          int *done)
+/* What one iteration did. */
+typedef enum move { MOVE_INTERIOR, MOVE_FACE, MOVE_NONE } move;
+
+/* Re-evaluates the tugged quantities at s after a move. */
+static scm_status refresh(tug_call *c, const scm_state *s, double *res)
+{
+    scm_status st = scm__tug_evaluate(c, s, c->t->values, c->t->jac);
+    if (st == SCM_OK)
+        *res = scm__tug_residual(c, c->t->values, c->t->resid);
+    return st;
+}
+
+/* Enters the zone in tg->best: a change of owner, the weights as they are. */
+static void enter_best(tug_call *c, scm_state *s, scm_tug_report *rep)
 {
     scm_tugger *t = c->t;
+    size_t i;
+    for (i = 0; i < s->space->n_factors; i++)
+        if (t->best->simplex[i] != s->simplex[i])
+            scm__tug_ban(t, i, s->simplex[i]);
+    if (c->moved != NULL)
+        c->moved(c->target->user_data, s, t->best, 1);
+    scm_state_copy(s, t->best, NULL);
+    rep->zones_entered++;
+    rep->face_moves++;
+}
+
+/* Marks the free factors that have a symbol at weight 0 and, where `only`
+ * is not NULL, one of its columns marked there. */
+static int mark_exits(const tug_call *c, const scm_state *s, const unsigned char *only,
+                      unsigned char *exits)
+{
     size_t col_start[SCM_MAX_FACTORS], cols, i, j;
-    unsigned char exits[SCM_MAX_FACTORS];
-    int any_exit = 0, chosen = 0, no_step, accepted;
-    double tried;
-    scm_status st = scm__tug_active_step(c, s, t->jac, t->resid, t->free_col, t->blocked_col,
-                                t->step);
-    if (st != SCM_OK)
-        return st;
+    int any = 0;
     scm__tug_zone_layout(s, col_start, &cols);
-    for (j = 0; j < cols && fabs(t->step[j]) <= STEP_EPS; j++)
-        ;
-    no_step = j == cols;
-    /* Neighbouring zones are worth a look where the step would leave the
-     * simplex, and also where the simplex offers no step at all from a
-     * face (a multiplier of exactly 0 blocks nothing, yet the way on may
-     * lie in a neighbour). */
     for (i = 0; i < s->space->n_factors; i++) {
         exits[i] = 0;
-        for (j = col_start[i]; j < col_start[i] + SCM__STATE_SIMPLEX_SIZE(s, i); j++)
-            exits[i] |= t->blocked_col[j] ||
-                        (no_step && !c->locked[i] && !t->free_col[j]);
-        any_exit |= exits[i];
+        for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i) && !c->locked[i]; j++)
+            exits[i] |= SCM__STATE_WEIGHTS(s, i)[j] <= ZERO_WEIGHT &&
+                        (only == NULL || only[col_start[i] + j]);
+        any |= exits[i];
     }
-    if (any_exit) {
-        st = choose_zone(c, s, exits, *res, &chosen);
+    return any;
+}
+
+static int zero_step(const double *dl, size_t cols)
+{
+    size_t j;
+    for (j = 0; j < cols && fabs(dl[j]) <= STEP_EPS; j++)
+        ;
+    return j == cols;
+}
+
+/* Marks in tg->fresh the symbols the step from s to next took to 0, and
+ * holds them (c->hold) from now on in this zone. */
+static void note_fresh_zeros(tug_call *c, const scm_state *s, const scm_state *next)
+{
+    size_t col_start[SCM_MAX_FACTORS], cols, i, j;
+    if (c->hold == NULL)
+        memset(c->t->fresh, 0, scm_state_zone_weight_count(s));
+    scm__tug_zone_layout(s, col_start, &cols);
+    for (i = 0; i < s->space->n_factors; i++)
+        for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i); j++)
+            if (SCM__STATE_WEIGHTS(s, i)[j] > ZERO_WEIGHT &&
+                SCM__STATE_WEIGHTS(next, i)[j] <= ZERO_WEIGHT) {
+                c->t->fresh[col_start[i] + j] = 1;
+                c->hold = c->t->fresh;
+            }
+}
+
+/* True when the free columns are exactly the support of the free factors. */
+static int support_only(const tug_call *c, const scm_state *s, const unsigned char *free_col)
+{
+    size_t col_start[SCM_MAX_FACTORS], cols, i, j;
+    scm__tug_zone_layout(s, col_start, &cols);
+    for (i = 0; i < s->space->n_factors; i++)
+        for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i) && !c->locked[i]; j++)
+            if (free_col[col_start[i] + j] != (SCM__STATE_WEIGHTS(s, i)[j] > ZERO_WEIGHT))
+                return 0;
+    return 1;
+}
+
+/* One iteration. Where the step wants to leave the simplex through a face
+ * (a blocked symbol), the neighbouring zones that hold the face are tried
+ * first. Then the step within the zone. Where the zone offers no step,
+ * every neighbouring zone of every free factor, then the hold poses. */
+static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report *rep,
+                          move *done)
+{
+    scm_tugger *t = c->t;
+    size_t cols = scm_state_zone_weight_count(s);
+    unsigned char exits[SCM_MAX_FACTORS];
+    int chosen = 0, accepted = 0, on_face = 0, walked = 0, blocked_exit;
+    double new_res;
+    scm_status st = scm__tug_active_step(c, s, t->jac, t->resid, c->mu, t->free_col,
+                                         t->blocked_col, t->step);
+    if (st == SCM_OK && c->hold != NULL && zero_step(t->step, cols)) {
+        /* The face is solved: the symbols held there may come back. */
+        c->hold = NULL;
+        st = scm__tug_active_step(c, s, t->jac, t->resid, c->mu, t->free_col,
+                                  t->blocked_col, t->step);
+    }
+    if (st != SCM_OK)
+        return st;
+    blocked_exit = mark_exits(c, s, t->blocked_col, exits);
+    if (blocked_exit) {
+        st = scm__tug_choose_zone(c, s, exits, *res, &chosen);
         if (st != SCM_OK)
             return st;
     }
-    if (chosen) {
-        for (i = 0; i < s->space->n_factors; i++)
-            if (t->best->simplex[i] != s->simplex[i])
-                ban(t, i, s->simplex[i]);
+    /* Newton's step works on the support's faces: only where the active
+     * set lets no held symbol in. */
+    if (!chosen && c->slow && support_only(c, s, t->free_col)) {
+        st = scm__tug_newton(c, s, t->jac, t->resid, *res, &accepted, &new_res, &on_face);
+        if (st != SCM_OK)
+            return st;
+        c->slow = accepted && new_res < 0.9 * *res; /* on while it works well */
+    }
+    if (!chosen && !accepted) {
+        st = scm__tug_descend(c, s, t->jac, t->resid, t->free_col, t->blocked_col, t->step,
+                              *res, &c->mu, &accepted, &new_res, &on_face);
+        if (st != SCM_OK)
+            return st;
+        /* Gauss-Newton is slow where a step inside the zone leaves more
+         * than half the residual: the valley is curved. */
+        c->slow = accepted && !on_face && new_res > 0.5 * *res;
+    }
+    if (accepted) {
         if (c->moved != NULL)
-            c->moved(c->target->user_data, s, t->best, 1);
-        scm_state_copy(s, t->best, NULL);
-        rep->zones_entered++;
-        st = scm__tug_evaluate(c, s, t->values, t->jac);
-        if (st == SCM_OK)
-            *res = scm__tug_residual(c, t->values, t->resid);
-        return st;
+            c->moved(c->target->user_data, s, t->stepped, 0);
+        note_fresh_zeros(c, s, t->stepped);
+        scm_state_copy(s, t->stepped, NULL);
+        rep->steps++;
+        rep->face_moves += on_face;
+        c->walked = 0;
+        /* Progress was made: simplices left before it may be entered again.
+         * Zone changes alone cannot cycle, as they never change the residual. */
+        t->generation++;
+        *done = on_face ? MOVE_FACE : MOVE_INTERIOR;
+        return refresh(c, s, res);
     }
-    if (no_step) {
-        *done = 1;
-        rep->stop = SCM_TUG_STALLED;
+    /* No move in the zone lowers the residual: every way out. */
+    if (!chosen && mark_exits(c, s, NULL, exits)) {
+        st = scm__tug_choose_zone(c, s, exits, *res, &chosen);
+        if (st != SCM_OK)
+            return st;
+    }
+    c->hold = NULL; /* a zone change or a hold walk: a new layout */
+    if (chosen) {
+        enter_best(c, s, rep);
+        *done = MOVE_FACE;
+        return refresh(c, s, res);
+    }
+    /* One walk across hold poses between two steps that lower the
+     * residual: where the walk leads nowhere, the plateau is a stop. */
+    if (c->walked)
         return SCM_OK;
-    }
-    st = scm__tug_descend(c, s, t->jac, t->resid, t->free_col, t->step, *res, &accepted, &tried);
+    st = scm__tug_cross_holds(c, s, *res, rep, &walked);
     if (st != SCM_OK)
         return st;
-    if (!accepted) {
-        *done = 1;
-        rep->stop = SCM_TUG_STALLED;
-        return SCM_OK;
-    }
-    if (c->moved != NULL)
-        c->moved(c->target->user_data, s, t->stepped, 0);
-    scm_state_copy(s, t->stepped, NULL);
-    rep->steps++;
-    /* Progress was made: simplices left before it may be entered again.
-     * Zone changes alone cannot cycle, as they never change the residual. */
-    t->generation++;
-    st = scm__tug_evaluate(c, s, t->values, t->jac);
-    if (st == SCM_OK)
-        *res = scm__tug_residual(c, t->values, t->resid);
-    return st;
+    c->walked = walked;
+    *done = walked ? MOVE_FACE : MOVE_NONE;
+    return walked ? refresh(c, s, res) : SCM_OK;
 }
 
 static void write_report(scm_tug_report *out, const scm_tug_report *r)
@@ -588,9 +490,8 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
     tug_call c;
     scm_tug_report rep = scm_tug_report_init();
     scm_status st;
-    double res;
-    size_t iter;
-    int done = 0;
+    double res = 0.0;
+    size_t interior = 0;
     SCM__CHECK_ARG(err, fn, t);
     SCM__CHECK_ARG(err, fn, s);
     SCM__CHECK_ARG(err, fn, target);
@@ -611,23 +512,27 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
 
     t->generation++;
     scm_state_copy(t->backup, s, NULL);
-    st = scm__tug_evaluate(&c, s, t->values, t->jac);
-    if (st != SCM_OK)
-        return st;
-    res = scm__tug_residual(&c, t->values, t->resid);
+    st = refresh(&c, s, &res);
     rep.residual_before = res;
-    rep.stop = SCM_TUG_ITERATION_LIMIT;
-    for (iter = 0; iter < c.max_iterations && st == SCM_OK; iter++) {
+    while (st == SCM_OK) {
+        move done = MOVE_NONE;
         if (res <= c.tolerance) {
             rep.stop = SCM_TUG_CONVERGED;
             break;
         }
-        st = iterate(&c, s, &res, &rep, &done);
-        if (done)
+        if (interior >= c.max_iterations || rep.face_moves >= c.max_face_moves) {
+            rep.stop = SCM_TUG_ITERATION_LIMIT;
             break;
+        }
+        st = iterate(&c, s, &res, &rep, &done);
+        if (st == SCM_OK && done == MOVE_NONE) {
+            rep.stop = SCM_TUG_STALLED;
+            break;
+        }
+        interior += done == MOVE_INTERIOR;
     }
-    if (st == SCM_OK && !done && res <= c.tolerance)
-        rep.stop = SCM_TUG_CONVERGED;
+    if (st == SCM_OK && rep.stop != SCM_TUG_CONVERGED)
+        st = scm__tug_steepest(&c, s, res, &rep.stationarity);
     if (st != SCM_OK) {
         scm_state_copy(s, t->backup, NULL); /* errors leave the state as it was */
         return st;

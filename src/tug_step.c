@@ -1,6 +1,7 @@
 /* tug_step.c: the tugging step within one zone (appendix A.1): the
  * pseudo-inverse in redundant coordinates, boundary walking as an active
  * set, and the fallbacks that guarantee descent. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -151,6 +152,13 @@ static void step_gradient(const tug_call *c, const double *jac, const double *r,
     }
 }
 
+/* The Tikhonov parameter of solve_step at Levenberg-Marquardt damping mu:
+ * the caller's fixed damping is a floor. */
+static double damping_at(const tug_call *c, double mu)
+{
+    return sqrt(mu > c->damping * c->damping ? mu : c->damping * c->damping);
+}
+
 /* When the least-squares step after releasing symbol `rel` does not raise
  * its weight (a rank-deficient problem's minimum-norm solution need not),
  * steepest descent does: from the last feasible step prev, move along the
@@ -199,11 +207,11 @@ static void descent_step(tug_call *c, const scm_state *s, const double *jac,
  * squares problem solved by an active set (Lawson and Hanson's scheme with
  * the weights' sum constraint): symbols with positive weight move freely;
  * a symbol at weight 0 is held at 0 unless its Lagrange multiplier says the
- * residual falls when weight flows into it, and is held again if the step
- * would take it negative. On return `blocked` marks the symbols at 0 whose
+ * residual falls when weight flows into it (and c->hold does not mark it),
+ * and is held again if the step would take it negative. On return `blocked` marks the symbols at 0 whose
  * multiplier is positive: the step would take them out of the simplex. */
 scm_status scm__tug_active_step(tug_call *c, const scm_state *s, const double *jac,
-                              const double *r, unsigned char *free_col,
+                              const double *r, double mu, unsigned char *free_col,
                               unsigned char *blocked, double *dl)
 {
     scm_tugger *t = c->t;
@@ -225,7 +233,7 @@ scm_status scm__tug_active_step(tug_call *c, const scm_state *s, const double *j
     for (round = 0; round < 3 * cols + 8; round++) {
         size_t release = cols;
         double most = -eps_nu, reach = 1.0;
-        st = solve_step(c, s, jac, r, free_col, c->damping, dl);
+        st = solve_step(c, s, jac, r, free_col, damping_at(c, mu), dl);
         if (st != SCM_OK)
             return st;
         if (released != SCM__NONE && dl[released] <= STEP_EPS) {
@@ -258,21 +266,21 @@ scm_status scm__tug_active_step(tug_call *c, const scm_state *s, const double *j
         step_gradient(c, jac, r, dl, cols, t->grad);
         for (f = 0; f < s->space->n_factors; f++) {
             size_t size = SCM__STATE_SIMPLEX_SIZE(s, f), k = 0;
-            double mu = 0.0;
+            double shared = 0.0;
             if (c->locked[f])
                 continue;
             for (j = col_start[f]; j < col_start[f] + size; j++)
                 if (free_col[j]) {
-                    mu += t->grad[j];
+                    shared += t->grad[j];
                     k++;
                 }
-            mu /= (double)k; /* k >= 1: the support is never empty */
+            shared /= (double)k; /* k >= 1: the support is never empty */
             for (j = col_start[f]; j < col_start[f] + size; j++) {
-                double nu = t->grad[j] - mu;
+                double nu = t->grad[j] - shared;
                 if (free_col[j])
                     continue;
                 blocked[j] = nu > eps_nu;
-                if (nu < most) {
+                if (nu < most && (c->hold == NULL || !c->hold[j])) {
                     most = nu;
                     release = j;
                 }
@@ -339,20 +347,23 @@ static void take_step(scm_state *dst, const scm_state *src, const double *dl, do
 
 /* ---- taking steps ----------------------------------------------------- */
 
-/* The projected steepest-descent step over the free columns: each factor's
- * part of -grad made to sum to 0, leaving out symbols at 0 it would push
- * down, scaled to the minimum of the linear model along it. */
+/* The projected steepest-descent step over every unlocked symbol, held or
+ * not (the true residual's gradient decides, not the active set): each
+ * factor's part of -grad made to sum to 0, leaving out symbols at 0 it would
+ * push down, scaled to the minimum of the linear model along it. It is 0
+ * only where no move within the zone lowers the residual at first order. */
 static void gradient_direction(tug_call *c, const scm_state *s, const double *jac,
-                               const double *r, const unsigned char *free_col, double *dl)
+                               const double *r, double *dl)
 {
     scm_tugger *t = c->t;
-    size_t col_start[SCM_MAX_FACTORS], cols, i, j, row, f = 0;
+    size_t col_start[SCM_MAX_FACTORS], cols, i, j, row;
     double gp = 0.0, app = 0.0, tau;
     unsigned char *use = t->mask;
     scm__tug_zone_layout(s, col_start, &cols);
     memset(dl, 0, cols * sizeof(double));
     step_gradient(c, jac, r, dl, cols, t->grad);
-    memcpy(use, free_col, cols);
+    for (i = 0; i < s->space->n_factors; i++)
+        memset(use + col_start[i], !c->locked[i], SCM__STATE_SIMPLEX_SIZE(s, i));
     for (i = 0; i < s->space->n_factors; i++) {
         size_t first = col_start[i], size = SCM__STATE_SIMPLEX_SIZE(s, i), pass;
         for (pass = 0; pass <= size; pass++) {
@@ -369,7 +380,7 @@ static void gradient_direction(tug_call *c, const scm_state *s, const double *ja
             for (j = first; j < first + size; j++) {
                 dl[j] = use[j] ? -(t->grad[j] - mean) : 0.0;
                 if (use[j] && dl[j] < 0.0 &&
-                    *scm__tug_state_weight(s, j, col_start, &f) <= ZERO_WEIGHT) {
+                    SCM__STATE_WEIGHTS(s, i)[j - first] <= ZERO_WEIGHT) {
                     use[j] = 0;
                     dropped++;
                 }
@@ -378,10 +389,19 @@ static void gradient_direction(tug_call *c, const scm_state *s, const double *ja
                 break;
         }
         {
-            size_t k = 0; /* one symbol left cannot move: no step here */
+            /* One symbol left cannot move; gradients that differ only by
+             * their rounding give no direction (scaled up, such a
+             * difference would move the weights off their sum). */
+            size_t k = 0;
+            double lo = HUGE_VAL, hi = -HUGE_VAL, big = 0.0;
             for (j = first; j < first + size; j++)
-                k += use[j];
-            if (k < 2)
+                if (use[j]) {
+                    k++;
+                    lo = t->grad[j] < lo ? t->grad[j] : lo;
+                    hi = t->grad[j] > hi ? t->grad[j] : hi;
+                    big = fabs(t->grad[j]) > big ? fabs(t->grad[j]) : big;
+                }
+            if (k < 2 || hi - lo <= 64 * DBL_EPSILON * big)
                 for (j = first; j < first + size; j++)
                     dl[j] = 0.0;
         }
@@ -399,18 +419,31 @@ static void gradient_direction(tug_call *c, const scm_state *s, const double *ja
         dl[j] *= tau;
 }
 
+static double predicted_decrease(const tug_call *c, const double *jac, const double *r,
+                                 const double *dl, double alpha, size_t cols);
+static double actual_decrease(const tug_call *c, const double *r, const double *r_new);
+
+/* Below this share of |r|^2, a predicted decrease is lost in the rounding
+ * of the residual: a step that promises no more cannot be told from noise,
+ * and taking it could move the state while the residual only seems to
+ * fall. So the residual is converged to rounding along such a step. */
+#define NOISE_SHARE 1e-15
+
 /* Tries s + alpha dl, alpha from 1 (or the boundary) down by halves, into
- * tg->stepped; *accepted when one lowers the residual below res. */
-static scm_status line_search(tug_call *c, const scm_state *s, const double *dl,
-                              double res, size_t max_halvings, int *accepted,
-                              double *new_res)
+ * tg->stepped; *accepted when one lowers the residual below res by a
+ * decrease the linear model can resolve. */
+static scm_status line_search(tug_call *c, const scm_state *s, const double *jac,
+                              const double *r, const double *dl, double res,
+                              int *accepted, double *new_res)
 {
     scm_tugger *t = c->t;
     size_t cols = scm_state_zone_weight_count(s), hit, halvings;
     double alpha = step_limit(s, dl, &hit);
     *accepted = 0;
-    for (halvings = 0; halvings <= max_halvings && !*accepted; halvings++) {
+    for (halvings = 0; halvings <= MAX_HALVINGS && !*accepted; halvings++) {
         scm_status st;
+        if (predicted_decrease(c, jac, r, dl, alpha, cols) <= NOISE_SHARE * res * res)
+            break;
         take_step(t->stepped, s, dl, alpha, halvings == 0 ? hit : cols);
         st = scm__tug_evaluate(c, t->stepped, t->trial_values, NULL);
         if (st != SCM_OK)
@@ -422,33 +455,337 @@ static scm_status line_search(tug_call *c, const scm_state *s, const double *dl,
     return SCM_OK;
 }
 
-/* The pseudo-inverse step first, as the paper has it (halved a few times
- * if it overshoots: the map is only multilinear). Where it fails (far from
- * linear, or dominated by an ill-conditioned direction), Levenberg-Marquardt
- * steps of growing damping, and last steepest descent, which cannot fail
- * where the gradient is not 0. The accepted state is left in tg->stepped. */
-scm_status scm__tug_descend(tug_call *c, const scm_state *s, const double *jac,
-                          const double *r, const unsigned char *free_col, double *dl,
-                          double res, int *accepted, double *new_res)
+/* The squared Frobenius norm of the weighted Jacobian's unlocked columns:
+ * the scale of the damping. */
+static double jacobian_scale(const tug_call *c, const scm_state *s, const double *jac)
 {
-    size_t k, j, row, cols = scm_state_zone_weight_count(s);
-    scm_status st = line_search(c, s, dl, res, FEW_HALVINGS, accepted, new_res);
-    double sigma = 0.0; /* the weighted Jacobian's Frobenius norm: a scale */
-    for (row = 0; row < c->m; row++)
-        for (j = 0; j < cols; j++)
-            if (free_col[j])
-                sigma += c->t->sqrt_w[row] * c->t->sqrt_w[row] * jac[row * cols + j] *
-                         jac[row * cols + j];
-    sigma = sqrt(sigma);
-    for (k = 0; st == SCM_OK && !*accepted && k < 6 && sigma > 0.0; k++) {
-        st = solve_step(c, s, jac, r, free_col, sigma * pow(10.0, (double)k - 4.0), dl);
-        if (st == SCM_OK)
-            st = line_search(c, s, dl, res, FEW_HALVINGS, accepted, new_res);
+    size_t col_start[SCM_MAX_FACTORS], cols, i, j, row;
+    double sum = 0.0;
+    scm__tug_zone_layout(s, col_start, &cols);
+    for (i = 0; i < s->space->n_factors; i++) {
+        if (c->locked[i])
+            continue;
+        for (j = col_start[i]; j < col_start[i] + SCM__STATE_SIMPLEX_SIZE(s, i); j++)
+            for (row = 0; row < c->m; row++) {
+                double a = c->t->sqrt_w[row] * jac[row * cols + j];
+                sum += a * a;
+            }
     }
-    if (st == SCM_OK && !*accepted) {
-        gradient_direction(c, s, jac, r, free_col, dl);
-        st = line_search(c, s, dl, res, MAX_HALVINGS, accepted, new_res);
-    }
-    return st;
+    return sum;
 }
 
+/* How much the linear model says the step alpha dl lowers |r|^2:
+ * |r|^2 - |r - A d|^2 = (2 r - A d) . A d, written so that the residual's
+ * own size does not cancel. */
+static double predicted_decrease(const tug_call *c, const double *jac, const double *r,
+                                 const double *dl, double alpha, size_t cols)
+{
+    size_t row, j;
+    double sum = 0.0;
+    for (row = 0; row < c->m; row++) {
+        double ad = 0.0;
+        for (j = 0; j < cols; j++)
+            ad += jac[row * cols + j] * dl[j];
+        ad *= alpha * c->t->sqrt_w[row];
+        sum += (2.0 * r[row] - ad) * ad;
+    }
+    return sum;
+}
+
+/* |r|^2 - |r'|^2 row by row, so that rows that did not change cancel
+ * exactly instead of leaving their rounding. */
+static double actual_decrease(const tug_call *c, const double *r, const double *r_new)
+{
+    size_t row;
+    double sum = 0.0;
+    for (row = 0; row < c->m; row++)
+        sum += (r[row] - r_new[row]) * (r[row] + r_new[row]);
+    return sum;
+}
+
+static int is_zero_step(const double *dl, size_t cols)
+{
+    size_t j;
+    for (j = 0; j < cols && fabs(dl[j]) <= STEP_EPS; j++)
+        ;
+    return j == cols;
+}
+
+/* A trust region in Levenberg-Marquardt form: the step of the active set at
+ * the damping in force, cut at the first face it reaches (the paper's
+ * boundary walking), is taken when the residual falls by at least a small
+ * share of what the linear model predicted; otherwise the damping grows
+ * and the active set is solved again, which turns the step toward the
+ * true residual's steepest descent and lets held symbols back in where
+ * that descent wants them. The damping starts at 0 in every call (the
+ * paper's undamped pseudo-inverse) and falls back toward 0 after well
+ * predicted steps. Last, projected steepest descent over every unlocked
+ * symbol, halved up to MAX_HALVINGS times, which fails only where no move
+ * in the zone lowers the residual. The accepted state is left in
+ * tg->stepped. */
+scm_status scm__tug_descend(tug_call *c, const scm_state *s, const double *jac,
+                            const double *r, unsigned char *free_col, unsigned char *blocked,
+                            double *dl, double res, double *mu, int *accepted,
+                            double *new_res, int *on_face)
+{
+    scm_tugger *t = c->t;
+    size_t cols = scm_state_zone_weight_count(s), trial, hit;
+    double scale = jacobian_scale(c, s, jac), alpha;
+    scm_status st = SCM_OK;
+    *accepted = 0;
+    *on_face = 0;
+    if (!(scale > 0.0))
+        return SCM_OK; /* nothing the zone can do moves the tugged quantities */
+    for (trial = 0; trial < MAX_TRIALS; trial++) {
+        double pred, actual;
+        if (trial > 0) {
+            *mu = *mu > 0.0 ? 4.0 * *mu : 1e-4 * scale;
+            st = scm__tug_active_step(c, s, jac, r, *mu, free_col, blocked, dl);
+            if (st != SCM_OK)
+                return st;
+        }
+        if (is_zero_step(dl, cols))
+            break;
+        alpha = step_limit(s, dl, &hit);
+        pred = predicted_decrease(c, jac, r, dl, alpha, cols);
+        if (pred <= NOISE_SHARE * res * res)
+            break; /* converged to rounding in the zone */
+        take_step(t->stepped, s, dl, alpha, hit);
+        st = scm__tug_evaluate(c, t->stepped, t->trial_values, NULL);
+        if (st != SCM_OK)
+            return st;
+        *new_res = scm__tug_residual(c, t->trial_values, t->trial_resid);
+        actual = actual_decrease(c, r, t->trial_resid);
+        if (*new_res < res && actual >= 1e-4 * pred) {
+            double ratio = pred > 0.0 ? actual / pred : 1.0;
+            if (ratio < 0.25)
+                *mu = *mu > 0.0 ? 2.0 * *mu : 1e-4 * scale;
+            else if (ratio > 0.75)
+                *mu = *mu / 3.0 < 1e-12 * scale ? 0.0 : *mu / 3.0;
+            *accepted = 1;
+            *on_face = hit < cols;
+            return SCM_OK;
+        }
+    }
+    gradient_direction(c, s, jac, r, dl);
+    if (is_zero_step(dl, cols))
+        return SCM_OK;
+    return line_search(c, s, jac, r, dl, res, accepted, new_res);
+}
+
+/* See tug.h. */
+double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double *jac,
+                             const double *r, double res, size_t f,
+                             const unsigned char *to)
+{
+    size_t col_start[SCM_MAX_FACTORS], cols, size = SCM__STATE_SIMPLEX_SIZE(s, f), a, b, row;
+    const double *w = SCM__STATE_WEIGHTS(s, f);
+    double g[SCM_MAX_SIMPLEX_SIZE], best = 0.0;
+    if (!(res > 0.0))
+        return 0.0;
+    scm__tug_zone_layout(s, col_start, &cols);
+    for (b = 0; b < size; b++) { /* the gradient of |r|^2 / 2 */
+        g[b] = 0.0;
+        for (row = 0; row < c->m; row++)
+            g[b] -= c->t->sqrt_w[row] * jac[row * cols + col_start[f] + b] * r[row];
+    }
+    for (a = 0; a < size; a++) {
+        if (w[a] <= ZERO_WEIGHT)
+            continue;
+        for (b = 0; b < size; b++) {
+            double norm = 0.0, rate;
+            if (b == a || (to != NULL && !to[b]) || !(g[a] > g[b]))
+                continue;
+            for (row = 0; row < c->m; row++) {
+                double d = c->t->sqrt_w[row] *
+                           (jac[row * cols + col_start[f] + b] - jac[row * cols + col_start[f] + a]);
+                norm += d * d;
+            }
+            rate = norm > 0.0 ? (g[a] - g[b]) / (sqrt(norm) * res) : 0.0;
+            best = rate > best ? rate : best;
+        }
+    }
+    return best;
+}
+
+/* ---- the Newton step --------------------------------------------------- */
+
+/* Cholesky factorisation of the n x n symmetric matrix a + shift I into l
+ * (lower, row-major); 0 when it is not positive definite. */
+static int cholesky(const double *a, double shift, size_t n, double *l)
+{
+    size_t i, j, k;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double sum = a[i * n + j] + (i == j ? shift : 0.0);
+            for (k = 0; k < j; k++)
+                sum -= l[i * n + k] * l[j * n + k];
+            if (i == j) {
+                if (!(sum > 0.0))
+                    return 0;
+                l[i * n + i] = sqrt(sum);
+            } else {
+                l[i * n + j] = sum / l[j * n + j];
+            }
+        }
+    return 1;
+}
+
+/* x = -(l l^T)^-1 g. */
+static void cholesky_solve(const double *l, const double *g, size_t n, double *x)
+{
+    size_t i = 0, k;
+    for (i = 0; i < n; i++) {
+        double sum = -g[i];
+        for (k = 0; k < i; k++)
+            sum -= l[i * n + k] * x[k];
+        x[i] = sum / l[i * n + i];
+    }
+    while (i-- > 0) {
+        double sum = x[i];
+        for (k = i + 1; k < n; k++)
+            sum -= l[k * n + i] * x[k];
+        x[i] = sum / l[i * n + i];
+    }
+}
+
+/* The directions of the support's faces: for each free factor, weight
+ * moved from its heaviest symbol (the pivot) to each other symbol of the
+ * support. Returns how many, into t->plus / t->minus. */
+static size_t face_basis(const tug_call *c, const scm_state *s, const size_t *col_start)
+{
+    size_t i, j, n = 0;
+    for (i = 0; i < s->space->n_factors; i++) {
+        const double *w = SCM__STATE_WEIGHTS(s, i);
+        size_t size = SCM__STATE_SIMPLEX_SIZE(s, i), pivot = 0;
+        if (c->locked[i])
+            continue;
+        for (j = 1; j < size; j++)
+            if (w[j] > w[pivot])
+                pivot = j;
+        for (j = 0; j < size; j++)
+            if (j != pivot && w[j] > ZERO_WEIGHT) {
+                c->t->plus[n] = col_start[i] + j;
+                c->t->minus[n++] = col_start[i] + pivot;
+            }
+    }
+    return n;
+}
+
+/* The weighted Jacobian along basis direction k: out[row]. */
+static double basis_image(const tug_call *c, const double *jac, size_t cols, size_t row,
+                          size_t k)
+{
+    return c->t->sqrt_w[row] *
+           (jac[row * cols + c->t->plus[k]] - jac[row * cols + c->t->minus[k]]);
+}
+
+/* The Hessian of |r|^2 / 2 over the face basis, into t->hess, and the
+ * gradient into t->ngrad: Gauss-Newton's J^T J plus the second-order term
+ * -sum_i r_i d2q_i, from differences of the Jacobian along each direction
+ * (the multilinear map is linear in each factor's weights, so they are
+ * exact there up to rounding). Costs n Jacobian evaluations. */
+static scm_status face_hessian(tug_call *c, const scm_state *s, const double *jac,
+                               const double *r, size_t cols, size_t n)
+{
+    scm_tugger *t = c->t;
+    size_t k, l, row, f = 0;
+    const double h = 1e-6; /* the pivot carries at least 1/size of the weight */
+    for (k = 0; k < n; k++) {
+        t->ngrad[k] = 0.0;
+        for (row = 0; row < c->m; row++)
+            t->ngrad[k] -= basis_image(c, jac, cols, row, k) * r[row];
+        for (l = 0; l <= k; l++) {
+            double sum = 0.0;
+            for (row = 0; row < c->m; row++)
+                sum += basis_image(c, jac, cols, row, k) * basis_image(c, jac, cols, row, l);
+            t->hess[k * n + l] = t->hess[l * n + k] = sum;
+        }
+    }
+    for (k = 0; k < n; k++) {
+        size_t col_start[SCM_MAX_FACTORS], c2;
+        scm_status st;
+        scm_state_copy(t->candidate, s, NULL);
+        scm__tug_zone_layout(s, col_start, &c2);
+        *(double *)scm__tug_state_weight(t->candidate, t->plus[k], col_start, &f) += h;
+        *(double *)scm__tug_state_weight(t->candidate, t->minus[k], col_start, &f) -= h;
+        st = scm__tug_evaluate(c, t->candidate, t->trial_values, t->trial_jac);
+        if (st != SCM_OK)
+            return st;
+        for (l = 0; l < n; l++) {
+            double sum = 0.0;
+            for (row = 0; row < c->m; row++)
+                sum -= r[row] * (basis_image(c, t->trial_jac, cols, row, l) -
+                                 basis_image(c, jac, cols, row, l)) / h;
+            t->hess_s[k * n + l] = sum;
+        }
+    }
+    for (k = 0; k < n; k++) /* symmetrised: differences are not exactly */
+        for (l = 0; l < n; l++)
+            t->hess[k * n + l] += 0.5 * (t->hess_s[k * n + l] + t->hess_s[l * n + k]);
+    return SCM_OK;
+}
+
+/* See tug.h. */
+scm_status scm__tug_newton(tug_call *c, const scm_state *s, const double *jac,
+                           const double *r, double res, int *accepted, double *new_res,
+                           int *on_face)
+{
+    scm_tugger *t = c->t;
+    size_t col_start[SCM_MAX_FACTORS], cols, n, k, l, trial, hit;
+    double scale = 0.0;
+    scm_status st;
+    *accepted = 0;
+    *on_face = 0;
+    scm__tug_zone_layout(s, col_start, &cols);
+    n = face_basis(c, s, col_start);
+    if (n == 0)
+        return SCM_OK;
+    st = face_hessian(c, s, jac, r, cols, n);
+    if (st != SCM_OK)
+        return st;
+    for (k = 0; k < n; k++)
+        scale += fabs(t->hess[k * n + k]);
+    if (!(scale > 0.0))
+        return SCM_OK;
+    for (trial = 0; trial < MAX_TRIALS; trial++) {
+        double pred = 0.0, actual, alpha;
+        if (!cholesky(t->hess, c->newton_mu, n, t->chol)) {
+            c->newton_mu = c->newton_mu > 0.0 ? 4.0 * c->newton_mu : 1e-8 * scale;
+            continue;
+        }
+        cholesky_solve(t->chol, t->ngrad, n, t->x);
+        memset(t->step, 0, cols * sizeof(double));
+        for (k = 0; k < n; k++) {
+            t->step[t->plus[k]] += t->x[k];
+            t->step[t->minus[k]] -= t->x[k];
+        }
+        alpha = step_limit(s, t->step, &hit);
+        for (k = 0; k < n; k++) { /* -(g.d + d.H.d / 2), the model's decrease */
+            double hx = 0.0;
+            for (l = 0; l < n; l++)
+                hx += t->hess[k * n + l] * t->x[l];
+            pred -= alpha * t->x[k] * (t->ngrad[k] + 0.5 * alpha * hx);
+        }
+        if (pred <= 0.5 * NOISE_SHARE * res * res)
+            return SCM_OK; /* converged to rounding: nothing to gain */
+        take_step(t->stepped, s, t->step, alpha, hit);
+        st = scm__tug_evaluate(c, t->stepped, t->trial_values, NULL);
+        if (st != SCM_OK)
+            return st;
+        *new_res = scm__tug_residual(c, t->trial_values, t->trial_resid);
+        actual = 0.5 * actual_decrease(c, r, t->trial_resid);
+        if (*new_res < res && actual >= 1e-4 * pred) {
+            double ratio = pred > 0.0 ? actual / pred : 1.0;
+            if (ratio > 0.75)
+                c->newton_mu /= 3.0;
+            else if (ratio < 0.25)
+                c->newton_mu = c->newton_mu > 0.0 ? 2.0 * c->newton_mu : 1e-8 * scale;
+            *accepted = 1;
+            *on_face = hit < cols;
+            return SCM_OK;
+        }
+        c->newton_mu = c->newton_mu > 0.0 ? 4.0 * c->newton_mu : 1e-8 * scale;
+    }
+    return SCM_OK;
+}

@@ -9,7 +9,7 @@ support_dep = declare_dependency(link_with: support_lib,
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
 foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
-                 'hysteresis', 'graphic', 'scene', 'defs']
+                 'hysteresis', 'graphic', 'scene', 'defs', 'tug_quality']
   exe = executable('test_' + module, 'test_' + module + '.c',
     dependencies: support_dep)
   test(module, exe, suite: 'unit', timeout: 120)

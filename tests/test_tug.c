@@ -713,7 +713,7 @@ static void random_models_invariants_and_stationarity(void **unused)
         fixture_close(&f);
     }
     assert_int_equal(calls, 3000);
-    assert_true(limited <= 30); /* at most 1% need more than one call */
+    assert_int_equal(limited, 0); /* every call ends at a goal or a local optimum */
 }
 
 static void backends_agree(void **unused)

@@ -12,39 +12,70 @@
  *    the Moore-Penrose pseudo-inverse from an SVD whose small singular
  *    values (below svd_rtol times the largest) are dropped. Steps keep each
  *    factor's weights summing to 1 by construction.
- *  - Multilinear maps: the call iterates such linear steps until the goal
- *    is met, no admissible move reduces the residual, or max_iterations is
- *    reached. Each step must reduce the residual: the pseudo-inverse step is
- *    halved a few times if it overshoots, and where it still fails (an
- *    ill-conditioned direction dominating it), damped least-squares and
- *    then steepest-descent steps are used, so a call only stops where no
- *    move reduces the residual.
+ *  - Multilinear maps: the call iterates such steps until the goal is met,
+ *    no admissible move reduces the residual, or a budget runs out. The
+ *    steps are Gauss-Newton steps in a trust region of Levenberg-Marquardt
+ *    form: each call starts undamped (the paper's step), and a step is
+ *    taken only when the residual falls by a fair share of what the linear
+ *    model predicted; otherwise the damping grows, which turns the step
+ *    toward steepest descent, and last, projected steepest descent is
+ *    used. So every step lowers the residual, and a call stops short of the
+ *    goal only at a local optimum (see "Stops" below).
  *  - Boundary walking: a step that would leave a simplex stops at its
- *    boundary; symbols whose weight is 0 and would go negative are dropped
- *    and the step is recomputed in the remaining face, down to a vertex. A
- *    dropped symbol whose Lagrange multiplier says it should come back (the
- *    residual falls if weight flows into it) is let back in.
+ *    boundary; symbols whose weight is 0 and would go negative are held at
+ *    0 and the step is recomputed in the remaining face, down to a vertex
+ *    (an active set). A held symbol is let back in when weight flowing into
+ *    it lowers the residual: its Lagrange multiplier in the damped linear
+ *    problem, which the damping makes follow the gradient of the true
+ *    residual whenever the linear model predicts poorly.
  *  - Zone transitions: when the step wants to leave a simplex through a face
- *    in some factors, the candidate zones replace those factors' simplices
- *    by neighbours that contain the face (scm_complex_simplices_containing).
- *    With one such factor, a neighbour is kept if one of its vertices
- *    outside the face "improves upon" the state: (q(v) - q) . dq > 0, the
- *    paper's test. With several, a candidate zone is kept unless the step
- *    computed in it would leave it at once (none of a replaced simplex's new
- *    symbols gains weight). Of the zones kept, the one whose own step leaves
- *    the smallest residual is entered if that step reduces the residual at
- *    all; ties (within 1e-12 relative) go to the lowest zone index. With
- *    none, the state walks on in the face. A simplex that was left is
- *    not entered again until a step has reduced the residual (zone changes
- *    alone never change it), so a call cannot loop between zones.
+ *    in some factor, the candidates replace that factor's simplex by a
+ *    neighbour that contains the face (scm_complex_simplices_containing).
+ *    A neighbour is kept when moving weight from the face into one of its
+ *    other symbols lowers the residual at first order (which holds whenever
+ *    the paper's test, some vertex v outside the face "improves upon" the
+ *    state, (q(v) - q) . dq > 0, holds), its own step moves into it and
+ *    lowers the residual. Of the neighbours kept, the one whose step leaves
+ *    the smallest residual is entered; ties (within 1e-12 relative) go to
+ *    the lowest zone index. With none, the state walks on in the face.
+ *    Where the zone offers no step at all, every neighbour of every free
+ *    factor is tried the same way. A simplex that was left is not entered
+ *    again until a step has reduced the residual (zone changes alone never
+ *    change it), so a call cannot loop between zones.
+ *  - Hold poses: an artist repeats a drawing to hold a pose (an edge whose
+ *    two vertices have the same configuration, a face drawn as a point). A
+ *    walk that stops on such a flat stretch would find no direction that
+ *    lowers the residual, as A.1's literal rule ("zero neighbouring
+ *    simplices remain") says. libscm goes on: where no move lowers the
+ *    residual, it searches, factor by factor, the vertices connected to the
+ *    state through simplices whose image is the state's own (their tugged
+ *    quantities equal to 1e-12 relative) and walks, a vertex at a time, to
+ *    the nearest from which the residual falls. Holds that need two factors
+ *    to move at once are not crossed.
  *  - Factor locking: locked factors' weights never change.
+ *
+ * Stops. SCM_TUG_CONVERGED: the residual is at most `tolerance`.
+ * SCM_TUG_STALLED: a local optimum of the weighted residual over the
+ * complexes, locked factors fixed: no feasible move -- from a symbol of a
+ * factor's support to any other symbol of its simplex or of a neighbouring
+ * simplex that holds the support -- lowers the residual at first order
+ * faster than `stationarity_tol` (the cosine between the residual and the
+ * move's image J d), and no hold pose leads to one that does. The report's
+ * `stationarity` is that steepest rate, measured at every stop short of
+ * the goal. SCM_TUG_ITERATION_LIMIT: a budget ran out. Two budgets: steps
+ * that end inside the zone (`max_iterations`, default 100: Gauss-Newton
+ * needs a handful on a reachable goal), and moves that end on a face or
+ * change the zone (`max_face_moves`, by default 100 plus 4 times the
+ * simplices of the free factors, so that a walk along a whole chain of 10^4
+ * edges fits in one call). A local optimum is what tugging promises (the
+ * paper: "local solutions"); it need not be the goal.
  *
  * Every step stays in one zone (it halts at boundaries), and every committed
  * move is reported to the target's `moved` hook, so hysteresis accumulates
  * per step (scm_hysteresis.h). A tug call allocates nothing: the tugger holds all
- * scratch memory, sized when it is created. Its cost depends on the current
- * zone and the number of tugged quantities, not on the size of the complexes
- * nor on the model's parameter count.
+ * scratch memory, sized when it is created. Its cost per step depends on the
+ * current zone and the number of tugged quantities, not on the size of the
+ * complexes nor on the model's parameter count.
  *
  * A tugger is mutable scratch: one thread at a time.
  */
@@ -85,13 +116,22 @@ typedef enum scm_svd_backend {
 
 typedef struct scm_tug_options {
     size_t struct_size;      /* sizeof(scm_tug_options) */
-    size_t max_iterations;   /* linear steps and zone changes; default 100 */
+    size_t max_iterations;   /* steps that end inside a zone; default 100 */
     double tolerance;        /* stop when the residual is at most this; 1e-10 */
     double svd_rtol;         /* drop singular values <= svd_rtol * largest; 1e-10 */
     double damping;          /* > 0: damped least squares; default 0, the paper's */
     scm_svd_backend svd;     /* default SCM_SVD_AUTO */
     const size_t *locked_factors; /* factors that must not move; may be NULL */
     size_t n_locked_factors;
+    /* Added in 0.2. */
+    size_t max_face_moves;   /* steps that end on a face, zone changes and hold
+                                hops; 0 (default): 100 + 4 x the simplices of
+                                the free factors */
+    double stationarity_tol; /* a stall is a local optimum to this cosine;
+                                in [0, 1), default 1e-7 (decreases of
+                                |r|^2 finer than about 1e-15 |r|^2 are lost
+                                in rounding, so the cosine a stop can be
+                                checked to is about 3e-8) */
 } scm_tug_options;
 
 SCM_API scm_tug_options scm_tug_default_options(void);
@@ -99,8 +139,9 @@ SCM_API scm_tug_options scm_tug_default_options(void);
 /* Why a tug call stopped. */
 typedef enum scm_tug_stop {
     SCM_TUG_CONVERGED = 0,      /* residual <= tolerance */
-    SCM_TUG_STALLED = 1,        /* no admissible move reduces the residual */
-    SCM_TUG_ITERATION_LIMIT = 2 /* max_iterations reached */
+    SCM_TUG_STALLED = 1,        /* a local optimum: no admissible move reduces
+                                   the residual (see "Stops" above) */
+    SCM_TUG_ITERATION_LIMIT = 2 /* max_iterations or max_face_moves reached */
 } scm_tug_stop;
 
 /* Filled by a tug call when the caller passes one; struct_size must be set
@@ -113,6 +154,12 @@ typedef struct scm_tug_report {
     size_t zones_entered;    /* zone changes */
     int on_boundary;         /* a free factor ended with a zero weight */
     scm_tug_stop stop;
+    /* Added in 0.2. */
+    size_t face_moves;       /* steps that ended on a face, zone changes and
+                                hold hops: what max_face_moves counts */
+    double stationarity;     /* at a stop short of the goal, the steepest
+                                first-order descent left (a cosine, see
+                                "Stops"); 0 when converged */
 } scm_tug_report;
 
 SCM_API scm_tug_report scm_tug_report_init(void);
