@@ -339,11 +339,267 @@ static void random_unreachable_goals(void **unused)
     free(t.steps);
 }
 
+
+/* ---- shapes from the issue --------------------------------------------- */
+
+/* The paper's S1 x S2 with random vertex images: a goal that is the image
+ * of a state with the same S2 weights and other S1 weights is reached in
+ * one call, in a handful of steps. */
+static void s1xs2_reachable_goals(void **unused)
+{
+    test_rng rng = {21};
+    size_t i, limited = 0, reached = 0, steps[1000];
+    (void)unused;
+    for (i = 0; i < 1000; i++) {
+        scm_complex *fs[2] = {make_s1(), make_s2()};
+        double configs[24], goal[2], w2[3];
+        problem p;
+        scm_tug_report rep;
+        size_t j, simplex2;
+        for (j = 0; j < 24; j++)
+            configs[j] = rng_uniform(&rng) * 4 - 2;
+        problem_open(&p, 2, fs, configs);
+        random_state(&rng, p.s);
+        expect_ok(scm_model_eval_subset(p.m, p.s, rows_xy, 2, goal, NULL));
+        simplex2 = scm_state_factor_simplex(p.s, 1);
+        {
+            const double *w = scm_state_simplex_weights(p.s, 1, &j);
+            memcpy(w2, w, j * sizeof(double));
+        }
+        random_state(&rng, p.s); /* other S1 weights ... */
+        expect_ok(scm_state_set_factor(p.s, 1, simplex2, w2, j, NULL)); /* ... same S2 */
+        rep = tug_to(&p, goal, NULL);
+        limited += rep.stop == SCM_TUG_ITERATION_LIMIT;
+        if (rep.residual_after <= 1e-9 * p.scale)
+            steps[reached++] = rep.steps;
+        else
+            assert_true(steepest_probe(&p, goal, NULL) <= PROBE_TOL);
+        problem_close(&p);
+    }
+    qsort(steps, reached, sizeof(size_t), compare_size);
+    print_message("S1 x S2, same S2 weights: %zu of 1000 reached, median %zu steps, max %zu\n",
+                  reached, steps[reached / 2], steps[reached - 1]);
+    assert_int_equal(limited, 0);
+    assert_true(steps[reached / 2] <= 10);
+}
+
+/* One drag: n mouse events along the image of the straight path from
+ * state a to state b (weights blended factor by factor, both in one zone
+ * or along a chain's vertices); one call per event from where the last
+ * left off. Returns the events where the point did not follow. */
+static size_t drag(problem *p, const scm_state *from, const double *path_goals, size_t n)
+{
+    size_t k, stuck = 0;
+    expect_ok(scm_state_copy(p->s, from, NULL));
+    for (k = 0; k < n; k++) {
+        scm_tug_report rep = tug_to(p, path_goals + 2 * k, NULL);
+        if (rep.residual_after > 1e-9 * p->scale) {
+            /* Where the point cannot follow, it is held at a local optimum. */
+            assert_int_equal(rep.stop, SCM_TUG_STALLED);
+            assert_true(steepest_probe(p, path_goals + 2 * k, NULL) <= PROBE_TOL);
+            stuck++;
+        }
+    }
+    return stuck;
+}
+
+static void drags_inside_one_zone(void **unused)
+{
+    test_rng rng = {31};
+    size_t round, stuck = 0, events = 0;
+    (void)unused;
+    for (round = 0; round < 300; round++) {
+        scm_complex *fs[2] = {make_s1(), make_s2()};
+        double configs[24], goals[2 * 200], wa[2][3], wb[2][3];
+        size_t n = 40 + rng_below(&rng, 161), j, k, f, owner[2], size[2];
+        scm_state *a = NULL, *probe = NULL;
+        problem p;
+        for (j = 0; j < 24; j++)
+            configs[j] = rng_uniform(&rng) * 4 - 2;
+        problem_open(&p, 2, fs, configs);
+        random_state(&rng, p.s);
+        expect_ok(scm_state_clone(p.s, &a, NULL));
+        expect_ok(scm_state_clone(p.s, &probe, NULL));
+        for (f = 0; f < 2; f++) { /* b: random weights in a's simplices */
+            double sum = 0;
+            owner[f] = scm_state_factor_simplex(a, f);
+            const double *w = scm_state_simplex_weights(a, f, &size[f]);
+            memcpy(wa[f], w, size[f] * sizeof(double));
+            for (j = 0; j < size[f]; j++)
+                sum += wb[f][j] = 0.05 + rng_uniform(&rng);
+            for (j = 0; j < size[f]; j++)
+                wb[f][j] /= sum;
+        }
+        for (k = 0; k < n; k++) {
+            double t = (double)(k + 1) / (double)n;
+            for (f = 0; f < 2; f++) {
+                double w[3];
+                for (j = 0; j < size[f]; j++)
+                    w[j] = (1 - t) * wa[f][j] + t * wb[f][j];
+                expect_ok(scm_state_set_factor(probe, f, owner[f], w, size[f], NULL));
+            }
+            expect_ok(scm_model_eval_subset(p.m, probe, rows_xy, 2, goals + 2 * k, NULL));
+        }
+        stuck += drag(&p, a, goals, n);
+        events += n;
+        scm_state_destroy(a);
+        scm_state_destroy(probe);
+        problem_close(&p);
+    }
+    print_message("drags inside a zone of S1 x S2: %zu events, %zu where the point did not "
+                  "follow (each a verified local optimum)\n", events, stuck);
+    /* The pseudo-inverse step follows the image, not the path's preimage:
+     * where that drifts onto the space's boundary or a fold, the goal can
+     * lie beyond a local optimum. That stays rare. */
+    assert_true(stuck * 50 <= events);
+}
+
+/* c0 - c1 - ... - c(n-1) with the given images. */
+static void open_chain(problem *p, size_t n, const double *images)
+{
+    size_t *sizes = malloc(n * sizeof(size_t)), *members = malloc(2 * n * sizeof(size_t)), i;
+    char (*buf)[12] = malloc(n * sizeof *buf);
+    const char **names = malloc(n * sizeof(char *));
+    scm_complex *c = NULL;
+    for (i = 0; i < n; i++) {
+        snprintf(buf[i], sizeof buf[i], "c%zu", i);
+        names[i] = buf[i];
+    }
+    for (i = 0; i + 1 < n; i++) {
+        sizes[i] = 2;
+        members[2 * i] = i;
+        members[2 * i + 1] = i + 1;
+    }
+    expect_ok(scm_complex_create(NULL, n, names, n - 1, sizes, members, &c, NULL));
+    problem_open(p, 1, &c, images);
+    free(sizes);
+    free(members);
+    free(buf);
+    free(names);
+}
+
+/* Along a chain of 20 and around a ring of 12 whose images lie on convex
+ * arcs with random jitter: the goal follows the image of the walk through
+ * the vertices, 2 to 10 events per edge; the point follows at every event
+ * (at a sharp turn of a polyline image, a goal past the corner can be
+ * nearer to the edge being left: a local optimum, not tested here). */
+static void drags_across_zones(void **unused)
+{
+    test_rng rng = {41};
+    size_t round, stuck = 0, events = 0;
+    (void)unused;
+    for (round = 0; round < 100; round++) {
+        int ring = round % 2;
+        size_t n = ring ? 12 : 20, n_edges = ring ? 24 : 19; /* rings: two laps */
+        size_t per = 2 + rng_below(&rng, 9), k = 0, e, j;
+        double images[2 * 20], goals[2 * 240], radius = 0.5 + rng_uniform(&rng);
+        scm_state *start = NULL;
+        problem p;
+        for (j = 0; j < n; j++) {
+            double a = (ring ? 2.0 : 1.0) * 3.14159265358979 * ((double)j + 0.3 *
+                       rng_uniform(&rng)) / (double)n;
+            images[2 * j] = radius * cos(a);
+            images[2 * j + 1] = radius * sin(a);
+        }
+        if (ring) {
+            scm_complex *c = make_complex("r0 r1 r2 r3 r4 r5 r6 r7 r8 r9 r10 r11",
+                                          "r0 r1|r1 r2|r2 r3|r3 r4|r4 r5|r5 r6|r6 r7|r7 r8|"
+                                          "r8 r9|r9 r10|r10 r11|r11 r0");
+            problem_open(&p, 1, &c, images);
+        } else {
+            open_chain(&p, n, images);
+        }
+        expect_ok(scm_state_clone(p.s, &start, NULL)); /* at the first vertex */
+        for (e = 0; e < n_edges && k + per <= 240; e++) {
+            size_t q, from = e % n, to = (e + 1) % n;
+            for (q = 1; q <= per; q++, k++) {
+                double t = (double)q / (double)per;
+                goals[2 * k] = (1 - t) * images[2 * from] + t * images[2 * to];
+                goals[2 * k + 1] = (1 - t) * images[2 * from + 1] + t * images[2 * to + 1];
+            }
+        }
+        stuck += drag(&p, start, goals, k);
+        events += k;
+        scm_state_destroy(start);
+        problem_close(&p);
+    }
+    print_message("drags along chains and around rings: %zu events, %zu where the point did "
+                  "not follow\n", events, stuck);
+    assert_int_equal(stuck, 0);
+}
+
+/* A chain of n edges whose image is monotone: one call at default options
+ * reaches the far end. */
+static void long_chain(size_t n, int straight)
+{
+    double *images = malloc(2 * (n + 1) * sizeof(double)), goal[2];
+    problem p;
+    scm_tug_report rep;
+    size_t i;
+    for (i = 0; i <= n; i++) {
+        double x = (double)i / (double)n;
+        images[2 * i] = x;
+        images[2 * i + 1] = straight ? 0.5 * x : x * x;
+    }
+    open_chain(&p, n + 1, images);
+    goal[0] = images[2 * n];
+    goal[1] = images[2 * n + 1];
+    rep = tug_to(&p, goal, NULL);
+    print_message("chain of %zu edges (%s image): stop %d, residual %.3g, %zu steps, %zu "
+                  "zones entered\n", n, straight ? "straight" : "curved", (int)rep.stop,
+                  rep.residual_after, rep.steps, rep.zones_entered);
+    assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
+    assert_true(rep.zones_entered >= n - 1);
+    problem_close(&p);
+    free(images);
+}
+
+static void long_chains_in_one_call(void **unused)
+{
+    (void)unused;
+    long_chain(120, 1);
+    long_chain(10000, 0);
+}
+
+/* Hold poses: repeated drawings (an edge whose ends are drawn alike, a
+ * triangle drawn as a point) between the start and the goal are crossed. */
+static void hold_poses_are_not_walls(void **unused)
+{
+    /* a-b-c-d-e-f: a = b and c = d = e repeat; the goal is f's image. */
+    static const double images[] = {0, 0, 0, 0, 1, 0, 1, 0, 1, 0, 2, 1};
+    scm_complex *c;
+    problem p;
+    scm_tug_report rep;
+    double goal[2] = {2, 1};
+    (void)unused;
+    open_chain(&p, 6, images);
+    rep = tug_to(&p, goal, NULL);
+    assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
+    assert_int_equal(scm_state_factor_simplex(p.s, 0), 4);
+    problem_close(&p);
+    /* A triangle {a, b, c} all drawn at the origin, an edge {c, d} beyond. */
+    c = make_complex("a b c d", "a b c|c d");
+    {
+        static const double tri[] = {0, 0, 0, 0, 0, 0, 3, 1};
+        problem_open(&p, 1, &c, tri);
+    }
+    goal[0] = 3;
+    goal[1] = 1;
+    rep = tug_to(&p, goal, NULL); /* from a */
+    assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
+    problem_close(&p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_reachable_goals),
         cmocka_unit_test(random_unreachable_goals),
+        cmocka_unit_test(s1xs2_reachable_goals),
+        cmocka_unit_test(drags_inside_one_zone),
+        cmocka_unit_test(drags_across_zones),
+        cmocka_unit_test(long_chains_in_one_call),
+        cmocka_unit_test(hold_poses_are_not_walls),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
