@@ -752,7 +752,9 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
     SCM__CHECK_ARG(err, fn, spec);
     for (f = 0; f < sc->n_factors; f++)
         total += scm_complex_symbol_count(sc->factors[f].complex);
-    dense = scm__calloc(&sc->alloc, total + sc->n_factors, sizeof(double));
+    /* Per symbol its weight, per factor a mark that the spec names it, and
+     * per symbol a mark likewise. */
+    dense = scm__calloc(&sc->alloc, 2 * total + sc->n_factors, sizeof(double));
     if (dense == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     for (pass = 0; pass < 2 && st == SCM_OK; pass++) {
@@ -779,6 +781,11 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
             seen = dense + total + fi; /* marks a factor the spec names */
             p += len + 1;
             if (pass == 0) {
+                if (*seen) {
+                    st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s' is named "
+                                   "twice", fn, name);
+                    break;
+                }
                 memset(w, 0, scm_complex_symbol_count(sc->factors[fi].complex) * sizeof *w);
                 *seen = 1;
             }
@@ -806,8 +813,16 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
                                    "'%s': bad weight \"%.20s\"", fn, name, sym, p + sl + 1);
                     break;
                 }
-                if (pass == 0)
+                if (pass == 0) {
+                    double *named = dense + total + sc->n_factors + off + si;
+                    if (*named) {
+                        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s': "
+                                       "symbol '%s' is named twice", fn, name, sym);
+                        break;
+                    }
+                    *named = 1;
                     w[si] = v;
+                }
                 p = *end == ',' ? end + 1 : end;
             }
             if (st != SCM_OK)

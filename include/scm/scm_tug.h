@@ -123,7 +123,7 @@ typedef struct scm_tug_options {
     scm_svd_backend svd;     /* default SCM_SVD_AUTO */
     const size_t *locked_factors; /* factors that must not move; may be NULL */
     size_t n_locked_factors;
-    /* Added in 0.2. */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
     size_t max_face_moves;   /* steps that end on a face, zone changes and hold
                                 hops; 0 (default): 100 + 4 x the simplices of
                                 the free factors */
@@ -154,7 +154,7 @@ typedef struct scm_tug_report {
     size_t zones_entered;    /* zone changes */
     int on_boundary;         /* a free factor ended with a zero weight */
     scm_tug_stop stop;
-    /* Added in 0.2. */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
     size_t face_moves;       /* steps that ended on a face, zone changes and
                                 hold hops: what max_face_moves counts */
     double stationarity;     /* at a stop short of the goal, the steepest

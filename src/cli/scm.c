@@ -4,7 +4,8 @@
  *   scm info FILE [--json]
  *   scm eval FILE [--state SPEC] [--json]
  *   scm render FILE [--state SPEC] [--size WxH] -o OUT.png|OUT.svg|OUT.pdf
- *   scm tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--json] [-o OUT]
+ *   scm tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--max-iterations N]
+ *           [--json] [-o OUT]
  *   scm animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT
  *
  * Exit codes: 0 success, 1 the scene or an argument was refused (the
@@ -33,6 +34,7 @@ enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 typedef struct options {
     const char *command, *file, *state, *out, *point, *clip;
     int json, behaviors, width, height, steps, no_fit;
+    long max_iterations; /* 0: the library's default */
     double to[2], seconds, fps;
     int have_to;
 } options;
@@ -46,7 +48,13 @@ static const char *const usage_text =
     "  eval FILE [--state SPEC] [--json] every model's configuration\n"
     "  render FILE [--state SPEC] [--size WxH] [--no-fit] -o OUT.png|.svg|.pdf\n"
     "          (fitted into the view, or with --no-fit one unit a pixel)\n"
-    "  tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--json] [-o OUT]\n"
+    "  tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--max-iterations N]\n"
+    "          [--json] [-o OUT]\n"
+    "          drags the point to X,Y as a mouse would: N equal moves (default 20),\n"
+    "          one tug call each, every call a local optimum; more moves follow a\n"
+    "          curved path more closely, and --steps 1 jumps (it may end on another\n"
+    "          local optimum). --max-iterations caps each call's steps inside a\n"
+    "          zone (default 100). A call that stops short says why.\n"
     "  animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
     "          (.mp4, .webm, .gif) when ffmpeg is installed\n"
@@ -55,12 +63,48 @@ static const char *const usage_text =
     "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr),\n"
     "2 bad usage, 3 a file could not be read or written.\n";
 
+/* A problem with the command line is one line on stderr; without one, the
+ * whole usage text on stdout (--help). */
 static int usage(const char *problem)
 {
-    if (problem != NULL)
-        fprintf(stderr, "scm: %s\n", problem);
-    fputs(usage_text, problem ? stderr : stdout);
-    return problem ? EXIT_USAGE : 0;
+    if (problem == NULL) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    fprintf(stderr, "scm: %s (scm --help lists the options)\n", problem);
+    return EXIT_USAGE;
+}
+
+static int bad_value(const char *option, const char *expected, const char *got)
+{
+    char line[512];
+    snprintf(line, sizeof line, "%s takes %s, got '%s'", option, expected, got);
+    return usage(line);
+}
+
+/* A whole number in [lo, hi], the whole text. */
+static int parse_count(const char *text, long lo, long hi, long *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || v < lo || v > hi)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+/* Exactly two numbers "X,Y", the whole text (finiteness checked apart). */
+static int parse_pair(const char *text, double *xy)
+{
+    char *end;
+    xy[0] = strtod(text, &end);
+    if (end == text || *end != ',')
+        return 0;
+    text = end + 1;
+    xy[1] = strtod(text, &end);
+    return end != text && *end == '\0';
 }
 
 static int refused(const scm_error *err)
@@ -117,15 +161,22 @@ static int parse_args(int argc, char **argv, options *o)
                 return usage("--size takes WxH, e.g. 640x480");
         } else if (strcmp(a, "--to") == 0) {
             NEED_VALUE;
-            if (sscanf(next, "%lf,%lf", &o->to[0], &o->to[1]) != 2 || !isfinite(o->to[0]) ||
-                !isfinite(o->to[1]))
-                return usage("--to takes X,Y, e.g. 120,40");
+            if (!parse_pair(next, o->to))
+                return bad_value("--to", "X,Y (two numbers), e.g. 120,40", next);
+            if (!isfinite(o->to[0]) || !isfinite(o->to[1]))
+                return bad_value("--to", "finite numbers", next);
             o->have_to = 1;
         } else if (strcmp(a, "--steps") == 0) {
+            long v;
             NEED_VALUE;
-            o->steps = atoi(next);
-            if (o->steps < 1 || o->steps > 100000)
-                return usage("--steps takes a whole number from 1 to 100000");
+            if (!parse_count(next, 1, 100000, &v))
+                return bad_value("--steps", "a whole number from 1 to 100000", next);
+            o->steps = (int)v;
+        } else if (strcmp(a, "--max-iterations") == 0) {
+            NEED_VALUE;
+            if (!parse_count(next, 1, 1000000, &o->max_iterations))
+                return bad_value("--max-iterations", "a whole number from 1 to 1000000",
+                                 next);
         } else if (strcmp(a, "--seconds") == 0) {
             NEED_VALUE;
             o->seconds = atof(next);
@@ -349,17 +400,35 @@ static json_t *state_json(const scm_scene *sc)
     return state;
 }
 
+static const char *stop_name(scm_tug_stop stop)
+{
+    switch (stop) {
+    case SCM_TUG_CONVERGED:
+        return "converged";
+    case SCM_TUG_STALLED:
+        return "stalled";
+    case SCM_TUG_ITERATION_LIMIT:
+        return "iteration_limit";
+    }
+    return "unknown";
+}
+
+/* The drag: o->steps equal moves from where the point is to --to, one tug
+ * call each; the totals over the calls and the last call's stop. */
 static int tug(scm_file *f, const options *o)
 {
     scm_scene *sc = scm_file_scene(f);
-    size_t point;
+    size_t point, steps = 0, zones = 0;
     double from[2], at[2];
+    scm_tug_options opts = scm_tug_default_options();
     scm_tug_report rep = scm_tug_report_init();
     scm_error err;
     char spec[4096];
     int i;
     if (o->point == NULL || !o->have_to)
         return usage("tug needs --point NAME and --to X,Y");
+    if (o->max_iterations > 0)
+        opts.max_iterations = (size_t)o->max_iterations;
     if (scm_scene_tug_point_index(sc, o->point, &point, &err) != SCM_OK ||
         scm_scene_tug_point_position(sc, point, from, &err) != SCM_OK)
         return refused(&err);
@@ -367,17 +436,32 @@ static int tug(scm_file *f, const options *o)
         double goal[2];
         goal[0] = from[0] + (o->to[0] - from[0]) * i / o->steps;
         goal[1] = from[1] + (o->to[1] - from[1]) * i / o->steps;
-        if (scm_scene_tug(sc, point, goal, NULL, 0, NULL, &rep, &err) != SCM_OK)
+        if (!isfinite(goal[0]) || !isfinite(goal[1])) {
+            fprintf(stderr, "scm: --to %g,%g is too far from the point at %g,%g: the drag's "
+                    "moves overflow\n", o->to[0], o->to[1], from[0], from[1]);
+            return EXIT_REFUSED;
+        }
+        if (scm_scene_tug(sc, point, goal, NULL, 0, &opts, &rep, &err) != SCM_OK)
             return refused(&err);
+        steps += rep.steps;
+        zones += rep.zones_entered;
     }
     scm_scene_tug_point_position(sc, point, at, NULL);
     if (o->json) {
-        print_json(json_pack("{s:o,s:[f,f],s:f}", "state", state_json(sc), "point", at[0],
-                             at[1], "residual", rep.residual_after));
+        print_json(json_pack("{s:o,s:[f,f],s:f,s:s,s:I,s:I,s:f,s:i}", "state", state_json(sc),
+                             "point", at[0], at[1], "residual", rep.residual_after, "stop",
+                             stop_name(rep.stop), "steps", (json_int_t)steps,
+                             "zones_entered", (json_int_t)zones, "stationarity",
+                             rep.stationarity, "moves", o->steps));
     } else {
         scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL);
         printf("%s\nresidual %.3g (point at %.6g, %.6g)\n", spec, rep.residual_after, at[0],
                at[1]);
+        if (rep.stop == SCM_TUG_STALLED)
+            printf("stopped short: a local optimum, no move brings the point closer\n");
+        else if (rep.stop == SCM_TUG_ITERATION_LIMIT)
+            printf("stopped short: the last move hit the iteration limit (raise "
+                   "--max-iterations or --steps)\n");
     }
     return o->out ? render_to(sc, o->out, o) : 0;
 }
@@ -567,7 +651,10 @@ int main(int argc, char **argv)
         return refused(&err);
     if (o.state != NULL && scm_scene_set_spec(scm_file_scene(f), o.state, &err) != SCM_OK) {
         scm_file_destroy(f);
-        return refused(&err);
+        if (err.status != SCM_ERR_INVALID_ARGUMENT) /* unknown names, no such point */
+            return refused(&err);
+        fprintf(stderr, "scm: --state: %s\n", err.message); /* malformed: usage */
+        return EXIT_USAGE;
     }
     if (strcmp(o.command, "validate") == 0)
         printf("%s: valid\n", o.file);

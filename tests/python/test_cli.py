@@ -119,3 +119,50 @@ def test_help(scm_tool):
     for command in ["validate", "info", "eval", "render", "tug", "animate"]:
         assert command in p.stdout
     assert run(scm_tool, "tug", "--help").returncode == 0
+
+
+def test_tug_reports_why_it_stopped(scm_tool, examples):
+    doc = json.loads(run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+                         "150,200", "--json").stdout)
+    assert doc["stop"] == "converged" and doc["residual"] < 1e-9
+    assert doc["steps"] >= 1 and doc["zones_entered"] >= 0 and doc["moves"] == 20
+    assert doc["stationarity"] == 0
+    # Out of the arm's reach: a local optimum, said in JSON and in text.
+    far = json.loads(run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+                         "1500,200", "--json").stdout)
+    assert far["stop"] == "stalled" and far["residual"] > 1000
+    assert 0 <= far["stationarity"] <= 1e-7
+    text = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+               "1500,200").stdout
+    assert "stopped short: a local optimum" in text
+    # One step inside a zone per call: the limit is said, and how to raise it.
+    capped = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",
+                 "150,200", "--steps", "1", "--max-iterations", "1").stdout
+    assert "stopped short: the last move hit the iteration limit" in capped
+    assert "--max-iterations" in run(scm_tool, "--help").stdout
+    assert "--steps" in run(scm_tool, "--help").stdout
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["--to", "1,2,3"], "--to takes X,Y (two numbers), e.g. 120,40, got '1,2,3'"),
+    (["--to", "1,2xyz"], "got '1,2xyz'"),
+    (["--to", "inf,2"], "--to takes finite numbers, got 'inf,2'"),
+    (["--to", "1,2", "--steps", "3x"], "--steps takes a whole number from 1 to 100000, got '3x'"),
+    (["--to", "1,2", "--steps", "2.9"], "got '2.9'"),
+    (["--to", "1,2", "--steps", "0"], "got '0'"),
+    (["--to", "1,2", "--max-iterations", "many"], "--max-iterations takes a whole number"),
+    (["--to", "1,2", "--state", "elbow:e1=1;elbow:e2=1"], "factor 'elbow' is named twice"),
+    (["--to", "1,2", "--state", "elbow:e1=0.5,e1=0.5"], "symbol 'e1' is named twice"),
+])
+def test_tug_arguments_are_strict(scm_tool, examples, args, fragment):
+    p = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", *args, check=False)
+    assert p.returncode == 2
+    assert fragment in p.stderr
+    assert p.stderr.count("\n") == 1  # one line, not the usage text
+
+
+def test_tug_overflow_is_named(scm_tool, examples):
+    p = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to", "1e308,-1e308",
+            check=False)
+    assert p.returncode == 1
+    assert "overflow" in p.stderr and "nan" not in p.stderr

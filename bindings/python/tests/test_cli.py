@@ -31,6 +31,9 @@ def c(*args):
     ["eval", "s1xs2.json", "--state", "S1:o=0.25,p=0.5,q=0.25;S2:u=0.5,v=0.5"],
     ["tug", "arm.json", "--point", "hand", "--to", "150,200"],
     ["tug", "s1xs2.json", "--point", "point", "--to", "60,40", "--steps", "5"],
+    ["tug", "arm.json", "--point", "hand", "--to", "1500,200"],
+    ["tug", "arm.json", "--point", "hand", "--to", "150,200", "--steps", "1",
+     "--max-iterations", "1"],
     ["validate", "trapeze.json"],
 ])
 def test_same_text_output(args):
@@ -41,7 +44,9 @@ def test_same_text_output(args):
 
 @needs_tool
 @pytest.mark.parametrize("args", [["info", "wheel.json", "--json"], ["eval", "arm.json", "--json"],
-                                  ["tug", "wheel.json", "--point", "rim", "--to", "0,0", "--json"]])
+                                  ["tug", "wheel.json", "--point", "rim", "--to", "0,0", "--json"],
+                                  ["tug", "arm.json", "--point", "hand", "--to", "1500,200",
+                                   "--json"]])
 def test_same_json_output(args):
     args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
     assert json.loads(py(*args).stdout) == json.loads(c(*args).stdout)
@@ -53,6 +58,10 @@ def test_same_json_output(args):
     ["eval", "arm.json", "--state", "elbow:zz=1"],  # 1: refused
     ["tug", "arm.json", "--point", "hand"],         # 2: usage
     ["tug", "arm.json", "--point", "foot", "--to", "1,2"],
+    ["tug", "arm.json", "--point", "hand", "--to", "1,2,3"],
+    ["tug", "arm.json", "--point", "hand", "--to", "1,2", "--steps", "2.9"],
+    ["tug", "arm.json", "--point", "hand", "--to", "1,2", "--state", "elbow:e1=0.5,e1=0.5"],
+    ["tug", "arm.json", "--point", "hand", "--to", "1e308,-1e308"],
     ["render", "arm.json", "-o", "x.bmp"],
     ["frobnicate", "arm.json"],
 ])
@@ -61,6 +70,8 @@ def test_same_exit_codes(args, tmp_path):
     a, b = py(*args, cwd=tmp_path), c(*args)
     assert a.returncode == b.returncode != 0
     assert a.stderr.startswith("scm: ") or a.returncode == 2
+    if a.returncode == 2 and "--" in " ".join(map(str, args[2:])):
+        assert a.stderr == b.stderr  # the same one line
 
 
 @needs_tool

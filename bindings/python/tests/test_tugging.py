@@ -119,3 +119,59 @@ def test_tugging_to_where_it_is_stays_put(problem):
     scm.Tugger(space).tug(state, model, None, here)
     assert np.allclose(model.eval(state), here, atol=1e-9)
     assert np.allclose(state.weights, w, atol=1e-9)
+
+
+def steepest_probe(space, model, state, goal):
+    """The steepest relative fall of the residual that moving a little weight
+    from a symbol of a factor's support to any other symbol of a simplex
+    holding that support finds (an independent brute-force search through
+    model.eval only); positive means a descent."""
+    base = np.linalg.norm(model.eval(state) - goal)
+    worst = -np.inf
+    for f, cx in enumerate(space.factors):
+        dense = state.factor_weights(f)
+        support = [cx.symbols[i] for i in np.flatnonzero(dense > 0)]
+        for simplex in cx.simplices_containing(support):
+            members = [cx.symbol_index(s) for s in cx.simplices[simplex]]
+            for a in members:
+                if dense[a] <= 0:
+                    continue
+                for b in members:
+                    if b == a:
+                        continue
+                    t = min(1e-7, dense[a])
+                    moved = dense.copy()
+                    moved[a] -= t
+                    moved[b] += t
+                    probe = state.copy()
+                    probe.set_factor(f, simplex, moved[members])
+                    fall = base - np.linalg.norm(model.eval(probe) - goal)
+                    worst = max(worst, fall / (t * (1 + np.abs(model.vertices).max())))
+    return worst
+
+
+@settings(max_examples=150, deadline=None)
+@given(problems())
+def test_every_stop_short_of_the_goal_is_a_local_optimum(problem):
+    space, model, start, goal = problem
+    state = at_vertex(space, start)
+    report = scm.Tugger(space, max_rows=3).tug(state, model, None, goal)
+    assert report.stop != "iteration_limit"
+    if report.stop == "stalled":
+        assert report.stationarity <= 1e-7
+        assert steepest_probe(space, model, state, goal) <= 1e-6
+
+
+def test_report_mirrors_the_c_struct(s1xs2):
+    space, model = s1xs2
+    state = scm.State(space)
+    state.set_vertex(["o", "u"])
+    tugger = scm.Tugger(space, 2)
+    report = tugger.tug(state, model, ["x", "y"], [40.0, 40.0])  # far out of reach
+    assert report.stop == "stalled" and 0 <= report.stationarity <= 1e-7
+    assert report.face_moves >= 1 and report.zones_entered <= report.face_moves
+    capped = scm.Tugger(space, 2).tug(scm.State(space), model, ["x", "y"], [40.0, 40.0],
+                                      max_face_moves=1)
+    assert capped.stop == "iteration_limit" and capped.face_moves == 1
+    with pytest.raises(scm.InvalidArgument, match="stationarity_tol"):
+        tugger.tug(state, model, ["x", "y"], [1.0, 1.0], stationarity_tol=2.0)

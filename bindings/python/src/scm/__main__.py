@@ -9,7 +9,9 @@ import shutil
 import subprocess
 import sys
 
-from . import Error, File, IOFailure
+import numpy as np
+
+from . import Error, File, InvalidArgument, IOFailure
 from ._graphic import HAS_CAIRO
 
 EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
@@ -34,7 +36,8 @@ def _parser():
     p.add_argument("--clip")
     p.add_argument("--size", default="512x512")
     p.add_argument("--to")
-    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--steps", default="20")
+    p.add_argument("--max-iterations")
     p.add_argument("--seconds", type=float)
     p.add_argument("--fps", type=float)
     return p
@@ -129,30 +132,63 @@ def _state_json(sc):
     return state
 
 
+def _bad_value(option, expected, got):
+    return Usage(f"{option} takes {expected}, got '{got}'")
+
+
+def _count(option, text, lo, hi):
+    """A whole number in [lo, hi], the whole text (as the C tool's strtol)."""
+    if text is None:
+        return None
+    if not re.fullmatch(r"\s*[+-]?\d+", text) or not lo <= int(text) <= hi:
+        raise _bad_value(option, f"a whole number from {lo} to {hi}", text)
+    return int(text)
+
+
+def _pair(text):
+    """Exactly two numbers X,Y (as the C tool's strtod)."""
+    number = r"\s*[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)"
+    m = re.fullmatch(f"({number}),({number})", text, re.IGNORECASE)
+    if not m:
+        raise _bad_value("--to", "X,Y (two numbers), e.g. 120,40", text)
+    to = [float(m[1]), float(m[2])]
+    if not all(math.isfinite(v) for v in to):
+        raise _bad_value("--to", "finite numbers", text)
+    return np.array(to)
+
+
 def tug(f, args):
     if args.point is None or args.to is None:
         raise Usage("tug needs --point NAME and --to X,Y")
-    try:
-        to = [float(v) for v in args.to.split(",")]
-    except ValueError:
-        to = []
-    if len(to) != 2 or not all(math.isfinite(v) for v in to):
-        raise Usage("--to takes X,Y, e.g. 120,40")
-    if not 1 <= args.steps <= 100000:
-        raise Usage("--steps takes a whole number from 1 to 100000")
     sc = f.scene
     start = sc.tug_point_position(args.point)
-    report = None
-    for i in range(1, args.steps + 1):  # as a mouse drags: N equal moves
-        goal = start + (to - start) * i / args.steps
-        report = sc.tug(args.point, goal)
+    to, moves = args.to_xy, args.moves
+    options = {} if args.max_iter is None else {"max_iterations": args.max_iter}
+    report, steps, zones = None, 0, 0
+    with np.errstate(over="ignore", invalid="ignore"):
+        for i in range(1, moves + 1):  # as a mouse drags: N equal moves
+            goal = start + (to - start) * i / moves
+            if not np.all(np.isfinite(goal)):
+                print(f"scm: --to {to[0]:g},{to[1]:g} is too far from the point at "
+                      f"{start[0]:g},{start[1]:g}: the drag's moves overflow", file=sys.stderr)
+                return EXIT_REFUSED
+            report = sc.tug(args.point, goal, **options)
+            steps += report.steps
+            zones += report.zones_entered
     at = sc.tug_point_position(args.point)
     if args.json:
         print(json.dumps({"state": _state_json(sc), "point": at.tolist(),
-                          "residual": report.residual_after}, indent=2))
+                          "residual": report.residual_after, "stop": report.stop,
+                          "steps": steps, "zones_entered": zones,
+                          "stationarity": report.stationarity, "moves": moves}, indent=2))
     else:
         print(f"{sc.spec}\nresidual {report.residual_after:.3g} (point at {at[0]:.6g}, "
               f"{at[1]:.6g})")
+        if report.stop == "stalled":
+            print("stopped short: a local optimum, no move brings the point closer")
+        elif report.stop == "iteration_limit":
+            print("stopped short: the last move hit the iteration limit (raise "
+                  "--max-iterations or --steps)")
     return render_to(sc, args.output, args) if args.output else 0
 
 
@@ -244,9 +280,21 @@ def main(argv=None):
     except SystemExit as e:
         return EXIT_USAGE if e.code else 0
     try:
+        # The command line is checked before the file is read, as the C tool does.
+        args.moves = _count("--steps", args.steps, 1, 100000)
+        args.max_iter = _count("--max-iterations", args.max_iterations, 1, 1000000)
+        args.to_xy = _pair(args.to) if args.to is not None else None
+    except Usage as e:
+        print(f"scm: {e} (scm --help lists the options)", file=sys.stderr)
+        return EXIT_USAGE
+    try:
         f = File(args.file)
         if args.state is not None:
-            f.scene.spec = args.state
+            try:
+                f.scene.spec = args.state
+            except InvalidArgument as e:  # malformed: usage, one line
+                print(f"scm: --state: {e}", file=sys.stderr)
+                return EXIT_USAGE
         if args.command == "validate":
             print(f"{args.file}: valid")
             return 0
@@ -257,8 +305,7 @@ def main(argv=None):
         return {"info": info, "eval": evaluate, "tug": tug, "animate": animate}[args.command](
             f, args)
     except Usage as e:
-        print(f"scm: {e}", file=sys.stderr)
-        parser.print_usage(sys.stderr)
+        print(f"scm: {e} (scm --help lists the options)", file=sys.stderr)
         return EXIT_USAGE
     except IOFailure as e:
         print(f"scm: {e}", file=sys.stderr)

@@ -616,21 +616,31 @@ _SVD = {"auto": 0, "lapacke": 1, "internal": 2}
 
 @dataclass
 class Report:
-    """What a tug did."""
+    """What a tug did: the C scm_tug_report, field for field. stop is
+    "converged", "stalled" (a local optimum) or "iteration_limit";
+    face_moves counts the steps that ended on a face, the zone changes and
+    the hold hops (what max_face_moves caps); stationarity is the steepest
+    first-order descent left at a stop short of the goal (a cosine)."""
     residual_before: float
     residual_after: float
     steps: int
     zones_entered: int
     on_boundary: bool
     stop: str
+    face_moves: int
+    stationarity: float
 
 
 def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=None,
-             svd=None, locked=()):
+             svd=None, locked=(), max_face_moves=None, stationarity_tol=None):
     o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
     keep = None
     if max_iterations is not None:
         o.max_iterations = max_iterations
+    if max_face_moves is not None:
+        o.max_face_moves = max_face_moves
+    if stationarity_tol is not None:
+        o.stationarity_tol = stationarity_tol
     if tolerance is not None:
         o.tolerance = tolerance
     if svd_rtol is not None:
@@ -662,7 +672,8 @@ def _tug(fn, head, goal, weights, n, space, options) -> Report:
 
 def _report(r) -> Report:
     return Report(r.residual_before, r.residual_after, r.steps, r.zones_entered,
-                  bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)))
+                  bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)), r.face_moves,
+                  r.stationarity)
 
 
 class _Target:
