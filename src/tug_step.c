@@ -707,8 +707,10 @@ static scm_status face_hessian(tug_call *c, const scm_state *s, const double *ja
         scm_status st;
         scm_state_copy(t->candidate, s, NULL);
         scm__tug_zone_layout(s, col_start, &c2);
-        *(double *)scm__tug_state_weight(t->candidate, t->plus[k], col_start, &f) += h;
-        *(double *)scm__tug_state_weight(t->candidate, t->minus[k], col_start, &f) -= h;
+        /* The two columns are one factor's: move h of weight between them. */
+        scm__tug_state_weight(s, t->plus[k], col_start, &f);
+        SCM__STATE_WEIGHTS(t->candidate, f)[t->plus[k] - col_start[f]] += h;
+        SCM__STATE_WEIGHTS(t->candidate, f)[t->minus[k] - col_start[f]] -= h;
         st = scm__tug_evaluate(c, t->candidate, t->trial_values, t->trial_jac);
         if (st != SCM_OK)
             return st;

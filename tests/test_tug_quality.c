@@ -281,64 +281,52 @@ static scm_tug_report tug_to(problem *p, const double *goal, const scm_tug_optio
     return rep;
 }
 
-/* 10^4 random problems of 1-4 factors, goal = the image of a random valid
- * state, start = another, one call at default options. */
+/* n random problems of 1-4 factors, one call each at default options from a
+ * random state: the goal is the image of another random valid state
+ * (reachable) or a random point around the picture (mostly out of reach). */
+static void random_goals(uint64_t seed, size_t n, int reachable, const char *what)
+{
+    test_rng rng = {seed};
+    tally t;
+    size_t i;
+    memset(&t, 0, sizeof t);
+    t.steps = calloc(n, sizeof(size_t));
+    t.worst_probe = -HUGE_VAL;
+    for (i = 0; i < n; i++) {
+        problem p;
+        double goal[2];
+        scm_tug_report rep;
+        random_problem(&p, &rng, 4);
+        random_state(&rng, p.s);
+        if (reachable) {
+            expect_ok(scm_model_eval_subset(p.m, p.s, rows_xy, 2, goal, NULL));
+            random_state(&rng, p.s);
+        } else {
+            goal[0] = rng_uniform(&rng) * 8 - 4;
+            goal[1] = rng_uniform(&rng) * 8 - 4;
+        }
+        rep = tug_to(&p, goal, NULL);
+        tally_stop(&t, &p, goal, &rep, 1e-9 * p.scale);
+        problem_close(&p);
+    }
+    print_tally(what, &t);
+    assert_int_equal(t.limited, 0);
+    assert_int_equal(t.nonstationary, 0);
+    free(t.steps);
+}
+
 static void random_reachable_goals(void **unused)
 {
-    test_rng rng = {11};
-    tally t;
-    size_t n = 10000, i;
     (void)unused;
-    memset(&t, 0, sizeof t);
-    t.steps = calloc(n, sizeof(size_t));
-    t.worst_probe = -HUGE_VAL;
-    for (i = 0; i < n; i++) {
-        problem p;
-        double goal[2];
-        scm_tug_report rep;
-        random_problem(&p, &rng, 4);
-        random_state(&rng, p.s);
-        expect_ok(scm_model_eval_subset(p.m, p.s, rows_xy, 2, goal, NULL));
-        random_state(&rng, p.s);
-        rep = tug_to(&p, goal, NULL);
-        tally_stop(&t, &p, goal, &rep, 1e-9 * p.scale);
-        problem_close(&p);
-    }
-    print_tally("reachable goals", &t);
-    assert_int_equal(t.limited, 0);
-    assert_int_equal(t.nonstationary, 0);
-    free(t.steps);
+    random_goals(11, 10000, 1, "reachable goals");
 }
 
-/* The same with goals anywhere around the picture, most of them out of
- * reach: every stop is a local optimum. */
+/* Every stop is a local optimum also where the goal is out of reach. */
 static void random_unreachable_goals(void **unused)
 {
-    test_rng rng = {12};
-    tally t;
-    size_t n = 4000, i;
     (void)unused;
-    memset(&t, 0, sizeof t);
-    t.steps = calloc(n, sizeof(size_t));
-    t.worst_probe = -HUGE_VAL;
-    for (i = 0; i < n; i++) {
-        problem p;
-        double goal[2];
-        scm_tug_report rep;
-        random_problem(&p, &rng, 4);
-        random_state(&rng, p.s);
-        goal[0] = rng_uniform(&rng) * 8 - 4;
-        goal[1] = rng_uniform(&rng) * 8 - 4;
-        rep = tug_to(&p, goal, NULL);
-        tally_stop(&t, &p, goal, &rep, 1e-9 * p.scale);
-        problem_close(&p);
-    }
-    print_tally("goals anywhere", &t);
-    assert_int_equal(t.limited, 0);
-    assert_int_equal(t.nonstationary, 0);
-    free(t.steps);
+    random_goals(12, 4000, 0, "goals anywhere");
 }
-
 
 /* ---- shapes from the issue --------------------------------------------- */
 
