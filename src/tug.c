@@ -294,15 +294,10 @@ static scm_status read_target(tug_call *c, const scm_tug_target *target, scm_err
 
 static int any_on_boundary(const tug_call *c, const scm_state *s)
 {
-    size_t i, j;
-    for (i = 0; i < s->space->n_factors; i++) {
-        const double *w = SCM__STATE_WEIGHTS(s, i);
-        if (c->locked[i])
-            continue;
-        for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i); j++)
-            if (w[j] <= ZERO_WEIGHT)
-                return 1;
-    }
+    size_t i;
+    for (i = 0; i < s->space->n_factors; i++)
+        if (!c->locked[i] && scm__tug_has_zero_weight(s, i))
+            return 1;
     return 0;
 }
 
@@ -351,14 +346,6 @@ static int mark_exits(const tug_call *c, const scm_state *s, const unsigned char
     return any;
 }
 
-static int zero_step(const double *dl, size_t cols)
-{
-    size_t j;
-    for (j = 0; j < cols && fabs(dl[j]) <= STEP_EPS; j++)
-        ;
-    return j == cols;
-}
-
 /* Marks in tg->fresh the symbols the step from s to next took to 0, and
  * holds them (c->hold) from now on in this zone. */
 static void note_fresh_zeros(tug_call *c, const scm_state *s, const scm_state *next)
@@ -402,7 +389,7 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
     double new_res;
     scm_status st = scm__tug_active_step(c, s, t->jac, t->resid, c->mu, t->free_col,
                                          t->blocked_col, t->step);
-    if (st == SCM_OK && c->hold != NULL && zero_step(t->step, cols)) {
+    if (st == SCM_OK && c->hold != NULL && scm__tug_zero_step(t->step, cols)) {
         /* The face is solved: the symbols held there may come back. */
         c->hold = NULL;
         st = scm__tug_active_step(c, s, t->jac, t->resid, c->mu, t->free_col,

@@ -86,6 +86,10 @@ const double *scm__tug_state_weight(const scm_state *s, size_t col,
  * at s, checked to be finite. */
 scm_status scm__tug_evaluate(tug_call *c, const scm_state *s, double *values,
                              double *jac);
+/* True when every entry of the step dl is at most STEP_EPS. */
+int scm__tug_zero_step(const double *dl, size_t cols);
+/* True when factor i of s has a symbol at weight 0 (its support is a face). */
+int scm__tug_has_zero_weight(const scm_state *s, size_t i);
 /* r = sqrt(w) (goal - values); returns |r|. */
 double scm__tug_residual(const tug_call *c, const double *values, double *r);
 /* The step within s's zone with boundary walking at Levenberg-Marquardt

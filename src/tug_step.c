@@ -503,12 +503,23 @@ static double actual_decrease(const tug_call *c, const double *r, const double *
     return sum;
 }
 
-static int is_zero_step(const double *dl, size_t cols)
+/* See tug.h. */
+int scm__tug_zero_step(const double *dl, size_t cols)
 {
     size_t j;
     for (j = 0; j < cols && fabs(dl[j]) <= STEP_EPS; j++)
         ;
     return j == cols;
+}
+
+/* See tug.h. */
+int scm__tug_has_zero_weight(const scm_state *s, size_t i)
+{
+    size_t j;
+    for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i); j++)
+        if (SCM__STATE_WEIGHTS(s, i)[j] <= ZERO_WEIGHT)
+            return 1;
+    return 0;
 }
 
 /* A trust region in Levenberg-Marquardt form: the step of the active set at
@@ -544,7 +555,7 @@ scm_status scm__tug_descend(tug_call *c, const scm_state *s, const double *jac,
             if (st != SCM_OK)
                 return st;
         }
-        if (is_zero_step(dl, cols))
+        if (scm__tug_zero_step(dl, cols))
             break;
         alpha = step_limit(s, dl, &hit);
         pred = predicted_decrease(c, jac, r, dl, alpha, cols);
@@ -568,7 +579,7 @@ scm_status scm__tug_descend(tug_call *c, const scm_state *s, const double *jac,
         }
     }
     gradient_direction(c, s, jac, r, dl);
-    if (is_zero_step(dl, cols))
+    if (scm__tug_zero_step(dl, cols))
         return SCM_OK;
     return line_search(c, s, jac, r, dl, res, accepted, new_res);
 }

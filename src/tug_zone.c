@@ -76,15 +76,6 @@ static size_t next_neighbour(const scm_state *s, size_t i, size_t *cursor)
     return SCM__NONE;
 }
 
-static int has_zero_weight(const scm_state *s, size_t i)
-{
-    size_t j;
-    for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(s, i); j++)
-        if (SCM__STATE_WEIGHTS(s, i)[j] <= ZERO_WEIGHT)
-            return 1;
-    return 0;
-}
-
 /* Marks the symbols of factor i's simplex in s that carry no weight. */
 static void zero_symbols(const scm_state *s, size_t i, unsigned char *out)
 {
@@ -94,49 +85,53 @@ static void zero_symbols(const scm_state *s, size_t i, unsigned char *out)
 }
 
 /* Evaluates the candidate zone in tg->candidate (s with factor i moved
- * into a neighbour): *rate, how steeply moving weight into the neighbour's
- * empty symbols lowers the residual; *score, the residual its own step
- * leaves, or +inf when it is no way on: no such move lowers the residual,
- * the step there would not move into the neighbour at all (the paper's
- * "would leave at once"), or it cannot lower the residual res. */
-static scm_status score_candidate(tug_call *c, size_t i, double res, double *rate,
-                                  double *score)
+ * into a neighbour) into tg->trial_jac and tg->cand_resid: *rate, how
+ * steeply moving weight into the neighbour's empty symbols (marked in
+ * empty) lowers the residual res. */
+static scm_status candidate_rate(tug_call *c, size_t i, double res, unsigned char *empty,
+                                 double *rate)
+{
+    scm_tugger *tg = c->t;
+    scm_status st = scm__tug_evaluate(c, tg->candidate, tg->trial_values, tg->trial_jac);
+    *rate = 0.0;
+    if (st != SCM_OK)
+        return st;
+    scm__tug_residual(c, tg->trial_values, tg->cand_resid);
+    zero_symbols(tg->candidate, i, empty);
+    *rate = scm__tug_descent_rate(c, tg->candidate, tg->trial_jac, tg->cand_resid, res, i,
+                                  empty);
+    return SCM_OK;
+}
+
+/* Scores the candidate zone in tg->candidate by the residual its own step
+ * leaves, or +inf when it is no way on: moving into the neighbour does not
+ * lower the residual, the step there would not move into it at all (the
+ * paper's "would leave at once"), or it cannot lower the residual res.
+ * c->hold must be NULL: the candidate has a layout of its own. */
+static scm_status score_candidate(tug_call *c, size_t i, double res, double *score)
 {
     scm_tugger *tg = c->t;
     const scm_state *cand = tg->candidate;
     size_t col_start[SCM_MAX_FACTORS], cols, j;
     unsigned char empty[SCM_MAX_SIMPLEX_SIZE];
-    const unsigned char *hold = c->hold;
-    double mu = c->mu;
+    double mu = c->mu, rate;
     int accepted, on_face, enters = 0;
-    scm_status st = scm__tug_evaluate(c, cand, tg->trial_values, tg->trial_jac);
+    scm_status st = candidate_rate(c, i, res, empty, &rate);
     *score = HUGE_VAL;
-    *rate = 0.0;
-    if (st != SCM_OK)
+    if (st != SCM_OK || rate <= c->stationarity_tol)
         return st;
-    scm__tug_residual(c, tg->trial_values, tg->cand_resid);
-    zero_symbols(cand, i, empty);
-    *rate = scm__tug_descent_rate(c, cand, tg->trial_jac, tg->cand_resid, res, i, empty);
-    if (*rate <= c->stationarity_tol)
-        return SCM_OK;
-    c->hold = NULL; /* another zone, its own layout */
     st = scm__tug_active_step(c, cand, tg->trial_jac, tg->cand_resid, mu, tg->trial_free,
                               tg->trial_blocked, tg->trial_step);
-    if (st != SCM_OK) {
-        c->hold = hold;
+    if (st != SCM_OK)
         return st;
-    }
     scm__tug_zone_layout(cand, col_start, &cols);
     for (j = 0; j < SCM__STATE_SIMPLEX_SIZE(cand, i); j++)
         enters |= empty[j] && tg->trial_step[col_start[i] + j] > STEP_EPS;
-    if (!enters) {
-        c->hold = hold;
+    if (!enters)
         return SCM_OK;
-    }
     st = scm__tug_descend(c, cand, tg->trial_jac, tg->cand_resid, tg->trial_free,
                           tg->trial_blocked, tg->trial_step, res, &mu, &accepted, score,
                           &on_face);
-    c->hold = hold;
     if (st == SCM_OK && !accepted)
         *score = HUGE_VAL;
     return st;
@@ -160,34 +155,36 @@ scm_status scm__tug_choose_zone(tug_call *c, const scm_state *s, const unsigned 
                                 double res, int *chosen)
 {
     scm_tugger *tg = c->t;
+    const unsigned char *hold = c->hold; /* the call's zone's, not the candidates' */
     size_t best_zone = SCM__NONE, i;
     double best_score = HUGE_VAL;
+    scm_status st = SCM_OK;
     *chosen = 0;
-    for (i = 0; i < s->space->n_factors; i++) {
+    c->hold = NULL;
+    for (i = 0; i < s->space->n_factors && st == SCM_OK; i++) {
         size_t cursor = 0, simplex;
         if (!exits[i] || c->locked[i])
             continue;
-        while ((simplex = next_neighbour(s, i, &cursor)) != SCM__NONE) {
-            double rate, score;
+        while (st == SCM_OK && (simplex = next_neighbour(s, i, &cursor)) != SCM__NONE) {
+            double score;
             size_t zone;
-            scm_status st;
             if (is_banned(tg, i, simplex))
                 continue;
             scm_state_copy(tg->candidate, s, NULL);
             move_owner(tg->candidate, s, i, simplex);
-            st = score_candidate(c, i, res, &rate, &score);
-            if (st != SCM_OK)
-                return st;
+            st = score_candidate(c, i, res, &score);
             zone = scm_state_zone(tg->candidate);
-            if (score < HUGE_VAL && ranks_before(score, zone, best_score, best_zone)) {
+            if (st == SCM_OK && score < HUGE_VAL &&
+                ranks_before(score, zone, best_score, best_zone)) {
                 best_score = score;
                 best_zone = zone;
                 scm_state_copy(tg->best, tg->candidate, NULL);
             }
         }
     }
-    *chosen = best_zone != SCM__NONE;
-    return SCM_OK;
+    c->hold = hold;
+    *chosen = st == SCM_OK && best_zone != SCM__NONE;
+    return st;
 }
 
 /* See tug.h. */
@@ -203,20 +200,16 @@ scm_status scm__tug_steepest(tug_call *c, const scm_state *s, double res, double
             continue;
         r = scm__tug_descent_rate(c, s, tg->jac, tg->resid, res, i, NULL);
         *rate = r > *rate ? r : *rate;
-        if (!has_zero_weight(s, i))
+        if (!scm__tug_has_zero_weight(s, i))
             continue;
         while ((simplex = next_neighbour(s, i, &cursor)) != SCM__NONE) {
             unsigned char empty[SCM_MAX_SIMPLEX_SIZE];
             scm_status st;
             scm_state_copy(tg->candidate, s, NULL);
             move_owner(tg->candidate, s, i, simplex);
-            st = scm__tug_evaluate(c, tg->candidate, tg->trial_values, tg->trial_jac);
+            st = candidate_rate(c, i, res, empty, &r);
             if (st != SCM_OK)
                 return st;
-            scm__tug_residual(c, tg->trial_values, tg->cand_resid);
-            zero_symbols(tg->candidate, i, empty);
-            r = scm__tug_descent_rate(c, tg->candidate, tg->trial_jac, tg->cand_resid, res, i,
-                                      empty);
             *rate = r > *rate ? r : *rate;
         }
     }

@@ -123,7 +123,7 @@ double rng_uniform(test_rng *r) { return (double)(rng_next(r) >> 11) / 900719925
 
 size_t rng_below(test_rng *r, size_t n) { return (size_t)(rng_next(r) % n); }
 
-static int is_subset(const size_t *a, size_t na, const size_t *b, size_t nb)
+int is_subset(const size_t *a, size_t na, const size_t *b, size_t nb)
 {
     size_t i, j;
     for (i = 0; i < na; i++) {

@@ -59,6 +59,9 @@ uint64_t rng_next(test_rng *r);
 double rng_uniform(test_rng *r);             /* [0, 1) */
 size_t rng_below(test_rng *r, size_t n);     /* [0, n) */
 
+/* True when every one of the na symbols in a is among the nb in b. */
+int is_subset(const size_t *a, size_t na, const size_t *b, size_t nb);
+
 /* A random valid complex with 1..max_symbols symbols and simplices of up to
  * max_size symbols. */
 scm_complex *random_complex(test_rng *r, size_t max_symbols, size_t max_size);

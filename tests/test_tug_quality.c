@@ -13,18 +13,6 @@ static const size_t rows_xy[] = {0, 1};
 
 /* ---- random problems --------------------------------------------------- */
 
-static int contains_all(const size_t *big, size_t nb, const size_t *small, size_t ns)
-{
-    size_t i, j;
-    for (i = 0; i < ns; i++) {
-        for (j = 0; j < nb && big[j] != small[i]; j++)
-            ;
-        if (j == nb)
-            return 0;
-    }
-    return 1;
-}
-
 /* A connected complex of 1 to max_simplices simplices of dimension 1 to 3:
  * each new simplex keeps a face (a vertex or more) of an earlier one and
  * adds symbols, new or old. */
@@ -63,8 +51,8 @@ static scm_complex *connected_complex(test_rng *r, size_t max_simplices)
             cand[m++] = x;
         }
         for (s = 0; s < n_simp && ok; s++)
-            ok = !contains_all(members + start[s], sizes[s], cand, m) &&
-                 !contains_all(cand, m, members + start[s], sizes[s]);
+            ok = !is_subset(cand, m, members + start[s], sizes[s]) &&
+                 !is_subset(members + start[s], sizes[s], cand, m);
         if (!ok || m < 2)
             continue;
         for (s = 0; s < m; s++)
