@@ -9,6 +9,9 @@
  *    two tugged: the ratio to P = 16 should stay near 1 too.
  * 3. SVD backend: the same drags on a 3 x 3 x 3 grid of chains with the
  *    internal Jacobi SVD and with LAPACKE, as a ratio internal / LAPACKE.
+ * 4. Restarts: drags on the grid to goals out of reach (every call stops
+ *    at a local optimum, and then restarts), at the default max_restarts
+ *    as a ratio to the same drags with restarts off.
  */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
@@ -20,6 +23,7 @@
 
 #define P 16
 #define P_MAX 16384
+#define DEFAULT_RESTARTS (scm_tug_default_options().max_restarts)
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -73,13 +77,14 @@ static const char *const *param_names(void)
  * image points a quarter edge either side of vertex 0's image. */
 static double time_drags(scm_tugger *t, scm_state *s, const scm_model *m,
                          const double *a, const double *b, size_t calls,
-                         scm_svd_backend svd)
+                         scm_svd_backend svd, size_t max_restarts)
 {
     static const size_t xy[] = {0, 1};
     scm_tug_options opts = scm_tug_default_options();
     size_t i;
     double t0;
     opts.svd = svd;
+    opts.max_restarts = max_restarts;
     t0 = now();
     for (i = 0; i < calls; i++)
         scm_tugger_tug_params(t, s, m, xy, 2, (i % 2) ? a : b, NULL, &opts, NULL, NULL);
@@ -111,7 +116,7 @@ static double ring_call_time(size_t n, size_t P_)
     a[1] = 0.75 * configs[1] + 0.25 * configs[P_ + 1];
     b[0] = 0.75 * configs[0] + 0.25 * configs[(n - 1) * P_];
     b[1] = 0.75 * configs[1] + 0.25 * configs[(n - 1) * P_ + 1];
-    per_call = time_drags(t, s, m, a, b, 20000, SCM_SVD_AUTO);
+    per_call = time_drags(t, s, m, a, b, 20000, SCM_SVD_AUTO, DEFAULT_RESTARTS);
     scm_tugger_destroy(t);
     scm_state_destroy(s);
     scm_model_destroy(m);
@@ -144,14 +149,22 @@ static void backends(void)
     scm_model_set_vertices(m, configs, 27 * P, NULL);
     scm_state_create(NULL, sp, &s, NULL);
     scm_tugger_create(NULL, sp, 2, &t, NULL);
-    t_int = time_drags(t, s, m, a, b, 20000, SCM_SVD_INTERNAL);
+    t_int = time_drags(t, s, m, a, b, 20000, SCM_SVD_INTERNAL, DEFAULT_RESTARTS);
     if (SCM_HAS_LAPACKE) {
-        t_lap = time_drags(t, s, m, a, b, 20000, SCM_SVD_LAPACKE);
+        t_lap = time_drags(t, s, m, a, b, 20000, SCM_SVD_LAPACKE, DEFAULT_RESTARTS);
         printf("3x3x3 grid: internal SVD %.0f ns/call, LAPACKE %.0f ns/call, "
                "internal / LAPACKE = %.2f\n", t_int * 1e9, t_lap * 1e9, t_int / t_lap);
     } else {
         printf("3x3x3 grid: internal SVD %.0f ns/call (no LAPACKE in this build)\n",
                t_int * 1e9);
+    }
+    {
+        double far_a[2] = {-3.0, 5.0}, far_b[2] = {6.0, -2.0}, t_off, t_on;
+        size_t restarts = DEFAULT_RESTARTS;
+        t_off = time_drags(t, s, m, far_a, far_b, 5000, SCM_SVD_AUTO, 0);
+        t_on = time_drags(t, s, m, far_a, far_b, 5000, SCM_SVD_AUTO, restarts);
+        printf("3x3x3 grid, goals out of reach: %.0f ns/call without restarts, %.0f with "
+               "up to %zu, ratio %.2f\n", t_off * 1e9, t_on * 1e9, restarts, t_on / t_off);
     }
     scm_tugger_destroy(t);
     scm_state_destroy(s);

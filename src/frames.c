@@ -493,7 +493,7 @@ scm_status scm_instance_tug_points(scm_instance *inst, scm_tugger *tugger,
     target.row_weights = row_weights;
     target.eval = eval_points;
     target.user_data = &pt;
-    target.moved = points_moved;
+    target.moved = scm__instance_accumulates(inst) ? points_moved : NULL;
     memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
     st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK)

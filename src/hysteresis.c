@@ -569,6 +569,15 @@ const scm_state *scm_instance_state(const scm_instance *inst)
     return inst ? inst->state : NULL;
 }
 
+int scm__instance_accumulates(const scm_instance *inst)
+{
+    size_t p;
+    for (p = 0; p < inst->model->n_params; p++)
+        if (is_hysteretic(inst->model, p))
+            return 1;
+    return 0;
+}
+
 void scm__instance_accumulate(scm_instance *inst, const scm_state *from,
                               const scm_state *to)
 {
@@ -836,7 +845,7 @@ scm_status scm_instance_tug(scm_instance *inst, scm_tugger *tugger, const size_t
     target.row_weights = row_weights;
     target.eval = eval_instance;
     target.user_data = &it;
-    target.moved = instance_moved;
+    target.moved = scm__instance_accumulates(inst) ? instance_moved : NULL;
     memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
     st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK) /* the tugger restored the state; restore the values */

@@ -16,6 +16,9 @@ struct scm_instance {
     double *row;              /* one per zone weight: a Jacobian row */
 };
 
+/* True when a parameter of inst's model is hysteretic: a tug must then
+ * report its moves (and may not restart, see scm_tug.h). */
+int scm__instance_accumulates(const scm_instance *inst);
 /* Adds to every hysteretic parameter what the move from -> to adds. */
 void scm__instance_accumulate(scm_instance *inst, const scm_state *from,
                               const scm_state *to);

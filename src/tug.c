@@ -25,6 +25,7 @@ scm_tug_options scm_tug_default_options(void)
     o.svd = SCM_SVD_AUTO;
     o.max_face_moves = 0;
     o.stationarity_tol = 1e-7;
+    o.max_restarts = 16;
     return o;
 }
 
@@ -56,6 +57,7 @@ void scm_tugger_destroy(scm_tugger *t)
     scm_state_destroy(t->candidate);
     scm_state_destroy(t->stepped);
     scm_state_destroy(t->best);
+    scm_state_destroy(t->stopped);
     scm__free(&a, t->values);
     scm__free(&a, t->trial_values);
     scm__free(&a, t->sqrt_w);
@@ -175,6 +177,8 @@ scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
         st = scm__state_alloc(&alloc, space, &t->stepped, fn, err);
     if (st == SCM_OK)
         st = scm__state_alloc(&alloc, space, &t->best, fn, err);
+    if (st == SCM_OK)
+        st = scm__state_alloc(&alloc, space, &t->stopped, fn, err);
     if (st == SCM_OK && !alloc_buffers(t))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st == SCM_OK)
@@ -245,6 +249,7 @@ static scm_status read_options(tug_call *c, const scm_tug_options *o, scm_error 
     }
     c->max_iterations = d.max_iterations;
     c->max_face_moves = d.max_face_moves;
+    c->max_restarts = d.max_restarts;
     if (c->max_face_moves == 0) { /* room to cross every simplex a few times */
         size_t simplices = 100;
         for (i = 0; i < c->t->space->n_factors; i++)
@@ -397,7 +402,7 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
     }
     if (st != SCM_OK)
         return st;
-    blocked_exit = mark_exits(c, s, t->blocked_col, exits);
+    blocked_exit = !c->stay && mark_exits(c, s, t->blocked_col, exits);
     if (blocked_exit) {
         st = scm__tug_choose_zone(c, s, exits, *res, &chosen);
         if (st != SCM_OK)
@@ -435,7 +440,7 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
         return refresh(c, s, res);
     }
     /* No move in the zone lowers the residual: every way out. */
-    if (!chosen && mark_exits(c, s, NULL, exits)) {
+    if (!chosen && !c->stay && mark_exits(c, s, NULL, exits)) {
         st = scm__tug_choose_zone(c, s, exits, *res, &chosen);
         if (st != SCM_OK)
             return st;
@@ -448,7 +453,7 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
     }
     /* One walk across hold poses between two steps that lower the
      * residual: where the walk leads nowhere, the plateau is a stop. */
-    if (c->walked)
+    if (c->walked || c->stay)
         return SCM_OK;
     st = scm__tug_cross_holds(c, s, *res, rep, &walked);
     if (st != SCM_OK)
@@ -456,6 +461,245 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
     c->walked = walked;
     *done = walked ? MOVE_FACE : MOVE_NONE;
     return walked ? refresh(c, s, res) : SCM_OK;
+}
+
+/* Iterates from s (refreshed: its residual is *res) until a stop. */
+static scm_status solve(tug_call *c, scm_state *s, double *res, scm_tug_report *rep)
+{
+    size_t interior = 0;
+    scm_status st = SCM_OK;
+    c->t->generation++; /* no simplex banned, no hold pose visited yet */
+    while (st == SCM_OK) {
+        move done = MOVE_NONE;
+        if (*res <= c->tolerance) {
+            rep->stop = SCM_TUG_CONVERGED;
+            break;
+        }
+        if (interior >= c->max_iterations || rep->face_moves >= c->max_face_moves) {
+            rep->stop = SCM_TUG_ITERATION_LIMIT;
+            break;
+        }
+        st = iterate(c, s, res, rep, &done);
+        if (st == SCM_OK && done == MOVE_NONE) {
+            rep->stop = SCM_TUG_STALLED;
+            break;
+        }
+        interior += done == MOVE_INTERIOR;
+    }
+    return st;
+}
+
+/* Where a restart may begin: the zone of the stop or (from_start) of the
+ * call's start, with up to two factors moved (factor[k] != SCM__NONE) into
+ * other simplices; at the zone's centre, or (corner != SCM__NONE) half-way
+ * from the centre to the zone's corner of that index (mixed radix over the
+ * free factors, the first fastest). res: the residual there. */
+typedef struct restart_point {
+    int from_start;
+    size_t factor[2], simplex[2], corner;
+    double res;
+} restart_point;
+
+/* Candidates gathered per restart allowed, and at most. */
+#define POINTS_PER_RESTART 4
+#define MAX_RESTART_POINTS 64
+
+typedef struct restart_run {
+    tug_call *c;
+    scm_state *s;
+    restart_point points[MAX_RESTART_POINTS];
+    size_t n_points, max_points;
+} restart_run;
+
+/* Puts s (a copy of the stop) at point p. */
+static void place(const tug_call *c, scm_state *s, const restart_point *p)
+{
+    const scm_state *zone_of = p->from_start ? c->t->backup : c->t->stopped;
+    size_t i, j, corner = p->corner;
+    for (i = 0; i < s->space->n_factors; i++) {
+        size_t size, pick = SCM__NONE;
+        if (c->locked[i])
+            continue;
+        s->simplex[i] = i == p->factor[0]   ? p->simplex[0]
+                        : i == p->factor[1] ? p->simplex[1]
+                                            : zone_of->simplex[i];
+        size = SCM__STATE_SIMPLEX_SIZE(s, i);
+        if (corner != SCM__NONE) {
+            pick = corner % size;
+            corner /= size;
+        }
+        for (j = 0; j < size; j++)
+            SCM__STATE_WEIGHTS(s, i)[j] = (pick == SCM__NONE ? 1.0 : 0.5) / (double)size +
+                                          (j == pick ? 0.5 : 0.0);
+    }
+}
+
+/* Adds a candidate, with its residual, while there is room. */
+static scm_status add_point(restart_run *r, const restart_point *p)
+{
+    scm_tugger *t = r->c->t;
+    scm_status st;
+    if (r->n_points >= r->max_points)
+        return SCM_OK;
+    scm_state_copy(r->s, t->stopped, NULL);
+    place(r->c, r->s, p);
+    st = scm__tug_evaluate(r->c, r->s, t->values, NULL);
+    if (st == SCM_OK) {
+        r->points[r->n_points] = *p;
+        r->points[r->n_points++].res = scm__tug_residual(r->c, t->values, t->resid);
+    }
+    return st;
+}
+
+static restart_point zone_point(int from_start, size_t corner)
+{
+    restart_point p;
+    p.from_start = from_start;
+    p.factor[0] = p.factor[1] = SCM__NONE;
+    p.simplex[0] = p.simplex[1] = 0;
+    p.corner = corner;
+    p.res = 0.0;
+    return p;
+}
+
+/* The half-way corners of a zone, as candidates. */
+static scm_status add_corners(restart_run *r, int from_start)
+{
+    const scm_state *zone_of = from_start ? r->c->t->backup : r->c->t->stopped;
+    size_t corners = 1, i, k;
+    scm_status st = SCM_OK;
+    for (i = 0; i < zone_of->space->n_factors; i++)
+        if (!r->c->locked[i])
+            corners *= SCM__STATE_SIMPLEX_SIZE(zone_of, i);
+    for (k = 0; k < corners && st == SCM_OK && r->n_points < r->max_points; k++) {
+        restart_point p = zone_point(from_start, k);
+        st = add_point(r, &p);
+    }
+    return st;
+}
+
+/* The next simplex that shares a symbol with factor i's simplex in the
+ * stop, other than that one, after the first *cursor (0 at first) entries
+ * of its symbols' incidence lists; SCM__NONE after the last. A simplex is
+ * met once, through its first shared symbol. */
+static size_t next_adjacent(const scm_state *stop, size_t i, size_t *cursor)
+{
+    const scm_complex *cx = stop->space->factors[i];
+    const size_t *symbols = SCM__STATE_SIMPLEX_SYMBOLS(stop, i);
+    size_t size = SCM__STATE_SIMPLEX_SIZE(stop, i), pos = 0, j, k, earlier;
+    for (j = 0; j < size; j++)
+        for (k = cx->incidence_start[symbols[j]]; k < cx->incidence_start[symbols[j] + 1];
+             k++) {
+            size_t next = cx->incidence[k];
+            if (pos++ < *cursor)
+                continue;
+            (*cursor)++;
+            for (earlier = 0; earlier < j; earlier++)
+                if (scm__simplex_position(cx, next, symbols[earlier]) != SCM__NONE)
+                    break;
+            if (next != stop->simplex[i] && earlier == j)
+                return next;
+        }
+    return SCM__NONE;
+}
+
+/* The centres of the zones next to the stop's: one free factor, then two,
+ * in another simplex that shares a symbol with its own (a drag that began
+ * at a vertex shared by several zones may have left in the wrong one). */
+static scm_status add_neighbours(restart_run *r)
+{
+    const scm_state *stop = r->c->t->stopped;
+    size_t n = stop->space->n_factors, i, j, ci, cj, a, b;
+    scm_status st = SCM_OK;
+    restart_point p = zone_point(0, SCM__NONE);
+    for (i = 0; i < n && st == SCM_OK; i++)
+        for (ci = 0; !r->c->locked[i] && st == SCM_OK &&
+                     (a = next_adjacent(stop, i, &ci)) != SCM__NONE;) {
+            p.factor[0] = i;
+            p.simplex[0] = a;
+            st = add_point(r, &p);
+        }
+    for (i = 0; i < n && st == SCM_OK; i++)
+        for (ci = 0; !r->c->locked[i] && st == SCM_OK &&
+                     (a = next_adjacent(stop, i, &ci)) != SCM__NONE;)
+            for (j = i + 1; j < n && st == SCM_OK; j++)
+                for (cj = 0; !r->c->locked[j] && st == SCM_OK &&
+                             (b = next_adjacent(stop, j, &cj)) != SCM__NONE;) {
+                    p.factor[0] = i;
+                    p.simplex[0] = a;
+                    p.factor[1] = j;
+                    p.simplex[1] = b;
+                    st = add_point(r, &p);
+                }
+    return st;
+}
+
+/* A stop short of the goal at a local optimum. In a drag, the preimage the
+ * walk follows can run into a fold of the map, or onto a boundary, while
+ * the goal is still in the image elsewhere: the map is multilinear, so a
+ * point can have several preimages in a zone. The solve begins again (see
+ * "Restarts" in scm_tug.h) from the candidates nearest the goal among the
+ * centres of the stop's zone, of the start's and of the zones next to the
+ * stop's, and the points half-way to the corners of the stop's and the
+ * start's zones. A result is taken only where it reaches the goal;
+ * otherwise the state is the first stop. */
+static scm_status restart(tug_call *c, const tug_call *fresh, scm_state *s, double *res,
+                          scm_tug_report *rep)
+{
+    scm_tugger *t = c->t;
+    size_t i, j;
+    int moved_zone = memcmp(s->simplex, t->backup->simplex,
+                            s->space->n_factors * sizeof(size_t)) != 0;
+    double stopped_res = *res;
+    restart_point centre = zone_point(0, SCM__NONE), start = zone_point(1, SCM__NONE);
+    restart_run r;
+    scm_status st;
+    r.c = c;
+    r.s = s;
+    r.n_points = 0;
+    r.max_points = fresh->max_restarts <= MAX_RESTART_POINTS / POINTS_PER_RESTART
+                       ? POINTS_PER_RESTART * fresh->max_restarts
+                       : MAX_RESTART_POINTS;
+    scm_state_copy(t->stopped, s, NULL);
+    st = add_point(&r, &centre);
+    if (st == SCM_OK && moved_zone)
+        st = add_point(&r, &start);
+    if (st == SCM_OK)
+        st = add_neighbours(&r);
+    if (st == SCM_OK)
+        st = add_corners(&r, 0);
+    if (st == SCM_OK && moved_zone)
+        st = add_corners(&r, 1);
+    for (i = 1; i < r.n_points; i++) { /* nearest the goal first; stable */
+        restart_point p = r.points[i];
+        for (j = i; j > 0 && r.points[j - 1].res > p.res; j--)
+            r.points[j] = r.points[j - 1];
+        r.points[j] = p;
+    }
+    for (i = 0; i < r.n_points && i < fresh->max_restarts && st == SCM_OK; i++) {
+        scm_tug_report again = scm_tug_report_init();
+        *c = *fresh;
+        c->stay = 1;
+        scm_state_copy(s, t->stopped, NULL);
+        place(c, s, &r.points[i]);
+        st = refresh(c, s, res);
+        if (st == SCM_OK)
+            st = solve(c, s, res, &again);
+        rep->restarts++;
+        if (st == SCM_OK && again.stop == SCM_TUG_CONVERGED) {
+            rep->steps += again.steps;
+            rep->zones_entered += again.zones_entered;
+            rep->face_moves += again.face_moves;
+            rep->stop = SCM_TUG_CONVERGED;
+            return SCM_OK;
+        }
+    }
+    if (st != SCM_OK)
+        return st;
+    *c = *fresh; /* no hold mask, no zone lock: the stop as it was */
+    scm_state_copy(s, t->stopped, NULL);
+    *res = stopped_res;
+    return refresh(c, s, res);
 }
 
 static void write_report(scm_tug_report *out, const scm_tug_report *r)
@@ -474,11 +718,10 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
                           scm_error *err)
 {
     static const char fn[] = "scm_tugger_tug";
-    tug_call c;
     scm_tug_report rep = scm_tug_report_init();
+    tug_call c, fresh;
     scm_status st;
     double res = 0.0;
-    size_t interior = 0;
     SCM__CHECK_ARG(err, fn, t);
     SCM__CHECK_ARG(err, fn, s);
     SCM__CHECK_ARG(err, fn, target);
@@ -497,27 +740,18 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: report->struct_size is not "
                          "set (use scm_tug_report_init)", fn);
 
-    t->generation++;
     scm_state_copy(t->backup, s, NULL);
+    fresh = c;
     st = refresh(&c, s, &res);
     rep.residual_before = res;
-    while (st == SCM_OK) {
-        move done = MOVE_NONE;
-        if (res <= c.tolerance) {
-            rep.stop = SCM_TUG_CONVERGED;
-            break;
-        }
-        if (interior >= c.max_iterations || rep.face_moves >= c.max_face_moves) {
-            rep.stop = SCM_TUG_ITERATION_LIMIT;
-            break;
-        }
-        st = iterate(&c, s, &res, &rep, &done);
-        if (st == SCM_OK && done == MOVE_NONE) {
-            rep.stop = SCM_TUG_STALLED;
-            break;
-        }
-        interior += done == MOVE_INTERIOR;
-    }
+    if (st == SCM_OK && !isfinite(res))
+        return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: the residual overflows: the goal is "
+                         "too far from the tugged quantities' values (or the row weights "
+                         "too large) for double precision", fn);
+    if (st == SCM_OK)
+        st = solve(&c, s, &res, &rep);
+    if (st == SCM_OK && rep.stop == SCM_TUG_STALLED && c.moved == NULL)
+        st = restart(&c, &fresh, s, &res, &rep);
     if (st == SCM_OK && rep.stop != SCM_TUG_CONVERGED)
         st = scm__tug_steepest(&c, s, res, &rep.stationarity);
     if (st != SCM_OK) {

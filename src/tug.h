@@ -13,6 +13,12 @@
 /* Weights at or below this count as 0: steps snap them to 0, so rounding
  * never leaves a state a hair inside a simplex it should sit on the face of. */
 #define ZERO_WEIGHT 1e-14
+/* Below this share of |r|^2, a decrease is lost in the rounding of the
+ * residual: a step that promises no more cannot be told from noise, and
+ * taking it could move the state while the residual only seems to fall. So
+ * the residual is converged to rounding along such a step, and such a move
+ * is no descent at a stop. */
+#define NOISE_SHARE 1e-15
 /* How many halvings the steepest-descent step, the last resort, may take. */
 #define MAX_HALVINGS 40
 /* Neighbouring simplices examined per factor at one boundary, at most. */
@@ -26,8 +32,9 @@ struct scm_tugger {
     scm_space *space;
     size_t max_rows, max_cols;
     /* Scratch states: the caller's state as it came in (restored on error),
-     * a candidate zone, a stepped trial, and the best candidate so far. */
-    scm_state *backup, *candidate, *stepped, *best;
+     * a candidate zone, a stepped trial, the best candidate so far, and
+     * where the first solve stopped while a restart runs. */
+    scm_state *backup, *candidate, *stepped, *best, *stopped;
     double *values, *trial_values, *sqrt_w, *resid, *trial_resid, *grad;
     double *jac, *trial_jac;   /* rows x cols, row-major, as eval writes them */
     double *a;                 /* rows x free columns, column-major, for the SVD */
@@ -65,12 +72,13 @@ typedef struct tug_call {
     double mu;     /* the Levenberg-Marquardt damping now in force (squared) */
     int walked;    /* crossed hold poses since the residual last fell */
     int slow;      /* Gauss-Newton's last step fell short: try Newton's */
+    int stay;      /* a restart: no zone changes, no hold walks */
     /* Zone columns the active set may not let back in (NULL: none): the
      * symbols recent steps took to 0, held while steps in the face make
      * progress, so that two faces are not visited by turns (zigzag). */
     const unsigned char *hold;
     double newton_mu; /* the damping (a diagonal shift) of Newton's steps */
-    size_t max_iterations, max_face_moves;
+    size_t max_iterations, max_face_moves, max_restarts;
     unsigned char locked[SCM_MAX_FACTORS];
     scm_error *err;
 } tug_call;
@@ -118,13 +126,18 @@ scm_status scm__tug_newton(tug_call *c, const scm_state *s, const double *jac,
  * symbol of factor f's support to another symbol of its simplex in s's
  * zone: the largest cosine between the residual r (of norm res) and the
  * image of such a move, over the moves to the symbols marked in `to` (NULL:
- * all). 0 or less: no such move lowers the residual. */
+ * all) that could lower |r|^2 by more than rounding (NOISE_SHARE). 0 or
+ * less: no such move lowers the residual. */
 double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double *jac,
                              const double *r, double res, size_t f,
                              const unsigned char *to);
 
 /* Zone transitions (tug_zone.c). */
 
+/* The next simplex of factor i, after those *cursor (0 at first) has
+ * passed, that holds s's support and is not its owner; SCM__NONE after the
+ * last. */
+size_t scm__tug_next_neighbour(const scm_state *s, size_t i, size_t *cursor);
 /* Bans factor's simplex until the next step that lowers the residual. */
 void scm__tug_ban(scm_tugger *t, size_t factor, size_t simplex);
 /* At a face in the factors marked in exits: picks the neighbouring zone

@@ -423,12 +423,6 @@ static double predicted_decrease(const tug_call *c, const double *jac, const dou
                                  const double *dl, double alpha, size_t cols);
 static double actual_decrease(const tug_call *c, const double *r, const double *r_new);
 
-/* Below this share of |r|^2, a predicted decrease is lost in the rounding
- * of the residual: a step that promises no more cannot be told from noise,
- * and taking it could move the state while the residual only seems to
- * fall. So the residual is converged to rounding along such a step. */
-#define NOISE_SHARE 1e-15
-
 /* Tries s + alpha dl, alpha from 1 (or the boundary) down by halves, into
  * tg->stepped; *accepted when one lowers the residual below res by a
  * decrease the linear model can resolve. */
@@ -605,7 +599,10 @@ double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double
             continue;
         for (b = 0; b < size; b++) {
             double norm = 0.0, rate;
-            if (b == a || (to != NULL && !to[b]) || !(g[a] > g[b]))
+            /* Moving all of w[a] lowers |r|^2 by 2 (g[a] - g[b]) w[a] at
+             * first order: where that is lost in rounding, it is no way on. */
+            if (b == a || (to != NULL && !to[b]) ||
+                !(2.0 * (g[a] - g[b]) * w[a] > NOISE_SHARE * res * res))
                 continue;
             for (row = 0; row < c->m; row++) {
                 double d = c->t->sqrt_w[row] *

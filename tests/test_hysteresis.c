@@ -165,6 +165,12 @@ static void tugging_the_wheel(void **unused)
     expect_ok(scm_instance_tug(w.inst, t, x_theta, 2, goal, NULL, NULL, &rep, NULL));
     assert_true(rep.residual_after < 1e-9);
     assert_near(wheel_param(&w, 0), 2.0, 1e-9);
+    /* Out of reach: a hysteretic instance's map depends on the path, so
+     * the stop is not restarted elsewhere (that jump would turn it). */
+    goal[0] = 2 * WIDTH;
+    expect_ok(scm_instance_tug(w.inst, t, x_theta, 2, goal, NULL, NULL, &rep, NULL));
+    assert_int_equal(rep.stop, SCM_TUG_STALLED);
+    assert_int_equal(rep.restarts, 0);
     scm_tugger_destroy(t);
     wheel_close(&w);
 }

@@ -605,6 +605,26 @@ static void singular_jacobian_does_not_move(void **unused)
     fixture_close(&f);
 }
 
+/* A map whose every move changes the residual by less than rounding: the
+ * stop is stationary (no such move counts as a descent, however well it
+ * points), and no restart changes anything. */
+static void rounding_sized_moves_are_no_descent(void **unused)
+{
+    double configs[8] = {0, 0, 6.7e-86, 0, 0, 0, 0, 0}, goal[2] = {1, 0}, before[4], after[4];
+    fixture f;
+    scm_tug_report rep;
+    (void)unused;
+    fixture_open(&f, space1(ring(4)), 2, configs);
+    expect_ok(scm_state_get_weights(f.s, before, 4, NULL));
+    rep = tug(&f, 2, goal, NULL);
+    expect_ok(scm_state_get_weights(f.s, after, 4, NULL));
+    assert_memory_equal(before, after, sizeof before);
+    assert_int_equal(rep.stop, SCM_TUG_STALLED);
+    assert_true(rep.stationarity == 0.0);
+    assert_true(rep.restarts >= 1);
+    fixture_close(&f);
+}
+
 static void several_points_and_a_colour(void **unused)
 {
     /* A triangle whose vertices carry two points (x0 y0 x1 y1) and a
@@ -905,6 +925,11 @@ static void errors_leave_state_unchanged(void **unused)
     expect_error(&err, TUG(goal, neg_w, NULL, NULL), SCM_ERR_INVALID_ARGUMENT,
                  "row_weights[1]", "below 0");
     expect_error(&err, TUG(goal, nan_w, NULL, NULL), SCM_ERR_NOT_FINITE, "row_weights[1]");
+    {
+        const double far[] = {1e200, -1e200}; /* |r|^2 overflows */
+        expect_error(&err, TUG(far, NULL, NULL, NULL), SCM_ERR_NOT_FINITE,
+                     "residual overflows");
+    }
     expect_error(&err, TUG(NULL, NULL, NULL, NULL), SCM_ERR_INVALID_ARGUMENT, "goal");
     opts = scm_tug_default_options();
     opts.tolerance = -1;
@@ -1055,6 +1080,7 @@ int main(void)
         cmocka_unit_test(grid_of_two_chains),
         cmocka_unit_test(locked_factors_never_move),
         cmocka_unit_test(singular_jacobian_does_not_move),
+        cmocka_unit_test(rounding_sized_moves_are_no_descent),
         cmocka_unit_test(several_points_and_a_colour),
         cmocka_unit_test(random_models_invariants_and_stationarity),
         cmocka_unit_test(backends_agree),

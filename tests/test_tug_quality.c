@@ -269,6 +269,20 @@ static scm_tug_report tug_to(problem *p, const double *goal, const scm_tug_optio
     return rep;
 }
 
+/* The same owners and bit-identical weights. */
+static int states_equal(const scm_state *a, const scm_state *b)
+{
+    size_t f, n = scm_space_factor_count(scm_state_space(a)), na, nb;
+    for (f = 0; f < n; f++) {
+        const double *wa = scm_state_simplex_weights(a, f, &na);
+        const double *wb = scm_state_simplex_weights(b, f, &nb);
+        if (scm_state_factor_simplex(a, f) != scm_state_factor_simplex(b, f) || na != nb ||
+            memcmp(wa, wb, na * sizeof(double)) != 0)
+            return 0;
+    }
+    return 1;
+}
+
 /* n random problems of 1-4 factors, one call each at default options from a
  * random state: the goal is the image of another random valid state
  * (reachable) or a random point around the picture (mostly out of reach). */
@@ -276,7 +290,9 @@ static void random_goals(uint64_t seed, size_t n, int reachable, const char *wha
 {
     test_rng rng = {seed};
     tally t;
-    size_t i;
+    size_t i, restarted = 0;
+    scm_tug_options no_restarts = scm_tug_default_options();
+    no_restarts.max_restarts = 0;
     memset(&t, 0, sizeof t);
     t.steps = calloc(n, sizeof(size_t));
     t.worst_probe = -HUGE_VAL;
@@ -284,6 +300,7 @@ static void random_goals(uint64_t seed, size_t n, int reachable, const char *wha
         problem p;
         double goal[2];
         scm_tug_report rep;
+        scm_state *start = NULL;
         random_problem(&p, &rng, 4);
         random_state(&rng, p.s);
         if (reachable) {
@@ -293,11 +310,34 @@ static void random_goals(uint64_t seed, size_t n, int reachable, const char *wha
             goal[0] = rng_uniform(&rng) * 8 - 4;
             goal[1] = rng_uniform(&rng) * 8 - 4;
         }
+        expect_ok(scm_state_clone(p.s, &start, NULL));
         rep = tug_to(&p, goal, NULL);
         tally_stop(&t, &p, goal, &rep, 1e-9 * p.scale);
+        restarted += rep.restarts > 0 && rep.stop == SCM_TUG_CONVERGED;
+        {
+            /* Without restarts: the first stop. A restart is kept only
+             * where it reaches the goal; otherwise the state is that stop. */
+            scm_state *with = NULL;
+            scm_tug_report first;
+            expect_ok(scm_state_clone(p.s, &with, NULL));
+            expect_ok(scm_state_copy(p.s, start, NULL));
+            first = tug_to(&p, goal, &no_restarts);
+            assert_int_equal(first.restarts, 0);
+            assert_true(rep.restarts <= scm_tug_default_options().max_restarts);
+            if (rep.restarts == 0 || rep.stop != SCM_TUG_CONVERGED) {
+                assert_true(states_equal(p.s, with));
+                assert_true(first.residual_after == rep.residual_after);
+                assert_true(first.stop == rep.stop);
+            } else {
+                assert_int_equal(first.stop, SCM_TUG_STALLED);
+            }
+            scm_state_destroy(with);
+        }
+        scm_state_destroy(start);
         problem_close(&p);
     }
     print_tally(what, &t);
+    print_message("  of those reached, %zu by a restart\n", restarted);
     assert_int_equal(t.limited, 0);
     assert_int_equal(t.nonstationary, 0);
     free(t.steps);
@@ -382,9 +422,9 @@ static size_t drag(problem *p, const scm_state *from, const double *path_goals, 
 static void drags_inside_one_zone(void **unused)
 {
     test_rng rng = {31};
-    size_t round, stuck = 0, events = 0;
+    size_t round, stuck = 0, events = 0, stuck_drags = 0;
     (void)unused;
-    for (round = 0; round < 300; round++) {
+    for (round = 0; round < 1000; round++) {
         scm_complex *fs[2] = {make_s1(), make_s2()};
         double configs[24], goals[2 * 200], wa[2][3], wb[2][3];
         size_t n = 40 + rng_below(&rng, 161), j, k, f, owner[2], size[2];
@@ -416,18 +456,19 @@ static void drags_inside_one_zone(void **unused)
             }
             expect_ok(scm_model_eval_subset(p.m, probe, rows_xy, 2, goals + 2 * k, NULL));
         }
-        stuck += drag(&p, a, goals, n);
+        j = drag(&p, a, goals, n);
+        stuck += j;
+        stuck_drags += j > 0;
         events += n;
         scm_state_destroy(a);
         scm_state_destroy(probe);
         problem_close(&p);
     }
-    print_message("drags inside a zone of S1 x S2: %zu events, %zu where the point did not "
-                  "follow (each a verified local optimum)\n", events, stuck);
-    /* The pseudo-inverse step follows the image, not the path's preimage:
-     * where that drifts onto the space's boundary or a fold, the goal can
-     * lie beyond a local optimum. That stays rare. */
-    assert_true(stuck * 50 <= events);
+    print_message("drags inside a zone of S1 x S2: %zu drags, %zu events, %zu where the "
+                  "point did not follow (in %zu drags)\n", round, events, stuck, stuck_drags);
+    /* The walk follows the image, not the path's preimage: where its sheet
+     * ends at a fold or a boundary, a restart finds the other preimage. */
+    assert_int_equal(stuck, 0);
 }
 
 /* c0 - c1 - ... - c(n-1) with the given images. */

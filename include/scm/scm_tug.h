@@ -70,6 +70,24 @@
  * edges fits in one call). A local optimum is what tugging promises (the
  * paper: "local solutions"); it need not be the goal.
  *
+ * Restarts. A point of the picture can have several preimages in a zone
+ * (the map is multilinear: folds), and in a drag the walk can reach the
+ * end of the sheet it follows while the goal lies on another. A stall
+ * short of the goal therefore begins the solve again from other points:
+ * the centres of the zone it stopped in, of the zone the call started in
+ * and of the zones next to the stop's (one or two factors in a simplex
+ * sharing a symbol with their own), and the points half-way from the
+ * centre to each corner of the stop's and the start's zones; nearest the
+ * goal first, `max_restarts` (default 16) solves at most, each with fresh
+ * budgets and inside its zone (no zone changes). They are counted in the
+ * report's `restarts`. A result is taken only where it reaches the goal
+ * (the state then jumps to the other preimage, and the stop is CONVERGED);
+ * otherwise the state, residual and stationarity are the first stop's, bit
+ * for bit. No restart where the target has a `moved` hook: a jump would add
+ * to hysteretic values (instances of models without hysteretic parameters
+ * pass no hook). `steps`, `zones_entered` and `face_moves` count the first
+ * solve and the restart that was kept.
+ *
  * Every step stays in one zone (it halts at boundaries), and every committed
  * move is reported to the target's `moved` hook, so hysteresis accumulates
  * per step (scm_hysteresis.h). A tug call allocates nothing: the tugger holds all
@@ -132,6 +150,8 @@ typedef struct scm_tug_options {
                                 |r|^2 finer than about 1e-15 |r|^2 are lost
                                 in rounding, so the cosine a stop can be
                                 checked to is about 3e-8) */
+    size_t max_restarts;     /* solves begun again after a stop short of the
+                                goal ("Restarts"); default 16, 0: none */
 } scm_tug_options;
 
 SCM_API scm_tug_options scm_tug_default_options(void);
@@ -160,6 +180,8 @@ typedef struct scm_tug_report {
     double stationarity;     /* at a stop short of the goal, the steepest
                                 first-order descent left (a cosine, see
                                 "Stops"); 0 when converged */
+    size_t restarts;         /* solves begun again from a zone's centre after
+                                a stop short of the goal ("Restarts") */
 } scm_tug_report;
 
 SCM_API scm_tug_report scm_tug_report_init(void);
@@ -193,7 +215,8 @@ typedef struct scm_tug_target {
 SCM_API scm_tug_target scm_tug_target_init(void);
 
 /* Tugs state toward target's goal. opts and report may be NULL. The goal and
- * the weights must be finite (SCM_ERR_NOT_FINITE), the state of the
+ * the weights must be finite and the start's residual |r|^2 representable
+ * (SCM_ERR_NOT_FINITE, "the residual overflows"), the state of the
  * tugger's space (SCM_ERR_MISMATCH), locked factors in range
  * (SCM_ERR_OUT_OF_RANGE); an error from target->eval, or a non-finite value
  * or Jacobian entry from it, ends the call with that error. On any error the

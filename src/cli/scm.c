@@ -418,7 +418,7 @@ static const char *stop_name(scm_tug_stop stop)
 static int tug(scm_file *f, const options *o)
 {
     scm_scene *sc = scm_file_scene(f);
-    size_t point, steps = 0, zones = 0;
+    size_t point, steps = 0, zones = 0, restarts = 0;
     double from[2], at[2];
     scm_tug_options opts = scm_tug_default_options();
     scm_tug_report rep = scm_tug_report_init();
@@ -445,13 +445,15 @@ static int tug(scm_file *f, const options *o)
             return refused(&err);
         steps += rep.steps;
         zones += rep.zones_entered;
+        restarts += rep.restarts;
     }
     scm_scene_tug_point_position(sc, point, at, NULL);
     if (o->json) {
-        print_json(json_pack("{s:o,s:[f,f],s:f,s:s,s:I,s:I,s:f,s:i}", "state", state_json(sc),
-                             "point", at[0], at[1], "residual", rep.residual_after, "stop",
-                             stop_name(rep.stop), "steps", (json_int_t)steps,
-                             "zones_entered", (json_int_t)zones, "stationarity",
+        print_json(json_pack("{s:o,s:[f,f],s:f,s:s,s:I,s:I,s:I,s:f,s:i}", "state",
+                             state_json(sc), "point", at[0], at[1], "residual",
+                             rep.residual_after, "stop", stop_name(rep.stop), "steps",
+                             (json_int_t)steps, "zones_entered", (json_int_t)zones,
+                             "restarts", (json_int_t)restarts, "stationarity",
                              rep.stationarity, "moves", o->steps));
     } else {
         scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL);

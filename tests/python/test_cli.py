@@ -126,6 +126,7 @@ def test_tug_reports_why_it_stopped(scm_tool, examples):
                          "150,200", "--json").stdout)
     assert doc["stop"] == "converged" and doc["residual"] < 1e-9
     assert doc["steps"] >= 1 and doc["zones_entered"] >= 0 and doc["moves"] == 20
+    assert doc["restarts"] >= 0
     assert doc["stationarity"] == 0
     # Out of the arm's reach: a local optimum, said in JSON and in text.
     far = json.loads(run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to",

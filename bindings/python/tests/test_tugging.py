@@ -175,3 +175,11 @@ def test_report_mirrors_the_c_struct(s1xs2):
     assert capped.stop == "iteration_limit" and capped.face_moves == 1
     with pytest.raises(scm.InvalidArgument, match="stationarity_tol"):
         tugger.tug(state, model, ["x", "y"], [1.0, 1.0], stationarity_tol=2.0)
+    # A stop short of the goal tries restarts elsewhere, unless told not to;
+    # one that reaches nothing leaves the first stop as it was.
+    assert 1 <= report.restarts <= 16
+    again = scm.State(space)
+    again.set_vertex(["o", "u"])
+    plain = tugger.tug(again, model, ["x", "y"], [40.0, 40.0], max_restarts=0)
+    assert plain.restarts == 0 and np.array_equal(again.weights, state.weights)
+    assert plain.residual_after == report.residual_after

@@ -164,7 +164,7 @@ def tug(f, args):
     start = sc.tug_point_position(args.point)
     to, moves = args.to_xy, args.moves
     options = {} if args.max_iter is None else {"max_iterations": args.max_iter}
-    report, steps, zones = None, 0, 0
+    report, steps, zones, restarts = None, 0, 0, 0
     with np.errstate(over="ignore", invalid="ignore"):
         for i in range(1, moves + 1):  # as a mouse drags: N equal moves
             goal = start + (to - start) * i / moves
@@ -175,11 +175,12 @@ def tug(f, args):
             report = sc.tug(args.point, goal, **options)
             steps += report.steps
             zones += report.zones_entered
+            restarts += report.restarts
     at = sc.tug_point_position(args.point)
     if args.json:
         print(json.dumps({"state": _state_json(sc), "point": at.tolist(),
                           "residual": report.residual_after, "stop": report.stop,
-                          "steps": steps, "zones_entered": zones,
+                          "steps": steps, "zones_entered": zones, "restarts": restarts,
                           "stationarity": report.stationarity, "moves": moves}, indent=2))
     else:
         print(f"{sc.spec}\nresidual {report.residual_after:.3g} (point at {at[0]:.6g}, "

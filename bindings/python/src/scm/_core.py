@@ -620,7 +620,9 @@ class Report:
     "converged", "stalled" (a local optimum) or "iteration_limit";
     face_moves counts the steps that ended on a face, the zone changes and
     the hold hops (what max_face_moves caps); stationarity is the steepest
-    first-order descent left at a stop short of the goal (a cosine)."""
+    first-order descent left at a stop short of the goal (a cosine);
+    restarts counts the solves begun again from other points of the space
+    after a first stop short of the goal (at most max_restarts)."""
     residual_before: float
     residual_after: float
     steps: int
@@ -629,10 +631,12 @@ class Report:
     stop: str
     face_moves: int
     stationarity: float
+    restarts: int
 
 
 def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=None,
-             svd=None, locked=(), max_face_moves=None, stationarity_tol=None):
+             svd=None, locked=(), max_face_moves=None, stationarity_tol=None,
+             max_restarts=None):
     o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
     keep = None
     if max_iterations is not None:
@@ -641,6 +645,8 @@ def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=
         o.max_face_moves = max_face_moves
     if stationarity_tol is not None:
         o.stationarity_tol = stationarity_tol
+    if max_restarts is not None:
+        o.max_restarts = max_restarts
     if tolerance is not None:
         o.tolerance = tolerance
     if svd_rtol is not None:
@@ -673,7 +679,7 @@ def _tug(fn, head, goal, weights, n, space, options) -> Report:
 def _report(r) -> Report:
     return Report(r.residual_before, r.residual_after, r.steps, r.zones_entered,
                   bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)), r.face_moves,
-                  r.stationarity)
+                  r.stationarity, r.restarts)
 
 
 class _Target:
