@@ -231,6 +231,7 @@ static scm_status plan_legs(const scm_allocator *al, const scm_complex *cx,
     if (scratch == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     chain = scratch + 2 * cx->n_simplices;
+    chain[0] = k->simplex; /* the same simplex: one leg in it */
     len = prev->simplex == k->simplex ? 1
           : simplex_chain(cx, prev->simplex, k->simplex, scratch, scratch + cx->n_simplices,
                           chain);
@@ -595,9 +596,17 @@ static scm_status bind_track(scm_scene *sc, splayer *p, size_t t, const char *fa
     p->map[t] = scm__calloc(&sc->alloc, tr->complex->n_symbols, sizeof(size_t));
     if (p->map[t] == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    if (names == NULL)
-        return scm_complex_match(tr->complex, to, p->map[t], tr->complex->n_symbols, NULL,
-                                 err);
+    if (names == NULL) {
+        st = scm_complex_match(tr->complex, to, p->map[t], tr->complex->n_symbols, NULL,
+                               err);
+        if (st != SCM_OK && err != NULL) { /* say which track and factor */
+            char inner[sizeof err->message];
+            memcpy(inner, err->message, sizeof inner);
+            scm__fail(err, st, "%s: track %zu '%s' does not fit factor '%s' (give a symbol "
+                      "map): %s", fn, t, tr->name, sc->factors[p->factor[t]].name, inner);
+        }
+        return st;
+    }
     for (i = 0; i < tr->complex->n_symbols; i++) {
         st = scm_complex_symbol_index(to, names[i], &p->map[t][i], err);
         if (st != SCM_OK)

@@ -218,6 +218,46 @@ static void clip_travels_along_the_complex(void **unused)
     scm_clip_destroy(clip);
 }
 
+/* Two keys in one simplex, for every simplex of several complexes: half
+ * way in time is half way in weights (not the first key held, then a jump). */
+static void clip_keys_in_one_simplex_interpolate(void **unused)
+{
+    static const char *const shapes[][2] = {
+        {"e f g", "e f|f g"},
+        {"a b c d", "a b c|c d|b d"},
+        {"p q r s t", "p q|q r|r s|s t|t p"},
+    };
+    size_t k;
+    (void)unused;
+    for (k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        scm_complex *cx = make_complex(shapes[k][0], shapes[k][1]);
+        size_t n = scm_complex_symbol_count(cx), s;
+        for (s = 0; s < scm_complex_simplex_count(cx); s++) {
+            scm_clip *clip = NULL;
+            size_t size, t, got, j;
+            const size_t *syms = scm_complex_simplex_symbols(cx, s, &size);
+            double w0[4], w1[4], w[8];
+            for (j = 0; j < size; j++) { /* distinct interior weights */
+                w0[j] = j == 0 ? 0.9 : 0.1 / (double)(size - 1);
+                w1[j] = j == size - 1 ? 0.9 : 0.1 / (double)(size - 1);
+            }
+            expect_ok(scm_clip_create(NULL, &clip, NULL));
+            expect_ok(scm_clip_add_track(clip, "in", cx, &t, NULL));
+            expect_ok(scm_clip_add_key(clip, t, 0.0, s, w0, size, NULL));
+            expect_ok(scm_clip_add_key(clip, t, 1.0, s, w1, size, NULL));
+            expect_ok(scm_clip_sample(clip, t, 0.5, &got, w, n, NULL));
+            assert_int_equal(got, s);
+            for (j = 0; j < size; j++)
+                assert_near(w[syms[j]], 0.5 * (w0[j] + w1[j]), 1e-12);
+            expect_ok(scm_clip_sample(clip, t, 0.25, &got, w, n, NULL));
+            for (j = 0; j < size; j++)
+                assert_near(w[syms[j]], 0.75 * w0[j] + 0.25 * w1[j], 1e-12);
+            scm_clip_destroy(clip);
+        }
+        scm_complex_destroy(cx);
+    }
+}
+
 static void one_clip_two_unrelated_models(void **unused)
 {
     /* The same clip drives a chain named x - y - z (isomorphic, found by
@@ -267,6 +307,17 @@ static void one_clip_two_unrelated_models(void **unused)
         expect_error(&err, scm_scene_play_clip(sc, clip, factors_b, maps_bad, 0.0, 0, NULL,
                                                &err),
                      SCM_ERR_MISMATCH, "simplex 0 outside");
+    }
+    {
+        /* A track that fits no map: the track and the factor are named. */
+        scm_error err;
+        scm_complex *pair = make_complex("m n", "m n");
+        const char *factors_c[] = {"pair"};
+        expect_ok(scm_scene_add_factor(sc, "pair", pair, NULL, NULL));
+        expect_error(&err, scm_scene_play_clip(sc, clip, factors_c, NULL, 0.0, 0, NULL, &err),
+                     SCM_ERR_MISMATCH, "track 0 'sweep'", "factor 'pair'",
+                     "3 symbols do not fit into 2");
+        scm_complex_destroy(pair);
     }
     scm_complex_destroy(iso);
     scm_complex_destroy(sup);
@@ -650,6 +701,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(factor_synchronisation),
         cmocka_unit_test(clip_travels_along_the_complex),
+        cmocka_unit_test(clip_keys_in_one_simplex_interpolate),
         cmocka_unit_test(one_clip_two_unrelated_models),
         cmocka_unit_test(record_and_replay),
         cmocka_unit_test(oscillator_goes_round_and_back),
