@@ -96,27 +96,6 @@ scm_status scm_space_zone_corners(const scm_space *space, size_t zone, size_t *v
 
 /* ---- zone data --------------------------------------------------------- */
 
-static size_t find_entry(const scm_model *m, size_t param, size_t zone, int *found)
-{
-    size_t lo = 0, hi = m->n_hyst;
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        const struct scm__hyst_entry *e = &m->hyst[mid];
-        if (e->param < param || (e->param == param && e->zone < zone))
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    *found = lo < m->n_hyst && m->hyst[lo].param == param && m->hyst[lo].zone == zone;
-    return lo;
-}
-
-static const double *zone_data(const scm_model *m, size_t param, size_t zone)
-{
-    int found;
-    size_t at = find_entry(m, param, zone, &found);
-    return found ? m->hyst[at].data : NULL;
-}
 
 static void remove_entries(scm_model *m, size_t param)
 {
@@ -183,7 +162,7 @@ static scm_status store_entry(scm_model *m, size_t param, size_t zone, const dou
                               size_t n, const char *fn, scm_error *err)
 {
     int found;
-    size_t at = find_entry(m, param, zone, &found);
+    size_t at = scm__model_find_zone_data(m, param, zone, &found);
     double *copy = scm__calloc(&m->alloc, n, sizeof(double));
     if (copy == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
@@ -301,7 +280,7 @@ static scm_status get_data(const scm_model *m, size_t param, size_t zone,
     if (n != want)
         return scm__fail(err, SCM_ERR_SIZE, "%s: zone %zu needs %zu values, buffer holds "
                          "%zu", fn, zone, want, n);
-    data = zone_data(m, param, zone);
+    data = scm__model_zone_data(m, param, zone);
     if (own != NULL)
         *own = data != NULL;
     if (data != NULL) {
@@ -337,7 +316,7 @@ scm_status scm_model_clear_zone_data(scm_model *m, size_t param, size_t zone,
     if (param >= m->n_params || zone >= m->space->zone_count)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: parameter %zu or zone %zu is out "
                          "of range", fn, param, zone);
-    at = find_entry(m, param, zone, &found);
+    at = scm__model_find_zone_data(m, param, zone, &found);
     if (found) {
         scm__free(&m->alloc, m->hyst[at].data);
         memmove(m->hyst + at, m->hyst + at + 1, (m->n_hyst - at - 1) * sizeof *m->hyst);
@@ -384,7 +363,7 @@ static void zone_param_init(zone_param *h, const scm_model *m, size_t param,
     h->m = m;
     h->param = param;
     h->corners = scm_space_zone_corner_count(m->space, zone);
-    h->data = zone_data(m, param, zone);
+    h->data = scm__model_zone_data(m, param, zone);
 }
 
 static double corner_relative(const zone_param *h, size_t c, size_t vertex)
@@ -398,24 +377,6 @@ static double corner_difference(const zone_param *h, size_t c, size_t v, size_t 
     const double *x = h->m->configs;
     size_t P = h->m->n_params;
     return h->data ? h->data[c * h->corners + c2] : x[v2 * P + h->param] - x[v * P + h->param];
-}
-
-/* grad += y * d lambda(corner) / d weights, for the walk's current corner
- * (columns laid out as scm_model_jacobian's). */
-static void add_corner_gradient(const scm__zone_walk *z, double y, double *grad)
-{
-    double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
-    size_t i, col = 0;
-    prefix[0] = 1.0;
-    for (i = 0; i < z->k; i++)
-        prefix[i + 1] = prefix[i] * z->weights[i][z->corner[i]];
-    suffix[z->k] = 1.0;
-    for (i = z->k; i-- > 0;)
-        suffix[i] = suffix[i + 1] * z->weights[i][z->corner[i]];
-    for (i = 0; i < z->k; i++) {
-        grad[col + z->corner[i]] += y * prefix[i] * suffix[i + 1];
-        col += z->size[i];
-    }
 }
 
 /* What a move from `from` to `to` adds to a hysteretic parameter, computed
@@ -440,7 +401,7 @@ static double increment(const scm_model *m, size_t param, const scm_state *from,
             double rel = corner_relative(&h, c2, v);
             total += (scm__walk_weight(&zt) - scm__walk_weight(&zf)) * rel;
             if (grad != NULL)
-                add_corner_gradient(&zt, rel, grad);
+                scm__walk_add_gradient(&zt, rel, grad);
             c2++;
             scm__walk_next(&zf);
         } while (scm__walk_next(&zt));
@@ -460,30 +421,19 @@ static double increment(const scm_model *m, size_t param, const scm_state *from,
         } while (scm__walk_next(&inner));
         total += scm__walk_weight(&zt) * y;
         if (grad != NULL)
-            add_corner_gradient(&zt, y, grad);
+            scm__walk_add_gradient(&zt, y, grad);
         c2++;
     } while (scm__walk_next(&zt));
     return total;
 }
 
-/* The relative value at s: the zone's multilinear relative value
- * (semi-conservative) or the vertex configurations' (otherwise). */
+/* The relative value at s: the map's value (the zone's multilinear
+ * relative value for a semi-conservative parameter, see model.h). */
 static double relative_value(const scm_model *m, size_t param, const scm_state *s)
 {
-    zone_param h;
-    scm__zone_walk z;
-    size_t c = 0;
-    double total = 0.0;
-    if (m->param_mode[param] != SCM_PARAM_SEMI_CONSERVATIVE) {
-        scm__model_eval_zone(m, s, &param, 1, &total);
-        return total;
-    }
-    zone_param_init(&h, m, param, s);
-    scm__walk_start(&z, s);
-    do {
-        total += scm__walk_weight(&z) * corner_relative(&h, c++, scm__walk_vertex(&z));
-    } while (scm__walk_next(&z));
-    return total;
+    double value;
+    scm__model_eval_zone(m, s, &param, 1, &value);
+    return value;
 }
 
 /* ---- instances --------------------------------------------------------- */

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "scm_hysteresis.h"
 
 scm_model_def scm_model_default_def(void)
 {
@@ -257,13 +258,61 @@ scm_status scm_model_get_vertices(const scm_model *m, double *configs, size_t n,
     return scm__ok(err);
 }
 
+/* ---- zone data (hysteresis.c sets it) ---------------------------------- */
+
+size_t scm__model_find_zone_data(const scm_model *m, size_t param, size_t zone, int *found)
+{
+    size_t lo = 0, hi = m->n_hyst;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        const struct scm__hyst_entry *e = &m->hyst[mid];
+        if (e->param < param || (e->param == param && e->zone < zone))
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *found = lo < m->n_hyst && m->hyst[lo].param == param && m->hyst[lo].zone == zone;
+    return lo;
+}
+
+const double *scm__model_zone_data(const scm_model *m, size_t param, size_t zone)
+{
+    int found;
+    size_t at = scm__model_find_zone_data(m, param, zone, &found);
+    return found ? m->hyst[at].data : NULL;
+}
+
+/* The relative values of row r's parameter in s's zone, where it is
+ * semi-conservative and the zone has them; else NULL. */
+static const double *relative_data(const scm_model *m, const scm_state *s,
+                                   const size_t *params, size_t r, size_t *zone)
+{
+    size_t p = params ? params[r] : r;
+    if (m->n_hyst == 0 || m->param_mode[p] != SCM_PARAM_SEMI_CONSERVATIVE)
+        return NULL;
+    if (*zone == SCM__NONE)
+        *zone = scm_state_zone(s);
+    return scm__model_zone_data(m, p, *zone);
+}
+
+void scm__corner_data_gradient(const scm_state *s, const double *data, double *grad)
+{
+    scm__zone_walk z;
+    size_t c = 0;
+    memset(grad, 0, scm_state_zone_weight_count(s) * sizeof(double));
+    scm__walk_start(&z, s);
+    do
+        scm__walk_add_gradient(&z, data[c++], grad);
+    while (scm__walk_next(&z));
+}
+
 /* ---- zone kernels ------------------------------------------------------ */
 
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
                           size_t n, double *out)
 {
     scm__zone_walk z;
-    size_t r;
+    size_t r, zone = SCM__NONE;
     memset(out, 0, n * sizeof(double));
     scm__walk_start(&z, s);
     do {
@@ -275,13 +324,24 @@ void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *
         for (r = 0; r < n; r++)
             out[r] += w * x[params ? params[r] : r];
     } while (scm__walk_next(&z));
+    for (r = 0; r < n; r++) { /* relative values of the zone's own */
+        const double *data = relative_data(m, s, params, r, &zone);
+        size_t c = 0;
+        if (data == NULL)
+            continue;
+        out[r] = 0.0;
+        scm__walk_start(&z, s);
+        do
+            out[r] += scm__walk_weight(&z) * data[c++];
+        while (scm__walk_next(&z));
+    }
 }
 
 void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
                               const size_t *params, size_t n, double *out)
 {
     scm__zone_walk z;
-    size_t i, r, cols = 0, col_start[SCM_MAX_FACTORS];
+    size_t i, r, cols = 0, col_start[SCM_MAX_FACTORS], zone = SCM__NONE;
     double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
     scm__walk_start(&z, s);
     for (i = 0; i < z.k; i++) {
@@ -308,6 +368,11 @@ void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
                 col[r * cols] += coeff * x[params ? params[r] : r];
         }
     } while (scm__walk_next(&z));
+    for (r = 0; r < n; r++) { /* relative values of the zone's own */
+        const double *data = relative_data(m, s, params, r, &zone);
+        if (data != NULL)
+            scm__corner_data_gradient(s, data, out + r * cols);
+    }
 }
 
 /* ---- evaluation -------------------------------------------------------- */

@@ -89,7 +89,38 @@ static inline double scm__walk_weight(const scm__zone_walk *z)
     return w;
 }
 
-/* out[i] = value of parameter params[i] (params NULL: i) for i < n, at s. */
+/* grad += y * d lambda(corner) / d weights for the walk's current corner
+ * (columns laid out as scm_model_jacobian's); prefix and suffix products
+ * avoid dividing by a weight that may be 0. */
+static inline void scm__walk_add_gradient(const scm__zone_walk *z, double y, double *grad)
+{
+    double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
+    size_t i, col = 0;
+    prefix[0] = 1.0;
+    for (i = 0; i < z->k; i++)
+        prefix[i + 1] = prefix[i] * z->weights[i][z->corner[i]];
+    suffix[z->k] = 1.0;
+    for (i = z->k; i-- > 0;)
+        suffix[i] = suffix[i + 1] * z->weights[i][z->corner[i]];
+    for (i = 0; i < z->k; i++) {
+        grad[col + z->corner[i]] += y * prefix[i] * suffix[i + 1];
+        col += z->size[i];
+    }
+}
+
+/* Where (param, zone)'s entry is or would go in m->hyst; *found says
+ * whether it is there. */
+size_t scm__model_find_zone_data(const scm_model *m, size_t param, size_t zone, int *found);
+/* The zone's own data for param (NULL: none). */
+const double *scm__model_zone_data(const scm_model *m, size_t param, size_t zone);
+/* grad (the zone's weight count, overwritten) = the gradient of
+ * sum_c lambda(corner c) data[c] at s, columns as scm_model_jacobian's. */
+void scm__corner_data_gradient(const scm_state *s, const double *data, double *grad);
+
+/* out[i] = value of parameter params[i] (params NULL: i) for i < n, at s:
+ * the multilinear interpolation of the vertex configurations, or, for a
+ * semi-conservative parameter in a zone with relative values of its own,
+ * of those (the map is then discontinuous at the zone's boundary). */
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
                           size_t n, double *out);
 /* Row-major n x W Jacobian with respect to the zone's weights, as

@@ -141,6 +141,43 @@ static void paper_wheel(void **unused)
     wheel_close(&w);
 }
 
+/* The model's map gives a zone's relative values where it has them (the
+ * instance gives the actual ones): on the surface theta = -x / r, with
+ * that Jacobian; in the air the air zone's 0. */
+static void map_gives_the_zones_relative_values(void **unused)
+{
+    wheel w;
+    const size_t theta[] = {2};
+    double value, jac[4], h = 1e-6;
+    size_t j;
+    (void)unused;
+    wheel_open(&w);
+    wheel_go(&w, 4.5, 0.4); /* on the surface, x = 4.5 */
+    expect_ok(scm_model_eval_subset(w.m, scm_instance_state(w.inst), theta, 1, &value, NULL));
+    assert_near(value, -4.5 / RADIUS, 1e-12);
+    expect_ok(scm_model_jacobian(w.m, scm_instance_state(w.inst), theta, 1, jac, 4, NULL));
+    for (j = 0; j < 2; j++) { /* moves within each factor, against differences */
+        double plus, minus, wp[2], wm[2];
+        size_t n, owner = scm_state_factor_simplex(scm_instance_state(w.inst), j);
+        const double *wt = scm_state_simplex_weights(scm_instance_state(w.inst), j, &n);
+        wp[0] = wt[0] - h;
+        wp[1] = wt[1] + h;
+        wm[0] = wt[0] + h;
+        wm[1] = wt[1] - h;
+        expect_ok(scm_state_copy(w.s, scm_instance_state(w.inst), NULL));
+        expect_ok(scm_state_set_factor(w.s, j, owner, wp, 2, NULL));
+        expect_ok(scm_model_eval_subset(w.m, w.s, theta, 1, &plus, NULL));
+        expect_ok(scm_state_set_factor(w.s, j, owner, wm, 2, NULL));
+        expect_ok(scm_model_eval_subset(w.m, w.s, theta, 1, &minus, NULL));
+        assert_near(jac[2 * j + 1] - jac[2 * j], (plus - minus) / (2 * h), 1e-6);
+    }
+    assert_true(fabs(jac[1] - jac[0]) > 1.0); /* rolling turns it */
+    wheel_go(&w, 4.5, 1.5); /* in the air: the air zone's relative value */
+    expect_ok(scm_model_eval_subset(w.m, scm_instance_state(w.inst), theta, 1, &value, NULL));
+    assert_near(value, 0.0, 0);
+    wheel_close(&w);
+}
+
 static void tugging_the_wheel(void **unused)
 {
     /* Tug theta: on the ground the only way to turn is to roll. */
@@ -808,6 +845,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(paper_wheel),
+        cmocka_unit_test(map_gives_the_zones_relative_values),
         cmocka_unit_test(tugging_the_wheel),
         cmocka_unit_test(paper_walk_and_crawl),
         cmocka_unit_test(vertex_to_vertex_adds_dx),

@@ -83,6 +83,14 @@ SCM_API scm_status scm_model_get_vertices(const scm_model *model, double *config
 /* All evaluation functions need a state of the model's own space
  * (SCM_ERR_MISMATCH otherwise) and allocate nothing. */
 
+/* The map's value: the multilinear interpolation of the vertex
+ * configurations within the state's zone, except for a semi-conservative
+ * parameter in a zone given relative values of its own
+ * (scm_model_set_zone_relative): there it interpolates those, so the map
+ * is multilinear in each zone and may jump at zone boundaries (the paper's
+ * "relative values are present in the range of the map"). An instance's
+ * actual values are another thing (scm_instance_eval). */
+
 /* The configuration at state; n must be P. */
 SCM_API scm_status scm_model_eval(const scm_model *model, const scm_state *state,
                                   double *out, size_t n, scm_error *err);

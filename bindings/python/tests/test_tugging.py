@@ -6,6 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import scm
+from conftest import EXAMPLES
 
 # Complexes the properties draw from: an edge, a triangle, a chain, a ring,
 # a triangle with a tail, two triangles sharing an edge.
@@ -183,3 +184,20 @@ def test_report_mirrors_the_c_struct(s1xs2):
     plain = tugger.tug(again, model, ["x", "y"], [40.0, 40.0], max_restarts=0)
     assert plain.restarts == 0 and np.array_equal(again.weights, state.weights)
     assert plain.residual_after == report.residual_after
+
+
+def test_the_map_gives_a_zones_relative_values():
+    # The wheel's theta is semi-conservative: on the ground (zone [0, 0]) the
+    # zone's relative values are 0 at L and 10 at R, so half way the map is 5
+    # (the instance's actual value is another thing); in the air it is 0.
+    f = scm.File(EXAMPLES / "wheel.json")
+    model = f.scene.model("wheel")
+    state = scm.State(model.space)
+    state.set_factor("pos", 0, [0.5, 0.5])
+    state.set_factor("height", 0, [0.6, 0.4])
+    theta = model.param_names.index("theta")
+    assert model.eval(state)[theta] == pytest.approx(5.0)
+    jac = model.jacobian(state)
+    assert jac[theta, 1] - jac[theta, 0] == pytest.approx(10.0)
+    state.set_factor("height", 1, [0.5, 0.5])
+    assert model.eval(state)[theta] == 0.0
