@@ -477,11 +477,16 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
     scm_state *states[3] = {NULL, NULL, NULL};
     scm_status st;
     size_t i;
+    const scm_state *start;
     SCM__CHECK_ARG(err, fn, model);
     SCM__CHECK_ARG(err, fn, out);
     st = SCM__DEF_ALLOCATOR(def, &model->alloc, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
+    start = def != NULL && SCM__DEF_HAS(def, scm_instance_def, state) ? def->state : NULL;
+    if (start != NULL && start->space != model->space)
+        return scm__fail(err, SCM_ERR_MISMATCH, "%s: def->state belongs to another space "
+                         "than the model", fn);
     inst = scm__calloc(&alloc, 1, sizeof *inst);
     if (inst == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
@@ -507,6 +512,8 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
         scm_instance_destroy(inst);
         return st;
     }
+    if (start != NULL)
+        scm_state_copy(inst->state, start, NULL);
     scm_instance_reset_actual(inst, NULL);
     *out = inst;
     return scm__ok(err);

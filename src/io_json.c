@@ -1004,11 +1004,41 @@ static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
     return st;
 }
 
+/* "actual": {"PARAM": value} for hysteretic parameters: the values their
+ * history accumulated, as scm_file_write saves them. */
+static scm_status load_actual(loader *ld, size_t model, json_t *actual)
+{
+    scm_scene *sc = ld->file->scene;
+    const scm_model *m = scm_instance_model(scm_scene_model_instance(sc, model));
+    const char *key;
+    json_t *v;
+    scm_status st = SCM_OK;
+    if (!json_is_object(actual))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object of parameter "
+                       "values");
+    json_object_foreach(actual, key, v) {
+        size_t old = enter_key(ld, key), param;
+        double value = 0;
+        if (scm_model_param_index(m, key, &param, NULL) != SCM_OK)
+            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter '%s' in this model", key);
+        else if (scm_model_param_mode(m, param) == SCM_PARAM_CONSERVATIVE)
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "parameter '%s' is conservative: its "
+                         "value is a function of state, not saved", key);
+        else if ((st = get_number(ld, v, &value)) == SCM_OK &&
+                 (st = scm_scene_set_model_actual(sc, model, param, value, ld->err)) != SCM_OK)
+            st = passed_on(ld, st);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
+    return SCM_OK;
+}
+
 static scm_status load_model(loader *ld, json_t *obj)
 {
-    static const char *const allowed[] = {"name",    "factors",    "parameters", "vertices",
-                                          "discrete", "hysteresis", "graphic",    "placement",
-                                          NULL};
+    static const char *const allowed[] = {"name",      "factors",    "parameters", "vertices",
+                                          "discrete",  "hysteresis", "graphic",    "placement",
+                                          "actual",    NULL};
     static const char *const required[] = {"name", "factors", "parameters", "vertices", NULL};
     static const char *const modes[] = {"conservative", "semi-conservative",
                                         "non-conservative", NULL};
@@ -1162,6 +1192,11 @@ static scm_status load_model(loader *ld, json_t *obj)
         st = get_numbers(ld, json_object_get(obj, "placement"), pl, 3);
         if (st == SCM_OK)
             scm_scene_set_placement(sc, index, pl[0], pl[1], pl[2], NULL);
+        leave(ld, old);
+    }
+    if (st == SCM_OK && json_object_get(obj, "actual")) {
+        size_t old = enter_key(ld, "actual");
+        st = load_actual(ld, index, json_object_get(obj, "actual"));
         leave(ld, old);
     }
 done:
@@ -1728,6 +1763,35 @@ static int dump_to(const char *buffer, size_t size, void *data)
     return t->fn(t->closure, (const unsigned char *)buffer, size) == 0 ? 0 : -1;
 }
 
+/* Each model's "actual": the hysteretic parameters' values, which are not
+ * a function of state and so must be saved. Returns 0, or -1 out of memory. */
+static int save_actual(scm_file *f)
+{
+    json_t *models = json_object_get(f->root, "models");
+    size_t i, p;
+    for (i = 0; i < json_array_size(models); i++) {
+        const scm_instance *inst = scm_scene_model_instance(f->scene, i);
+        const scm_model *m = scm_instance_model(inst);
+        json_t *actual = NULL;
+        for (p = 0; p < scm_model_param_count(m); p++) {
+            double value;
+            if (scm_model_param_mode(m, p) == SCM_PARAM_CONSERVATIVE)
+                continue;
+            if (actual == NULL && (actual = json_object()) == NULL)
+                return -1;
+            scm_instance_get_actual(inst, p, &value, NULL);
+            if (json_object_set_new(actual, scm_model_param_name(m, p), json_real(value)) != 0) {
+                json_decref(actual);
+                return -1;
+            }
+        }
+        if (actual != NULL && json_object_set_new(json_array_get(models, i), "actual",
+                                                  actual) != 0)
+            return -1;
+    }
+    return 0;
+}
+
 scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error *err)
 {
     static const char fn_name[] = "scm_file_write";
@@ -1753,6 +1817,8 @@ scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error
         json_object_set_new(fo, "state", state);
         scm__free(&f->alloc, w);
     }
+    if (save_actual(f) != 0)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
     {
         dump_target t;
         t.fn = fn;

@@ -402,11 +402,18 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     st = new_name(sc, "model", name, sc->n_models, scm_scene_model_name, &mo.name, err);
     idef.allocator = tdef.allocator = sdef.allocator = &sc->alloc;
     if (st == SCM_OK)
+        st = scm_state_create(&sdef, sp, &mo.next, err);
+    for (i = 0; i < n && st == SCM_OK; i++) { /* the scene's factor states */
+        size_t size;
+        const scm_state *fs = sc->factors[mo.factor[i]].state;
+        const double *w = scm_state_simplex_weights(fs, 0, &size);
+        st = scm_state_set_factor(mo.next, i, scm_state_factor_simplex(fs, 0), w, size, err);
+    }
+    idef.state = mo.next; /* starts there, actual values from there */
+    if (st == SCM_OK)
         st = scm_instance_create(&idef, model, &mo.inst, err);
     if (st == SCM_OK)
         st = scm_tugger_create(&tdef, sp, 2, &mo.tugger, err);
-    if (st == SCM_OK)
-        st = scm_state_create(&sdef, sp, &mo.next, err);
     if (st == SCM_OK) {
         mo.config = scm__calloc(&sc->alloc, scm_model_param_count(model), sizeof(double));
         if (mo.config == NULL ||
@@ -424,25 +431,10 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     }
     mo.model = scm_model_reference(model);
     mo.graphic = scm_graphic_reference(graphic);
-    sc->models[sc->n_models] = mo;
-    /* Start at the scene's factor states (actual values from there). */
-    {
-        unsigned char *changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
-        if (changed != NULL) {
-            memset(changed, 1, sc->n_factors);
-            sc->n_models++;
-            st = sync_models(sc, changed, SCM__NONE_MODEL, err);
-            scm__free(&sc->alloc, changed);
-            if (st == SCM_OK)
-                st = scm_instance_reset_actual(sc->models[sc->n_models - 1].inst, err);
-        } else {
-            st = SCM_ERR_NO_MEMORY;
-            sc->n_models++;
-        }
-    }
+    sc->models[sc->n_models++] = mo;
     if (index != NULL)
         *index = sc->n_models - 1;
-    return st == SCM_OK ? scm__ok(err) : st;
+    return scm__ok(err);
 }
 
 static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
@@ -460,6 +452,13 @@ scm_status scm_scene_model_eval(const scm_scene *sc, size_t m, double *out, size
 {
     scm_status st = check_model(sc, m, "scm_scene_model_eval", err);
     return st == SCM_OK ? scm_instance_eval(sc->models[m].inst, out, n, err) : st;
+}
+
+scm_status scm_scene_set_model_actual(scm_scene *sc, size_t m, size_t param, double value,
+                                      scm_error *err)
+{
+    scm_status st = check_model(sc, m, "scm_scene_set_model_actual", err);
+    return st == SCM_OK ? scm_instance_set_actual(sc->models[m].inst, param, value, err) : st;
 }
 
 scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,

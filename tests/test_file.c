@@ -3,6 +3,7 @@
  * line and column. Usage: test_file EXAMPLES_DIR */
 #include "support.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -97,6 +98,58 @@ static void save_then_load_is_identical(void **unused)
     }
 }
 
+/* The wheel rolled, lifted, moved back and lowered: its rotation is not a
+ * function of state, so the file keeps it and loading restores it. */
+static void saving_keeps_accumulated_values(void **unused)
+{
+    scm_file *a = load("wheel.json"), *b = NULL;
+    scm_scene *sc = scm_file_scene(a);
+    buffer saved = {NULL, 0, 0};
+    /* pos weight on L, and whether up in the air: roll right, lift, move
+     * back, lower. */
+    const double at_l[] = {0.2, 0.2, 0.9, 0.9};
+    const int up[] = {0, 1, 1, 0};
+    size_t k, pos, height, theta;
+    double before, after;
+    (void)unused;
+    expect_ok(scm_scene_factor_index(sc, "pos", &pos, NULL));
+    expect_ok(scm_scene_factor_index(sc, "height", &height, NULL));
+    expect_ok(scm_model_param_index(scm_instance_model(scm_scene_model_instance(sc, 0)),
+                                    "theta", &theta, NULL));
+    for (k = 0; k < 4; k++) {
+        double p[2], h[3] = {1, 0, 0};
+        p[0] = at_l[k];
+        p[1] = 1 - at_l[k];
+        if (up[k]) {
+            h[0] = 0;
+            h[1] = h[2] = 0.5;
+        }
+        expect_ok(scm_scene_set_factor_weights(sc, height, h, 3, NULL));
+        expect_ok(scm_scene_set_factor_weights(sc, pos, p, 2, NULL));
+    }
+    expect_ok(scm_instance_get_actual(scm_scene_model_instance(sc, 0), theta, &before, NULL));
+    expect_ok(scm_file_write(a, to_buffer, &saved, NULL));
+    assert_non_null(strstr(saved.data, "\"actual\""));
+    expect_ok(scm_file_load_buffer(NULL, saved.data, saved.len, "saved", &b, NULL));
+    expect_ok(scm_instance_get_actual(scm_scene_model_instance(scm_file_scene(b), 0), theta,
+                                      &after, NULL));
+    assert_true(after == before);
+    {   /* differs from what the state alone gives */
+        double fresh;
+        scm_instance *inst = NULL;
+        scm_instance_def def = scm_instance_default_def();
+        def.state = scm_instance_state(scm_scene_model_instance(sc, 0));
+        expect_ok(scm_instance_create(&def, scm_instance_model(scm_scene_model_instance(sc, 0)),
+                                      &inst, NULL));
+        expect_ok(scm_instance_get_actual(inst, theta, &fresh, NULL));
+        assert_true(fabs(fresh - before) > 1e-3);
+        scm_instance_destroy(inst);
+    }
+    free(saved.data);
+    scm_file_destroy(a);
+    scm_file_destroy(b);
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -130,6 +183,10 @@ static void refused_with_path_and_position(void **unused)
          {"factors[0]", "repeats simplex 1", NULL}},
         {"[1, 0]", "[1, 0, ]", SCM_ERR_INVALID_ARGUMENT, {"test:10:", NULL, NULL}},
         {"[1, 0]", "[1e999, 0]", SCM_ERR_INVALID_ARGUMENT, {"test:10:", NULL, NULL}},
+        {"\"vertices\"", "\"actual\": {\"x\": 1}, \"vertices\"", SCM_ERR_INVALID_ARGUMENT,
+         {"models[0].actual.x", "conservative", NULL}},
+        {"\"vertices\"", "\"actual\": {\"z\": 1}, \"vertices\"", SCM_ERR_UNKNOWN_NAME,
+         {"models[0].actual.z", "no parameter 'z'", NULL}},
         {"\"version\": 1", "\"version\": 2", SCM_ERR_UNSUPPORTED, {"version", "version 2", ":3:"}},
         {"\"scm-scene\"", "\"svg\"", SCM_ERR_INVALID_ARGUMENT, {"format", "expected \"scm-scene\"", NULL}},
         {"\"name\": \"m\"", "\"name\": \"m x\"", SCM_ERR_INVALID_ARGUMENT, {"models[0]", "forbidden", NULL}},
@@ -232,6 +289,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(examples_load),
         cmocka_unit_test(save_then_load_is_identical),
+        cmocka_unit_test(saving_keeps_accumulated_values),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),

@@ -178,6 +178,40 @@ static void map_gives_the_zones_relative_values(void **unused)
     wheel_close(&w);
 }
 
+/* An instance starts where it is told, its actual values the map's there
+ * (no accumulation on the way from the first vertex). */
+static void instance_starts_at_the_given_state(void **unused)
+{
+    wheel w;
+    scm_instance *at = NULL;
+    scm_instance_def def = scm_instance_default_def();
+    scm_space *other = NULL;
+    scm_state *foreign = NULL;
+    scm_error err;
+    double theta;
+    (void)unused;
+    wheel_open(&w);
+    wheel_go(&w, 4.5, 0.4);
+    expect_ok(scm_state_copy(w.s, scm_instance_state(w.inst), NULL));
+    def.state = w.s;
+    expect_ok(scm_instance_create(&def, w.m, &at, NULL));
+    assert_int_equal(scm_state_zone(scm_instance_state(at)), scm_state_zone(w.s));
+    expect_ok(scm_instance_get_actual(at, 2, &theta, NULL));
+    assert_near(theta, -4.5 / RADIUS, 1e-12);
+    {
+        scm_complex *c = make_complex("a b", "a b");
+        other = space_of(1, &c);
+        expect_ok(scm_state_create(NULL, other, &foreign, NULL));
+        def.state = foreign;
+        expect_error(&err, scm_instance_create(&def, w.m, &at, &err), SCM_ERR_MISMATCH,
+                     "def->state");
+    }
+    scm_instance_destroy(at);
+    scm_state_destroy(foreign);
+    scm_space_destroy(other);
+    wheel_close(&w);
+}
+
 static void tugging_the_wheel(void **unused)
 {
     /* Tug theta: on the ground the only way to turn is to roll. */
@@ -846,6 +880,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(paper_wheel),
         cmocka_unit_test(map_gives_the_zones_relative_values),
+        cmocka_unit_test(instance_starts_at_the_given_state),
         cmocka_unit_test(tugging_the_wheel),
         cmocka_unit_test(paper_walk_and_crawl),
         cmocka_unit_test(vertex_to_vertex_adds_dx),

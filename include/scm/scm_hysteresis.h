@@ -94,14 +94,19 @@ typedef struct scm_instance scm_instance;
 typedef struct scm_instance_def {
     size_t struct_size;              /* sizeof(scm_instance_def) */
     const scm_allocator *allocator;  /* NULL: the model's allocator */
+    /* Added after 0.1 (appended; older callers keep the default). */
+    const scm_state *state;          /* where it starts (copied; a state of the
+                                        model's space); NULL: the first vertex */
 } scm_instance_def;
 
 SCM_API scm_instance_def scm_instance_default_def(void);
 
-/* Creates an instance of model (it takes a reference) at the space's first
- * vertex, each actual value starting at the relative value there. For a
+/* Creates an instance of model (it takes a reference) at def->state (or
+ * the space's first vertex), each actual value starting at the map's
+ * (relative) value there: nothing is accumulated on the way. For a
  * non-conservative parameter the relative value is the multilinear value of
- * the vertex configurations (a base the differences accumulate onto). */
+ * the vertex configurations (a base the differences accumulate onto).
+ * SCM_ERR_MISMATCH for a start state of another space. */
 SCM_API scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
                                        scm_instance **out, scm_error *err);
 SCM_API void scm_instance_destroy(scm_instance *instance);

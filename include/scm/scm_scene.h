@@ -97,6 +97,11 @@ SCM_API scm_graphic *scm_scene_model_graphic(const scm_scene *scene, size_t mode
 /* The model's configuration (n = its parameter count), as scm_instance_eval. */
 SCM_API scm_status scm_scene_model_eval(const scm_scene *scene, size_t model, double *out,
                                         size_t n, scm_error *err);
+/* Sets a hysteretic parameter's actual value in the model's instance
+ * (scm_instance_set_actual): how a saved scene gets back the values its
+ * history accumulated. */
+SCM_API scm_status scm_scene_set_model_actual(scm_scene *scene, size_t model, size_t param,
+                                              double value, scm_error *err);
 /* Placement of the model's picture: rotate by angle radians, then translate
  * by (x, y). Starts at (0, 0, 0). */
 SCM_API scm_status scm_scene_set_placement(scm_scene *scene, size_t model, double x,

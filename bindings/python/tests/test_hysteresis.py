@@ -82,3 +82,13 @@ def test_hysteresis_errors():
         scm.Instance(model).actual("speed")
     with pytest.raises(scm.NotFinite):
         scm.Instance(model).set_actual("angle", math.nan)
+
+
+def test_an_instance_starts_where_it_is_told():
+    space, model = wheel()
+    state = scm.State(space)
+    state.set_factor_weights(0, [0.0, 0.5, 0.5])  # half way from b to c
+    inst = scm.Instance(model, state)
+    assert np.array_equal(inst.state.weights, state.weights)
+    assert inst.eval() == pytest.approx(model.eval(state))  # nothing accumulated
+    assert np.array_equal(scm.Instance(model).state.weights, [1.0, 0.0, 0.0])

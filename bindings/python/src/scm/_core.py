@@ -786,10 +786,15 @@ class Tugger:
 class Instance:
     """A model's state and the actual values of its hysteretic parameters."""
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model, state: Optional["State"] = None):
+        """Starts at `state` (default: the first vertex), its actual values
+        the map's values there."""
         self.model = model
         out = ffi.new("scm_instance **")
-        _call(lib.scm_instance_create, _def("scm_instance_def"), model._ptr, out)
+        d = _def("scm_instance_def")
+        if state is not None:
+            d.state = state._ptr
+        _call(lib.scm_instance_create, d, model._ptr, out)
         self._ptr = ffi.gc(out[0], lib.scm_instance_destroy)
 
     def __repr__(self):
