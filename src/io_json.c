@@ -951,6 +951,31 @@ static scm_status load_discrete(loader *ld, scm_model *m, json_t *obj)
     return st;
 }
 
+/* Entry i of a model's "hysteresis" (loaded, so well formed) must not
+ * repeat an earlier one's parameter and zone: the later would silently
+ * win. The error names both entries' paths. */
+static scm_status hysteresis_once(loader *ld, const scm_model *m, json_t *entries, size_t i)
+{
+    json_t *e = json_array_get(entries, i);
+    const char *param = json_string_value(json_object_get(e, "parameter"));
+    size_t j, zone, other;
+    zone_of(ld, scm_model_space(m), json_object_get(e, "zone"), &zone);
+    for (j = 0; j < i; j++) {
+        json_t *f = json_array_get(entries, j);
+        zone_of(ld, scm_model_space(m), json_object_get(f, "zone"), &other);
+        if (strcmp(param, json_string_value(json_object_get(f, "parameter"))) == 0 &&
+            zone == other) {
+            char first[sizeof ld->path];
+            const char *bracket = strrchr(ld->path, '[');
+            snprintf(first, sizeof first, "%.*s[%zu]",
+                     (int)(bracket ? bracket - ld->path : 0), ld->path, j);
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "parameter '%s' in this zone has "
+                           "data already at %s (give each zone's data once)", param, first);
+        }
+    }
+    return SCM_OK;
+}
+
 static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
 {
     static const char *const allowed[] = {"parameter", "zone", "relative", "differences",
@@ -1172,6 +1197,8 @@ static scm_status load_model(loader *ld, json_t *obj)
         for (i = 0; i < n && st == SCM_OK; i++) {
             size_t o = enter_index(ld, i);
             st = load_hysteresis(ld, m, json_array_get(h, i));
+            if (st == SCM_OK)
+                st = hysteresis_once(ld, m, h, i);
             leave(ld, o);
         }
         leave(ld, old);

@@ -150,6 +150,39 @@ static void saving_keeps_accumulated_values(void **unused)
     scm_file_destroy(b);
 }
 
+static char *read_example(const char *name, size_t *len)
+{
+    char path[1024];
+    FILE *in;
+    char *text = malloc(1 << 20);
+    snprintf(path, sizeof path, "%s/%s", examples, name);
+    in = fopen(path, "rb");
+    assert_non_null(in);
+    *len = fread(text, 1, (1 << 20) - 1, in);
+    text[*len] = '\0';
+    fclose(in);
+    return text;
+}
+
+/* Two hysteresis entries for one parameter and zone: the later would win
+ * silently, so the file is refused, naming both. */
+static void duplicate_zone_data_is_refused(void **unused)
+{
+    size_t len;
+    char *text = read_example("wheel.json", &len), *second;
+    scm_file *f = NULL;
+    scm_error err;
+    (void)unused;
+    second = strstr(text, "\"zone\": [\n            0,\n            1");
+    assert_non_null(second);
+    second[strlen("\"zone\": [\n            0,\n            ")] = '0'; /* zone [0, 0] again */
+    expect_error(&err, scm_file_load_buffer(NULL, text, len, "twice", &f, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "models[0].hysteresis[1]", "models[0].hysteresis[0]",
+                 "'theta'");
+    assert_null(f);
+    free(text);
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -290,6 +323,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(examples_load),
         cmocka_unit_test(save_then_load_is_identical),
         cmocka_unit_test(saving_keeps_accumulated_values),
+        cmocka_unit_test(duplicate_zone_data_is_refused),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),

@@ -304,6 +304,78 @@ static int info(scm_file *f, const options *o)
     return 0;
 }
 
+/* "(a, b)": a vertex by its symbols. */
+static void vertex_name(const scm_space *sp, size_t vertex, char *out, size_t size)
+{
+    size_t sym[SCM_MAX_FACTORS], k = scm_space_factor_count(sp), i, at = 0;
+    scm_space_vertex_symbols(sp, vertex, sym, k, NULL);
+    for (i = 0; i < k && at < size; i++)
+        at += (size_t)snprintf(out + at, size - at, "%s%s", i ? ", " : "(",
+                               scm_complex_symbol_name(scm_space_factor(sp, i), sym[i]));
+    if (at < size)
+        snprintf(out + at, size - at, ")");
+}
+
+/* Warns of non-conservative differences with a symmetric part: there even
+ * a move of length 0 adds lambda^T dx lambda, and a path's total depends
+ * on how finely it is cut (docs/format.md). Returns how many it found. */
+static int warn_symmetric_differences(const scm_scene *sc)
+{
+    size_t m, p, z, a, b, warnings = 0;
+    for (m = 0; m < scm_scene_model_count(sc); m++) {
+        const scm_model *model = scm_instance_model(scm_scene_model_instance(sc, m));
+        const scm_space *sp = scm_model_space(model);
+        for (p = 0; p < scm_model_param_count(model); p++) {
+            size_t count = 0, *zones;
+            if (scm_model_param_mode(model, p) != SCM_PARAM_NON_CONSERVATIVE ||
+                scm_model_data_zones(model, p, NULL, 0, &count, NULL) != SCM_OK || count == 0)
+                continue;
+            zones = calloc(count, sizeof *zones);
+            if (zones == NULL)
+                continue;
+            scm_model_data_zones(model, p, zones, count, &count, NULL);
+            for (z = 0; z < count; z++) {
+                size_t n = scm_space_zone_corner_count(sp, zones[z]), worst_a = 0, worst_b = 0;
+                double *dx = calloc(n * n + 1, sizeof *dx), worst = 0, scale = 0;
+                size_t *corners = calloc(n + 1, sizeof *corners);
+                if (dx == NULL || corners == NULL ||
+                    scm_model_get_zone_differences(model, p, zones[z], dx, n * n, NULL,
+                                                   NULL) != SCM_OK ||
+                    scm_space_zone_corners(sp, zones[z], corners, n, NULL) != SCM_OK) {
+                    free(dx);
+                    free(corners);
+                    continue;
+                }
+                for (a = 0; a < n * n; a++)
+                    scale = fmax(scale, fabs(dx[a]));
+                for (a = 0; a < n; a++)
+                    for (b = a + 1; b < n; b++)
+                        if (fabs(dx[a * n + b] + dx[b * n + a]) > worst) {
+                            worst = fabs(dx[a * n + b] + dx[b * n + a]);
+                            worst_a = a;
+                            worst_b = b;
+                        }
+                if (worst > 1e-12 * scale) {
+                    char va[256], vb[256];
+                    vertex_name(sp, corners[worst_a], va, sizeof va);
+                    vertex_name(sp, corners[worst_b], vb, sizeof vb);
+                    fprintf(stderr, "scm: warning: model '%s', parameter '%s': the differences "
+                            "of the zone with corners %s and %s are not antisymmetric "
+                            "(dx + dx' = %g there): every move adds their symmetric part, "
+                            "even a move of length 0\n", scm_scene_model_name(sc, m),
+                            scm_model_param_name(model, p), va, vb,
+                            dx[worst_a * n + worst_b] + dx[worst_b * n + worst_a]);
+                    warnings++;
+                }
+                free(dx);
+                free(corners);
+            }
+            free(zones);
+        }
+    }
+    return (int)warnings;
+}
+
 static int eval_models(scm_file *f, const options *o)
 {
     scm_scene *sc = scm_file_scene(f);
@@ -658,8 +730,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "scm: --state: %s\n", err.message); /* malformed: usage */
         return EXIT_USAGE;
     }
-    if (strcmp(o.command, "validate") == 0)
-        printf("%s: valid\n", o.file);
+    if (strcmp(o.command, "validate") == 0) {
+        int warnings = warn_symmetric_differences(scm_file_scene(f));
+        printf("%s: valid", o.file);
+        printf(warnings ? " (%d warning%s)\n" : "\n", warnings, warnings == 1 ? "" : "s");
+    }
     else if (strcmp(o.command, "info") == 0)
         status = info(f, &o);
     else if (strcmp(o.command, "eval") == 0)

@@ -104,3 +104,20 @@ def test_help_and_import_svg_entry_point(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "pose" in scm.File(out).scene.factors
+
+
+@needs_tool
+def test_validate_warns_of_symmetric_differences(tmp_path):
+    # The walker's X differences, made symmetric in one pair: still valid,
+    # with one warning naming the model, the parameter and the corners.
+    doc = json.loads((EXAMPLES / "walker.json").read_text())
+    dx = doc["models"][0]["hysteresis"][0]["differences"]
+    dx[2][0] = -15.0 + 0.5  # dx(c, a) + dx(a, c) = 0.5
+    bad = tmp_path / "walker.json"
+    bad.write_text(json.dumps(doc))
+    a, b = py("validate", bad), c("validate", bad)
+    assert (a.returncode, a.stdout, a.stderr) == (b.returncode, b.stdout, b.stderr)
+    assert a.returncode == 0 and a.stdout.endswith("valid (1 warning)\n")
+    assert "model 'walker', parameter 'X'" in a.stderr and "not antisymmetric" in a.stderr
+    assert "dx + dx' = 0.5" in a.stderr
+    assert "warning" not in c("validate", EXAMPLES / "walker.json").stderr

@@ -54,6 +54,37 @@ def _mode_suffix(mode):
     return "" if mode == "conservative" else f" ({mode})"
 
 
+def warn_symmetric_differences(scene):
+    """Warns of non-conservative differences with a symmetric part (as the
+    C tool does): there even a move of length 0 adds lambda^T dx lambda."""
+    warnings = 0
+    for m, mname in enumerate(scene.models):
+        model = scene.model(m)
+        space = model.space
+        for p, pname in enumerate(model.param_names):
+            if model.mode(p) != "non-conservative":
+                continue
+            for zone in model.data_zones(p):
+                dx, _ = model.zone_differences(p, zone)
+                corners = space.zone_corners(zone)
+                scale = float(np.abs(dx).max()) if dx.size else 0.0
+                worst, wa, wb = 0.0, 0, 0
+                for a in range(len(corners)):
+                    for b in range(a + 1, len(corners)):
+                        if abs(dx[a, b] + dx[b, a]) > worst:
+                            worst, wa, wb = abs(dx[a, b] + dx[b, a]), a, b
+                if worst > 1e-12 * scale:
+                    va, vb = ("(" + ", ".join(space.vertex_symbols(corners[c])) + ")"
+                              for c in (wa, wb))
+                    print(f"scm: warning: model '{mname}', parameter '{pname}': the "
+                          f"differences of the zone with corners {va} and {vb} are not "
+                          f"antisymmetric (dx + dx' = {dx[wa, wb] + dx[wb, wa]:g} there): "
+                          f"every move adds their symmetric part, even a move of length 0",
+                          file=sys.stderr)
+                    warnings += 1
+    return warnings
+
+
 def info(f, args):
     sc = f.scene
     doc = {"factors": [], "models": [], "tug_points": [], "clips": []}
@@ -297,7 +328,9 @@ def main(argv=None):
                 print(f"scm: --state: {e}", file=sys.stderr)
                 return EXIT_USAGE
         if args.command == "validate":
-            print(f"{args.file}: valid")
+            warnings = warn_symmetric_differences(f.scene)
+            plural = "" if warnings == 1 else "s"
+            print(f"{args.file}: valid" + (f" ({warnings} warning{plural})" if warnings else ""))
             return 0
         if args.command == "render":
             if not args.output:
