@@ -89,6 +89,8 @@ static scm_status push_behavior(scm_scene *sc, sbehavior *b, size_t *index, cons
 
 /* ---- oscillator -------------------------------------------------------- */
 
+static scm_status run_oscillator(scm_scene *sc, sbehavior *b, double t, scm_error *err);
+
 /* The factor's ring or chain as a symbol sequence: every simplex an edge,
  * every symbol in at most two, connected. Returns the count, 0 if neither;
  * *closed tells a ring. */
@@ -203,7 +205,14 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
     if (b.osc.ping_pong == -1)
         b.osc.ping_pong = !b.closed;
     b.n_path = n;
-    return push_behavior(sc, &b, behavior, fn, err);
+    {
+        /* It acts from now: the factor shows its pose at the scene's time
+         * at once, so the first frame does not jump. */
+        scm_status st = push_behavior(sc, &b, behavior, fn, err);
+        if (st == SCM_OK)
+            st = run_oscillator(sc, &sc->behaviors[sc->n_behaviors - 1], sc->time, err);
+        return st == SCM_OK ? scm__ok(err) : st;
+    }
 }
 
 static scm_status run_oscillator(scm_scene *sc, sbehavior *b, double t, scm_error *err)

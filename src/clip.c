@@ -581,6 +581,34 @@ void scm__scene_free_players(scm_scene *sc)
     scm__free(&sc->alloc, sc->players);
 }
 
+/* Sets the factors of player p's tracks to the clip at scene time now
+ * (nothing before the player's start). */
+static scm_status play_one(scm_scene *sc, splayer *p, double now, scm_error *err)
+{
+    size_t t, j;
+    double local = now - p->start, duration = scm_clip_duration(p->clip);
+    if (!p->active || local < 0)
+        return SCM_OK;
+    if (p->loop && duration > 0)
+        local = fmod(local, duration);
+    for (t = 0; t < p->clip->n_tracks; t++) {
+        const ctrack *tr = &p->clip->tracks[t];
+        size_t simplex, f = p->factor[t];
+        scm_status st;
+        if (tr->n_keys == 0)
+            continue;
+        scm_clip_sample(p->clip, t, local, &simplex, p->dense, tr->complex->n_symbols, NULL);
+        memset(sc->dense, 0, scm_complex_symbol_count(sc->factors[f].complex) * sizeof(double));
+        for (j = 0; j < tr->complex->n_symbols; j++)
+            sc->dense[p->map[t][j]] = p->dense[j];
+        st = scm__scene_set_dense(sc, f, sc->dense, err);
+        if (st != SCM_OK)
+            return st;
+        sc->factors[f].driven = 1;
+    }
+    return SCM_OK;
+}
+
 static scm_status bind_track(scm_scene *sc, splayer *p, size_t t, const char *factor,
                              const char *const *names, const char *fn, scm_error *err)
 {
@@ -670,7 +698,9 @@ scm_status scm_scene_play_clip(scm_scene *sc, scm_clip *clip, const char *const 
     if (player != NULL)
         *player = sc->n_players;
     sc->n_players++;
-    return scm__ok(err);
+    /* A clip that has started shows at once: the first frame does not jump. */
+    st = play_one(sc, &sc->players[sc->n_players - 1], sc->time, err);
+    return st == SCM_OK ? scm__ok(err) : st;
 }
 
 scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
@@ -685,31 +715,11 @@ scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
 
 scm_status scm__scene_play_clips(scm_scene *sc, double now, scm_error *err)
 {
-    size_t i, t, j;
+    size_t i;
     for (i = 0; i < sc->n_players; i++) {
-        splayer *p = &sc->players[i];
-        double local = now - p->start, duration = scm_clip_duration(p->clip);
-        if (!p->active || local < 0)
-            continue;
-        if (p->loop && duration > 0)
-            local = fmod(local, duration);
-        for (t = 0; t < p->clip->n_tracks; t++) {
-            const ctrack *tr = &p->clip->tracks[t];
-            size_t simplex, f = p->factor[t];
-            scm_status st;
-            if (tr->n_keys == 0)
-                continue;
-            scm_clip_sample(p->clip, t, local, &simplex, p->dense, tr->complex->n_symbols,
-                            NULL);
-            memset(sc->dense, 0,
-                   scm_complex_symbol_count(sc->factors[f].complex) * sizeof(double));
-            for (j = 0; j < tr->complex->n_symbols; j++)
-                sc->dense[p->map[t][j]] = p->dense[j];
-            st = scm__scene_set_dense(sc, f, sc->dense, err);
-            if (st != SCM_OK)
-                return st;
-            sc->factors[f].driven = 1;
-        }
+        scm_status st = play_one(sc, &sc->players[i], now, err);
+        if (st != SCM_OK)
+            return st;
     }
     return SCM_OK;
 }

@@ -40,7 +40,9 @@ typedef struct scm_oscillator_def {
 } scm_oscillator_def;
 
 SCM_API scm_oscillator_def scm_oscillator_default_def(void);
-/* SCM_ERR_INVALID_ARGUMENT when the factor is neither ring nor chain and
+/* The oscillator acts at once: the factor shows its pose at the scene's
+ * current time (phase included), so the first frame does not jump.
+ * SCM_ERR_INVALID_ARGUMENT when the factor is neither ring nor chain and
  * no path is given, or consecutive path symbols share no simplex. */
 SCM_API scm_status scm_scene_add_oscillator(scm_scene *scene, size_t factor,
                                             const scm_oscillator_def *def,

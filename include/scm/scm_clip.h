@@ -76,7 +76,9 @@ SCM_API scm_status scm_complex_match(const scm_complex *from, const scm_complex 
  * named factors[i] (factors NULL, or an entry NULL: the factor named like
  * the track), through symbol_maps[i] (n scene symbol names, one per clip
  * symbol) or, when that is NULL, a map found by scm_complex_match. The
- * scene takes a reference to the clip. *player identifies the playback. */
+ * scene takes a reference to the clip. *player identifies the playback.
+ * Where start is not after the scene's time, the clip shows at once (the
+ * first frame does not jump; a scene file's clips with "play" too). */
 SCM_API scm_status scm_scene_play_clip(scm_scene *scene, scm_clip *clip,
                                        const char *const *factors,
                                        const char *const *const *symbol_maps,

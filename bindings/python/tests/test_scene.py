@@ -1,4 +1,5 @@
 """Scenes, clips, behaviours and scene files through the bindings."""
+import json
 import math
 
 import numpy as np
@@ -150,8 +151,10 @@ def test_file_round_trips(tmp_path):
     f.scene.spec = "phase:p1=0.25,p2=0.75;gait:walk=1"
     f.save(tmp_path / "w.json")
     g = scm.File(tmp_path / "w.json")
-    assert g.scene.spec == f.scene.spec
-    assert scm.File.loads(g.dumps()).scene.spec == f.scene.spec
+    # The clip "stroll" plays on phase from time 0: at load it shows at once
+    # (frame 0 does not jump), over the saved phase; the saved gait stays.
+    assert g.scene.spec == "phase:p0=1;gait:walk=1"
+    assert scm.File.loads(g.dumps()).scene.spec == g.scene.spec
     assert list(f.clips) == ["stroll"] and f.clip("stroll").duration == 2
     assert "walker" in repr(f)
 
@@ -205,3 +208,15 @@ def test_a_playing_clip_outlives_its_python_objects():
     assert np.allclose(target.scene.factor("phase")[1], expected)
     with pytest.raises(scm.UnknownName, match="nowhere"):
         scm.Clip().key_count("nowhere")
+
+
+def test_oscillators_and_clips_show_from_the_first_frame():
+    doc = {"format": "scm-scene", "version": 1,
+           "factors": [{"name": "ring", "symbols": ["a", "b", "c", "d"],
+                        "simplices": [["a", "b"], ["b", "c"], ["c", "d"], ["d", "a"]],
+                        "state": {"a": 1}}],
+           "behaviors": [{"kind": "oscillator", "factor": "ring", "period": 4,
+                          "phase": 0.375}]}
+    f = scm.File.loads(json.dumps(doc))
+    # 0.375 of the way round four edges: half way along the second, b - c.
+    assert f.scene.spec == "ring:b=0.5,c=0.5"
