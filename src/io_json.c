@@ -4,8 +4,13 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <jansson.h>
+
+#if !defined(S_ISREG) && defined(S_IFMT) && defined(S_IFREG) /* Windows */
+#define S_ISREG(m) (((m) & S_IFMT) == S_IFREG)
+#endif
 
 #include "graphic.h"
 #include "scm_behavior.h"
@@ -112,6 +117,8 @@ static void scan_value(scan *s, char *path, size_t len, int depth)
                 break;
             skip_string(s, key, sizeof key);
             skip_ws(s);
+            if (s->p >= s->end)
+                break;
             advance(s); /* the colon */
             snprintf(path + len, 512 - len, "%s%s", len ? "." : "", key);
             scan_value(s, path, strlen(path), depth + 1);
@@ -131,11 +138,14 @@ static void scan_value(scan *s, char *path, size_t len, int depth)
             skip_ws(s);
             if (s->p >= s->end || *s->p == ']')
                 break;
+            const char *before = s->p;
             snprintf(path + len, 512 - len, "[%zu]", i);
             scan_value(s, path, strlen(path), depth + 1);
             path[len] = '\0';
             if (s->found)
                 return;
+            if (s->p == before) /* too deep to descend: step over it */
+                advance(s);
             skip_ws(s);
             if (s->p < s->end && *s->p == ',')
                 advance(s);
@@ -144,9 +154,12 @@ static void scan_value(scan *s, char *path, size_t len, int depth)
             advance(s);
     } else if (*s->p == '"') {
         skip_string(s, NULL, 0);
-    } else {
-        while (s->p < s->end && !strchr(",]} \t\r\n", *s->p))
+    } else { /* a scalar: at least one character, so every loop advances
+              * (strchr finds the terminating NUL: a NUL byte in the text
+              * counted as a delimiter and the scan stood still) */
+        do
             advance(s);
+        while (s->p < s->end && *s->p != '\0' && !strchr(",]} \t\r\n", *s->p));
     }
 }
 
@@ -1721,6 +1734,17 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
         return st;
     if (def != NULL && SCM__DEF_HAS(def, scm_file_def, max_bytes) && def->max_bytes)
         limit = def->max_bytes;
+    {
+        /* Only regular files: opening a FIFO blocks until someone writes,
+         * and a directory or a device has no size to check. */
+        struct stat info;
+        if (stat(path, &info) != 0)
+            return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);
+        if (!S_ISREG(info.st_mode))
+            return scm__fail(err, SCM_ERR_IO, "%s: '%s' is not a regular file (a directory, "
+                             "pipe or device); give a file, or load a buffer "
+                             "(scm_file_load_buffer)", fn, path);
+    }
     f = fopen(path, "rb");
     if (f == NULL)
         return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);

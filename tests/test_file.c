@@ -183,6 +183,26 @@ static void duplicate_zone_data_is_refused(void **unused)
     free(text);
 }
 
+/* A NUL byte after a number inside an array (jansson takes it) and a
+ * problem further on: the error-locating scan stood still at the NUL and
+ * the load never returned. */
+static void nul_byte_does_not_hang(void **unused)
+{
+    static const char doc[] =
+        "{\"format\": \"scm-scene\", \"version\": 1, \"factors\": [{\"name\": \"S\", "
+        "\"symbols\": [\"a\", \"b\"], \"simplices\": [[\"a\", \"b\"]]}], \"models\": "
+        "[{\"name\": \"m\", \"factors\": [\"S\"], \"parameters\": [\"x\"], "
+        "\"vertices\": [[1\0], [2, 5]]}]}";
+    scm_file *f = NULL;
+    scm_error err;
+    scm_status st;
+    (void)unused;
+    st = scm_file_load_buffer(NULL, doc, sizeof doc - 1, "nul", &f, &err);
+    assert_int_not_equal(st, SCM_OK);
+    assert_null(f);
+    assert_non_null(strstr(err.message, "models[0].vertices[1]"));
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -324,6 +344,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(save_then_load_is_identical),
         cmocka_unit_test(saving_keeps_accumulated_values),
         cmocka_unit_test(duplicate_zone_data_is_refused),
+        cmocka_unit_test(nul_byte_does_not_hang),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),

@@ -167,3 +167,16 @@ def test_tug_overflow_is_named(scm_tool, examples):
             check=False)
     assert p.returncode == 1
     assert "overflow" in p.stderr and "nan" not in p.stderr
+
+
+def test_pipes_and_folders_are_refused_not_waited_for(scm_tool, tmp_path):
+    # A FIFO nobody writes to would block the loader forever; a directory
+    # has no size. Both are refused at once (exit 3), naming the path.
+    import os
+    fifo = tmp_path / "scene.json"
+    os.mkfifo(fifo)
+    for path in (fifo, tmp_path):
+        p = subprocess.run([scm_tool, "validate", str(path)], capture_output=True, text=True,
+                           timeout=20)
+        assert p.returncode == 3
+        assert "is not a regular file" in p.stderr and str(path) in p.stderr
