@@ -867,7 +867,8 @@ scm_status scm__display_list_append(scm_display_list *dst, const scm_display_lis
     op0 = dst->n_ops;
     pt0 = dst->n_points;
     it0 = dst->n_items;
-    memcpy(dst->ops + op0, src->ops, src->n_ops * sizeof *src->ops);
+    if (src->n_ops > 0) /* an empty list may have no buffers: memcpy(NULL) is undefined */
+        memcpy(dst->ops + op0, src->ops, src->n_ops * sizeof *src->ops);
     for (i = 0; i < src->n_points; i += 2)
         scm__affine_apply(t, src->points[i], src->points[i + 1], dst->points + pt0 + i);
     for (i = 0; i < src->n_items; i++) {

@@ -203,6 +203,29 @@ static void nul_byte_does_not_hang(void **unused)
     assert_non_null(strstr(err.message, "models[0].vertices[1]"));
 }
 
+/* Models whose graphics draw nothing render to an empty list (the append
+ * of an empty list copied from a NULL buffer: undefined behaviour, caught
+ * by the sanitizer build). */
+static void empty_graphics_render(void **unused)
+{
+    static const char doc[] =
+        "{\"format\": \"scm-scene\", \"version\": 1, \"factors\": [{\"name\": \"S\", "
+        "\"symbols\": [\"a\", \"b\"], \"simplices\": [[\"a\", \"b\"]]}], \"models\": ["
+        "{\"name\": \"m\", \"factors\": [\"S\"], \"parameters\": [\"x\"], "
+        "\"vertices\": [[0], [1]], \"graphic\": {\"items\": []}}, "
+        "{\"name\": \"n\", \"factors\": [\"S\"], \"parameters\": [\"x\"], "
+        "\"vertices\": [[0], [1]], \"graphic\": {\"items\": []}}]}";
+    scm_file *f = NULL;
+    scm_display_list *dl = NULL;
+    (void)unused;
+    expect_ok(scm_file_load_buffer(NULL, doc, sizeof doc - 1, "empty", &f, NULL));
+    expect_ok(scm_display_list_create(NULL, &dl, NULL));
+    expect_ok(scm_scene_render(scm_file_scene(f), dl, NULL));
+    assert_int_equal(scm_display_list_count(dl), 0);
+    scm_display_list_destroy(dl);
+    scm_file_destroy(f);
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -345,6 +368,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(saving_keeps_accumulated_values),
         cmocka_unit_test(duplicate_zone_data_is_refused),
         cmocka_unit_test(nul_byte_does_not_hang),
+        cmocka_unit_test(empty_graphics_render),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),
