@@ -579,16 +579,34 @@ scm_status scm__tug_descend(tug_call *c, const scm_state *s, const double *jac,
 }
 
 /* See tug.h. */
+/* How far the weighted residual's value can be off by rounding: each
+ * tugged value is a sum of terms as large as its Jacobian's entries (the
+ * corners' values), each rounded, and the goal is subtracted from it. */
+static double residual_noise(const tug_call *c, const double *jac, size_t cols)
+{
+    size_t row, col;
+    double sum = 0.0;
+    for (row = 0; row < c->m; row++) {
+        double scale = fabs(c->target->goal[row]), e;
+        for (col = 0; col < cols; col++)
+            scale = fmax(scale, fabs(jac[row * cols + col]));
+        e = 16.0 * DBL_EPSILON * c->t->sqrt_w[row] * scale;
+        sum += e * e;
+    }
+    return sqrt(sum);
+}
+
 double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double *jac,
                              const double *r, double res, size_t f,
                              const unsigned char *to)
 {
     size_t col_start[SCM_MAX_FACTORS], cols, size = SCM__STATE_SIMPLEX_SIZE(s, f), a, b, row;
     const double *w = SCM__STATE_WEIGHTS(s, f);
-    double g[SCM_MAX_SIMPLEX_SIZE], best = 0.0;
+    double g[SCM_MAX_SIMPLEX_SIZE], best = 0.0, noise;
     if (!(res > 0.0))
         return 0.0;
     scm__tug_zone_layout(s, col_start, &cols);
+    noise = residual_noise(c, jac, cols);
     for (b = 0; b < size; b++) { /* the gradient of |r|^2 / 2 */
         g[b] = 0.0;
         for (row = 0; row < c->m; row++)
@@ -609,7 +627,10 @@ double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double
                            (jac[row * cols + col_start[f] + b] - jac[row * cols + col_start[f] + a]);
                 norm += d * d;
             }
-            rate = norm > 0.0 ? (g[a] - g[b]) / (sqrt(norm) * res) : 0.0;
+            /* Nor is a slope within the rounding of r itself. */
+            rate = norm > 0.0 && g[a] - g[b] > noise * sqrt(norm)
+                       ? (g[a] - g[b]) / (sqrt(norm) * res)
+                       : 0.0;
             best = rate > best ? rate : best;
         }
     }

@@ -623,6 +623,18 @@ static void rounding_sized_moves_are_no_descent(void **unused)
     assert_true(rep.stationarity == 0.0);
     assert_true(rep.restarts >= 1);
     fixture_close(&f);
+    {
+        /* At the nearest point of a segment whose ends are 10 apart, the
+         * residual (2e-9) is far below the rounding of the ends' values:
+         * the slope measured there is noise, not a way on. */
+        double ends[4] = {1e-8, 1e-300, -10, 2}, zero[2] = {0, 0}, one[] = {0, 1};
+        fixture_open(&f, space1(make_complex("a b", "a b")), 2, ends);
+        expect_ok(scm_state_set_factor(f.s, 0, 0, one, 2, NULL));
+        rep = tug(&f, 2, zero, NULL);
+        assert_true(rep.residual_after < 2e-9);
+        assert_true(rep.stop == SCM_TUG_CONVERGED || rep.stationarity <= 1e-7);
+        fixture_close(&f);
+    }
 }
 
 static void several_points_and_a_colour(void **unused)
