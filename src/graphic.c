@@ -849,6 +849,11 @@ scm_status scm_display_list_bounds(const scm_display_list *dl, double box[4],
     return scm__ok(err);
 }
 
+const scm_allocator *scm__display_list_allocator(const scm_display_list *dl)
+{
+    return &dl->alloc;
+}
+
 scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,
                                     const double *t, scm_error *err)
 {

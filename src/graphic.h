@@ -101,6 +101,9 @@ void scm__local_transform(scm_transform_kind kind, const double *v, double *t,
 /* The world transform of child frame f given its parent's. */
 void scm__frame_world(const gframe *f, const double *v, const double *parent, double *out);
 
+/* The allocator the list was made with (for work done on its behalf). */
+const scm_allocator *scm__display_list_allocator(const scm_display_list *dl);
+
 /* Appends src to dst with every point transformed by t; src NULL empties
  * dst (scenes compose their models' lists this way). */
 scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,

@@ -5,6 +5,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 
+#include <stdio.h>
+
 #include "scm_common.h"
 
 #if defined(__GNUC__) || defined(__clang__)
@@ -90,6 +92,18 @@ void scm__ref_init(scm__refcount *r);
 void scm__ref_inc(scm__refcount *r);
 /* Returns 1 when the count reached zero and the object must be freed. */
 int scm__ref_dec(scm__refcount *r);
+
+/* ---- file output (file_output.c) --------------------------------------- */
+
+/* Writes the file's bytes into out; returns a status (SCM_OK). */
+typedef scm_status (*scm__write_body)(void *closure, FILE *out, scm_error *err);
+
+/* Writes path through body so that a failure never touches what is there:
+ * into a temporary file beside it (beside a symbolic link's target), then
+ * renamed over it; the temporary is removed on failure. A path that exists
+ * and is not a regular file (a device, a FIFO) is written in place. */
+scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_body body,
+                           void *closure, const char *fn, scm_error *err);
 
 /* ---- formatting -------------------------------------------------------- */
 

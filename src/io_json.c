@@ -1886,22 +1886,18 @@ static int write_file(void *closure, const unsigned char *data, size_t len)
     return fwrite(data, 1, len, (FILE *)closure) == len ? 0 : 1;
 }
 
+static scm_status save_body(void *closure, FILE *out, scm_error *err)
+{
+    scm_status st = scm_file_write(closure, write_file, out, err);
+    if (st == SCM_OK && fputc('\n', out) == EOF)
+        st = scm__fail(err, SCM_ERR_IO, "scm_file_save: writing failed");
+    return st;
+}
+
 scm_status scm_file_save(scm_file *f, const char *path, scm_error *err)
 {
     static const char fn[] = "scm_file_save";
-    FILE *out;
-    scm_status st;
     SCM__CHECK_ARG(err, fn, f);
     SCM__CHECK_ARG(err, fn, path);
-    out = fopen(path, "wb");
-    if (out == NULL)
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing", fn, path);
-    st = scm_file_write(f, write_file, out, err);
-    if (fputc('\n', out) == EOF || fclose(out) != 0) {
-        if (st == SCM_OK)
-            st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed", fn, path);
-    }
-    if (st != SCM_OK)
-        remove(path);
-    return st;
+    return scm__write_file(&f->alloc, path, save_body, f, fn, err);
 }

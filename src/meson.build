@@ -1,5 +1,6 @@
 scm_sources = files(
   'common.c',
+  'file_output.c',
   'complex.c',
   'space.c',
   'state.c',

@@ -5,6 +5,7 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 
+#include "graphic.h"
 #include "internal.h"
 #include "scm_cairo.h"
 
@@ -231,24 +232,30 @@ static int to_file(void *closure, const unsigned char *data, size_t len)
     return fwrite(data, 1, len, (FILE *)closure) == len ? 0 : 1;
 }
 
+typedef struct image_job {
+    const scm_display_list *dl;
+    scm_image_format format;
+    const scm_render_options *opts;
+} image_job;
+
+static scm_status image_body(void *closure, FILE *out, scm_error *err)
+{
+    const image_job *job = closure;
+    return scm_cairo_write(job->dl, job->format, job->opts, to_file, out, err);
+}
+
 scm_status scm_cairo_write_file(const scm_display_list *dl, scm_image_format format,
                                 const char *path, const scm_render_options *opts,
                                 scm_error *err)
 {
     static const char fn[] = "scm_cairo_write_file";
-    FILE *f;
-    scm_status st;
+    image_job job;
     SCM__CHECK_ARG(err, fn, dl);
     SCM__CHECK_ARG(err, fn, path);
-    f = fopen(path, "wb");
-    if (f == NULL)
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing", fn, path);
-    st = scm_cairo_write(dl, format, opts, to_file, f, err);
-    if (fclose(f) != 0 && st == SCM_OK)
-        st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed", fn, path);
-    if (st != SCM_OK)
-        remove(path); /* no half-written file */
-    return st;
+    job.dl = dl;
+    job.format = format;
+    job.opts = opts;
+    return scm__write_file(scm__display_list_allocator(dl), path, image_body, &job, fn, err);
 }
 
 scm_status scm_cairo_render_rgba(const scm_display_list *dl, const scm_render_options *opts,

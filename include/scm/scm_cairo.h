@@ -45,7 +45,7 @@ typedef struct scm_render_options {
 SCM_API scm_render_options scm_render_default_options(void);
 
 /* Writes the list as an image of the given format to fn, or to the file at
- * path. opts may be NULL. */
+ * path (replaced atomically, as scm_file_save does). opts may be NULL. */
 SCM_API scm_status scm_cairo_write(const scm_display_list *list, scm_image_format format,
                                    const scm_render_options *opts, scm_write_fn fn,
                                    void *closure, scm_error *err);

@@ -62,7 +62,10 @@ SCM_API const char *scm_file_clip_name(const scm_file *file, size_t clip);
 SCM_API scm_status scm_file_clip_index(const scm_file *file, const char *name,
                                        size_t *clip, scm_error *err);
 
-/* Writes the document with the scene's current factor states. */
+/* Writes the document with the scene's current factor states (and models'
+ * accumulated "actual" values). The file is replaced atomically: written
+ * to a temporary file beside it, renamed over it when complete; on any
+ * failure what was at path is untouched (SCM_ERR_IO names the path). */
 SCM_API scm_status scm_file_save(scm_file *file, const char *path, scm_error *err);
 SCM_API scm_status scm_file_write(scm_file *file, scm_write_fn fn, void *closure,
                                   scm_error *err);

@@ -180,3 +180,27 @@ def test_pipes_and_folders_are_refused_not_waited_for(scm_tool, tmp_path):
                            timeout=20)
         assert p.returncode == 3
         assert "is not a regular file" in p.stderr and str(path) in p.stderr
+
+
+def test_failed_writes_touch_nothing(scm_tool, examples, tmp_path):
+    import os
+    import stat
+    # A link to a full device: the write fails, the link stays.
+    full = tmp_path / "full.png"
+    os.symlink("/dev/full", full)
+    p = run(scm_tool, "render", examples / "arm.json", "-o", full, check=False)
+    assert p.returncode != 0 and "full.png" in p.stderr
+    assert os.path.islink(full) and os.readlink(full) == "/dev/full"
+    # A good write replaces the file whole, keeping its permissions, and
+    # writes through a link to its target; no temporary is left behind.
+    out = tmp_path / "arm.png"
+    out.write_bytes(b"old")
+    os.chmod(out, 0o640)
+    run(scm_tool, "render", examples / "arm.json", "-o", out)
+    assert out.read_bytes().startswith(b"\x89PNG")
+    assert stat.S_IMODE(os.stat(out).st_mode) == 0o640
+    link = tmp_path / "link.png"
+    os.symlink(out.name, link)
+    run(scm_tool, "render", examples / "wheel.json", "-o", link)
+    assert os.path.islink(link) and out.read_bytes().startswith(b"\x89PNG")
+    assert sorted(os.listdir(tmp_path)) == ["arm.png", "full.png", "link.png"]
