@@ -1,7 +1,17 @@
-/* common.c: status strings, errors, memory hooks, names, reference counts. */
+/* common.c: status strings, errors, memory hooks, names, reference counts,
+ * numbers in text. */
+#if defined(__unix__) || defined(__APPLE__)
+#define _XOPEN_SOURCE 700 /* newlocale, uselocale */
+#define SCM__HAS_USELOCALE 1
+#endif
+
+#include <locale.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __APPLE__
+#include <xlocale.h>
+#endif
 
 #include "internal.h"
 
@@ -40,12 +50,76 @@ scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
 {
     if (err != NULL) {
         va_list ap;
+#ifdef SCM__HAS_USELOCALE
+        /* Messages are the same text whatever locale the host set (a GUI
+         * toolkit's setlocale(LC_ALL, "") would write 0,25): this thread
+         * formats in the C locale meanwhile. */
+        locale_t c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+        locale_t previous = c ? uselocale(c) : (locale_t)0;
+#endif
         err->status = status;
         va_start(ap, fmt);
         vsnprintf(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
+#ifdef SCM__HAS_USELOCALE
+        if (c) {
+            uselocale(previous);
+            freelocale(c);
+        }
+#endif
     }
     return status;
+}
+
+/* ---- numbers in text, whatever the locale ------------------------------ */
+
+/* The locale's decimal point, when it is not "." (else NULL). */
+static const char *decimal_point(void)
+{
+    const char *point = localeconv()->decimal_point;
+    return point != NULL && strcmp(point, ".") != 0 && point[0] != '\0' ? point : NULL;
+}
+
+int scm__format_double(char *buf, size_t cap, double value)
+{
+    char text[64], *at;
+    const char *point = decimal_point();
+    snprintf(text, sizeof text, "%.17g", value);
+    if (point != NULL && (at = strstr(text, point)) != NULL) {
+        size_t n = strlen(point);
+        *at = '.';
+        memmove(at + 1, at + n, strlen(at + n) + 1);
+    }
+    return snprintf(buf, cap, "%s", text);
+}
+
+double scm__parse_double(const char *text, const char **end)
+{
+    char local[96], *stop;
+    const char *point = decimal_point();
+    size_t n = 0, k = 0, i, width = point != NULL ? strlen(point) : 1;
+    double value;
+    if (width > 4)
+        width = 4;
+    /* The longest prefix a number can have (sign, digits, '.', exponent,
+     * inf or nan), with '.' spelled as the locale spells it for strtod. */
+    while (text[n] != '\0' && n < 64 && strchr("+-0123456789.eEinfatyINFATY", text[n]))
+        n++;
+    for (i = 0; i < n; i++) {
+        if (text[i] == '.' && point != NULL) {
+            memcpy(local + k, point, width);
+            k += width;
+        } else {
+            local[k++] = text[i];
+        }
+    }
+    local[k] = '\0';
+    value = strtod(local, &stop);
+    /* Where it stopped, in text's characters. */
+    for (i = 0, k = 0; i < n && local + k < stop; i++)
+        k += text[i] == '.' && point != NULL ? width : 1;
+    *end = text + i;
+    return value;
 }
 
 scm_status scm__ok(scm_error *err)

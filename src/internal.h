@@ -105,6 +105,14 @@ typedef scm_status (*scm__write_body)(void *closure, FILE *out, scm_error *err);
 scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_body body,
                            void *closure, const char *fn, scm_error *err);
 
+/* ---- numbers in text, whatever the locale (common.c) -------------------- */
+
+/* value as "%.17g" would print it in the C locale ('.' as the decimal
+ * point), into buf; returns snprintf's length. */
+int scm__format_double(char *buf, size_t cap, double value);
+/* strtod in the C locale: *end is where the number ended (text when none). */
+double scm__parse_double(const char *text, const char **end);
+
 /* ---- formatting -------------------------------------------------------- */
 
 /* Appends formatted text to buf (capacity cap, length *len), cutting at cap. */

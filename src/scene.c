@@ -789,7 +789,8 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
                 *seen = 1;
             }
             while (*p != '\0' && *p != ';') {
-                char sym[SCM_NAME_MAX + 1], *end;
+                char sym[SCM_NAME_MAX + 1];
+                const char *end;
                 size_t sl = strcspn(p, "=,;"), si;
                 double v;
                 if (sl == 0 || sl > SCM_NAME_MAX || p[sl] != '=') {
@@ -805,7 +806,7 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
                                    "symbol '%s'", fn, name, sym);
                     break;
                 }
-                v = strtod(p + sl + 1, &end);
+                v = scm__parse_double(p + sl + 1, &end);
                 if (end == p + sl + 1 || !isfinite(v) || (*end != ',' && *end != ';' &&
                                                           *end != '\0')) {
                     st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s', symbol "
@@ -867,9 +868,11 @@ scm_status scm_scene_get_spec(const scm_scene *sc, char *buf, size_t cap, size_t
         for (j = 0; j < size; j++) {
             if (w[j] == 0.0)
                 continue;
+            char number[64];
+            scm__format_double(number, sizeof number, w[j]);
             len += (size_t)snprintf(len < cap ? buf + len : NULL, len < cap ? cap - len : 0,
-                                    "%s%s=%.17g", first ? "" : ",",
-                                    scm_complex_symbol_name(fa->complex, syms[j]), w[j]);
+                                    "%s%s=%s", first ? "" : ",",
+                                    scm_complex_symbol_name(fa->complex, syms[j]), number);
             first = 0;
         }
     }

@@ -73,3 +73,9 @@ if jansson_dep.found()
   file_exe = executable('test_file', 'test_file.c', dependencies: support_dep)
   test('file', file_exe, suite: 'unit', args: [meson.project_source_root() / 'examples'])
 endif
+
+# Text is the same in any locale: run in a German one (scripts/test makes
+# it with localedef into build/locale; elsewhere the test skips, saying so).
+locale_exe = executable('test_locale', 'test_locale.c', dependencies: support_dep)
+test('locale', locale_exe, suite: 'unit',
+  env: ['LOCPATH=' + meson.project_build_root() / 'locale'])

@@ -66,6 +66,8 @@ SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
                                         scm_error *err);
 
 /* State specs: "factor:symbol=weight,symbol=weight;factor2:symbol=1".
+ * Weights are C-locale numbers ('.' as the decimal point) whatever locale
+ * the host set, in both directions.
  * Setting one sets each named factor (symbols not named get 0; factors not
  * named stay) and moves the models; SCM_ERR_INVALID_ARGUMENT names the
  * offending part of the spec. Nothing changes unless all of it is valid. */
