@@ -1542,27 +1542,84 @@ scm_file_def scm_file_default_def(void)
     return d;
 }
 
-static size_t depth_of(json_t *v)
+/* ---- the size of the tree, before it is built ------------------------- */
+
+/* What jansson's tree costs, roughly, per value (the struct, its malloc
+ * header, an array's or object's table), and the bound the loader keeps
+ * the tree under: TREE_FACTOR times the text plus TREE_SLACK. A text of
+ * "[],[],..." would otherwise take some 50 times its size. */
+#define SCALAR_COST 48
+#define CONTAINER_COST 160
+#define MEMBER_COST 16
+#define TREE_FACTOR 32
+#define TREE_SLACK ((size_t)1 << 20)
+
+/* Walks the text once without building anything: the deepest nesting, the
+ * longest array or object and the tree's estimated bytes, each refused
+ * past its limit with the line and column where it was passed. The syntax
+ * is jansson's to check: anything unexpected is stepped over. */
+static scm_status measure_text(const loader *ld, scm_error *err)
 {
-    size_t deepest = 0, i;
-    const char *key;
-    json_t *e;
-    if (json_is_array(v)) {
-        json_array_foreach(v, i, e) {
-            size_t d = depth_of(e);
-            deepest = d > deepest ? d : deepest;
+    size_t count[64], depth = 0, line = 1, col = 1, cost = 0;
+    size_t budget = ld->len <= (SIZE_MAX - TREE_SLACK) / TREE_FACTOR
+                        ? ld->len * TREE_FACTOR + TREE_SLACK
+                        : SIZE_MAX;
+    size_t max_depth = ld->def.max_depth < 63 ? ld->def.max_depth : 63;
+    const char *p = ld->text, *end = ld->text + ld->len;
+    int value_start = 1;
+    while (p < end) {
+        char ch = *p;
+        size_t item_cost = 0;
+        if (ch == '"') { /* a string: to its closing quote */
+            const char *q = p + 1;
+            while (q < end && *q != '"')
+                q += (*q == '\\' && q + 1 < end) ? 2 : 1;
+            item_cost = SCALAR_COST + (size_t)(q - p);
+            for (; p < end && p <= q; p++)
+                col++;
+        } else if (ch == '[' || ch == '{') {
+            item_cost = CONTAINER_COST;
+            if (depth >= max_depth)
+                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: nested deeper than the "
+                                 "limit %zu", ld->name, line, col, ld->def.max_depth);
+        } else if (ch == ']' || ch == '}') {
+            if (depth > 0)
+                depth--;
+        } else if (ch == '\n') {
+            line++;
+            col = 0;
+        } else if (strchr(",: \t\r", ch) == NULL) { /* a number or a literal */
+            while (p + 1 < end && strchr(",:]} \t\r\n\"[{", p[1]) == NULL) {
+                p++;
+                col++;
+            }
+            item_cost = SCALAR_COST;
         }
-        return deepest + 1;
-    }
-    if (json_is_object(v)) {
-        json_object_foreach(v, key, e) {
-            size_t d = depth_of(e);
-            deepest = d > deepest ? d : deepest;
+        if (item_cost > 0) {
+            if (value_start && depth > 0 && ++count[depth - 1] > ld->def.max_items)
+                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: more than %zu entries in "
+                                 "one array or object (the limit)", ld->name, line, col,
+                                 ld->def.max_items);
+            cost += item_cost + MEMBER_COST;
+            if (cost > budget)
+                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: the document's tree would "
+                                 "take more than %zu bytes (%d times its size): too many "
+                                 "small values", ld->name, line, col, budget, TREE_FACTOR);
+            value_start = 0;
+            if (ch == '[' || ch == '{')
+                count[depth++] = 0;
         }
-        return deepest + 1;
+        if (ch == ',' || ch == '[' || ch == '{') /* an entry begins next; after a
+                                                    key's ':' it does not */
+            value_start = 1;
+        if (ch != '"') {
+            p++;
+            col++;
+        }
     }
-    return 0;
+    return SCM_OK;
 }
+
 
 /* Each top-level section through its loader, entry by entry. */
 static scm_status load_section(loader *ld, const char *key,
@@ -1693,13 +1750,13 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     }
     ld->file->alloc = alloc;
-    ld->file->root = json_loadb(data, len, JSON_REJECT_DUPLICATES, &jerr);
-    if (ld->file->root == NULL) {
+    st = measure_text(ld, err);
+    ld->file->root = st == SCM_OK ? json_loadb(data, len, JSON_REJECT_DUPLICATES, &jerr) : NULL;
+    if (st != SCM_OK) {
+        /* refused before any tree was built */
+    } else if (ld->file->root == NULL) {
         st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s", name, jerr.line,
                        jerr.column, jerr.text);
-    } else if (depth_of(ld->file->root) > ld->def.max_depth) {
-        st = scm__fail(err, SCM_ERR_LIMIT, "%s: nested deeper than the limit %zu", name,
-                       ld->def.max_depth);
     } else {
         sdef.allocator = &alloc;
         st = scm_scene_create(&sdef, &ld->file->scene, err);

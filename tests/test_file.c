@@ -317,7 +317,20 @@ static void limits(void **unused)
     def = scm_file_default_def();
     def.max_items = 2;
     expect_error(&err, scm_file_load_buffer(&def, base, strlen(base), "t", &f, &err),
-                 SCM_ERR_LIMIT, "3 entries");
+                 SCM_ERR_LIMIT, "more than 2 entries", "t:4:");
+    {
+        /* Many tiny values: refused before a tree 50 times the text's size
+         * is built (the bound is 32 times it, plus 1 MiB). */
+        size_t n = 400000, k;
+        char *text = malloc(3 * n + 3);
+        text[0] = '[';
+        for (k = 0; k < n; k++)
+            memcpy(text + 1 + 3 * k, "[],", 3);
+        memcpy(text + 3 * n, "[]]", 3);
+        expect_error(&err, scm_file_load_buffer(NULL, text, 3 * n + 3, "tiny", &f, &err),
+                     SCM_ERR_LIMIT, "too many small values", "tiny:1:");
+        free(text);
+    }
     for (i = 0; i < 100; i++)
         deep[i] = '[';
     for (i = 0; i < 100; i++)

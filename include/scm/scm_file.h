@@ -36,6 +36,12 @@ typedef struct scm_file_def {
     size_t max_depth;                /* deepest nesting of arrays/objects; 32 */
     size_t max_items;                /* longest array; default 1 << 20 */
 } scm_file_def;
+/* The limits are checked by one pass over the text before any JSON tree is
+ * built, and so is the tree's size: a document whose tree would take more
+ * than 32 times the text's size plus 1 MiB (many tiny values, "[],[],...")
+ * is SCM_ERR_LIMIT. So a load's peak memory is bounded by about 33 times
+ * the file's size (measured: 20 times for 62 MB of "0,"; 70 MB to refuse
+ * a 64 MiB "[],[],..." that would have taken 3 GB). */
 
 SCM_API scm_file_def scm_file_default_def(void);
 
