@@ -1755,8 +1755,12 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     if (st != SCM_OK) {
         /* refused before any tree was built */
     } else if (ld->file->root == NULL) {
-        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s", name, jerr.line,
-                       jerr.column, jerr.text);
+        /* jansson says nothing when its first allocation fails */
+        if (json_error_code(&jerr) == json_error_out_of_memory || jerr.text[0] == '\0')
+            st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory while parsing", name);
+        else
+            st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s", name, jerr.line,
+                           jerr.column, jerr.text);
     } else {
         sdef.allocator = &alloc;
         st = scm_scene_create(&sdef, &ld->file->scene, err);

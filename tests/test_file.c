@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <jansson.h>
 #include <scm/scm_file.h>
 
 static const char *examples;
@@ -226,6 +227,29 @@ static void empty_graphics_render(void **unused)
     scm_file_destroy(f);
 }
 
+/* jansson running out of memory while it parses is SCM_ERR_NO_MEMORY, not
+ * a malformed document (the host's hooks make it fail here). */
+static void *no_json_memory(size_t size)
+{
+    (void)size;
+    return NULL;
+}
+
+static void jansson_out_of_memory(void **unused)
+{
+    scm_file *f = NULL;
+    scm_error err;
+    size_t len;
+    char *text = read_example("arm.json", &len);
+    (void)unused;
+    json_set_alloc_funcs(no_json_memory, free);
+    expect_error(&err, scm_file_load_buffer(NULL, text, len, "arm", &f, &err),
+                 SCM_ERR_NO_MEMORY, "arm");
+    json_set_alloc_funcs(malloc, free);
+    assert_null(f);
+    free(text);
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -382,6 +406,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(duplicate_zone_data_is_refused),
         cmocka_unit_test(nul_byte_does_not_hang),
         cmocka_unit_test(empty_graphics_render),
+        cmocka_unit_test(jansson_out_of_memory),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),
