@@ -6,7 +6,7 @@
  *   scm render FILE [--state SPEC] [--size WxH] -o OUT.png|OUT.svg|OUT.pdf
  *   scm tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--max-iterations N]
  *           [--json] [-o OUT]
- *   scm animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT
+ *   scm animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F -o OUT
  *
  * Exit codes: 0 success, 1 the scene or an argument was refused (the
  * reason on stderr, one line), 2 bad usage, 3 a file could not be read or
@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <jansson.h>
 
@@ -33,7 +34,7 @@ enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
 typedef struct options {
     const char *command, *file, *state, *out, *point, *clip;
-    int json, behaviors, width, height, steps, no_fit;
+    int json, behaviors, width, height, steps, no_fit, loop;
     long max_iterations; /* 0: the library's default */
     double to[2], seconds, fps;
     int have_to;
@@ -55,9 +56,12 @@ static const char *const usage_text =
     "          curved path more closely, and --steps 1 jumps (it may end on another\n"
     "          local optimum). --max-iterations caps each call's steps inside a\n"
     "          zone (default 100). A call that stops short says why.\n"
-    "  animate FILE (--clip NAME | --behaviors) --seconds S --fps F -o OUT\n"
+    "  animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F\n"
+    "          [--state SPEC] [--size WxH] -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
-    "          (.mp4, .webm, .gif) when ffmpeg is installed\n"
+    "          (.mp4, .webm, .gif) when ffmpeg is installed. The clip loops\n"
+    "          unless --no-loop (then it holds its last key). One view holds\n"
+    "          every frame. At most 100000 frames; on failure nothing is left.\n"
     "\n"
     "SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the\n"
     "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr),\n"
@@ -119,6 +123,7 @@ static int parse_args(int argc, char **argv, options *o)
     memset(o, 0, sizeof *o);
     o->width = o->height = 512;
     o->steps = 20;
+    o->loop = 1;
     if (argc < 2)
         return usage("no command");
     o->command = argv[1];
@@ -142,6 +147,8 @@ static int parse_args(int argc, char **argv, options *o)
             o->no_fit = 1;
         } else if (strcmp(a, "--behaviors") == 0) {
             o->behaviors = 1;
+        } else if (strcmp(a, "--no-loop") == 0) {
+            o->loop = 0;
         } else if (strcmp(a, "--state") == 0) {
             NEED_VALUE;
             o->state = next;
@@ -589,6 +596,74 @@ static void write_frame_svg(FILE *out, const char *svg, int frame, double fps, i
 }
 #endif
 
+#if SCM_HAS_CAIRO
+/* More frames than this is a mistake (--fps 1e9), not an animation. */
+#define MAX_FRAMES 100000
+
+/* The clip (or behaviours) animate plays, started on f's scene. */
+static scm_status start_animation(scm_file *f, const options *o, scm_error *err)
+{
+    scm_scene *sc = scm_file_scene(f);
+    size_t c;
+    scm_status st = SCM_OK;
+    if (o->state != NULL)
+        st = scm_scene_set_spec(sc, o->state, err);
+    if (st == SCM_OK && o->clip)
+        st = scm_file_clip_index(f, o->clip, &c, err);
+    if (st == SCM_OK && o->clip)
+        st = scm_scene_play_clip(sc, scm_file_clip(f, c), NULL, NULL, scm_scene_time(sc),
+                                 o->loop, NULL, err);
+    return st;
+}
+
+/* The box every frame covers: the animation run once on a fresh copy of
+ * the file, so the view holds it all (a walker leaves the first frame). */
+static scm_status animation_box(const options *o, int frames, double box[4], scm_error *err)
+{
+    scm_file *copy = NULL;
+    scm_display_list *dl = NULL;
+    scm_status st = scm_file_load(NULL, o->file, &copy, err);
+    int i, any = 0;
+    if (st == SCM_OK)
+        st = start_animation(copy, o, err);
+    if (st == SCM_OK)
+        st = scm_display_list_create(NULL, &dl, err);
+    for (i = 0; i < frames && st == SCM_OK; i++) {
+        double b[4];
+        if (i > 0)
+            st = scm_scene_step(scm_file_scene(copy), 1.0 / o->fps, err);
+        if (st == SCM_OK)
+            st = scm_scene_render(scm_file_scene(copy), dl, err);
+        if (st != SCM_OK || scm_display_list_bounds(dl, b, NULL) != SCM_OK)
+            continue;
+        if (!any || b[0] < box[0]) box[0] = b[0];
+        if (!any || b[1] < box[1]) box[1] = b[1];
+        if (!any || b[2] > box[2]) box[2] = b[2];
+        if (!any || b[3] > box[3]) box[3] = b[3];
+        any = 1;
+    }
+    if (st == SCM_OK && !any)
+        box[0] = box[1] = 0, box[2] = box[3] = 1;
+    scm_display_list_destroy(dl);
+    scm_file_destroy(copy);
+    return st;
+}
+
+/* Removes what a failed animation wrote: the frames, and the folder when
+ * animate made it. */
+static void remove_frames(const char *folder, int frames, int made_folder)
+{
+    int i;
+    for (i = 0; i < frames; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/frame-%05d.png", folder, i);
+        remove(path);
+    }
+    if (made_folder)
+        rmdir(folder);
+}
+#endif
+
 static int animate(scm_file *f, const options *o)
 {
 #if SCM_HAS_CAIRO
@@ -599,34 +674,41 @@ static int animate(scm_file *f, const options *o)
     const char *ext;
     FILE *pipe = NULL, *svg = NULL;
     unsigned char *rgba = NULL;
-    int frames, i, status = 0, folder;
+    char svg_temp[4200];
+    double box[4] = {0, 0, 1, 1};
+    int frames, i, status = 0, folder, made_folder = 0, written = 0;
     if (!o->out || !(o->fps > 0) || !(o->seconds > 0) || (!o->clip && !o->behaviors))
         return usage("animate needs (--clip NAME | --behaviors) --seconds S --fps F -o OUT");
-    if (o->clip) {
-        size_t c;
-        if (scm_file_clip_index(f, o->clip, &c, &err) != SCM_OK ||
-            scm_scene_play_clip(sc, scm_file_clip(f, c), NULL, NULL, scm_scene_time(sc), 1,
-                                NULL, &err) != SCM_OK)
-            return refused(&err);
+    if (!(o->seconds * o->fps <= MAX_FRAMES)) {
+        char problem[160];
+        snprintf(problem, sizeof problem, "--seconds %g x --fps %g is more than %d frames",
+                 o->seconds, o->fps, MAX_FRAMES);
+        return usage(problem);
     }
+    frames = (int)ceil(o->seconds * o->fps);
+    if (start_animation(f, o, &err) != SCM_OK || animation_box(o, frames, box, &err) != SCM_OK)
+        return refused(&err);
     ext = extension(o->out);
     folder = strchr(o->out, '.') == NULL || strrchr(o->out, '/') > strrchr(o->out, '.');
     ro.width = o->width;
     ro.height = o->height;
     ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
     ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
-    /* A fixed view for the whole animation: the first frame's bounds. */
-    if (scm_display_list_create(NULL, &dl, &err) != SCM_OK || scm_scene_render(sc, dl, &err) != SCM_OK)
+    fixed_view_box(box, 1.1, &ro); /* one view for the whole animation */
+    if (scm_display_list_create(NULL, &dl, &err) != SCM_OK)
         return refused(&err);
-    fixed_view(dl, &ro);
     if (folder) {
-        if (mkdir(o->out, 0777) != 0 && errno != EEXIST) {
+        if (mkdir(o->out, 0777) == 0) {
+            made_folder = 1;
+        } else if (errno != EEXIST) {
             fprintf(stderr, "scm: cannot create folder %s\n", o->out);
             scm_display_list_destroy(dl);
             return EXIT_IO;
         }
     } else if (strcmp(ext, "svg") == 0) {
-        svg = fopen(o->out, "w");
+        /* Into a temporary beside it, renamed when complete. */
+        snprintf(svg_temp, sizeof svg_temp, "%s.tmp-%ld", o->out, (long)getpid());
+        svg = fopen(svg_temp, "w");
         if (svg == NULL) {
             scm_display_list_destroy(dl);
             fprintf(stderr, "scm: cannot write %s\n", o->out);
@@ -634,9 +716,9 @@ static int animate(scm_file *f, const options *o)
         }
         fprintf(svg, "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
                      "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%d\" height=\"%d\">\n"
-                     "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s;all.end\" "
+                     "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s%s\" "
                      "dur=\"%gs\"/>\n",
-                o->width, o->height, o->seconds);
+                o->width, o->height, o->loop ? ";all.end" : "", o->seconds);
     } else {
         char cmd[2048];
         if (system("ffmpeg -version >/dev/null 2>&1") != 0) {
@@ -656,7 +738,6 @@ static int animate(scm_file *f, const options *o)
             return EXIT_IO;
         }
     }
-    frames = (int)ceil(o->seconds * o->fps);
     for (i = 0; i < frames && status == 0; i++) {
         if (i > 0 && scm_scene_step(sc, 1.0 / o->fps, &err) != SCM_OK) {
             status = refused(&err);
@@ -671,6 +752,8 @@ static int animate(scm_file *f, const options *o)
             snprintf(path, sizeof path, "%s/frame-%05d.png", o->out, i);
             if (scm_cairo_write_file(dl, SCM_FORMAT_PNG, path, &ro, &err) != SCM_OK)
                 status = refused(&err);
+            else
+                written = i + 1;
         } else if (svg != NULL) {
             buffer b = {NULL, 0, 0};
             if (scm_cairo_write(dl, SCM_FORMAT_SVG, &ro, to_buffer, &b, &err) != SCM_OK)
@@ -689,17 +772,28 @@ static int animate(scm_file *f, const options *o)
     }
     if (svg != NULL) {
         fprintf(svg, "</svg>\n");
-        if (fclose(svg) != 0)
+        if (fclose(svg) != 0 && status == 0) {
+            fprintf(stderr, "scm: writing %s failed\n", o->out);
             status = EXIT_IO;
+        }
+        if (status == 0 && rename(svg_temp, o->out) != 0) {
+            fprintf(stderr, "scm: cannot replace %s\n", o->out);
+            status = EXIT_IO;
+        }
+        if (status != 0)
+            remove(svg_temp);
     }
     if (pipe != NULL && pclose(pipe) != 0 && status == 0) {
         fprintf(stderr, "scm: ffmpeg failed writing %s\n", o->out);
         status = EXIT_IO;
     }
+    if (status != 0 && folder)
+        remove_frames(o->out, written, made_folder);
     free(rgba);
     scm_display_list_destroy(dl);
     if (status == 0)
-        printf("%d frames written to %s\n", frames, o->out);
+        printf("%d frames written to %s (%s)\n", frames, o->out,
+               o->clip == NULL ? "behaviours" : o->loop ? "the clip loops" : "the clip once");
     return status;
 #else
     (void)f;

@@ -8,19 +8,26 @@
 
 #include <scm/scm_cairo.h>
 
-static inline void fixed_view(const scm_display_list *dl, scm_render_options *ro)
+/* A fixed picture -> output view that holds box (x0, y0, x1, y1) grown
+ * `room` times about its centre, within the options' margin. */
+static inline void fixed_view_box(const double box[4], double room, scm_render_options *ro)
 {
-    double box[4], bw, bh, s;
-    if (scm_display_list_bounds(dl, box, NULL) != SCM_OK)
-        return;
-    bw = box[2] - box[0] > 0 ? box[2] - box[0] : 1;
-    bh = box[3] - box[1] > 0 ? box[3] - box[1] : 1;
-    s = fmin((ro->width - 2 * ro->margin) / (1.5 * bw),
-             (ro->height - 2 * ro->margin) / (1.5 * bh));
+    double bw = box[2] - box[0] > 0 ? box[2] - box[0] : 1;
+    double bh = box[3] - box[1] > 0 ? box[3] - box[1] : 1;
+    double s = fmin((ro->width - 2 * ro->margin) / (room * bw),
+                    (ro->height - 2 * ro->margin) / (room * bh));
     ro->fit = 0;
     ro->view[0] = ro->view[3] = s;
     ro->view[4] = ro->width / 2.0 - s * (box[0] + box[2]) / 2;
     ro->view[5] = ro->height / 2.0 - s * (box[1] + box[3]) / 2;
+}
+
+/* A view for pictures that will move: dl's bounds with room to spare. */
+static inline void fixed_view(const scm_display_list *dl, scm_render_options *ro)
+{
+    double box[4];
+    if (scm_display_list_bounds(dl, box, NULL) == SCM_OK)
+        fixed_view_box(box, 1.5, ro);
 }
 
 #endif

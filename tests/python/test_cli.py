@@ -204,3 +204,33 @@ def test_failed_writes_touch_nothing(scm_tool, examples, tmp_path):
     run(scm_tool, "render", examples / "wheel.json", "-o", link)
     assert os.path.islink(link) and out.read_bytes().startswith(b"\x89PNG")
     assert sorted(os.listdir(tmp_path)) == ["arm.png", "full.png", "link.png"]
+
+
+def test_animate_fits_the_whole_animation_loops_and_caps(scm_tool, examples, tmp_path):
+    # One view for every frame: the walker walks right, and its last frame
+    # still sits inside the picture (the first frame's view lost it).
+    import os
+    import numpy as np
+    from PIL import Image
+    frames = tmp_path / "walk"
+    p = run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds",
+            "2", "--fps", "12", "--size", "200x120", "-o", frames)
+    assert "24 frames" in p.stdout and "the clip loops" in p.stdout
+    for png in sorted(frames.glob("frame-*.png")):
+        ink = np.argwhere(np.asarray(Image.open(png).convert("L")) < 250)
+        assert ink.size and ink[:, 1].max() < 199 and ink[:, 1].min() > 0, png.name
+    once = run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--no-loop",
+               "--seconds", "0.5", "--fps", "4", "-o", tmp_path / "once.svg")
+    assert "the clip once" in once.stdout
+    assert 'begin="0s"' in (tmp_path / "once.svg").read_text()
+    # Far too many frames: refused in one line before anything is written.
+    p = run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds",
+            "3600", "--fps", "240", "-o", tmp_path / "huge", check=False)
+    assert p.returncode == 2 and "more than 100000 frames" in p.stderr
+    assert p.stderr.count("\n") == 1 and not (tmp_path / "huge").exists()
+    # A failure half way leaves no half-written folder behind.
+    blocked = tmp_path / "blocked"
+    p = run(scm_tool, "animate", examples / "walker.json", "--clip", "nosuch", "--seconds",
+            "1", "--fps", "4", "-o", blocked, check=False)
+    assert p.returncode == 1 and not blocked.exists()
+    assert sorted(os.listdir(tmp_path)) == ["once.svg", "walk"]

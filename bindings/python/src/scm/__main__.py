@@ -30,6 +30,7 @@ def _parser():
     p.add_argument("--json", action="store_true")
     p.add_argument("--no-fit", action="store_true")
     p.add_argument("--behaviors", action="store_true")
+    p.add_argument("--no-loop", action="store_true")
     p.add_argument("--state")
     p.add_argument("-o", "--output")
     p.add_argument("--point")
@@ -224,16 +225,43 @@ def tug(f, args):
     return render_to(sc, args.output, args) if args.output else 0
 
 
-def _fixed_view(dl, o):
-    """A view for the whole animation from the first frame's bounds (as
-    src/cli/view.h)."""
-    x0, y0, x1, y1 = dl.bounds
+def _fixed_view(box, room, o):
+    """A fixed view holding box grown `room` times (as src/cli/view.h)."""
+    x0, y0, x1, y1 = box
     bw = x1 - x0 if x1 - x0 > 0 else 1
     bh = y1 - y0 if y1 - y0 > 0 else 1
     w, h, margin = o["width"], o["height"], o["margin"]
-    s = min((w - 2 * margin) / (1.5 * bw), (h - 2 * margin) / (1.5 * bh))
+    s = min((w - 2 * margin) / (room * bw), (h - 2 * margin) / (room * bh))
     o["fit"] = False
     o["view"] = (s, 0, 0, s, w / 2 - s * (x0 + x1) / 2, h / 2 - s * (y0 + y1) / 2)
+
+
+MAX_FRAMES = 100000
+
+
+def _start_animation(f, args):
+    sc = f.scene
+    if args.state is not None:
+        sc.spec = args.state
+    if args.clip:
+        sc.play_clip(f.clip(args.clip), start=sc.time, loop=not args.no_loop)
+
+
+def _animation_box(args, frames):
+    """The box every frame covers: the animation run on a fresh copy."""
+    copy = File(args.file)
+    _start_animation(copy, args)
+    box = None
+    for i in range(frames):
+        if i > 0:
+            copy.scene.step(1 / args.fps)
+        dl = copy.scene.render()
+        if len(dl) == 0:
+            continue
+        b = dl.bounds
+        box = list(b) if box is None else [min(box[0], b[0]), min(box[1], b[1]),
+                                           max(box[2], b[2]), max(box[3], b[3])]
+    return box or [0, 0, 1, 1]
 
 
 def _frame_svg(svg, frame, fps):
@@ -257,22 +285,27 @@ def animate(f, args):
         raise Usage("--seconds takes a duration in (0, 3600]")
     if not 1 <= args.fps <= 240:
         raise Usage("--fps takes a frame rate from 1 to 240")
+    if not args.seconds * args.fps <= MAX_FRAMES:
+        raise Usage(f"--seconds {args.seconds:g} x --fps {args.fps:g} is more than "
+                    f"{MAX_FRAMES} frames")
     sc, out = f.scene, args.output
-    if args.clip:
-        sc.play_clip(f.clip(args.clip), start=sc.time, loop=True)
+    frames = math.ceil(args.seconds * args.fps)
+    _start_animation(f, args)
     o = _render_options(args)
-    _fixed_view(sc.render(), o)
+    _fixed_view(_animation_box(args, frames), 1.1, o)  # one view for every frame
     base = os.path.basename(out)
     folder = "." not in base
     ext = out.rsplit(".", 1)[-1]
-    video = None
+    video, made_folder, written = None, False, 0
     if folder:
+        made_folder = not os.path.isdir(out)
         os.makedirs(out, exist_ok=True)
     elif ext == "svg":
+        begin = "0s;all.end" if not args.no_loop else "0s"
         svg = [f'<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
                f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{o["width"]}" '
                f'height="{o["height"]}">\n<animate id="all" attributeName="x" from="0" to="0" '
-               f'begin="0s;all.end" dur="{args.seconds:g}s"/>\n']
+               f'begin="{begin}" dur="{args.seconds:g}s"/>\n']
     else:
         if shutil.which("ffmpeg") is None:
             print(f"scm: writing {out} needs ffmpeg, which is not installed (write a folder "
@@ -282,26 +315,38 @@ def animate(f, args):
                                   "-pix_fmt", "rgba", "-s", f"{o['width']}x{o['height']}",
                                   "-r", f"{args.fps:g}", "-i", "-", "-pix_fmt", "yuv420p", out],
                                  stdin=subprocess.PIPE)
-    frames = math.ceil(args.seconds * args.fps)
-    for i in range(frames):
-        if i > 0:
-            sc.step(1 / args.fps)
-        dl = sc.render()
-        if folder:
-            dl.save(os.path.join(out, f"frame-{i:05d}.png"), **o)
-        elif video is None:
-            svg.append(_frame_svg(dl.to_svg(**o), i, args.fps))
-        else:
-            video.stdin.write(dl.to_rgba(**o).tobytes())
+    try:
+        for i in range(frames):
+            if i > 0:
+                sc.step(1 / args.fps)
+            dl = sc.render()
+            if folder:
+                dl.save(os.path.join(out, f"frame-{i:05d}.png"), **o)
+                written = i + 1
+            elif video is None:
+                svg.append(_frame_svg(dl.to_svg(**o), i, args.fps))
+            else:
+                video.stdin.write(dl.to_rgba(**o).tobytes())
+    except Exception:
+        if folder:  # nothing half-written is left behind
+            for i in range(written):
+                os.remove(os.path.join(out, f"frame-{i:05d}.png"))
+            if made_folder:
+                os.rmdir(out)
+        raise
     if video is not None:
         video.stdin.close()
         if video.wait() != 0:
             print(f"scm: ffmpeg failed writing {out}", file=sys.stderr)
             return EXIT_IO
     elif not folder:
-        with open(out, "w") as fh:
+        temp = f"{out}.tmp-{os.getpid()}"
+        with open(temp, "w") as fh:
             fh.write("".join(svg) + "</svg>\n")
-    print(f"{frames} frames written to {out}")
+        os.replace(temp, out)
+    what = "behaviours" if not args.clip else "the clip once" if args.no_loop else \
+        "the clip loops"
+    print(f"{frames} frames written to {out} ({what})")
     return 0
 
 
