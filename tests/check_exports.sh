@@ -4,7 +4,11 @@
 set -eu
 lib="$1"
 soname="$2"
-bad=$(nm -D --defined-only "$lib" | awk '{print $3}' | grep -v '^scm_' || true)
+# A coverage build (-Db_coverage=true) links gcov's runtime, whose symbols
+# (__gcov_* and its helper mangle_path) are the instrumentation's, not the
+# library's interface.
+bad=$(nm -D --defined-only "$lib" | awk '{print $3}' | grep -v '^scm_' |
+      grep -v -e '^__gcov_' -e '^mangle_path$' || true)
 if [ -n "$bad" ]; then
     echo "exported symbols outside scm_*:" >&2
     echo "$bad" >&2
