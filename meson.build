@@ -28,11 +28,15 @@ endif
 
 subdir('include')
 subdir('src')
-if get_option('tests').allowed()
-  subdir('tests')
+# As a subproject libscm is a library only: no tests, examples or
+# benchmarks join the host project's build and `meson test`.
+if not meson.is_subproject()
+  if get_option('tests').allowed()
+    subdir('tests')
+  endif
+  subdir('examples')
+  subdir('bench')
 endif
-subdir('examples')
-subdir('bench')
 if get_option('python').enabled()
   subdir('bindings/python')
 endif

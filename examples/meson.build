@@ -7,3 +7,11 @@ arm = executable('scm-example-arm', 'arm.c', 'arm_model.c', dependencies: [scm_d
 if get_option('tests').allowed()
   test('example-arm', arm, suite: 'examples')
 endif
+
+if jansson_dep.found() # the README's program: a scene file, one tug
+  hello = executable('scm-example-hello', 'hello.c', dependencies: scm_dep)
+  if get_option('tests').allowed()
+    test('example-hello', hello, suite: 'examples',
+      args: [meson.project_source_root() / 'examples' / 'arm.json'])
+  endif
+endif

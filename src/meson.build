@@ -52,8 +52,9 @@ pkg.generate(scm_lib,
   name: 'scm',
   filebase: 'scm',
   description: 'Simplicial configuration modeling: state spaces, multilinear maps, tugging',
-  # scm_cairo.h includes cairo.h, so users of the library need its flags.
-  requires: cairo_dep.found() ? ['cairo'] : [],
+  # scm_cairo.h includes cairo.h: pkg-config --cflags takes cairo's flags
+  # from Requires.private too, and only static links need its libraries.
+  requires_private: cairo_dep.found() ? ['cairo'] : [],
   libraries_private: ['-lm'])
 
 if jansson_dep.found()

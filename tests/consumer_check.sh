@@ -33,12 +33,24 @@ ln -s "$repo" "$work/sub/subprojects/libscm"
 cp "$repo/examples/s1xs2.c" "$work/sub/"
 cat > "$work/sub/meson.build" <<'MESON'
 project('consumer', 'c')
-scm_dep = dependency('scm', fallback: ['libscm', 'scm_dep'],
-  default_options: ['tests=disabled'])
+scm_dep = dependency('scm', fallback: ['libscm', 'scm_dep'])
 executable('consumer', 's1xs2.c', dependencies: scm_dep)
 MESON
 meson setup "$work/sub/build" "$work/sub" --force-fallback-for=scm >/dev/null
 meson compile -C "$work/sub/build" >"$work/sub.log" 2>&1 || { cat "$work/sub.log"; exit 1; }
 "$work/sub/build/consumer" >/dev/null
+# The host's `meson test` runs none of libscm's tests.
+if meson test -C "$work/sub/build" --list 2>/dev/null | grep -q .; then
+    echo "the subproject added tests to the host's meson test:" >&2
+    meson test -C "$work/sub/build" --list >&2
+    exit 1
+fi
 passed=$((passed + 1))
+# cairo is private: a shared link of a cairo-free program does not need it.
+if pkg-config --exists cairo 2>/dev/null && [ -n "$pcdir" ]; then
+    PKG_CONFIG_PATH="$pcdir" PKG_CONFIG_SYSROOT_DIR="$work/root" \
+        pkg-config --libs scm | grep -q -- '-lcairo' &&
+        { echo "scm.pc puts cairo in Requires (it belongs in Requires.private)" >&2; exit 1; }
+    passed=$((passed + 1))
+fi
 echo "consumers: $passed passed, 0 failed"

@@ -16,7 +16,9 @@
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
- * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE) this build has.
+ * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE, SCM_HAS_JSON) this build has; with
+ * SCM_HAS_JSON, scm_file.h (scene files) is included too. scm_cairo.h (the
+ * cairo backend) is included on its own, as it needs cairo's headers.
  */
 #ifndef SCM_H
 #define SCM_H
@@ -33,5 +35,8 @@
 #include "scm_scene.h"
 #include "scm_clip.h"
 #include "scm_behavior.h"
+#if SCM_HAS_JSON
+#include "scm_file.h"
+#endif
 
 #endif

@@ -234,3 +234,18 @@ def test_animate_fits_the_whole_animation_loops_and_caps(scm_tool, examples, tmp
             "1", "--fps", "4", "-o", blocked, check=False)
     assert p.returncode == 1 and not blocked.exists()
     assert sorted(os.listdir(tmp_path)) == ["once.svg", "walk"]
+
+
+def test_readme_program_is_the_example_and_says_what_it_shows(scm_tool, examples, tmp_path):
+    # The README's C block is examples/hello.c, whole; the error its comment
+    # shows is the one it prints.
+    import pathlib
+    root = examples.parent
+    hello = (examples / "hello.c").read_text()
+    assert f"```c\n{hello}```" in (root / "README.md").read_text()
+    exe = pathlib.Path(scm_tool).parents[2] / "examples" / "scm-example-hello"
+    p = subprocess.run([exe, "arm.json"], cwd=tmp_path, capture_output=True, text=True)
+    assert p.returncode == 1 and p.stderr == "scm_file_load: cannot open 'arm.json'\n"
+    assert "/* scm_file_load: cannot open 'arm.json' */" in hello
+    ok = subprocess.run([exe, examples / "arm.json"], capture_output=True, text=True)
+    assert ok.returncode == 0 and "(reached)" in ok.stdout

@@ -27,6 +27,7 @@ def test_c_program_compiles_runs_and_prints_what_the_tutorial_says(tmp_path):
     (program,) = blocks("c")
     (expected,) = blocks("text")
     (tmp_path / "tutorial.c").write_text(program)
+    shutil.copy(ROOT / "examples" / "s1xs2.json", tmp_path)  # the scene file it loads
     cairo = subprocess.run(["pkg-config", "--cflags", "--libs", "cairo"], capture_output=True,
                            text=True, check=True).stdout.split()
     cc = shutil.which("cc") or "gcc"
