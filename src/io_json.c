@@ -1542,6 +1542,69 @@ scm_file_def scm_file_default_def(void)
     return d;
 }
 
+/* The JSON path of the value being read at byte `offset` of the text
+ * ("models[0].vertices[0][0]"), for jansson's own errors, which give only
+ * a line and column. "(document)" at the top. */
+static void path_at(const char *text, size_t len, size_t offset, char *out, size_t cap)
+{
+    struct {
+        int object, has_key;
+        size_t index;
+        char key[64];
+    } level[64];
+    size_t depth = 0, i = 0, n = 0, k;
+    int want_key = 0;
+    if (offset > len)
+        offset = len;
+    while (i < offset) {
+        char ch = text[i];
+        if (ch == '"') { /* a string: a key when one is wanted */
+            size_t j = i + 1, m = 0;
+            int key = depth > 0 && level[depth - 1].object && want_key;
+            while (j < len && text[j] != '"') {
+                if (text[j] == '\\')
+                    j++;
+                if (key && m + 1 < sizeof level[0].key && j < len)
+                    level[depth - 1].key[m++] = text[j];
+                j++;
+            }
+            if (key) {
+                level[depth - 1].key[m] = '\0';
+                level[depth - 1].has_key = 1;
+                want_key = 0;
+            }
+            i = j + 1;
+            continue;
+        }
+        if ((ch == '{' || ch == '[') && depth < 64) {
+            level[depth].object = ch == '{';
+            level[depth].has_key = 0;
+            level[depth].index = 0;
+            want_key = ch == '{';
+            depth++;
+        } else if ((ch == '}' || ch == ']') && depth > 0) {
+            depth--;
+        } else if (ch == ',' && depth > 0) {
+            if (level[depth - 1].object) {
+                level[depth - 1].has_key = 0;
+                want_key = 1;
+            } else {
+                level[depth - 1].index++;
+            }
+        }
+        i++;
+    }
+    out[0] = '\0';
+    for (k = 0; k < depth && n < cap; k++) {
+        if (level[k].object && level[k].has_key)
+            n += (size_t)snprintf(out + n, cap - n, "%s%s", n ? "." : "", level[k].key);
+        else if (!level[k].object)
+            n += (size_t)snprintf(out + n, cap - n, "[%zu]", level[k].index);
+    }
+    if (out[0] == '\0')
+        snprintf(out, cap, "(document)");
+}
+
 /* ---- the size of the tree, before it is built ------------------------- */
 
 /* What jansson's tree costs, roughly, per value (the struct, its malloc
@@ -1758,9 +1821,13 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         /* jansson says nothing when its first allocation fails */
         if (json_error_code(&jerr) == json_error_out_of_memory || jerr.text[0] == '\0')
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory while parsing", name);
-        else
-            st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s", name, jerr.line,
-                           jerr.column, jerr.text);
+        else {
+            char where[256];
+            path_at(data, len, (size_t)(jerr.position > 0 ? jerr.position - 1 : 0), where,
+                    sizeof where);
+            st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s: %s", name, jerr.line,
+                           jerr.column, where, jerr.text);
+        }
     } else {
         sdef.allocator = &alloc;
         st = scm_scene_create(&sdef, &ld->file->scene, err);
