@@ -207,10 +207,14 @@ scm_status scm_model_set_zone_relative(scm_model *m, size_t param, size_t zone,
         return scm__fail(err, SCM_ERR_SIZE, "%s: zone %zu has %zu corners, %zu values "
                          "given", fn, zone, corners, n);
     for (i = 0; i < n; i++)
-        if (!isfinite(values[i]))
-            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: parameter '%s', zone %zu, "
-                             "corner %zu is %g", fn, m->param_names[param], zone, i,
-                             values[i]);
+        if (!isfinite(values[i])) {
+            char zname[256], cname[256];
+            scm__zone_name(m->space, zone, zname, sizeof zname);
+            scm__corner_name(m->space, zone, i, cname, sizeof cname);
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: parameter '%s', zone %s, "
+                             "corner %s (%zu) is %g", fn, m->param_names[param], zname,
+                             cname, i, values[i]);
+        }
     return store_entry(m, param, zone, values, n, fn, err);
 }
 
@@ -230,15 +234,18 @@ scm_status scm_model_set_zone_differences(scm_model *m, size_t param, size_t zon
                          "differences, %zu given", fn, zone, corners, corners * corners,
                          n_values);
     for (i = 0; i < n_values; i++) {
-        if (!isfinite(dx[i]))
-            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: parameter '%s', zone %zu: "
-                             "dx(%zu, %zu) is %g", fn, m->param_names[param], zone,
-                             i / corners, i % corners, dx[i]);
-        if (i / corners == i % corners && dx[i] != 0.0)
-            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: parameter '%s', zone %zu: "
-                             "dx(%zu, %zu) is %g, but a corner's difference to itself "
-                             "must be 0", fn, m->param_names[param], zone, i / corners,
-                             i % corners, dx[i]);
+        int bad_value = !isfinite(dx[i]);
+        if (bad_value || (i / corners == i % corners && dx[i] != 0.0)) {
+            char zname[256], from[256], to[256];
+            scm__zone_name(m->space, zone, zname, sizeof zname);
+            scm__corner_name(m->space, zone, i / corners, from, sizeof from);
+            scm__corner_name(m->space, zone, i % corners, to, sizeof to);
+            return scm__fail(err, bad_value ? SCM_ERR_NOT_FINITE : SCM_ERR_INVALID_ARGUMENT,
+                             "%s: parameter '%s', zone %s: dx(%s, %s) is %g%s", fn,
+                             m->param_names[param], zname, from, to, dx[i],
+                             bad_value ? "" : ", but a corner's difference to itself must "
+                                              "be 0");
+        }
     }
     return store_entry(m, param, zone, dx, n_values, fn, err);
 }

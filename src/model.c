@@ -151,10 +151,13 @@ static scm_status check_finite(const scm_model *m, const double *values, size_t 
 {
     size_t i;
     for (i = 0; i < count * m->n_params; i++)
-        if (!isfinite(values[i]))
-            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: vertex %zu, parameter '%s' "
-                             "is %g", fn, first + i / m->n_params,
+        if (!isfinite(values[i])) {
+            char name[256];
+            scm__vertex_name(m->space, first + i / m->n_params, name, sizeof name);
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: vertex %s (%zu), parameter '%s' "
+                             "is %g", fn, name, first + i / m->n_params,
                              m->param_names[i % m->n_params], values[i]);
+        }
     return SCM_OK;
 }
 

@@ -277,3 +277,46 @@ size_t scm_space_zone_corner_count(const scm_space *sp, size_t zone)
     }
     return corners;
 }
+
+/* ---- names for messages ------------------------------------------------ */
+
+void scm__vertex_name(const scm_space *sp, size_t vertex, char *out, size_t cap)
+{
+    size_t i, len = 0;
+    out[0] = '\0';
+    for (i = 0; i < sp->n_factors; i++) {
+        const scm_complex *cx = sp->factors[i];
+        size_t sym = (vertex / sp->vertex_stride[i]) % cx->n_symbols;
+        scm__append(out, cap, &len, "%s%s", i ? ", " : "(", cx->symbol_names[sym]);
+    }
+    scm__append(out, cap, &len, ")");
+}
+
+void scm__zone_name(const scm_space *sp, size_t zone, char *out, size_t cap)
+{
+    size_t i, j, len = 0;
+    out[0] = '\0';
+    for (i = 0; i < sp->n_factors; i++) {
+        const scm_complex *cx = sp->factors[i];
+        size_t s = (zone / sp->zone_stride[i]) % cx->n_simplices;
+        scm__append(out, cap, &len, "%s{", i ? " x " : "");
+        for (j = cx->simplex_start[s]; j < cx->simplex_start[s + 1]; j++)
+            scm__append(out, cap, &len, "%s%s", j > cx->simplex_start[s] ? "," : "",
+                        cx->symbol_names[cx->simplex_symbols[j]]);
+        scm__append(out, cap, &len, "}");
+    }
+}
+
+void scm__corner_name(const scm_space *sp, size_t zone, size_t corner, char *out, size_t cap)
+{
+    size_t i = sp->n_factors, vertex = 0;
+    while (i-- > 0) { /* the last factor fastest, as zone data lists corners */
+        const scm_complex *cx = sp->factors[i];
+        size_t s = (zone / sp->zone_stride[i]) % cx->n_simplices;
+        size_t size = cx->simplex_start[s + 1] - cx->simplex_start[s];
+        vertex += cx->simplex_symbols[cx->simplex_start[s] + corner % size] *
+                  sp->vertex_stride[i];
+        corner /= size;
+    }
+    scm__vertex_name(sp, vertex, out, cap);
+}

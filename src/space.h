@@ -18,4 +18,12 @@ struct scm_space {
     size_t slot_offset[SCM_MAX_FACTORS + 1];   /* into a state's local weights */
 };
 
+/* "(o, u)": a vertex by its symbols, for messages (cut to cap). */
+void scm__vertex_name(const scm_space *sp, size_t vertex, char *out, size_t cap);
+/* "{o,p,q} x {u,v}": a zone by its simplices, for messages. */
+void scm__zone_name(const scm_space *sp, size_t zone, char *out, size_t cap);
+/* "(o, u)": corner c of zone (in zone-data order), for messages. */
+void scm__corner_name(const scm_space *sp, size_t zone, size_t corner, char *out,
+                      size_t cap);
+
 #endif

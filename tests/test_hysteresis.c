@@ -777,16 +777,16 @@ static void zone_data_modes_and_errors(void **unused)
                  "6 corners");
     rel[3] = NAN;
     expect_error(&err, scm_model_set_zone_relative(m, 0, 0, rel, 6, &err),
-                 SCM_ERR_NOT_FINITE, "corner 3");
+                 SCM_ERR_NOT_FINITE, "corner (p, v) (3)", "zone {o,p,q} x {u,v}");
     expect_error(&err, scm_model_set_zone_relative(m, 0, 4, rel, 6, &err),
                  SCM_ERR_OUT_OF_RANGE, "zone 4");
     dx[7] = 1.0; /* dx(1, 1) */
     expect_error(&err, scm_model_set_zone_differences(m, 1, 0, dx, 36, &err),
-                 SCM_ERR_INVALID_ARGUMENT, "dx(1, 1) is 1", "must be 0");
+                 SCM_ERR_INVALID_ARGUMENT, "dx((o, v), (o, v)) is 1", "must be 0");
     dx[7] = 0.0;
     dx[8] = INFINITY;
     expect_error(&err, scm_model_set_zone_differences(m, 1, 0, dx, 36, &err),
-                 SCM_ERR_NOT_FINITE, "dx(1, 2)");
+                 SCM_ERR_NOT_FINITE, "dx((o, v), (p, u))");
     expect_error(&err, scm_model_set_zone_differences(m, 1, 0, dx, 35, &err), SCM_ERR_SIZE,
                  "36 differences");
     expect_error(&err, scm_model_get_zone_relative(m, 0, 0, got, 4, NULL, &err),

@@ -383,7 +383,7 @@ static void vertex_io_and_errors(void **unused)
     expect_ok(scm_model_get_vertex(m, 2 * 3 + 1, got, 2, NULL));
     assert_true(got[0] == 1.5 && got[1] == -2.5);
     expect_error(&err, scm_model_set_vertex(m, tuple, 2, nan_config, 2, &err),
-                 SCM_ERR_NOT_FINITE, "vertex 5", "parameter 'y'");
+                 SCM_ERR_NOT_FINITE, "vertex (p, w) (5)", "parameter 'y'");
     expect_error(&err, scm_model_set_vertex(m, tuple, 2, config, 3, &err), SCM_ERR_SIZE,
                  "2 parameters");
     expect_error(&err, scm_model_set_vertex_named(m, bad_sym, 2, config, 2, &err),
@@ -392,7 +392,7 @@ static void vertex_io_and_errors(void **unused)
     memcpy(big, all, sizeof big);
     big[23] = INFINITY;
     expect_error(&err, scm_model_set_vertices(m, big, 24, &err), SCM_ERR_NOT_FINITE,
-                 "vertex 11", "parameter 'y'");
+                 "vertex (r, w) (11)", "parameter 'y'");
     expect_error(&err, scm_model_set_vertices(m, big, 23, &err), SCM_ERR_SIZE, "24 values");
     expect_error(&err, scm_model_get_vertex(m, 12, got, 2, &err), SCM_ERR_OUT_OF_RANGE,
                  "vertex 12");
