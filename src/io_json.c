@@ -1042,6 +1042,139 @@ static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
     return st;
 }
 
+/* Vertex v's place in the keyed forms: "o,u" (its symbols, one per factor,
+ * as the object form's keys are written). */
+static void vertex_key(const scm_space *sp, size_t v, char *out, size_t cap)
+{
+    size_t sym[SCM_MAX_FACTORS], k = scm_space_factor_count(sp), i, len = 0;
+    scm_space_vertex_symbols(sp, v, sym, k, NULL);
+    out[0] = '\0';
+    for (i = 0; i < k; i++)
+        scm__append(out, cap, &len, "%s%s", i ? "," : "",
+                    scm_complex_symbol_name(scm_space_factor(sp, i), sym[i]));
+}
+
+/* Vertex of the keyed forms: "o,u" or {"S1": "o", "S2": "u"}. */
+static scm_status keyed_vertex(loader *ld, const scm_space *sp, json_t *at, const char *text,
+                               size_t *v)
+{
+    size_t k = scm_space_factor_count(sp), i;
+    const char *names[SCM_MAX_FACTORS];
+    char buf[SCM_MAX_FACTORS * (SCM_NAME_MAX + 1)];
+    if (text != NULL) { /* "o,u" */
+        char *p = buf;
+        snprintf(buf, sizeof buf, "%s", text);
+        for (i = 0; i < k; i++) {
+            names[i] = p;
+            p = strchr(p, ',');
+            if (p == NULL && i + 1 < k)
+                return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "'%s' names %zu symbols, the "
+                               "space has %zu factors (write them as \"a,b\")", text, i + 1, k);
+            if (p != NULL)
+                *p++ = '\0';
+        }
+        if (p != NULL)
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "'%s' names more symbols than the "
+                           "space's %zu factors", text, k);
+    } else { /* {"S1": "o", "S2": "u"} */
+        if (!json_is_object(at) || json_object_size(at) != k)
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object of %zu "
+                           "factor: symbol pairs", k);
+        for (i = 0; i < k; i++) {
+            json_t *sym = json_object_get(at, scm_space_factor_name(sp, i));
+            if (!json_is_string(sym))
+                return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "no symbol given for factor "
+                               "'%s'", scm_space_factor_name(sp, i));
+            names[i] = json_string_value(sym);
+        }
+    }
+    {
+        scm_status st = scm_space_vertex_index_named(sp, names, k, v, ld->err);
+        return st == SCM_OK ? SCM_OK : passed_on(ld, st);
+    }
+}
+
+/* "vertices": a row-major list of configurations; or a list of {"at":
+ * {factor: symbol}, "values": [...]}; or an object {"o,u": [...]}. In the
+ * keyed forms every vertex is given once, in any order. */
+static scm_status load_vertices(loader *ld, const scm_space *sp, json_t *vertices, size_t P,
+                                double *configs)
+{
+    size_t V = scm_space_vertex_count(sp), n, i, v, *given;
+    const char *key;
+    json_t *value;
+    int keyed = json_is_object(vertices) ||
+                (json_is_array(vertices) && json_is_object(json_array_get(vertices, 0)));
+    scm_status st = SCM_OK;
+    if (!keyed) {
+        st = get_array(ld, vertices, &n);
+        if (st == SCM_OK && n != V)
+            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu vertex configurations (one per "
+                         "vertex of the space), got %zu", V, n);
+        for (i = 0; i < V && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            st = get_numbers(ld, json_array_get(vertices, i), configs + i * P, P);
+            leave(ld, o);
+        }
+        return st;
+    }
+    given = scm__calloc(&ld->file->alloc, V, sizeof(size_t)); /* 1 + where it was given */
+    if (given == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if (json_is_object(vertices)) {
+        i = 0;
+        json_object_foreach(vertices, key, value) {
+            size_t o = enter_key(ld, key);
+            st = keyed_vertex(ld, sp, NULL, key, &v);
+            if (st == SCM_OK && given[v])
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "vertex '%s' is given twice", key);
+            if (st == SCM_OK)
+                st = get_numbers(ld, value, configs + v * P, P);
+            if (st == SCM_OK)
+                given[v] = ++i;
+            leave(ld, o);
+            if (st != SCM_OK)
+                break;
+        }
+    } else {
+        static const char *const allowed[] = {"at", "values", NULL};
+        st = get_array(ld, vertices, &n);
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            json_t *e = json_array_get(vertices, i);
+            size_t o = enter_index(ld, i), o2;
+            st = check_object(ld, e, allowed, allowed);
+            if (st == SCM_OK) {
+                o2 = enter_key(ld, "at");
+                st = keyed_vertex(ld, sp, json_object_get(e, "at"), NULL, &v);
+                leave(ld, o2);
+            }
+            if (st == SCM_OK && given[v]) {
+                char name[256];
+                vertex_key(sp, v, name, sizeof name);
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "vertex '%s' is given twice, "
+                             "also at [%zu]", name, given[v] - 1);
+            }
+            if (st == SCM_OK) {
+                o2 = enter_key(ld, "values");
+                st = get_numbers(ld, json_object_get(e, "values"), configs + v * P, P);
+                leave(ld, o2);
+            }
+            if (st == SCM_OK)
+                given[v] = i + 1;
+            leave(ld, o);
+        }
+    }
+    for (v = 0; v < V && st == SCM_OK; v++)
+        if (!given[v]) {
+            char name[256];
+            vertex_key(sp, v, name, sizeof name);
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "vertex '%s' has no configuration "
+                         "(every vertex of the space needs one)", name);
+        }
+    scm__free(&ld->file->alloc, given);
+    return st;
+}
+
 /* "actual": {"PARAM": value} for hysteretic parameters: the values their
  * history accumulated, as scm_file_write saves them. */
 static scm_status load_actual(loader *ld, size_t model, json_t *actual)
@@ -1180,20 +1313,12 @@ static scm_status load_model(loader *ld, json_t *obj)
         goto done;
     V = scm_space_vertex_count(sp);
     {
-        size_t n, old = enter_key(ld, "vertices");
-        st = get_array(ld, vertices, &n);
-        if (st == SCM_OK && n != V)
-            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu vertex configurations (one per "
-                         "vertex of the space), got %zu", V, n);
-        configs = st == SCM_OK ? scm__calloc(&ld->file->alloc, V * P + 1, sizeof(double))
-                               : NULL;
-        if (st == SCM_OK && configs == NULL)
+        size_t old = enter_key(ld, "vertices");
+        configs = scm__calloc(&ld->file->alloc, V * P + 1, sizeof(double));
+        if (configs == NULL)
             st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
-        for (i = 0; i < V && st == SCM_OK; i++) {
-            size_t o = enter_index(ld, i);
-            st = get_numbers(ld, json_array_get(vertices, i), configs + i * P, P);
-            leave(ld, o);
-        }
+        else
+            st = load_vertices(ld, sp, vertices, P, configs);
         leave(ld, old);
     }
     if (st == SCM_OK && (st = scm_model_set_vertices(m, configs, V * P, ld->err)))

@@ -220,3 +220,32 @@ def test_oscillators_and_clips_show_from_the_first_frame():
     f = scm.File.loads(json.dumps(doc))
     # 0.375 of the way round four edges: half way along the second, b - c.
     assert f.scene.spec == "ring:b=0.5,c=0.5"
+
+
+def test_vertices_keyed_by_vertex():
+    # The same S1 x S2 model written three ways: row-major, a list of
+    # {"at": {factor: symbol}, "values"} in any order, and {"o,u": values}.
+    doc = json.loads((EXAMPLES / "s1xs2.json").read_text())
+    model = doc["models"][0]
+    space = scm.File(EXAMPLES / "s1xs2.json").scene.model(0).space
+    rows = model["vertices"]
+    names = [space.vertex_symbols(v) for v in range(space.vertex_count)]
+    factors = model["factors"]
+    want = scm.File.loads(json.dumps(doc)).scene.model(0).vertices
+    model["vertices"] = [{"at": dict(zip(factors, n)), "values": r}
+                         for n, r in reversed(list(zip(names, rows)))]
+    assert np.array_equal(scm.File.loads(json.dumps(doc)).scene.model(0).vertices, want)
+    model["vertices"] = {",".join(n): r for n, r in zip(names, rows)}
+    assert np.array_equal(scm.File.loads(json.dumps(doc)).scene.model(0).vertices, want)
+    # A vertex left out, or given twice, is named.
+    del model["vertices"]["p,v"]
+    with pytest.raises(scm.InvalidArgument, match=r"vertex 'p,v' has no configuration"):
+        scm.File.loads(json.dumps(doc))
+    model["vertices"] = [{"at": dict(zip(factors, n)), "values": r} for n, r in zip(names, rows)]
+    model["vertices"][3]["at"] = dict(zip(factors, names[0]))
+    with pytest.raises(scm.InvalidArgument, match=r"vertices\[3\].*'o,u' is given twice, also "
+                                                  r"at \[0\]"):
+        scm.File.loads(json.dumps(doc))
+    model["vertices"][3]["at"] = {factors[0]: "zz", factors[1]: "u"}
+    with pytest.raises(scm.UnknownName, match="zz"):
+        scm.File.loads(json.dumps(doc))
