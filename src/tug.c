@@ -18,7 +18,7 @@ scm_tug_options scm_tug_default_options(void)
     scm_tug_options o;
     memset(&o, 0, sizeof o);
     o.struct_size = sizeof o;
-    o.max_iterations = 100;
+    o.max_iterations = 500;
     o.tolerance = 1e-10;
     o.svd_rtol = 1e-10;
     o.damping = 0.0;

@@ -795,6 +795,30 @@ static void backends_agree(void **unused)
 #endif
 }
 
+/* Found by hypothesis: two tugged quantities 1500 times apart in
+ * sensitivity along a curved valley. Reachable, but the damped steps crawl
+ * (153 of them): the default budget must hold that. */
+static void badly_scaled_valley_is_reached(void **unused)
+{
+    double configs[36] = {0};
+    const double goal[2] = {0, -1};
+    scm_complex *fs[3];
+    fixture f;
+    scm_tug_report rep;
+    (void)unused;
+    fs[0] = make_complex("a b c", "a b|b c");
+    fs[1] = make_complex("a b", "a b");
+    fs[2] = make_complex("a b c", "a b c");
+    configs[2 * 7 + 1] = -3.0;        /* vertex (b, a, b) */
+    configs[2 * 13] = 0.001953125;    /* vertex (c, a, b) */
+    fixture_open(&f, space_of(3, fs), 2, configs);
+    expect_ok(scm_state_set_vertex_index(f.s, 13, NULL));
+    rep = tug(&f, 2, goal, NULL);
+    assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
+    assert_true(rep.steps > 100); /* the known limit: linear convergence here */
+    fixture_close(&f);
+}
+
 static void damping_still_reaches(void **unused)
 {
     double configs[16], goal[2];
@@ -1096,6 +1120,7 @@ int main(void)
         cmocka_unit_test(several_points_and_a_colour),
         cmocka_unit_test(random_models_invariants_and_stationarity),
         cmocka_unit_test(backends_agree),
+        cmocka_unit_test(badly_scaled_valley_is_reached),
         cmocka_unit_test(damping_still_reaches),
         cmocka_unit_test(report_and_weights),
         cmocka_unit_test(errors_leave_state_unchanged),

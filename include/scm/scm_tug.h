@@ -63,8 +63,10 @@
  * move's image J d), and no hold pose leads to one that does. The report's
  * `stationarity` is that steepest rate, measured at every stop short of
  * the goal. SCM_TUG_ITERATION_LIMIT: a budget ran out. Two budgets: steps
- * that end inside the zone (`max_iterations`, default 100: Gauss-Newton
- * needs a handful on a reachable goal), and moves that end on a face or
+ * that end inside the zone (`max_iterations`, default 500: Gauss-Newton
+ * needs a handful on a reachable goal, but a curved valley whose tugged
+ * quantities differ in sensitivity by a thousand times converges only
+ * linearly, a hundred steps and more), and moves that end on a face or
  * change the zone (`max_face_moves`, by default 100 plus 4 times the
  * simplices of the free factors, so that a walk along a whole chain of 10^4
  * edges fits in one call). A local optimum is what tugging promises (the
@@ -134,7 +136,7 @@ typedef enum scm_svd_backend {
 
 typedef struct scm_tug_options {
     size_t struct_size;      /* sizeof(scm_tug_options) */
-    size_t max_iterations;   /* steps that end inside a zone; default 100 */
+    size_t max_iterations;   /* steps that end inside a zone; default 500 */
     double tolerance;        /* stop when the residual is at most this; 1e-10 */
     double svd_rtol;         /* drop singular values <= svd_rtol * largest; 1e-10 */
     double damping;          /* > 0: damped least squares; default 0, the paper's */

@@ -55,7 +55,7 @@ static const char *const usage_text =
     "          one tug call each, every call a local optimum; more moves follow a\n"
     "          curved path more closely, and --steps 1 jumps (it may end on another\n"
     "          local optimum). --max-iterations caps each call's steps inside a\n"
-    "          zone (default 100). A call that stops short says why.\n"
+    "          zone (default 500). A call that stops short says why.\n"
     "  animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F\n"
     "          [--state SPEC] [--size WxH] -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"

@@ -65,7 +65,11 @@ def problems(draw):
     space = scm.Space(factors)
     n_params = draw(st.integers(1, 3))
     model = scm.Model(space, [f"p{i}" for i in range(n_params)])
-    values = draw(st.lists(st.floats(-10, 10), min_size=space.vertex_count * n_params,
+    # Drawings: 0 or between 1/100 and 10 in size. Values far smaller than
+    # others make the badly scaled valleys docs/design.md names as a known
+    # limit (linear convergence; test_tug.c keeps one), not what this checks.
+    value = st.one_of(st.just(0.0), st.floats(0.01, 10), st.floats(-10, -0.01))
+    values = draw(st.lists(value, min_size=space.vertex_count * n_params,
                            max_size=space.vertex_count * n_params))
     model.vertices = np.array(values).reshape(space.vertex_count, n_params)
     start = draw(st.integers(0, space.vertex_count - 1))
