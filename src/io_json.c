@@ -440,8 +440,23 @@ static scm_status load_factor(loader *ld, json_t *obj)
     scm_complex_destroy(c);
     if (st != SCM_OK)
         return passed_on(ld, st);
-    if (json_object_get(obj, "state") != NULL)
+    if (json_object_get(obj, "state") != NULL) {
         MEMBER(ld, obj, "state", factor_state(ld, f, v_));
+    } else { /* the first symbol of the first simplex, as written */
+        const scm_complex *fc = scm_scene_factor_complex(ld->file->scene, f);
+        json_t *first = json_array_get(json_array_get(json_object_get(obj, "simplices"), 0), 0);
+        size_t n = scm_complex_symbol_count(fc), sym;
+        double *dense = scm__calloc(&ld->file->alloc, n, sizeof(double));
+        if (dense == NULL)
+            return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+        if (scm_complex_symbol_index(fc, json_string_value(first), &sym, NULL) == SCM_OK) {
+            dense[sym] = 1.0;
+            st = scm_scene_set_factor_weights(ld->file->scene, f, dense, n, ld->err);
+        }
+        scm__free(&ld->file->alloc, dense);
+        if (st != SCM_OK)
+            return passed_on(ld, st);
+    }
     return SCM_OK;
 }
 
@@ -1435,10 +1450,59 @@ static scm_status load_tug_point(loader *ld, json_t *obj)
     return st == SCM_OK ? SCM_OK : passed_on(ld, st);
 }
 
+/* Weights given by name, {"e": 0.9, "f": 0.1}, into w in the positional
+ * order of *simplex (the given simplex, or the lowest that holds every
+ * named symbol with a weight). */
+static scm_status named_weights(loader *ld, const scm_complex *c, json_t *named,
+                               json_t *given_simplex, size_t *simplex, double *w)
+{
+    size_t n = scm_complex_symbol_count(c), sym, j, size;
+    double *dense = scm__calloc(&ld->file->alloc, n, sizeof(double));
+    const size_t *syms;
+    const char *key;
+    json_t *v;
+    scm_status st = SCM_OK;
+    if (dense == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    json_object_foreach(named, key, v) {
+        size_t o = enter_key(ld, key);
+        if (scm_complex_symbol_index(c, key, &sym, NULL) != SCM_OK)
+            st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no symbol '%s' in this factor", key);
+        else
+            st = get_number(ld, v, &dense[sym]);
+        leave(ld, o);
+        if (st != SCM_OK)
+            break;
+    }
+    if (st == SCM_OK && given_simplex != NULL) {
+        st = get_index(ld, given_simplex, simplex);
+        if (st == SCM_OK && *simplex >= scm_complex_simplex_count(c))
+            st = fail_at(ld, SCM_ERR_OUT_OF_RANGE, "the factor has no simplex %zu", *simplex);
+    } else if (st == SCM_OK &&
+               (st = scm_complex_locate(c, dense, n, SCM_WEIGHT_TOLERANCE, simplex,
+                                        ld->err)) != SCM_OK) {
+        st = passed_on(ld, st);
+    }
+    if (st == SCM_OK) {
+        syms = scm_complex_simplex_symbols(c, *simplex, &size);
+        for (j = 0; j < size; j++) {
+            w[j] = dense[syms[j]];
+            dense[syms[j]] = 0.0;
+        }
+        for (j = 0; j < n; j++)
+            if (dense[j] != 0.0)
+                st = fail_at(ld, SCM_ERR_NOT_IN_COMPLEX, "symbol '%s' is not in simplex %zu",
+                             scm_complex_symbol_name(c, j), *simplex);
+    }
+    scm__free(&ld->file->alloc, dense);
+    return st;
+}
+
 static scm_status load_track(loader *ld, scm_clip *clip, json_t *obj, const char **factor)
 {
     static const char *const allowed[] = {"factor", "keys", NULL};
     static const char *const key_allowed[] = {"time", "simplex", "weights", NULL};
+    static const char *const key_required[] = {"time", "weights", NULL};
     size_t f, t, n, i;
     json_t *keys = json_object_get(obj, "keys");
     scm_complex *c;
@@ -1458,25 +1522,35 @@ static scm_status load_track(loader *ld, scm_clip *clip, json_t *obj, const char
         size_t old = enter_key(ld, "keys"), old2 = enter_index(ld, i), simplex = 0;
         json_t *k = json_array_get(keys, i);
         double time = 0, w[SCM_MAX_SIMPLEX_SIZE];
-        st = check_object(ld, k, key_allowed, key_allowed);
+        st = check_object(ld, k, key_allowed, key_required);
         if (st == SCM_OK) {
             size_t o = enter_key(ld, "time");
             st = get_number(ld, json_object_get(k, "time"), &time);
             leave(ld, o);
         }
-        if (st == SCM_OK) {
+        if (st == SCM_OK && json_is_object(json_object_get(k, "weights"))) {
+            /* {"e": 0.9, "f": 0.1}: the simplex is the one that holds them
+             * (given, or found) */
+            size_t o = enter_key(ld, "weights");
+            st = named_weights(ld, c, json_object_get(k, "weights"),
+                               json_object_get(k, "simplex"), &simplex, w);
+            leave(ld, o);
+        } else if (st == SCM_OK) {
             size_t o = enter_key(ld, "simplex");
-            st = get_index(ld, json_object_get(k, "simplex"), &simplex);
+            st = json_object_get(k, "simplex") == NULL
+                     ? fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing: positional weights "
+                               "need the simplex they are in (or give {symbol: weight})")
+                     : get_index(ld, json_object_get(k, "simplex"), &simplex);
             if (st == SCM_OK && simplex >= scm_complex_simplex_count(c))
                 st = fail_at(ld, SCM_ERR_OUT_OF_RANGE, "the factor has no simplex %zu",
                              simplex);
             leave(ld, o);
-        }
-        if (st == SCM_OK) {
-            size_t o = enter_key(ld, "weights");
-            st = get_numbers(ld, json_object_get(k, "weights"), w,
-                             scm_complex_simplex_size(c, simplex));
-            leave(ld, o);
+            if (st == SCM_OK) {
+                o = enter_key(ld, "weights");
+                st = get_numbers(ld, json_object_get(k, "weights"), w,
+                                 scm_complex_simplex_size(c, simplex));
+                leave(ld, o);
+            }
         }
         if (st == SCM_OK && (st = scm_clip_add_key(clip, t, time, simplex, w,
                                                    scm_complex_simplex_size(c, simplex),

@@ -249,3 +249,27 @@ def test_vertices_keyed_by_vertex():
     model["vertices"][3]["at"] = {factors[0]: "zz", factors[1]: "u"}
     with pytest.raises(scm.UnknownName, match="zz"):
         scm.File.loads(json.dumps(doc))
+
+
+def test_clip_keys_by_symbol_and_the_default_state_as_written():
+    # Keys can name their weights; the simplex is then the one that holds
+    # them. A factor without a state starts at the first symbol of its first
+    # simplex as written ("g", not the alphabetically first "e").
+    doc = {"format": "scm-scene", "version": 1,
+           "factors": [{"name": "chain", "symbols": ["e", "f", "g"],
+                        "simplices": [["g", "f"], ["f", "e"]]}],
+           "clips": [{"name": "c", "tracks": [{"factor": "chain", "keys": [
+               {"time": 0, "weights": {"e": 0.9, "f": 0.1}},
+               {"time": 1, "weights": {"f": 0.9, "e": 0.1}}]}]}]}
+    f = scm.File.loads(json.dumps(doc))
+    assert f.scene.spec == "chain:g=1"
+    f.scene.play_clip(f.clip("c"), start=f.scene.time)
+    f.scene.step(0.5)
+    assert f.scene.spec == "chain:e=0.5,f=0.5"
+    bad = json.loads(json.dumps(doc))
+    bad["clips"][0]["tracks"][0]["keys"][0]["weights"] = {"e": 0.5, "g": 0.5}
+    with pytest.raises(scm.Error, match=r"keys\[0\]\.weights.*no simplex"):
+        scm.File.loads(json.dumps(bad))
+    bad["clips"][0]["tracks"][0]["keys"][0]["weights"] = [0.5, 0.5]  # positional: needs simplex
+    with pytest.raises(scm.InvalidArgument, match=r"keys\[0\].*simplex"):
+        scm.File.loads(json.dumps(bad))
