@@ -73,13 +73,26 @@ def test_out_arrays_are_filled_in_place(s1xs2):
     assert np.array_equal(sub, [1])
 
 
-def test_numpy_input_is_read_in_place_and_checked(s1xs2):
+def test_numpy_input_is_converted_and_checked(s1xs2):
+    # Arrays going in may be of any real dtype, strided, or any array-like:
+    # they are copied into float64 (the caller's array is never written).
     space, model = s1xs2
     state = scm.State(space)
-    with pytest.raises(TypeError, match="float64"):
-        state.weights = np.array([1, 0, 0, 0, 1, 0, 0], dtype=np.int64)
-    with pytest.raises(ValueError, match="contiguous"):
-        state.weights = np.zeros(14)[::2]
+    for given in (np.array([1, 0, 0, 0, 1, 0, 0], dtype=np.int64),
+                  np.array([1, 0, 0, 0, 1, 0, 0], dtype=np.float32),
+                  np.array([1.0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0])[::2],
+                  (1, 0, 0, 0, 1, 0, 0), [1, 0, 0, 0, 1, 0, 0]):
+        state.weights = given
+        assert np.array_equal(state.weights, [1, 0, 0, 0, 1, 0, 0])
+        assert np.array_equal(model.eval(state), model.eval(state))
+    tugger = scm.Tugger(space, 2)
+    goal = np.array([2, 1], dtype=np.int32)
+    tugger.tug(state, model, ["x", "y"], goal)
+    assert np.allclose(model.eval(state), [2, 1]) and goal.dtype == np.int32
+    with pytest.raises(TypeError, match="expected numbers"):
+        state.weights = np.array(["1", "0", "0", "0", "1", "0", "0"])
+    with pytest.raises(TypeError, match="expected numbers"):
+        state.weights = np.ones(7, dtype=complex)
     with pytest.raises(ValueError, match="expected 7 numbers, got 6"):
         state.weights = np.zeros(6)
     with pytest.raises(TypeError, match="float64"):

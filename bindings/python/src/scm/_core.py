@@ -126,16 +126,18 @@ def _name_list(count_fn, name_fn, ptr) -> Tuple[str, ...]:
 
 
 def _in(array, name: str, length: Optional[int] = None):
-    """A float64 C-contiguous buffer for C to read: numpy arrays are used
-    in place (refused if of another dtype or not contiguous), sequences are
-    converted. Returns (array, pointer)."""
-    if isinstance(array, np.ndarray):
-        if array.dtype != np.float64:
-            raise TypeError(f"{name}: expected a float64 array, got {array.dtype}")
-        if not array.flags.c_contiguous:
-            raise ValueError(f"{name}: the array is not C-contiguous (use np.ascontiguousarray)")
-    else:
-        array = np.asarray(array, dtype=np.float64)
+    """A float64 C-contiguous buffer for C to read: a C-contiguous float64
+    array is used in place; anything else numbers can be read from (integer
+    or float32 arrays, strided views, lists, tuples, any array-like) is
+    copied into one (so the caller's array is never written). Complex
+    numbers, booleans, strings and objects are refused. Returns (array,
+    pointer)."""
+    if not (isinstance(array, np.ndarray) and array.dtype == np.float64 and
+            array.flags.c_contiguous):
+        source = np.asarray(array)
+        if source.dtype.kind not in "fiu":
+            raise TypeError(f"{name}: expected numbers, got an array of {source.dtype}")
+        array = np.ascontiguousarray(source, dtype=np.float64)
     if length is not None and array.size != length:
         raise ValueError(f"{name}: expected {length} numbers, got {array.size}")
     return array, ffi.cast("double *", ffi.from_buffer(array)) if array.size else ffi.NULL
