@@ -38,3 +38,15 @@ py.install_sources(
   'src/scm/svg_import.py',
   'src/scm/py.typed',
   subdir: 'scm')
+
+# The sample scenes ship inside the package (scm.examples.path("arm")).
+py.install_sources('src/scm/examples/__init__.py', subdir: 'scm/examples')
+py.install_sources(
+  files(
+    '../../examples/arm.json',
+    '../../examples/s1xs2.json',
+    '../../examples/trapeze.json',
+    '../../examples/walker.json',
+    '../../examples/wheel.json',
+  ),
+  subdir: 'scm/examples')

@@ -273,3 +273,15 @@ def test_clip_keys_by_symbol_and_the_default_state_as_written():
     bad["clips"][0]["tracks"][0]["keys"][0]["weights"] = [0.5, 0.5]  # positional: needs simplex
     with pytest.raises(scm.InvalidArgument, match=r"keys\[0\].*simplex"):
         scm.File.loads(json.dumps(bad))
+
+
+def test_sample_scenes_ship_with_the_package():
+    import scm.examples
+    assert {"arm", "s1xs2", "wheel", "walker", "trapeze"} <= set(scm.examples.names())
+    for name in scm.examples.names():
+        path = scm.examples.path(name)
+        assert path.read_bytes() == (EXAMPLES / f"{name}.json").read_bytes()
+        assert scm.File(path).scene.models  # loads, outside the repository too
+    assert scm.examples.path("arm.json") == scm.examples.path("arm")
+    with pytest.raises(KeyError, match="no sample scene named 'dragon'"):
+        scm.examples.path("dragon")

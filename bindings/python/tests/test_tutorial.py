@@ -47,8 +47,7 @@ def test_c_program_compiles_runs_and_prints_what_the_tutorial_says(tmp_path):
 
 @pytest.mark.skipif(not scm.HAS_CAIRO, reason="built without cairo")
 def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
-    (tmp_path / "examples").symlink_to(ROOT / "examples")
-    monkeypatch.chdir(tmp_path)
+    monkeypatch.chdir(tmp_path)  # outside the repository: scenes come from scm.examples
     namespace = {}
     for i, code in enumerate(blocks("python")):
         exec(compile(code, f"{TUTORIAL}:python block {i + 1}", "exec"), namespace)
