@@ -54,4 +54,7 @@ def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
     printed = capsys.readouterr().out
     assert "12 vertices, 4 zones" in printed and "zone 0: x = 1.0000, y = 0.5714" in printed
     assert "SCM_ERR_NOT_IN_COMPLEX" in printed
-    assert (tmp_path / "tutorial-py.png").read_bytes().startswith(b"\x89PNG")
+    before, after = (tmp_path / "tutorial-py.png").read_bytes(), \
+        (tmp_path / "tutorial-py-tugged.png").read_bytes()
+    assert before.startswith(b"\x89PNG") and after.startswith(b"\x89PNG")
+    assert before != after  # the pictures show the square move

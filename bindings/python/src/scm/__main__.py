@@ -23,24 +23,45 @@ class Usage(Exception):
 
 
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m scm", description="scene files: check, "
-                                "inspect, evaluate, render, tug and animate")
-    p.add_argument("command", choices=COMMANDS)
-    p.add_argument("file")
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--no-fit", action="store_true")
-    p.add_argument("--behaviors", action="store_true")
-    p.add_argument("--no-loop", action="store_true")
-    p.add_argument("--state")
-    p.add_argument("-o", "--output")
-    p.add_argument("--point")
-    p.add_argument("--clip")
-    p.add_argument("--size", default="512x512")
-    p.add_argument("--to")
-    p.add_argument("--steps", default="20")
-    p.add_argument("--max-iterations")
-    p.add_argument("--seconds", type=float)
-    p.add_argument("--fps", type=float)
+    p = argparse.ArgumentParser(
+        prog="python -m scm",
+        description="Scene files (docs/format.md): check, inspect, evaluate, render, tug "
+                    "and animate. The same commands, options, output and exit codes as "
+                    "the scm tool.",
+        epilog="SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the "
+               "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr), "
+               "2 bad usage, 3 a file could not be read or written.")
+    p.add_argument("command", choices=COMMANDS,
+                   help="validate: check the file (warns of non-antisymmetric differences); "
+                        "info: factors, models, tug points, clips; eval: every model's "
+                        "configuration; render: a picture; tug: drag a tug point; animate: "
+                        "play a clip or the behaviours into frames, an .svg or a video")
+    p.add_argument("file", help="the scene file")
+    p.add_argument("--json", action="store_true", help="info, eval, tug: print JSON")
+    p.add_argument("--no-fit", action="store_true",
+                   help="render: one picture unit a pixel instead of fitting the view")
+    p.add_argument("--behaviors", action="store_true",
+                   help="animate: run the scene's behaviours")
+    p.add_argument("--no-loop", action="store_true",
+                   help="animate: play the clip once (it holds its last key)")
+    p.add_argument("--state", metavar="SPEC", help="start from this state (see SPEC)")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="render/tug: OUT.png, .svg or .pdf; animate: a folder of PNG frames, "
+                        "an .svg, or a video (.mp4, .webm, .gif) with ffmpeg")
+    p.add_argument("--point", metavar="NAME", help="tug: the tug point to drag")
+    p.add_argument("--clip", metavar="NAME", help="animate: the clip to play (it loops)")
+    p.add_argument("--size", default="512x512", metavar="WxH",
+                   help="render, animate: picture size (default 512x512)")
+    p.add_argument("--to", metavar="X,Y", help="tug: where the point goes")
+    p.add_argument("--steps", default="20", metavar="N",
+                   help="tug: N equal moves, one tug call each, as a mouse drags (default "
+                        "20); every call ends at a local optimum, more moves follow a "
+                        "curved path more closely, --steps 1 jumps")
+    p.add_argument("--max-iterations", metavar="N",
+                   help="tug: cap on each call's steps inside a zone (default 500)")
+    p.add_argument("--seconds", type=float, metavar="S", help="animate: duration, up to 3600")
+    p.add_argument("--fps", type=float, metavar="F",
+                   help="animate: frames a second, 1 to 240 (at most 100000 frames)")
     return p
 
 

@@ -164,7 +164,10 @@ class Scene:
 
     @property
     def spec(self) -> str:
-        """Every factor's state as text ("pose: up 0.25 down 0.75; ...")."""
+        """Every factor's state as text, "factor:symbol=weight,...;factor2:...",
+        e.g. "S1:o=0.25,p=0.5,q=0.25;S2:v=1" (zero weights left out; the
+        numbers read back exactly, with '.' whatever the locale). Setting it
+        sets the named factors (symbols not named get 0)."""
         n = ffi.new("size_t *")
         _call(lib.scm_scene_get_spec, self._ptr, ffi.NULL, 0, n)
         buf = ffi.new("char[]", n[0] + 1)
