@@ -232,7 +232,8 @@ def trapeze():
                                 "tug_points": [{"name": "feet", "frame": "feet"}]},
                     "placement": [160, 60, 0]}],
         "tug_points": [{"name": "feet", "model": "guy", "point": "feet"}],
-        "behaviors": [{"kind": "mass_spring", "tug_point": "feet", "mass": 1, "stiffness": 30,
+        "behaviors": [{"kind": "mass_spring", "name": "swing", "tug_point": "feet", "mass": 1,
+                       "stiffness": 30,
                        "damping": 1, "viscosity": 0.3}],
     }
 

@@ -33,6 +33,8 @@ struct scm_file {
     scm_clip **clips;
     const char **clip_names;
     size_t n_clips;
+    const char **behavior_names; /* per scene behaviour; NULL: unnamed */
+    size_t n_behaviors;
 };
 
 /* ---- errors with positions --------------------------------------------- */
@@ -1635,12 +1637,13 @@ static scm_status read_numbers(loader *ld, json_t *obj, const number_field *fiel
 static scm_status load_behavior(loader *ld, json_t *obj)
 {
     static const char *const kinds[] = {"oscillator", "mass_spring", "squash_stretch", NULL};
-    static const char *const osc_allowed[] = {"kind", "factor", "period", "phase", "path",
-                                              "ping_pong", NULL};
-    static const char *const ms_allowed[] = {"kind", "tug_point", "mass", "stiffness",
+    static const char *const osc_allowed[] = {"kind", "name", "factor", "period", "phase",
+                                              "path", "ping_pong", NULL};
+    static const char *const ms_allowed[] = {"kind", "name", "tug_point", "mass", "stiffness",
                                              "damping", "viscosity", "substep", NULL};
-    static const char *const sq_allowed[] = {"kind",        "model",   "factor",    "squash",
-                                             "neutral",     "stretch", "full_speed", "ground",
+    static const char *const sq_allowed[] = {"kind",    "name",      "model",   "factor",
+                                             "squash",  "neutral",   "stretch", "full_speed",
+                                             "ground",
                                              "radius",      "impact_time", "ballistic",
                                              "gravity",     "restitution", "velocity",
                                              "substep",     NULL};
@@ -1894,6 +1897,11 @@ static scm_status load_section(loader *ld, const char *key,
         return SCM_OK;
     old = enter_key(ld, key);
     st = get_array(ld, list, &n);
+    if (st == SCM_OK && strcmp(key, "behaviors") == 0) {
+        ld->file->behavior_names = scm__calloc(&ld->file->alloc, n + 1, sizeof(char *));
+        if (ld->file->behavior_names == NULL)
+            st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    }
     if (st == SCM_OK && strcmp(key, "clips") == 0) {
         ld->file->clips = scm__calloc(&ld->file->alloc, n + 1, sizeof *ld->file->clips);
         ld->file->clip_names = scm__calloc(&ld->file->alloc, n + 1, sizeof(char *));
@@ -1914,7 +1922,35 @@ static scm_status each_graphic(loader *ld, json_t *v, size_t i) { (void)i; retur
 static scm_status each_model(loader *ld, json_t *v, size_t i) { (void)i; return load_model(ld, v); }
 static scm_status each_point(loader *ld, json_t *v, size_t i) { (void)i; return load_tug_point(ld, v); }
 static scm_status each_clip(loader *ld, json_t *v, size_t i) { return load_clip(ld, v, i); }
-static scm_status each_behavior(loader *ld, json_t *v, size_t i) { (void)i; return load_behavior(ld, v); }
+/* A behaviour, and its optional "name" (distinct; the string lives in the
+ * document, which the file keeps). */
+static scm_status each_behavior(loader *ld, json_t *v, size_t i)
+{
+    scm_file *file = ld->file;
+    json_t *nv = json_is_object(v) ? json_object_get(v, "name") : NULL;
+    size_t j;
+    scm_status st = load_behavior(ld, v);
+    if (st == SCM_OK)
+        file->n_behaviors = i + 1;
+    if (st != SCM_OK || nv == NULL)
+        return st;
+    {
+        size_t o = enter_key(ld, "name");
+        if (!json_is_string(nv) || json_string_length(nv) == 0 ||
+            json_string_length(nv) > SCM_NAME_MAX)
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a name of 1 to %d "
+                         "characters", SCM_NAME_MAX);
+        for (j = 0; j < i && st == SCM_OK; j++)
+            if (file->behavior_names[j] != NULL &&
+                strcmp(file->behavior_names[j], json_string_value(nv)) == 0)
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two behaviours named '%s'",
+                             json_string_value(nv));
+        leave(ld, o);
+    }
+    if (st == SCM_OK)
+        file->behavior_names[i] = json_string_value(nv);
+    return st;
+}
 
 static scm_status load_document(loader *ld)
 {
@@ -1963,6 +1999,7 @@ void scm_file_destroy(scm_file *f)
         scm_clip_destroy(f->clips[i]);
     scm__free(&a, f->clips);
     scm__free(&a, f->clip_names);
+    scm__free(&a, f->behavior_names);
     scm_scene_destroy(f->scene);
     json_decref(f->root);
     scm__free(&a, f);
@@ -2111,6 +2148,26 @@ scm_clip *scm_file_clip(const scm_file *f, size_t i)
 const char *scm_file_clip_name(const scm_file *f, size_t i)
 {
     return (f && i < f->n_clips) ? f->clip_names[i] : NULL;
+}
+
+const char *scm_file_behavior_name(const scm_file *f, size_t behavior)
+{
+    return (f && behavior < f->n_behaviors) ? f->behavior_names[behavior] : NULL;
+}
+
+scm_status scm_file_behavior_index(const scm_file *f, const char *name, size_t *behavior,
+                                   scm_error *err)
+{
+    size_t i;
+    SCM__CHECK_ARG(err, "scm_file_behavior_index", f);
+    SCM__CHECK_ARG(err, "scm_file_behavior_index", name);
+    SCM__CHECK_ARG(err, "scm_file_behavior_index", behavior);
+    for (i = 0; i < f->n_behaviors; i++)
+        if (f->behavior_names[i] != NULL && strcmp(f->behavior_names[i], name) == 0) {
+            *behavior = i;
+            return scm__ok(err);
+        }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no behaviour named '%s'", name);
 }
 
 scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip,

@@ -250,6 +250,40 @@ static void jansson_out_of_memory(void **unused)
     free(text);
 }
 
+/* Behaviours have names in files: found by name, refused when doubled. */
+static void behaviours_by_name(void **unused)
+{
+    scm_file *f = load("trapeze.json"), *g = NULL;
+    scm_error err;
+    size_t b = 99, len;
+    char *text, *at;
+    (void)unused;
+    expect_ok(scm_file_behavior_index(f, "swing", &b, NULL));
+    assert_int_equal(b, 0);
+    assert_string_equal(scm_file_behavior_name(f, 0), "swing");
+    assert_null(scm_file_behavior_name(f, 1));
+    expect_error(&err, scm_file_behavior_index(f, "sway", &b, &err), SCM_ERR_UNKNOWN_NAME,
+                 "'sway'");
+    scm_file_destroy(f);
+    text = read_example("trapeze.json", &len); /* the behaviour twice, same name */
+    at = strstr(text, "\"behaviors\": [");
+    assert_non_null(at);
+    {
+        char *open = strchr(at, '{'), *close = strchr(open, '}');
+        size_t n = (size_t)(close - open + 1), rest = strlen(close + 1);
+        char *doubled = malloc(len + n + 8);
+        memcpy(doubled, text, (size_t)(close + 1 - text));
+        memcpy(doubled + (close + 1 - text), ", ", 2);
+        memcpy(doubled + (close + 1 - text) + 2, open, n);
+        memcpy(doubled + (close + 1 - text) + 2 + n, close + 1, rest + 1);
+        expect_error(&err, scm_file_load_buffer(NULL, doubled, strlen(doubled), "t", &g, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "behaviors[1].name", "two behaviours named "
+                     "'swing'");
+        free(doubled);
+    }
+    free(text);
+}
+
 /* A small valid document, and ways to break it. */
 static const char base[] =
     "{\n"
@@ -408,6 +442,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(nul_byte_does_not_hang),
         cmocka_unit_test(empty_graphics_render),
         cmocka_unit_test(jansson_out_of_memory),
+        cmocka_unit_test(behaviours_by_name),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),

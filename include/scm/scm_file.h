@@ -71,6 +71,12 @@ SCM_API scm_scene *scm_file_scene(const scm_file *file);
 SCM_API size_t scm_file_clip_count(const scm_file *file);
 SCM_API scm_clip *scm_file_clip(const scm_file *file, size_t clip);
 SCM_API const char *scm_file_clip_name(const scm_file *file, size_t clip);
+/* A behaviour's "name" in the file (NULL: unnamed or out of range), and the
+ * scene behaviour index of a name (SCM_ERR_UNKNOWN_NAME). Behaviours are
+ * the scene's in file order. */
+SCM_API const char *scm_file_behavior_name(const scm_file *file, size_t behavior);
+SCM_API scm_status scm_file_behavior_index(const scm_file *file, const char *name,
+                                           size_t *behavior, scm_error *err);
 SCM_API scm_status scm_file_clip_index(const scm_file *file, const char *name,
                                        size_t *clip, scm_error *err);
 

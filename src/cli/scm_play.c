@@ -1,18 +1,8 @@
 /* scm-play: the kiosk player. Loads a scene file and runs it headless for a
  * given time at a given frame rate: clips and behaviours step every frame,
- * input comes from a script or, without one, a built-in attract mode that
- * circles every tug point; frames go to PNG files or raw RGBA on stdout
- * (for a video encoder). Prints the frames per second it achieved, and
- * stops cleanly at the end of the next frame on SIGINT or SIGTERM.
- *
- *   scm-play FILE [--seconds S] [--fps F] [--size WxH]
- *                 [--script FILE] [--frames DIR | --raw]
- *
- * Script lines (times in seconds, '#' starts a comment):
- *   T tug POINT X Y          drag a tug point toward (X, Y) at time T
- *   T anchor BEHAVIOR X Y    move a mass-spring's anchor (behaviour index)
- *   T place MODEL X Y ANGLE  place a model
- * Exit codes as scm's: 0, 1 refused, 2 usage, 3 input/output. */
+ * input comes from a script or, without one, a built-in attract mode;
+ * frames go to PNG files or raw RGBA on stdout (for a video encoder). The
+ * help text below is the reference; docs/play.md has examples. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -31,12 +21,38 @@
 #include "view.h"
 #endif
 
-static volatile sig_atomic_t stop_requested = 0;
+static const char help_text[] =
+    "usage: scm-play FILE [--seconds S] [--fps F] [--size WxH] [--script FILE]\n"
+    "                [--frames DIR | --raw] [--realtime]\n"
+    "\n"
+    "Runs the scene in FILE for S seconds (default 10, up to 86400) at F frames\n"
+    "a second (default 30, 1 to 240): clips and behaviours step every frame.\n"
+    "  --frames DIR  write DIR/frame-00000.png, ... (DIR is made if needed)\n"
+    "  --raw         write raw RGBA frames (W x H x 4 bytes each) to stdout,\n"
+    "                e.g. | ffmpeg -f rawvideo -pix_fmt rgba -s WxH -r F -i - out.mp4\n"
+    "  --size WxH    frame size (default 320x240); one view for the whole run\n"
+    "  --realtime    pace the frames at the wall clock's rate (a kiosk screen);\n"
+    "                without it frames are made as fast as possible\n"
+    "  --script FILE input events, one a line ('#' starts a comment), times in\n"
+    "                seconds from the start, not decreasing:\n"
+    "      T tug POINT X Y          drag a tug point to (X, Y), easing there over\n"
+    "                               half a second as a mouse would (or until the\n"
+    "                               point's next tug)\n"
+    "      T anchor BEHAVIOR X Y    move a mass-spring's anchor (its name, or index)\n"
+    "      T place MODEL X Y ANGLE  place a model\n"
+    "Without a script, the attract mode drags one tug point at a time round a\n"
+    "small circle where it starts (4 s each, in turn).\n"
+    "Prints the frames per second it achieved to stderr. SIGINT or SIGTERM stop\n"
+    "it at the end of the frame (exit 130 or 143); a reader that closes stdout\n"
+    "under --raw ends it cleanly with a message (exit 0).\n"
+    "Exit codes: 0 done, 1 refused (a bad file or script), 2 usage, 3 input/\n"
+    "output, 128 + the signal when stopped by one.\n";
+
+static volatile sig_atomic_t stop_signal = 0;
 
 static void on_signal(int sig)
 {
-    (void)sig;
-    stop_requested = 1;
+    stop_signal = sig;
 }
 
 typedef struct event {
@@ -46,15 +62,32 @@ typedef struct event {
     size_t index;
 } event;
 
+/* A script tug under way: from where the point was to the goal, eased. */
+typedef struct glide {
+    int active;
+    double t0, t1, from[2], to[2];
+} glide;
+
+/* Ease in and out (smoothstep) over [t0, t1]. */
+static void glide_goal(const glide *g, double t, double goal[2])
+{
+    double u = g->t1 > g->t0 ? (t - g->t0) / (g->t1 - g->t0) : 1.0, k;
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    k = u * u * (3 - 2 * u);
+    goal[0] = g->from[0] + (g->to[0] - g->from[0]) * k;
+    goal[1] = g->from[1] + (g->to[1] - g->from[1]) * k;
+}
+
 static int fail(const scm_error *err)
 {
     fprintf(stderr, "scm-play: %s\n", err->message);
     return err->status == SCM_ERR_IO ? 3 : 1;
 }
 
-static int read_script(const char *path, scm_scene *sc, event **events, size_t *n)
+static int read_script(const char *path, const scm_file *file, event **events, size_t *n)
 {
     FILE *f = fopen(path, "r");
+    scm_scene *sc = scm_file_scene(file);
     char line[512];
     size_t cap = 0, lineno = 0;
     if (f == NULL) {
@@ -80,6 +113,13 @@ static int read_script(const char *path, scm_scene *sc, event **events, size_t *
             fclose(f);
             return 1;
         }
+        if (*n > 0 && e.time < (*events)[*n - 1].time) {
+            fprintf(stderr, "scm-play: %s:%zu: time %g is before the previous line's %g "
+                            "(times must not decrease)\n", path, lineno, e.time,
+                    (*events)[*n - 1].time);
+            fclose(f);
+            return 1;
+        }
         if (strcmp(kind, "tug") == 0) {
             e.kind = 0;
             if (scm_scene_tug_point_index(sc, e.name, &e.index, NULL) != SCM_OK)
@@ -87,9 +127,11 @@ static int read_script(const char *path, scm_scene *sc, event **events, size_t *
         } else if (strcmp(kind, "anchor") == 0) {
             char *end;
             e.kind = 1;
-            e.index = strtoul(e.name, &end, 10);
-            if (*end != '\0' || e.index >= scm_scene_behavior_count(sc))
-                goto unknown;
+            if (scm_file_behavior_index(file, e.name, &e.index, NULL) != SCM_OK) {
+                e.index = strtoul(e.name, &end, 10); /* or its index */
+                if (*end != '\0' || end == e.name || e.index >= scm_scene_behavior_count(sc))
+                    goto unknown;
+            }
         } else if (strcmp(kind, "place") == 0) {
             e.kind = 2;
             if (got < 6 || scm_scene_model_index(sc, e.name, &e.index, NULL) != SCM_OK)
@@ -125,7 +167,9 @@ int main(int argc, char **argv)
 {
     const char *file = NULL, *script = NULL, *frames = NULL;
     double seconds = 10, fps = 30, t0, elapsed, (*home)[2] = NULL;
-    int width = 320, height = 240, raw = 0, i, status = 0, n_frames, frame;
+    int width = 320, height = 240, raw = 0, realtime = 0, i, status = 0, n_frames, frame;
+    int pipe_closed = 0;
+    glide *glides = NULL;
     event *events = NULL;
     size_t n_events = 0, next_event = 0, p;
     scm_file *f = NULL;
@@ -139,11 +183,12 @@ int main(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            puts("usage: scm-play FILE [--seconds S] [--fps F] [--size WxH] [--script FILE] "
-                 "[--frames DIR | --raw]");
+            fputs(help_text, stdout);
             return 0;
         } else if (strcmp(a, "--raw") == 0) {
             raw = 1;
+        } else if (strcmp(a, "--realtime") == 0) {
+            realtime = 1;
         } else if (v != NULL && strcmp(a, "--seconds") == 0) {
             seconds = atof(v), i++;
         } else if (v != NULL && strcmp(a, "--fps") == 0) {
@@ -177,18 +222,20 @@ int main(int argc, char **argv)
 #endif
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    signal(SIGPIPE, SIG_IGN); /* a closed stdout is a write error, said and ended */
     if (scm_file_load(NULL, file, &f, &err) != SCM_OK)
         return fail(&err);
     sc = scm_file_scene(f);
-    if (script != NULL && (status = read_script(script, sc, &events, &n_events)) != 0)
+    if (script != NULL && (status = read_script(script, f, &events, &n_events)) != 0)
         goto done;
     if (frames != NULL && mkdir(frames, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "scm-play: cannot create %s\n", frames);
         status = 3;
         goto done;
     }
-    /* Attract mode circles every tug point around where it starts. */
+    /* Attract mode circles the tug points, one at a time, where they start. */
     home = calloc(scm_scene_tug_point_count(sc) + 1, sizeof *home);
+    glides = calloc(scm_scene_tug_point_count(sc) + 1, sizeof *glides);
     for (p = 0; p < scm_scene_tug_point_count(sc); p++)
         scm_scene_tug_point_position(sc, p, home[p], NULL);
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK) {
@@ -209,26 +256,58 @@ int main(int argc, char **argv)
 #endif
     n_frames = (int)ceil(seconds * fps);
     t0 = now();
-    for (frame = 0; frame < n_frames && !stop_requested && status == 0; frame++) {
+    for (frame = 0; frame < n_frames && !stop_signal && status == 0 && !pipe_closed; frame++) {
         double t = frame / fps;
+        if (realtime) { /* wait for the frame's wall-clock time */
+            double wait = t0 + t - now();
+            if (wait > 0) {
+                struct timespec ts;
+                ts.tv_sec = (time_t)wait;
+                ts.tv_nsec = (long)((wait - (double)ts.tv_sec) * 1e9);
+                nanosleep(&ts, NULL);
+            }
+        }
         while (next_event < n_events && events[next_event].time <= t) {
             const event *e = &events[next_event++];
-            double goal[2];
-            goal[0] = e->a;
-            goal[1] = e->b;
-            if ((e->kind == 0 && scm_scene_request_tug(sc, e->index, goal, &err) != SCM_OK) ||
-                (e->kind == 1 && scm_scene_set_anchor(sc, e->index, e->a, e->b, &err) != SCM_OK) ||
-                (e->kind == 2 &&
-                 scm_scene_set_placement(sc, e->index, e->a, e->b, e->c, &err) != SCM_OK))
+            if (e->kind == 0) { /* ease there, as a hand would */
+                glide *g = &glides[e->index];
+                size_t k;
+                g->active = 1;
+                g->t0 = e->time;
+                g->t1 = e->time + 0.5;
+                for (k = next_event; k < n_events; k++)
+                    if (events[k].kind == 0 && events[k].index == e->index) {
+                        g->t1 = events[k].time < g->t1 ? events[k].time : g->t1;
+                        break;
+                    }
+                scm_scene_tug_point_position(sc, e->index, g->from, NULL);
+                g->to[0] = e->a;
+                g->to[1] = e->b;
+            } else if ((e->kind == 1 &&
+                        scm_scene_set_anchor(sc, e->index, e->a, e->b, &err) != SCM_OK) ||
+                       (e->kind == 2 &&
+                        scm_scene_set_placement(sc, e->index, e->a, e->b, e->c, &err) != SCM_OK)) {
                 status = fail(&err);
-        }
-        if (script == NULL)
-            for (p = 0; p < scm_scene_tug_point_count(sc); p++) {
-                double goal[2], r = 15, w = 2 * 3.14159265358979 / 4;
-                goal[0] = home[p][0] + r * sin(w * t + p);
-                goal[1] = home[p][1] + r * (1 - cos(w * t + p));
-                scm_scene_request_tug(sc, p, goal, NULL);
             }
+        }
+        for (p = 0; p < scm_scene_tug_point_count(sc) && status == 0; p++) {
+            double goal[2];
+            if (!glides[p].active)
+                continue;
+            glide_goal(&glides[p], t, goal);
+            if (scm_scene_request_tug(sc, p, goal, &err) != SCM_OK)
+                status = fail(&err);
+            if (t >= glides[p].t1)
+                glides[p].active = 0;
+        }
+        if (script == NULL && scm_scene_tug_point_count(sc) > 0) {
+            size_t n_points = scm_scene_tug_point_count(sc);
+            double goal[2], r = 15, w = 2 * 3.14159265358979 / 4;
+            p = (size_t)(t / 4.0) % n_points; /* one point at a time, 4 s each */
+            goal[0] = home[p][0] + r * sin(w * t);
+            goal[1] = home[p][1] + r * (1 - cos(w * t));
+            scm_scene_request_tug(sc, p, goal, NULL);
+        }
         if (status == 0 && frame > 0 && scm_scene_step(sc, 1 / fps, &err) != SCM_OK)
             status = fail(&err);
 #if SCM_HAS_CAIRO
@@ -244,8 +323,12 @@ int main(int argc, char **argv)
                                              &err) != SCM_OK) {
                 status = fail(&err);
             } else if (fwrite(rgba, 1, (size_t)width * height * 4, stdout) !=
-                       (size_t)width * height * 4) {
-                status = 3;
+                           (size_t)width * height * 4 ||
+                       fflush(stdout) != 0) {
+                if (errno == EPIPE)
+                    pipe_closed = 1; /* the reader has what it wanted */
+                else
+                    status = 3;
             }
         }
 #endif
@@ -253,9 +336,13 @@ int main(int argc, char **argv)
     elapsed = now() - t0;
     fprintf(stderr, "scm-play: %d frames in %.2f s: %.1f frames per second%s\n", frame,
             elapsed, elapsed > 0 ? frame / elapsed : 0.0,
-            stop_requested ? " (stopped by a signal)" : "");
+            stop_signal ? " (stopped by a signal)"
+            : pipe_closed ? " (the reader closed stdout)" : "");
+    if (stop_signal && status == 0)
+        status = 128 + (int)stop_signal;
 done:
     free(rgba);
+    free(glides);
     free(home);
     free(events);
     scm_display_list_destroy(dl);

@@ -49,5 +49,42 @@ def test_stops_cleanly_on_sigterm(player, examples):
     time.sleep(0.5)
     p.send_signal(signal.SIGTERM)
     _, err = p.communicate(timeout=10)
-    assert p.returncode == 0
+    assert p.returncode == 128 + signal.SIGTERM  # a script can tell it from a normal end
     assert "stopped by a signal" in err
+
+
+def test_help_script_order_pipes_and_pacing(player, examples, tmp_path):
+    h = subprocess.run([player, "--help"], capture_output=True, text=True)
+    assert h.returncode == 0
+    for words in ("--realtime", "T tug POINT X Y", "attract mode", "--raw", "Exit codes"):
+        assert words in h.stdout
+    # Times going backwards are refused with the line.
+    bad = tmp_path / "back.script"
+    bad.write_text("1.0 tug hand 1 2\n# a comment\n0.5 tug hand 3 4\n")
+    p = subprocess.run([player, examples / "arm.json", "--script", bad], capture_output=True,
+                       text=True)
+    assert p.returncode == 1 and "back.script:3: time 0.5 is before" in p.stderr
+    # A reader that stops reading ends the run cleanly, saying so.
+    p = subprocess.run(f"'{player}' '{examples / 'arm.json'}' --raw --size 16x16 --seconds 60 "
+                       f"| head -c 4096 >/dev/null", shell=True, capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 0 and "the reader closed stdout" in p.stderr
+    # --realtime paces the frames: half a second of frames takes that long.
+    start = time.monotonic()
+    p = subprocess.run([player, examples / "arm.json", "--seconds", "0.5", "--fps", "10",
+                        "--realtime"], capture_output=True, text=True)
+    assert p.returncode == 0 and time.monotonic() - start >= 0.4
+
+
+def test_script_tugs_ease_along_the_way(player, examples, tmp_path):
+    # One tug event: the hand glides there over half a second, frame by
+    # frame, instead of the arm snapping at once.
+    script = tmp_path / "glide.script"
+    script.write_text("0 tug hand 150 200\n")
+    p = subprocess.run([player, examples / "arm.json", "--script", script, "--seconds",
+                        "1", "--fps", "10", "--raw", "--size", "32x32"], capture_output=True)
+    assert p.returncode == 0
+    frame = 32 * 32 * 4
+    frames = [p.stdout[i * frame:(i + 1) * frame] for i in range(10)]
+    changes = sum(a != b for a, b in zip(frames, frames[1:]))
+    assert changes >= 3  # it moved over several frames, not once
