@@ -1564,14 +1564,66 @@ static scm_status load_track(loader *ld, scm_clip *clip, json_t *obj, const char
     return st;
 }
 
+/* "play": {"on": ["tide", ...]} plays track i on another scene factor
+ * (matched by structure: an isomorphism or a superset, scm_complex_match),
+ * and "symbols": [["s", "r", "q"], ...] gives track i's symbol map (one
+ * scene symbol per track symbol, in the track factor's symbol order).
+ * Writes factors[] and maps[] (names in map_names). */
+static scm_status play_targets(loader *ld, json_t *play, const scm_clip *clip,
+                               const char **factors, const char *const **maps,
+                               const char **map_names)
+{
+    size_t n_tracks = scm_clip_track_count(clip);
+    json_t *on = json_object_get(play, "on"), *symbols = json_object_get(play, "symbols");
+    size_t i, j, used = 0, n;
+    scm_status st = SCM_OK;
+    if (on != NULL) {
+        size_t old = enter_key(ld, "on");
+        st = get_names(ld, on, factors, SCM_MAX_FACTORS * 4, &n);
+        if (st == SCM_OK && n != n_tracks)
+            st = fail_at(ld, SCM_ERR_SIZE, "%zu factor names for %zu tracks", n, n_tracks);
+        leave(ld, old);
+    }
+    if (st == SCM_OK && symbols != NULL) {
+        size_t old = enter_key(ld, "symbols");
+        st = get_array(ld, symbols, &n);
+        if (st == SCM_OK && n != n_tracks)
+            st = fail_at(ld, SCM_ERR_SIZE, "%zu symbol maps for %zu tracks", n, n_tracks);
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i), m = 0;
+            json_t *list = json_array_get(symbols, i);
+            size_t want = scm_complex_symbol_count(scm_clip_track_complex(clip, i));
+            if (!json_is_array(list) || json_array_size(list) != want ||
+                used + want > SCM_MAX_FACTORS * 4 * 8)
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a list of %zu symbol "
+                             "names (one per symbol of the track's factor, in its order)",
+                             want);
+            for (j = 0; st == SCM_OK && j < json_array_size(list); j++) {
+                json_t *sym = json_array_get(list, j);
+                if (!json_is_string(sym))
+                    st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "entry %zu is not a name", j);
+                else
+                    map_names[used + m++] = json_string_value(sym);
+            }
+            maps[i] = map_names + used;
+            used += m;
+            leave(ld, o);
+        }
+        leave(ld, old);
+    }
+    return st;
+}
+
 static scm_status load_clip(loader *ld, json_t *obj, size_t index)
 {
     static const char *const allowed[] = {"name", "tracks", "play", NULL};
     static const char *const required[] = {"name", "tracks", NULL};
-    static const char *const play_allowed[] = {"start", "loop", NULL};
+    static const char *const play_allowed[] = {"start", "loop", "on", "symbols", NULL};
     scm_file *file = ld->file;
     json_t *tracks = json_object_get(obj, "tracks"), *play = json_object_get(obj, "play");
     const char *name, *factors[SCM_MAX_FACTORS * 4];
+    const char *const *maps[SCM_MAX_FACTORS * 4];
+    const char *map_names[SCM_MAX_FACTORS * 4 * 8];
     size_t n, i;
     scm_status st = check_object(ld, obj, allowed, required);
     if (st != SCM_OK)
@@ -1611,8 +1663,12 @@ static scm_status load_clip(loader *ld, json_t *obj, size_t index)
             loop = json_is_true(json_object_get(play, "loop"));
             leave(ld, o);
         }
-        if (st == SCM_OK && (st = scm_scene_play_clip(file->scene, file->clips[index], factors,
-                                                      NULL, start, loop, NULL, ld->err)))
+        if (st == SCM_OK)
+            st = play_targets(ld, play, file->clips[index], factors, maps, map_names);
+        if (st == SCM_OK &&
+            (st = scm_scene_play_clip(file->scene, file->clips[index], factors,
+                                      json_object_get(play, "symbols") ? maps : NULL, start,
+                                      loop, NULL, ld->err)))
             st = passed_on(ld, st);
         leave(ld, old);
     }

@@ -285,3 +285,25 @@ def test_sample_scenes_ship_with_the_package():
     assert scm.examples.path("arm.json") == scm.examples.path("arm")
     with pytest.raises(KeyError, match="no sample scene named 'dragon'"):
         scm.examples.path("dragon")
+
+
+def test_a_file_clip_plays_on_another_factor():
+    doc = {"format": "scm-scene", "version": 1,
+           "factors": [{"name": "a", "symbols": ["x", "y", "z"], "simplices": [["x", "y"], ["y", "z"]]},
+                       {"name": "b", "symbols": ["p", "q", "r"], "simplices": [["p", "q"], ["q", "r"]]}],
+           "clips": [{"name": "sweep", "tracks": [{"factor": "a", "keys": [
+               {"time": 0, "weights": {"x": 1}}, {"time": 1, "weights": {"y": 1}}]}],
+               "play": {"start": 0, "on": ["b"]}}]}
+    f = scm.File.loads(json.dumps(doc))
+    f.scene.step(0.5)
+    assert f.scene.spec == "a:x=1;b:p=0.5,q=0.5"  # matched by structure, a stays
+    doc["clips"][0]["play"]["symbols"] = [["r", "q", "p"]]  # x -> r, y -> q, z -> p
+    f = scm.File.loads(json.dumps(doc))
+    f.scene.step(0.5)
+    assert f.scene.spec == "a:x=1;b:q=0.5,r=0.5"
+    doc["clips"][0]["play"]["symbols"] = [["r", "q"]]
+    with pytest.raises(scm.InvalidArgument, match=r"play\.symbols\[0\].*3 symbol names"):
+        scm.File.loads(json.dumps(doc))
+    doc["clips"][0]["play"] = {"on": ["nope"]}
+    with pytest.raises(scm.Error, match="nope"):
+        scm.File.loads(json.dumps(doc))
