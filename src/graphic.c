@@ -849,6 +849,28 @@ scm_status scm_display_list_bounds(const scm_display_list *dl, double box[4],
     return scm__ok(err);
 }
 
+scm_status scm_display_list_append(scm_display_list *dst, const scm_display_list *src,
+                                   const double *transform, scm_error *err)
+{
+    static const char fn[] = "scm_display_list_append";
+    static const double identity[6] = {1, 0, 0, 1, 0, 0};
+    size_t i;
+    SCM__CHECK_ARG(err, fn, dst);
+    SCM__CHECK_ARG(err, fn, src);
+    if (dst == src)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: dst and src are the same list",
+                         fn);
+    for (i = 0; transform != NULL && i < 6; i++)
+        if (!isfinite(transform[i]))
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: transform[%zu] is %g", fn, i,
+                             transform[i]);
+    {
+        scm_status st = scm__display_list_append(dst, src, transform ? transform : identity,
+                                                 err);
+        return st == SCM_OK ? scm__ok(err) : scm__fail(err, st, "%s: out of memory", fn);
+    }
+}
+
 const scm_allocator *scm__display_list_allocator(const scm_display_list *dl)
 {
     return &dl->alloc;

@@ -218,6 +218,13 @@ typedef struct scm_display_list scm_display_list;
 SCM_API scm_status scm_display_list_create(const scm_allocator *allocator,
                                            scm_display_list **out, scm_error *err);
 SCM_API void scm_display_list_destroy(scm_display_list *list);
+/* Appends a copy of src's items to dst, their points through transform (an
+ * affine a, b, c, d, e, f as the graphic's frames use; NULL: identity):
+ * how a host composites several pictures (a scene and its own overlay)
+ * into one list. dst and src must differ. SCM_ERR_NO_MEMORY leaves dst as
+ * it was; SCM_ERR_NOT_FINITE names a non-finite transform entry. */
+SCM_API scm_status scm_display_list_append(scm_display_list *dst, const scm_display_list *src,
+                                           const double *transform, scm_error *err);
 
 /* Renders graphic for configuration config (n = its parameter count) into
  * list, replacing what it held. order: NULL for document order, else a

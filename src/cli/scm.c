@@ -55,7 +55,9 @@ static const char *const usage_text =
     "          one tug call each, every call a local optimum; more moves follow a\n"
     "          curved path more closely, and --steps 1 jumps (it may end on another\n"
     "          local optimum). --max-iterations caps each call's steps inside a\n"
-    "          zone (default 500). A call that stops short says why.\n"
+    "          zone (default 500). A call that stops short says why. -o draws\n"
+    "          the drag on the picture: a line from where the point was, a cross\n"
+    "          at the target, a ring where it ended.\n"
     "  animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F\n"
     "          [--state SPEC] [--size WxH] -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
@@ -416,7 +418,71 @@ static const char *extension(const char *path)
     return dot ? dot + 1 : "";
 }
 
-static int render_to(scm_scene *sc, const char *out, const options *o)
+#if SCM_HAS_CAIRO
+/* A path of constants into g: n points, stroked (or filled) in rgba. */
+static scm_status add_marker(scm_graphic *g, const scm_path_op *ops, size_t n_ops,
+                             const double *xy, size_t n, const double rgba[4], double width,
+                             int fill, scm_error *err)
+{
+    scm_binding pts[32];
+    scm_path_def d = scm_path_def_init();
+    size_t i;
+    for (i = 0; i < 2 * n && i < 32; i++)
+        pts[i] = scm_const(xy[i]);
+    d.n_ops = n_ops;
+    d.ops = ops;
+    d.n_points = n;
+    d.points = pts;
+    d.fill = fill;
+    d.stroke = !fill;
+    d.stroke_width = scm_const(width);
+    d.cap = SCM_CAP_ROUND;
+    d.join = SCM_JOIN_ROUND;
+    for (i = 0; i < 4; i++)
+        d.fill_rgba[i] = d.stroke_rgba[i] = scm_const(rgba[i]);
+    return scm_graphic_add_path(g, &d, NULL, err);
+}
+
+/* What a drag did, drawn over the picture: a grey line from where the
+ * point was to the target, a red cross at the target, a blue ring where
+ * the point is now; size s in picture units. */
+static scm_status drag_markers(const double from[2], const double to[2], const double at[2],
+                               double s, scm_display_list *out, scm_error *err)
+{
+    static const scm_path_op line[] = {SCM_PATH_MOVE, SCM_PATH_LINE};
+    static const scm_path_op ring[] = {SCM_PATH_MOVE, SCM_PATH_CURVE, SCM_PATH_CURVE,
+                                       SCM_PATH_CURVE, SCM_PATH_CURVE, SCM_PATH_CLOSE};
+    const double grey[4] = {0.5, 0.5, 0.5, 0.8}, red[4] = {0.85, 0.1, 0.1, 1},
+                 blue[4] = {0.1, 0.3, 0.9, 1}, k = 0.5523 * s / 2, r = s / 2;
+    const double drag[4] = {from[0], from[1], to[0], to[1]};
+    const double c1[4] = {to[0] - s / 2, to[1] - s / 2, to[0] + s / 2, to[1] + s / 2};
+    const double c2[4] = {to[0] - s / 2, to[1] + s / 2, to[0] + s / 2, to[1] - s / 2};
+    const double o[26] = {at[0] + r, at[1],
+                          at[0] + r, at[1] + k, at[0] + k, at[1] + r, at[0], at[1] + r,
+                          at[0] - k, at[1] + r, at[0] - r, at[1] + k, at[0] - r, at[1],
+                          at[0] - r, at[1] - k, at[0] - k, at[1] - r, at[0], at[1] - r,
+                          at[0] + k, at[1] - r, at[0] + r, at[1] - k, at[0] + r, at[1]};
+    scm_graphic *g = NULL;
+    scm_status st = scm_graphic_create(NULL, 0, &g, err);
+    if (st == SCM_OK)
+        st = add_marker(g, line, 2, drag, 2, grey, s / 10, 0, err);
+    if (st == SCM_OK)
+        st = add_marker(g, line, 2, c1, 2, red, s / 6, 0, err);
+    if (st == SCM_OK)
+        st = add_marker(g, line, 2, c2, 2, red, s / 6, 0, err);
+    if (st == SCM_OK)
+        st = add_marker(g, ring, 6, o, 13, blue, s / 6, 0, err);
+    if (st == SCM_OK)
+        st = scm_graphic_render(g, NULL, 0, NULL, 0, out, err);
+    scm_graphic_destroy(g);
+    return st;
+}
+#endif
+
+/* Renders the scene to out (.png, .svg or .pdf), with overlay drawn over it
+ * when not NULL. */
+static int render_to(scm_scene *sc, const char *out, const options *o,
+                     const scm_display_list *overlay)
 {
 #if SCM_HAS_CAIRO
     scm_display_list *dl = NULL;
@@ -440,6 +506,7 @@ static int render_to(scm_scene *sc, const char *out, const options *o)
     ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK ||
         scm_scene_render(sc, dl, &err) != SCM_OK ||
+        (overlay != NULL && scm_display_list_append(dl, overlay, NULL, &err) != SCM_OK) ||
         scm_cairo_write_file(dl, format, out, &ro, &err) != SCM_OK)
         status = refused(&err);
     scm_display_list_destroy(dl);
@@ -448,6 +515,7 @@ static int render_to(scm_scene *sc, const char *out, const options *o)
     (void)sc;
     (void)out;
     (void)o;
+    (void)overlay;
     fprintf(stderr, "scm: this libscm was built without cairo: cannot render\n");
     return EXIT_REFUSED;
 #endif
@@ -544,7 +612,39 @@ static int tug(scm_file *f, const options *o)
             printf("stopped short: the last move hit the iteration limit (raise "
                    "--max-iterations or --steps)\n");
     }
-    return o->out ? render_to(sc, o->out, o) : 0;
+    if (o->out == NULL)
+        return 0;
+#if SCM_HAS_CAIRO
+    {
+        /* The picture shows the drag: where the point was, the target and
+         * where it is, the view fitted to all of it. */
+        scm_display_list *marks = NULL, *now = NULL;
+        double box[4], size = 10;
+        int status;
+        if (scm_display_list_create(NULL, &now, &err) == SCM_OK &&
+            scm_scene_render(sc, now, NULL) == SCM_OK &&
+            scm_display_list_bounds(now, box, NULL) == SCM_OK) { /* with start and target */
+            box[0] = fmin(box[0], fmin(from[0], o->to[0]));
+            box[1] = fmin(box[1], fmin(from[1], o->to[1]));
+            box[2] = fmax(box[2], fmax(from[0], o->to[0]));
+            box[3] = fmax(box[3], fmax(from[1], o->to[1]));
+            size = 0.03 * hypot(box[2] - box[0], box[3] - box[1]);
+        }
+        scm_display_list_destroy(now);
+        if (!(size > 0))
+            size = 10;
+        if (scm_display_list_create(NULL, &marks, &err) != SCM_OK ||
+            drag_markers(from, o->to, at, size, marks, &err) != SCM_OK) {
+            scm_display_list_destroy(marks);
+            return refused(&err);
+        }
+        status = render_to(sc, o->out, o, marks);
+        scm_display_list_destroy(marks);
+        return status;
+    }
+#else
+    return render_to(sc, o->out, o, NULL);
+#endif
 }
 
 #if SCM_HAS_CAIRO
@@ -834,7 +934,8 @@ int main(int argc, char **argv)
     else if (strcmp(o.command, "eval") == 0)
         status = eval_models(f, &o);
     else if (strcmp(o.command, "render") == 0)
-        status = o.out ? render_to(scm_file_scene(f), o.out, &o) : usage("render needs -o OUT");
+        status = o.out ? render_to(scm_file_scene(f), o.out, &o, NULL)
+                       : usage("render needs -o OUT");
     else if (strcmp(o.command, "tug") == 0)
         status = tug(f, &o);
     else

@@ -273,3 +273,20 @@ def test_a_host_without_cairo_draws_what_cairo_draws(scm_tool, examples, tmp_pat
     theirs = np.asarray(Image.open(png).convert("L")) < 250
     overlap = (ours & theirs).sum() / max((ours | theirs).sum(), 1)
     assert ours.sum() > 100 and overlap > 0.85, overlap
+
+
+def test_the_drag_picture_marks_target_and_point(scm_tool, examples, tmp_path):
+    # README's first command: the picture shows the drag (a red cross at the
+    # target, a blue ring where the point ended), fitted to all of it.
+    import numpy as np
+    from PIL import Image
+    for to, reached in (("150,200", True), ("1500,200", False)):
+        out = tmp_path / "drag.png"
+        run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to", to, "-o", out)
+        rgb = np.asarray(Image.open(out).convert("RGB")).astype(int)
+        red = (rgb[..., 0] > 180) & (rgb[..., 1] < 80) & (rgb[..., 2] < 80)
+        blue = (rgb[..., 2] > 180) & (rgb[..., 0] < 80) & (rgb[..., 1] < 120)
+        assert red.sum() > 5 and blue.sum() > 5, to
+        ry, rx = np.argwhere(red).mean(0)
+        by, bx = np.argwhere(blue).mean(0)
+        assert (np.hypot(rx - bx, ry - by) < 10) == reached, to

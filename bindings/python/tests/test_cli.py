@@ -93,6 +93,12 @@ def test_same_pictures(tmp_path):
     py(*args, "-o", tmp_path / "p.svg")
     c(*args, "-o", tmp_path / "c.svg")
     assert (tmp_path / "p.svg").read_text() == (tmp_path / "c.svg").read_text()
+    # A drag's picture, with its markers, is the same too.
+    for to in ("150,200", "1500,200"):
+        drag = ["tug", EXAMPLES / "arm.json", "--point", "hand", "--to", to, "--size", "160x160"]
+        py(*drag, "-o", tmp_path / "pd.png")
+        c(*drag, "-o", tmp_path / "cd.png")
+        assert (tmp_path / "pd.png").read_bytes() == (tmp_path / "cd.png").read_bytes()
 
 
 def test_help_and_import_svg_entry_point(tmp_path):

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 from . import Error, File, InvalidArgument, IOFailure
-from ._graphic import HAS_CAIRO
+from ._graphic import HAS_CAIRO, Graphic
 
 EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
 COMMANDS = ("validate", "info", "eval", "render", "tug", "animate")
@@ -160,14 +160,38 @@ def _render_options(args):
                 background=(1, 1, 1, 1))
 
 
-def render_to(scene, out, args):
+def _drag_markers(start, to, at, s):
+    """What a drag did (as the C tool draws it): a grey line from where the
+    point was to the target, a red cross at the target, a blue ring where
+    the point is now; size s in picture units."""
+    g = Graphic([])
+    grey, red, blue = (0.5, 0.5, 0.5, 0.8), (0.85, 0.1, 0.1, 1), (0.1, 0.3, 0.9, 1)
+    line = dict(cap="round", join="round")
+    g.add_path([("M", *start), ("L", *to)], stroke=grey, stroke_width=s / 10, **line)
+    g.add_path([("M", to[0] - s / 2, to[1] - s / 2), ("L", to[0] + s / 2, to[1] + s / 2)],
+               stroke=red, stroke_width=s / 6, **line)
+    g.add_path([("M", to[0] - s / 2, to[1] + s / 2), ("L", to[0] + s / 2, to[1] - s / 2)],
+               stroke=red, stroke_width=s / 6, **line)
+    r, k, (x, y) = s / 2, 0.5523 * s / 2, at
+    g.add_path([("M", x + r, y), ("C", x + r, y + k, x + k, y + r, x, y + r),
+                ("C", x - k, y + r, x - r, y + k, x - r, y),
+                ("C", x - r, y - k, x - k, y - r, x, y - r),
+                ("C", x + k, y - r, x + r, y - k, x + r, y), ("Z",)],
+               stroke=blue, stroke_width=s / 6, **line)
+    return g.render()
+
+
+def render_to(scene, out, args, overlay=None):
     if not HAS_CAIRO:
         print("scm: this libscm was built without cairo: cannot render", file=sys.stderr)
         return EXIT_REFUSED
     if out.rsplit(".", 1)[-1] not in ("png", "svg", "pdf"):
         raise Usage("-o takes a .png, .svg or .pdf file")
     try:
-        scene.render().save(out, **_render_options(args))
+        picture = scene.render()
+        if overlay is not None:
+            picture.append(overlay)
+        picture.save(out, **_render_options(args))
     except OSError as e:
         print(f"scm: cannot write {out}: {e.strerror}", file=sys.stderr)
         return EXIT_IO
@@ -243,7 +267,17 @@ def tug(f, args):
         elif report.stop == "iteration_limit":
             print("stopped short: the last move hit the iteration limit (raise "
                   "--max-iterations or --steps)")
-    return render_to(sc, args.output, args) if args.output else 0
+    if not args.output:
+        return 0
+    if not HAS_CAIRO:
+        return render_to(sc, args.output, args)
+    # The picture shows the drag: where the point was, the target and where
+    # it is, the view fitted to all of it.
+    x0, y0, x1, y1 = sc.render().bounds  # with start and target
+    x0, y0 = min(x0, start[0], to[0]), min(y0, start[1], to[1])
+    x1, y1 = max(x1, start[0], to[0]), max(y1, start[1], to[1])
+    size = 0.03 * math.hypot(x1 - x0, y1 - y0) or 10
+    return render_to(sc, args.output, args, _drag_markers(start, to, at, size))
 
 
 def _fixed_view(box, room, o):

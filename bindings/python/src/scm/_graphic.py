@@ -279,6 +279,16 @@ class DisplayList:
     def __len__(self):
         return lib.scm_display_list_count(self._ptr)
 
+    def append(self, other: "DisplayList", transform=None) -> "DisplayList":
+        """Appends a copy of other's items, their points through transform
+        (an affine a, b, c, d, e, f; None: identity): an overlay over a
+        picture. Returns self."""
+        t = ffi.NULL
+        if transform is not None:
+            arr, t = _in(transform, "transform", 6)
+        _call(lib.scm_display_list_append, self._ptr, other._ptr, t)
+        return self
+
     def __getitem__(self, index: int) -> DisplayItem:
         if index < 0:
             index += len(self)
