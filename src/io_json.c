@@ -1006,59 +1006,6 @@ static scm_status hysteresis_once(loader *ld, const scm_model *m, json_t *entrie
     return SCM_OK;
 }
 
-static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
-{
-    static const char *const allowed[] = {"parameter", "zone", "relative", "differences",
-                                          NULL};
-    static const char *const required[] = {"parameter", "zone", NULL};
-    const char *pname;
-    size_t param, zone, corners, i;
-    double *values;
-    scm_status st = check_object(ld, obj, allowed, required);
-    if (st != SCM_OK)
-        return st;
-    MEMBER(ld, obj, "parameter", get_string(ld, v_, &pname));
-    if (scm_model_param_index(m, pname, &param, NULL) != SCM_OK) {
-        size_t old = enter_key(ld, "parameter");
-        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'", pname);
-        leave(ld, old);
-        return st;
-    }
-    MEMBER(ld, obj, "zone", zone_of(ld, scm_model_space(m), v_, &zone));
-    corners = scm_space_zone_corner_count(scm_model_space(m), zone);
-    values = scm__calloc(&ld->file->alloc, corners * corners, sizeof(double));
-    if (values == NULL)
-        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
-    if (json_object_get(obj, "relative")) {
-        size_t old = enter_key(ld, "relative");
-        st = get_numbers(ld, json_object_get(obj, "relative"), values, corners);
-        leave(ld, old);
-        if (st == SCM_OK &&
-            (st = scm_model_set_zone_relative(m, param, zone, values, corners, ld->err)))
-            st = passed_on(ld, st);
-    } else if (json_object_get(obj, "differences")) {
-        json_t *rows = json_object_get(obj, "differences");
-        size_t old = enter_key(ld, "differences"), n;
-        st = get_array(ld, rows, &n);
-        if (st == SCM_OK && n != corners)
-            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu rows (one per corner), got %zu",
-                         corners, n);
-        for (i = 0; i < corners && st == SCM_OK; i++) {
-            size_t o = enter_index(ld, i);
-            st = get_numbers(ld, json_array_get(rows, i), values + i * corners, corners);
-            leave(ld, o);
-        }
-        if (st == SCM_OK && (st = scm_model_set_zone_differences(m, param, zone, values,
-                                                                 corners * corners, ld->err)))
-            st = passed_on(ld, st);
-        leave(ld, old);
-    } else {
-        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "needs 'relative' or 'differences'");
-    }
-    scm__free(&ld->file->alloc, values);
-    return st;
-}
-
 /* Vertex v's place in the keyed forms: "o,u" (its symbols, one per factor,
  * as the object form's keys are written). */
 static void vertex_key(const scm_space *sp, size_t v, char *out, size_t cap)
@@ -1109,6 +1056,103 @@ static scm_status keyed_vertex(loader *ld, const scm_space *sp, json_t *at, cons
         scm_status st = scm_space_vertex_index_named(sp, names, k, v, ld->err);
         return st == SCM_OK ? SCM_OK : passed_on(ld, st);
     }
+}
+
+/* "relative": {"o,u": 0, "p,u": 10, ...}: one value per corner of the zone,
+ * keyed by its symbols (as vertices are), into corner order. */
+static scm_status relative_by_corner(loader *ld, const scm_space *sp, size_t zone,
+                                     json_t *keyed, double *values)
+{
+    size_t corners = scm_space_zone_corner_count(sp, zone), c, v, given = 0;
+    size_t vertex[4096];
+    const char *key;
+    json_t *value;
+    scm_status st = SCM_OK;
+    if (corners > 4096)
+        return fail_at(ld, SCM_ERR_LIMIT, "a zone of %zu corners: give a list", corners);
+    scm_space_zone_corners(sp, zone, vertex, corners, NULL);
+    for (c = 0; c < corners; c++)
+        values[c] = NAN; /* not given yet */
+    json_object_foreach(keyed, key, value) {
+        size_t o = enter_key(ld, key);
+        st = keyed_vertex(ld, sp, NULL, key, &v);
+        for (c = 0; st == SCM_OK && c < corners && vertex[c] != v; c++)
+            ;
+        if (st == SCM_OK && c == corners)
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "'%s' is not a corner of this zone",
+                         key);
+        if (st == SCM_OK)
+            st = get_number(ld, value, &values[c]);
+        leave(ld, o);
+        if (st != SCM_OK)
+            return st;
+        given++;
+    }
+    for (c = 0; c < corners; c++)
+        if (isnan(values[c])) {
+            char name[256];
+            vertex_key(sp, vertex[c], name, sizeof name);
+            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "corner '%s' has no value (%zu of "
+                           "%zu given)", name, given, corners);
+        }
+    return SCM_OK;
+}
+
+static scm_status load_hysteresis(loader *ld, scm_model *m, json_t *obj)
+{
+    static const char *const allowed[] = {"parameter", "zone", "relative", "differences",
+                                          NULL};
+    static const char *const required[] = {"parameter", "zone", NULL};
+    const char *pname;
+    size_t param, zone, corners, i;
+    double *values;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "parameter", get_string(ld, v_, &pname));
+    if (scm_model_param_index(m, pname, &param, NULL) != SCM_OK) {
+        size_t old = enter_key(ld, "parameter");
+        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'", pname);
+        leave(ld, old);
+        return st;
+    }
+    MEMBER(ld, obj, "zone", zone_of(ld, scm_model_space(m), v_, &zone));
+    corners = scm_space_zone_corner_count(scm_model_space(m), zone);
+    values = scm__calloc(&ld->file->alloc, corners * corners, sizeof(double));
+    if (values == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if (json_object_get(obj, "relative")) {
+        size_t old = enter_key(ld, "relative");
+        if (json_is_object(json_object_get(obj, "relative")))
+            st = relative_by_corner(ld, scm_model_space(m), zone,
+                                    json_object_get(obj, "relative"), values);
+        else
+            st = get_numbers(ld, json_object_get(obj, "relative"), values, corners);
+        leave(ld, old);
+        if (st == SCM_OK &&
+            (st = scm_model_set_zone_relative(m, param, zone, values, corners, ld->err)))
+            st = passed_on(ld, st);
+    } else if (json_object_get(obj, "differences")) {
+        json_t *rows = json_object_get(obj, "differences");
+        size_t old = enter_key(ld, "differences"), n;
+        st = get_array(ld, rows, &n);
+        if (st == SCM_OK && n != corners)
+            st = fail_at(ld, SCM_ERR_SIZE, "expected %zu rows (one per corner), got %zu",
+                         corners, n);
+        for (i = 0; i < corners && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            st = get_numbers(ld, json_array_get(rows, i), values + i * corners, corners);
+            leave(ld, o);
+        }
+        if (st == SCM_OK && (st = scm_model_set_zone_differences(m, param, zone, values,
+                                                                 corners * corners, ld->err)))
+            st = passed_on(ld, st);
+        leave(ld, old);
+    } else {
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "needs 'relative' or 'differences'");
+    }
+    scm__free(&ld->file->alloc, values);
+    return st;
 }
 
 /* "vertices": a row-major list of configurations; or a list of {"at":

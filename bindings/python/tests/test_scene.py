@@ -307,3 +307,18 @@ def test_a_file_clip_plays_on_another_factor():
     doc["clips"][0]["play"] = {"on": ["nope"]}
     with pytest.raises(scm.Error, match="nope"):
         scm.File.loads(json.dumps(doc))
+
+
+def test_zone_relative_values_keyed_by_corner():
+    doc = json.loads((EXAMPLES / "wheel.json").read_text())
+    hyst = doc["models"][0]["hysteresis"][0]  # zone [0, 0]: corners (L,G) (L,C) (R,G) (R,C)
+    want = scm.File.loads(json.dumps(doc)).scene.model(0).zone_relative("theta", 0)[0]
+    hyst["relative"] = {"R,C": 10.0, "L,G": 0, "R,G": 10.0, "L,C": 0}
+    got = scm.File.loads(json.dumps(doc)).scene.model(0).zone_relative("theta", 0)[0]
+    assert np.array_equal(got, want)
+    del hyst["relative"]["L,C"]
+    with pytest.raises(scm.InvalidArgument, match=r"hysteresis\[0\]\.relative.*'L,C' has no value"):
+        scm.File.loads(json.dumps(doc))
+    hyst["relative"]["L,A"] = 1
+    with pytest.raises(scm.InvalidArgument, match="'L,A' is not a corner of this zone"):
+        scm.File.loads(json.dumps(doc))
