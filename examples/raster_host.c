@@ -222,10 +222,11 @@ static void stroke_polyline(image *im, const polyline *p, double width, const do
     free(hit);
 }
 
-/* Fits the list's bounds into the image, as the cairo backend's fit does. */
+/* Fits the list's bounds into the image, as `scm render` does (a margin of
+ * 5% of the smaller side). */
 static void fit_view(const scm_display_list *dl, const image *im, double view[3])
 {
-    double box[4], margin = 8, s;
+    double box[4], margin = 0.05 * (im->width < im->height ? im->width : im->height), s;
     view[0] = 1;
     view[1] = view[2] = 0;
     if (scm_display_list_bounds(dl, box, NULL) != SCM_OK)

@@ -256,7 +256,6 @@ def test_a_host_without_cairo_draws_what_cairo_draws(scm_tool, examples, tmp_pat
     # examples/raster_host.c reads the display list and draws it itself
     # (flattened curves, scanline fills, strokes): its ink covers cairo's.
     import pathlib
-    import sys
     import numpy as np
     from PIL import Image
     build = pathlib.Path(scm_tool).parents[2]
@@ -264,12 +263,8 @@ def test_a_host_without_cairo_draws_what_cairo_draws(scm_tool, examples, tmp_pat
     subprocess.run([build / "examples" / "scm-example-raster-host", examples / scene, ppm,
                     "256", "256"], check=True)
     ours = np.asarray(Image.open(ppm).convert("L")) < 250
-    png = tmp_path / "cairo.png"
-    # the same fit as the host's: the list's bounds within a margin of 8
-    subprocess.run([sys.executable, "-c",
-                    "import scm, sys; f = scm.File(sys.argv[1]); "
-                    "open(sys.argv[2], 'wb').write(f.scene.render().to_png(256, 256, "
-                    "margin=8, background=(1, 1, 1, 1)))", examples / scene, png], check=True)
+    png = tmp_path / "cairo.png"  # the same fit as the host's
+    run(scm_tool, "render", examples / scene, "--size", "256x256", "-o", png)
     theirs = np.asarray(Image.open(png).convert("L")) < 250
     overlap = (ours & theirs).sum() / max((ours | theirs).sum(), 1)
     assert ours.sum() > 100 and overlap > 0.85, overlap
