@@ -82,7 +82,8 @@ static void paint_path(cairo_t *cr, const scm_display_item *it)
 
 static scm_status cairo_failure(cairo_status_t cs, const char *fn, scm_error *err)
 {
-    return scm__fail(err, SCM_ERR_IO, "%s: cairo: %s", fn, cairo_status_to_string(cs));
+    return scm__fail(err, cs == CAIRO_STATUS_NO_MEMORY ? SCM_ERR_NO_MEMORY : SCM_ERR_IO,
+                     "%s: cairo: %s", fn, cairo_status_to_string(cs));
 }
 
 scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *err)

@@ -44,6 +44,10 @@ typedef struct scm_render_options {
 
 SCM_API scm_render_options scm_render_default_options(void);
 
+/* cairo allocates its surfaces and contexts with malloc, not with the
+ * list's allocator (cairo has no hooks); its running out of memory is
+ * SCM_ERR_NO_MEMORY. */
+
 /* Writes the list as an image of the given format to fn, or to the file at
  * path (replaced atomically, as scm_file_save does). opts may be NULL. */
 SCM_API scm_status scm_cairo_write(const scm_display_list *list, scm_image_format format,
