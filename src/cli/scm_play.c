@@ -30,7 +30,8 @@ static const char help_text[] =
     "  --frames DIR  write DIR/frame-00000.png, ... (DIR is made if needed)\n"
     "  --raw         write raw RGBA frames (W x H x 4 bytes each) to stdout,\n"
     "                e.g. | ffmpeg -f rawvideo -pix_fmt rgba -s WxH -r F -i - out.mp4\n"
-    "  --size WxH    frame size (default 320x240); one view for the whole run\n"
+    "  --size WxH    frame size (default 320x240); one view for the whole run,\n"
+    "                fitted to a dry run of its first 10 seconds\n"
     "  --realtime    pace the frames at the wall clock's rate (a kiosk screen);\n"
     "                without it frames are made as fast as possible\n"
     "  --script FILE input events, one a line ('#' starts a comment), times in\n"
@@ -77,6 +78,133 @@ static void glide_goal(const glide *g, double t, double goal[2])
     goal[0] = g->from[0] + (g->to[0] - g->from[0]) * k;
     goal[1] = g->from[1] + (g->to[1] - g->from[1]) * k;
 }
+
+/* What drives a scene frame by frame: the script's events (or the attract
+ * mode) and the eased tugs under way. */
+typedef struct player {
+    scm_scene *sc;
+    const event *events;
+    size_t n_events, next_event;
+    int scripted;
+    double fps;
+    glide *glides;     /* per tug point */
+    double (*home)[2]; /* per tug point: where the attract mode circles */
+} player;
+
+static int player_open(player *pl, scm_scene *sc, const event *events, size_t n_events,
+                       int scripted, double fps)
+{
+    size_t p, n = scm_scene_tug_point_count(sc);
+    memset(pl, 0, sizeof *pl);
+    pl->sc = sc;
+    pl->events = events;
+    pl->n_events = n_events;
+    pl->scripted = scripted;
+    pl->fps = fps;
+    pl->glides = calloc(n + 1, sizeof *pl->glides);
+    pl->home = calloc(n + 1, sizeof *pl->home);
+    for (p = 0; p < n && pl->home != NULL; p++)
+        scm_scene_tug_point_position(sc, p, pl->home[p], NULL);
+    return pl->glides != NULL && pl->home != NULL;
+}
+
+static void player_close(player *pl)
+{
+    free(pl->glides);
+    free(pl->home);
+}
+
+/* The inputs of frame `frame` (events due, eased tugs, the attract mode),
+ * then the step to it. */
+static scm_status play_frame(player *pl, int frame, scm_error *err)
+{
+    scm_scene *sc = pl->sc;
+    double t = frame / pl->fps;
+    size_t p, n_points = scm_scene_tug_point_count(sc);
+    scm_status st = SCM_OK;
+    while (st == SCM_OK && pl->next_event < pl->n_events &&
+           pl->events[pl->next_event].time <= t) {
+        const event *e = &pl->events[pl->next_event++];
+        if (e->kind == 0) { /* ease there, as a hand would */
+            glide *g = &pl->glides[e->index];
+            size_t k;
+            g->active = 1;
+            g->t0 = e->time;
+            g->t1 = e->time + 0.5;
+            for (k = pl->next_event; k < pl->n_events; k++)
+                if (pl->events[k].kind == 0 && pl->events[k].index == e->index) {
+                    g->t1 = pl->events[k].time < g->t1 ? pl->events[k].time : g->t1;
+                    break;
+                }
+            scm_scene_tug_point_position(sc, e->index, g->from, NULL);
+            g->to[0] = e->a;
+            g->to[1] = e->b;
+        } else if (e->kind == 1) {
+            st = scm_scene_set_anchor(sc, e->index, e->a, e->b, err);
+        } else {
+            st = scm_scene_set_placement(sc, e->index, e->a, e->b, e->c, err);
+        }
+    }
+    for (p = 0; p < n_points && st == SCM_OK; p++) {
+        double goal[2];
+        if (!pl->glides[p].active)
+            continue;
+        glide_goal(&pl->glides[p], t, goal);
+        st = scm_scene_request_tug(sc, p, goal, err);
+        if (t >= pl->glides[p].t1)
+            pl->glides[p].active = 0;
+    }
+    if (st == SCM_OK && !pl->scripted && n_points > 0) {
+        double goal[2], r = 15, w = 2 * 3.14159265358979 / 4;
+        p = (size_t)(t / 4.0) % n_points; /* one point at a time, 4 s each */
+        goal[0] = pl->home[p][0] + r * sin(w * t);
+        goal[1] = pl->home[p][1] + r * (1 - cos(w * t));
+        scm_scene_request_tug(sc, p, goal, NULL);
+    }
+    if (st == SCM_OK && frame > 0)
+        st = scm_scene_step(sc, 1 / pl->fps, err);
+    return st;
+}
+
+#if SCM_HAS_CAIRO
+/* One view for the run: its first 10 seconds (or all of it) played once on
+ * a fresh copy of the file with the same inputs, their pictures' bounds
+ * joined (a walker walks out of its first frame, a swing swings). */
+static void fit_run(const char *path, const event *events, size_t n_events, int scripted,
+                    double fps, double seconds, scm_render_options *ro)
+{
+    scm_file *copy = NULL;
+    scm_display_list *dl = NULL;
+    player pl;
+    double box[4] = {0, 0, 1, 1};
+    int frame, frames = (int)ceil(fmin(seconds, 10.0) * fps), any = 0;
+    if (scm_file_load(NULL, path, &copy, NULL) != SCM_OK ||
+        scm_display_list_create(NULL, &dl, NULL) != SCM_OK ||
+        !player_open(&pl, scm_file_scene(copy), events, n_events, scripted, fps)) {
+        scm_display_list_destroy(dl);
+        scm_file_destroy(copy);
+        return;
+    }
+    for (frame = 0; frame < frames; frame++) {
+        double b[4];
+        if (play_frame(&pl, frame, NULL) != SCM_OK ||
+            scm_scene_render(scm_file_scene(copy), dl, NULL) != SCM_OK)
+            break;
+        if (scm_display_list_bounds(dl, b, NULL) != SCM_OK)
+            continue;
+        box[0] = any ? fmin(box[0], b[0]) : b[0];
+        box[1] = any ? fmin(box[1], b[1]) : b[1];
+        box[2] = any ? fmax(box[2], b[2]) : b[2];
+        box[3] = any ? fmax(box[3], b[3]) : b[3];
+        any = 1;
+    }
+    if (any)
+        fixed_view_box(box, 1.1, ro);
+    player_close(&pl);
+    scm_display_list_destroy(dl);
+    scm_file_destroy(copy);
+}
+#endif
 
 static int fail(const scm_error *err)
 {
@@ -166,12 +294,12 @@ static double now(void)
 int main(int argc, char **argv)
 {
     const char *file = NULL, *script = NULL, *frames = NULL;
-    double seconds = 10, fps = 30, t0, elapsed, (*home)[2] = NULL;
+    double seconds = 10, fps = 30, t0, elapsed;
     int width = 320, height = 240, raw = 0, realtime = 0, i, status = 0, n_frames, frame;
-    int pipe_closed = 0;
-    glide *glides = NULL;
+    int pipe_closed = 0, opened = 0;
+    player pl;
     event *events = NULL;
-    size_t n_events = 0, next_event = 0, p;
+    size_t n_events = 0;
     scm_file *f = NULL;
     scm_scene *sc;
     scm_display_list *dl = NULL;
@@ -233,11 +361,12 @@ int main(int argc, char **argv)
         status = 3;
         goto done;
     }
-    /* Attract mode circles the tug points, one at a time, where they start. */
-    home = calloc(scm_scene_tug_point_count(sc) + 1, sizeof *home);
-    glides = calloc(scm_scene_tug_point_count(sc) + 1, sizeof *glides);
-    for (p = 0; p < scm_scene_tug_point_count(sc); p++)
-        scm_scene_tug_point_position(sc, p, home[p], NULL);
+    if (!player_open(&pl, sc, events, n_events, script != NULL, fps)) {
+        fprintf(stderr, "scm-play: out of memory\n");
+        status = 1;
+        goto done;
+    }
+    opened = 1;
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK) {
         status = fail(&err);
         goto done;
@@ -252,6 +381,8 @@ int main(int argc, char **argv)
         ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
         if (scm_scene_render(sc, dl, NULL) == SCM_OK)
             fixed_view(dl, &ro);
+        if (raw || frames)
+            fit_run(file, events, n_events, script != NULL, fps, seconds, &ro);
     }
 #endif
     n_frames = (int)ceil(seconds * fps);
@@ -267,48 +398,7 @@ int main(int argc, char **argv)
                 nanosleep(&ts, NULL);
             }
         }
-        while (next_event < n_events && events[next_event].time <= t) {
-            const event *e = &events[next_event++];
-            if (e->kind == 0) { /* ease there, as a hand would */
-                glide *g = &glides[e->index];
-                size_t k;
-                g->active = 1;
-                g->t0 = e->time;
-                g->t1 = e->time + 0.5;
-                for (k = next_event; k < n_events; k++)
-                    if (events[k].kind == 0 && events[k].index == e->index) {
-                        g->t1 = events[k].time < g->t1 ? events[k].time : g->t1;
-                        break;
-                    }
-                scm_scene_tug_point_position(sc, e->index, g->from, NULL);
-                g->to[0] = e->a;
-                g->to[1] = e->b;
-            } else if ((e->kind == 1 &&
-                        scm_scene_set_anchor(sc, e->index, e->a, e->b, &err) != SCM_OK) ||
-                       (e->kind == 2 &&
-                        scm_scene_set_placement(sc, e->index, e->a, e->b, e->c, &err) != SCM_OK)) {
-                status = fail(&err);
-            }
-        }
-        for (p = 0; p < scm_scene_tug_point_count(sc) && status == 0; p++) {
-            double goal[2];
-            if (!glides[p].active)
-                continue;
-            glide_goal(&glides[p], t, goal);
-            if (scm_scene_request_tug(sc, p, goal, &err) != SCM_OK)
-                status = fail(&err);
-            if (t >= glides[p].t1)
-                glides[p].active = 0;
-        }
-        if (script == NULL && scm_scene_tug_point_count(sc) > 0) {
-            size_t n_points = scm_scene_tug_point_count(sc);
-            double goal[2], r = 15, w = 2 * 3.14159265358979 / 4;
-            p = (size_t)(t / 4.0) % n_points; /* one point at a time, 4 s each */
-            goal[0] = home[p][0] + r * sin(w * t);
-            goal[1] = home[p][1] + r * (1 - cos(w * t));
-            scm_scene_request_tug(sc, p, goal, NULL);
-        }
-        if (status == 0 && frame > 0 && scm_scene_step(sc, 1 / fps, &err) != SCM_OK)
+        if (play_frame(&pl, frame, &err) != SCM_OK)
             status = fail(&err);
 #if SCM_HAS_CAIRO
         if (status == 0 && (raw || frames)) {
@@ -342,8 +432,8 @@ int main(int argc, char **argv)
         status = 128 + (int)stop_signal;
 done:
     free(rgba);
-    free(glides);
-    free(home);
+    if (opened)
+        player_close(&pl);
     free(events);
     scm_display_list_destroy(dl);
     scm_file_destroy(f);

@@ -88,3 +88,19 @@ def test_script_tugs_ease_along_the_way(player, examples, tmp_path):
     frames = [p.stdout[i * frame:(i + 1) * frame] for i in range(10)]
     changes = sum(a != b for a, b in zip(frames, frames[1:]))
     assert changes >= 3  # it moved over several frames, not once
+
+
+@pytest.mark.parametrize("scene", ["arm.json", "wheel.json", "walker.json", "trapeze.json"])
+def test_the_figure_stays_in_view(player, examples, tmp_path, scene):
+    # One view for the run, fitted to a dry run of its first seconds: the
+    # walker walking and the trapeze swinging stay inside every frame.
+    import numpy as np
+    from PIL import Image
+    p = subprocess.run([player, examples / scene, "--seconds", "8", "--fps", "5", "--size",
+                        "160x120", "--frames", tmp_path / "f"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    for png in sorted((tmp_path / "f").glob("frame-*.png")):
+        ink = np.asarray(Image.open(png).convert("L")) < 250
+        assert ink.any(), png.name
+        assert not (ink[0].any() or ink[-1].any() or ink[:, 0].any() or ink[:, -1].any()), \
+            png.name
