@@ -2,7 +2,9 @@
  * saving. Errors name the JSON path and, through a scan of the text, its
  * line and column. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -36,6 +38,69 @@ struct scm_file {
     const char **behavior_names; /* per scene behaviour; NULL: unnamed */
     size_t n_behaviors;
 };
+
+/* ---- jansson's memory: the caller's allocator --------------------------- */
+
+/* libscm parses with its own copy of jansson (src/third_party/jansson), so
+ * jansson's process-wide hooks are libscm's alone. They allocate from the
+ * allocator of the file being loaded or saved on this thread, and every
+ * block records the allocator that made it, so it is freed by that one
+ * whenever it is (a file's tree outlives its load). */
+#if defined(_MSC_VER)
+#define SCM__THREAD_LOCAL __declspec(thread)
+#else
+#define SCM__THREAD_LOCAL __thread
+#endif
+
+static SCM__THREAD_LOCAL const scm_allocator *json_allocator;
+/* Set when an allocation failed since the allocator was set: jansson
+ * reports some of those as syntax errors ("string or '}' expected"). */
+static SCM__THREAD_LOCAL int json_out_of_memory;
+
+typedef union json_block {
+    const scm_allocator *allocator;
+    long double align_ld;
+    long long align_ll;
+    void *align_p;
+} json_block;
+
+static void *json_block_alloc(size_t size)
+{
+    const scm_allocator *a = json_allocator;
+    json_block *b;
+    if (size > SIZE_MAX - sizeof *b)
+        return NULL;
+    b = a != NULL ? a->alloc(size + sizeof *b, a->user_data) : malloc(size + sizeof *b);
+    if (b == NULL) {
+        json_out_of_memory = 1;
+        return NULL;
+    }
+    b->allocator = a;
+    return b + 1;
+}
+
+static void json_block_free(void *p)
+{
+    json_block *b;
+    if (p == NULL)
+        return;
+    b = (json_block *)p - 1;
+    if (b->allocator != NULL)
+        b->allocator->free(b, b->allocator->user_data);
+    else
+        free(b);
+}
+
+/* Makes a the allocator jansson uses on this thread; returns the one
+ * before, for the caller to restore. */
+static const scm_allocator *use_json_allocator(const scm_allocator *a)
+{
+    const scm_allocator *before = json_allocator;
+    json_set_alloc_funcs(json_block_alloc, json_block_free); /* the same every time */
+    json_allocator = a;
+    json_out_of_memory = 0;
+    return before;
+}
 
 /* ---- errors with positions --------------------------------------------- */
 
@@ -2111,6 +2176,7 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     static const char fn[] = "scm_file_load_buffer";
     loader *ld;
     scm_allocator alloc;
+    const scm_allocator *previous;
     json_error_t jerr;
     scm_scene_def sdef = scm_scene_default_def();
     scm_status st;
@@ -2149,13 +2215,15 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     }
     ld->file->alloc = alloc;
+    previous = use_json_allocator(&ld->file->alloc);
     st = measure_text(ld, err);
     ld->file->root = st == SCM_OK ? json_loadb(data, len, JSON_REJECT_DUPLICATES, &jerr) : NULL;
     if (st != SCM_OK) {
         /* refused before any tree was built */
     } else if (ld->file->root == NULL) {
         /* jansson says nothing when its first allocation fails */
-        if (json_error_code(&jerr) == json_error_out_of_memory || jerr.text[0] == '\0')
+        if (json_out_of_memory || json_error_code(&jerr) == json_error_out_of_memory ||
+            jerr.text[0] == '\0')
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory while parsing", name);
         else {
             char where[256];
@@ -2169,6 +2237,8 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         st = scm_scene_create(&sdef, &ld->file->scene, err);
         if (st == SCM_OK)
             st = load_document(ld);
+        if (st == SCM_OK && json_out_of_memory) /* an allocation jansson let pass */
+            st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", name);
     }
     for (i = 0; i < ld->n_graphics; i++) /* the models hold what they use */
         scm_graphic_destroy(ld->graphics[i].graphic);
@@ -2178,6 +2248,7 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     } else {
         scm_file_destroy(ld->file);
     }
+    use_json_allocator(previous);
     scm__free(&alloc, ld);
     return st;
 }
@@ -2327,14 +2398,11 @@ static int save_actual(scm_file *f)
     return 0;
 }
 
-scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error *err)
+/* The document with the scene's current states into jansson's tree. */
+static scm_status update_document(scm_file *f, const char *fn_name, scm_error *err)
 {
-    static const char fn_name[] = "scm_file_write";
-    json_t *factors;
+    json_t *factors = json_object_get(f->root, "factors");
     size_t i, j;
-    SCM__CHECK_ARG(err, fn_name, f);
-    SCM__CHECK_ARG(err, fn_name, fn);
-    factors = json_object_get(f->root, "factors");
     for (i = 0; i < json_array_size(factors); i++) { /* the current states */
         json_t *fo = json_array_get(factors, i), *state = json_object();
         const scm_complex *c = scm_scene_factor_complex(f->scene, i);
@@ -2354,15 +2422,32 @@ scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error
     }
     if (save_actual(f) != 0)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
-    {
+    return SCM_OK;
+}
+
+scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error *err)
+{
+    static const char fn_name[] = "scm_file_write";
+    const scm_allocator *previous;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn_name, f);
+    SCM__CHECK_ARG(err, fn_name, fn);
+    previous = use_json_allocator(&f->alloc);
+    st = update_document(f, fn_name, err);
+    if (st == SCM_OK && json_out_of_memory) /* a member jansson could not add */
+        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
+    if (st == SCM_OK) {
         dump_target t;
         t.fn = fn;
         t.closure = closure;
         if (json_dump_callback(f->root, dump_to, &t,
                                JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
-            return scm__fail(err, SCM_ERR_IO, "%s: writing failed", fn_name);
+            st = json_out_of_memory
+                     ? scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name)
+                     : scm__fail(err, SCM_ERR_IO, "%s: writing failed", fn_name);
     }
-    return scm__ok(err);
+    use_json_allocator(previous);
+    return st == SCM_OK ? scm__ok(err) : st;
 }
 
 static int write_file(void *closure, const unsigned char *data, size_t len)

@@ -25,16 +25,23 @@ if cairo_dep.found()
   scm_sources += files('render_cairo.c')
   scm_deps += cairo_dep
 endif
+scm_link_whole = []
+scm_inc_private = []
 if jansson_dep.found()
+  # Scene files parse with a private copy of jansson (third_party/jansson):
+  # its allocator hooks are libscm's alone, so they can be the caller's.
+  subdir('third_party/jansson')
   scm_sources += files('io_json.c')
-  scm_deps += jansson_dep
+  scm_link_whole += jansson_private_lib
+  scm_inc_private += jansson_inc
 endif
 
 # SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
 # default visibility and everything else is hidden.
 scm_lib = both_libraries('scm', scm_sources,
-  include_directories: scm_inc,
+  include_directories: [scm_inc, scm_inc_private],
   dependencies: scm_deps,
+  link_whole: scm_link_whole,
   c_args: ['-DSCM_BUILDING_SHARED'],
   gnu_symbol_visibility: 'hidden',
   version: meson.project_version(),

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <jansson.h>
 #include <scm/scm_file.h>
 
 static const char *examples;
@@ -227,26 +226,43 @@ static void empty_graphics_render(void **unused)
     scm_file_destroy(f);
 }
 
-/* jansson running out of memory while it parses is SCM_ERR_NO_MEMORY, not
- * a malformed document (the host's hooks make it fail here). */
-static void *no_json_memory(size_t size)
+/* Every allocation of a load and a save, jansson's included (libscm's
+ * private jansson allocates through the file's allocator), fails in turn:
+ * each failure is SCM_ERR_NO_MEMORY, nothing leaks, and the same allocator
+ * sees every block come back. */
+static void allocation_failures_reach_jansson(void **unused)
 {
-    (void)size;
-    return NULL;
-}
-
-static void jansson_out_of_memory(void **unused)
-{
-    scm_file *f = NULL;
-    scm_error err;
     size_t len;
-    char *text = read_example("arm.json", &len);
+    char *text = read_example("trapeze.json", &len);
+    long n, total = -1;
     (void)unused;
-    json_set_alloc_funcs(no_json_memory, free);
-    expect_error(&err, scm_file_load_buffer(NULL, text, len, "arm", &f, &err),
-                 SCM_ERR_NO_MEMORY, "arm");
-    json_set_alloc_funcs(malloc, free);
-    assert_null(f);
+    for (n = 0;; n++) {
+        test_allocator ta;
+        scm_file_def def = scm_file_default_def();
+        scm_file *f = NULL;
+        scm_error err;
+        scm_status st;
+        test_allocator_init(&ta, n);
+        def.allocator = &ta.hooks;
+        st = scm_file_load_buffer(&def, text, len, "trapeze", &f, &err);
+        if (st == SCM_OK) {
+            buffer out = {NULL, 0, 0};
+            st = scm_file_write(f, to_buffer, &out, &err);
+            free(out.data);
+            scm_file_destroy(f);
+            if (st == SCM_OK) {
+                total = n;
+                assert_int_equal(ta.allocs, ta.frees);
+                break;
+            }
+        }
+        if (st != SCM_ERR_NO_MEMORY)
+            fail_msg("allocation %ld: %s, %s", n, scm_status_name(st), err.message);
+        if (f == NULL)
+            assert_int_equal(ta.allocs, ta.frees);
+    }
+    /* jansson's blocks are among them: far more than libscm's own. */
+    assert_true(total > 500);
     free(text);
 }
 
@@ -441,7 +457,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(duplicate_zone_data_is_refused),
         cmocka_unit_test(nul_byte_does_not_hang),
         cmocka_unit_test(empty_graphics_render),
-        cmocka_unit_test(jansson_out_of_memory),
+        cmocka_unit_test(allocation_failures_reach_jansson),
         cmocka_unit_test(behaviours_by_name),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),

@@ -92,10 +92,9 @@ typedef struct scm_error {
  * set or both are NULL (the C library's malloc and free). alloc returns NULL
  * on failure, which the library reports as SCM_ERR_NO_MEMORY; free is never
  * called with NULL. user_data is handed to both, untouched. They cover
- * every allocation libscm makes itself; the optional dependencies allocate
- * with malloc: jansson while a scene file is parsed and for the document a
- * scm_file keeps (its hooks are per process, see scm_file.h), and cairo for
- * its surfaces while a picture is written (scm_cairo.h). */
+ * every allocation libscm makes, scene files' JSON included (libscm's
+ * private jansson, see scm_file.h); cairo alone allocates with malloc, for
+ * its surfaces while a picture is written (it has no hooks, scm_cairo.h). */
 typedef struct scm_allocator {
     void *(*alloc)(size_t size, void *user_data);
     void (*free)(void *ptr, void *user_data);

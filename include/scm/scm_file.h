@@ -41,13 +41,17 @@ typedef struct scm_file_def {
  * than 32 times the text's size plus 1 MiB (many tiny values, "[],[],...")
  * is SCM_ERR_LIMIT. So a load's peak memory is bounded by about 33 times
  * the file's size (measured: 20 times for 62 MB of "0,"; 70 MB to refuse
- * a 64 MiB "[],[],..." that would have taken 3 GB). The tree itself is
- * jansson's, allocated with the C library's malloc, not the def's
- * allocator: jansson's hooks (json_set_alloc_funcs) are one per process,
- * and setting them would change how every other jansson user in the host
- * allocates (and free its blocks with the wrong function). Its running out
- * of memory is SCM_ERR_NO_MEMORY. The scene, its models and clips use the
- * def's allocator. */
+ * a 64 MiB "[],[],..." that would have taken 3 GB).
+ *
+ * Every allocation of a load and a save goes through the def's allocator,
+ * the JSON tree's included: libscm parses with a private copy of jansson
+ * (src/third_party/jansson, linked in with its symbols hidden), so setting
+ * that copy's hooks (json_set_alloc_funcs, one per copy) changes nothing
+ * for a host that uses jansson itself. During a load or a save the hooks
+ * allocate from the file's allocator of that thread (a thread-local
+ * "current allocator"), and each block records its allocator, so a file's
+ * tree is freed by the allocator that made it, from any thread. Running out
+ * of memory anywhere, jansson included, is SCM_ERR_NO_MEMORY. */
 
 SCM_API scm_file_def scm_file_default_def(void);
 
