@@ -641,20 +641,12 @@ def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=
              max_restarts=None):
     o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
     keep = None
-    if max_iterations is not None:
-        o.max_iterations = max_iterations
-    if max_face_moves is not None:
-        o.max_face_moves = max_face_moves
-    if stationarity_tol is not None:
-        o.stationarity_tol = stationarity_tol
-    if max_restarts is not None:
-        o.max_restarts = max_restarts
-    if tolerance is not None:
-        o.tolerance = tolerance
-    if svd_rtol is not None:
-        o.svd_rtol = svd_rtol
-    if damping is not None:
-        o.damping = damping
+    given = dict(max_iterations=max_iterations, max_face_moves=max_face_moves,
+                 stationarity_tol=stationarity_tol, max_restarts=max_restarts,
+                 tolerance=tolerance, svd_rtol=svd_rtol, damping=damping)
+    for field, value in given.items():  # the C struct's fields of the same names
+        if value is not None:
+            setattr(o, field, value)
     if svd is not None:
         if svd not in _SVD:
             raise ValueError(f"svd: expected one of {list(_SVD)}, got {svd!r}")
