@@ -14,6 +14,7 @@
 #define S_ISREG(m) (((m) & S_IFMT) == S_IFREG)
 #endif
 
+#include "complex.h" /* SCM__NONE */
 #include "graphic.h"
 #include "scm_behavior.h"
 #include "scm_file.h"
@@ -38,6 +39,17 @@ struct scm_file {
     const char **behavior_names; /* per scene behaviour; NULL: unnamed */
     size_t n_behaviors;
 };
+
+/* Where name is among the first n names (NULL entries are unnamed), or
+ * SCM__NONE: clips and behaviours by name. */
+static size_t find_name(const char *const *names, size_t n, const char *name)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (names[i] != NULL && strcmp(names[i], name) == 0)
+            return i;
+    return SCM__NONE;
+}
 
 /* ---- jansson's memory: the caller's allocator --------------------------- */
 
@@ -1738,9 +1750,8 @@ static scm_status load_clip(loader *ld, json_t *obj, size_t index)
     if (st != SCM_OK)
         return st;
     MEMBER(ld, obj, "name", get_string(ld, v_, &name));
-    for (i = 0; i < index; i++)
-        if (strcmp(file->clip_names[i], name) == 0)
-            return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two clips named '%s'", name);
+    if (find_name(file->clip_names, index, name) != SCM__NONE)
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two clips named '%s'", name);
     st = scm_clip_create(&file->alloc, &file->clips[index], ld->err);
     if (st != SCM_OK)
         return passed_on(ld, st);
@@ -2093,7 +2104,6 @@ static scm_status each_behavior(loader *ld, json_t *v, size_t i)
 {
     scm_file *file = ld->file;
     json_t *nv = json_is_object(v) ? json_object_get(v, "name") : NULL;
-    size_t j;
     scm_status st = load_behavior(ld, v);
     if (st == SCM_OK)
         file->n_behaviors = i + 1;
@@ -2105,11 +2115,9 @@ static scm_status each_behavior(loader *ld, json_t *v, size_t i)
             json_string_length(nv) > SCM_NAME_MAX)
             st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a name of 1 to %d "
                          "characters", SCM_NAME_MAX);
-        for (j = 0; j < i && st == SCM_OK; j++)
-            if (file->behavior_names[j] != NULL &&
-                strcmp(file->behavior_names[j], json_string_value(nv)) == 0)
-                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two behaviours named '%s'",
-                             json_string_value(nv));
+        else if (find_name(file->behavior_names, i, json_string_value(nv)) != SCM__NONE)
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two behaviours named '%s'",
+                         json_string_value(nv));
         leave(ld, o);
     }
     if (st == SCM_OK)
@@ -2333,12 +2341,11 @@ scm_status scm_file_behavior_index(const scm_file *f, const char *name, size_t *
     SCM__CHECK_ARG(err, "scm_file_behavior_index", f);
     SCM__CHECK_ARG(err, "scm_file_behavior_index", name);
     SCM__CHECK_ARG(err, "scm_file_behavior_index", behavior);
-    for (i = 0; i < f->n_behaviors; i++)
-        if (f->behavior_names[i] != NULL && strcmp(f->behavior_names[i], name) == 0) {
-            *behavior = i;
-            return scm__ok(err);
-        }
-    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no behaviour named '%s'", name);
+    i = find_name(f->behavior_names, f->n_behaviors, name);
+    if (i == SCM__NONE)
+        return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no behaviour named '%s'", name);
+    *behavior = i;
+    return scm__ok(err);
 }
 
 scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip,
@@ -2348,12 +2355,11 @@ scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip
     SCM__CHECK_ARG(err, "scm_file_clip_index", f);
     SCM__CHECK_ARG(err, "scm_file_clip_index", name);
     SCM__CHECK_ARG(err, "scm_file_clip_index", clip);
-    for (i = 0; i < f->n_clips; i++)
-        if (strcmp(f->clip_names[i], name) == 0) {
-            *clip = i;
-            return scm__ok(err);
-        }
-    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no clip named '%s'", name);
+    i = find_name(f->clip_names, f->n_clips, name);
+    if (i == SCM__NONE)
+        return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no clip named '%s'", name);
+    *clip = i;
+    return scm__ok(err);
 }
 
 /* ---- saving ------------------------------------------------------------ */
