@@ -624,10 +624,11 @@ static int tug(scm_file *f, const options *o)
         if (scm_display_list_create(NULL, &now, &err) == SCM_OK &&
             scm_scene_render(sc, now, NULL) == SCM_OK &&
             scm_display_list_bounds(now, box, NULL) == SCM_OK) { /* with start and target */
-            box[0] = fmin(box[0], fmin(from[0], o->to[0]));
-            box[1] = fmin(box[1], fmin(from[1], o->to[1]));
-            box[2] = fmax(box[2], fmax(from[0], o->to[0]));
-            box[3] = fmax(box[3], fmax(from[1], o->to[1]));
+            const double start[4] = {from[0], from[1], from[0], from[1]};
+            const double target[4] = {o->to[0], o->to[1], o->to[0], o->to[1]};
+            int any = 1;
+            join_box(box, start, &any);
+            join_box(box, target, &any);
             size = 0.03 * hypot(box[2] - box[0], box[3] - box[1]);
         }
         scm_display_list_destroy(now);
@@ -736,11 +737,7 @@ static scm_status animation_box(const options *o, int frames, double box[4], scm
             st = scm_scene_render(scm_file_scene(copy), dl, err);
         if (st != SCM_OK || scm_display_list_bounds(dl, b, NULL) != SCM_OK)
             continue;
-        if (!any || b[0] < box[0]) box[0] = b[0];
-        if (!any || b[1] < box[1]) box[1] = b[1];
-        if (!any || b[2] > box[2]) box[2] = b[2];
-        if (!any || b[3] > box[3]) box[3] = b[3];
-        any = 1;
+        join_box(box, b, &any);
     }
     if (st == SCM_OK && !any)
         box[0] = box[1] = 0, box[2] = box[3] = 1;

@@ -192,11 +192,7 @@ static void fit_run(const char *path, const event *events, size_t n_events, int 
             break;
         if (scm_display_list_bounds(dl, b, NULL) != SCM_OK)
             continue;
-        box[0] = any ? fmin(box[0], b[0]) : b[0];
-        box[1] = any ? fmin(box[1], b[1]) : b[1];
-        box[2] = any ? fmax(box[2], b[2]) : b[2];
-        box[3] = any ? fmax(box[3], b[3]) : b[3];
-        any = 1;
+        join_box(box, b, &any);
     }
     if (any)
         fixed_view_box(box, 1.1, ro);

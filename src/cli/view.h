@@ -8,6 +8,17 @@
 
 #include <scm/scm_cairo.h>
 
+/* Grows box (x0, y0, x1, y1) to hold other; while *any is 0 it becomes
+ * other. */
+static inline void join_box(double box[4], const double other[4], int *any)
+{
+    box[0] = *any ? fmin(box[0], other[0]) : other[0];
+    box[1] = *any ? fmin(box[1], other[1]) : other[1];
+    box[2] = *any ? fmax(box[2], other[2]) : other[2];
+    box[3] = *any ? fmax(box[3], other[3]) : other[3];
+    *any = 1;
+}
+
 /* A fixed picture -> output view that holds box (x0, y0, x1, y1) grown
  * `room` times about its centre, within the options' margin. */
 static inline void fixed_view_box(const double box[4], double room, scm_render_options *ro)
