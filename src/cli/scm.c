@@ -325,64 +325,68 @@ static void vertex_name(const scm_space *sp, size_t vertex, char *out, size_t si
         snprintf(out + at, size - at, ")");
 }
 
-/* Warns of non-conservative differences with a symmetric part: there even
- * a move of length 0 adds lambda^T dx lambda, and a path's total depends
- * on how finely it is cut (docs/format.md). Returns how many it found. */
+/* Warns, once, when a zone's non-conservative differences for parameter p
+ * of model m are not antisymmetric: there even a move of length 0 adds
+ * lambda^T dx lambda, and a path's total depends on how finely it is cut
+ * (docs/format.md). Returns 1 when it warned. */
+static int warn_zone(const scm_scene *sc, size_t m, size_t p, size_t zone)
+{
+    const scm_model *model = scm_instance_model(scm_scene_model_instance(sc, m));
+    const scm_space *sp = scm_model_space(model);
+    size_t n = scm_space_zone_corner_count(sp, zone), a, b, worst_a = 0, worst_b = 0;
+    double *dx = calloc(n * n + 1, sizeof *dx), worst = 0, scale = 0;
+    size_t *corners = calloc(n + 1, sizeof *corners);
+    int warned = 0;
+    if (dx != NULL && corners != NULL &&
+        scm_model_get_zone_differences(model, p, zone, dx, n * n, NULL, NULL) == SCM_OK &&
+        scm_space_zone_corners(sp, zone, corners, n, NULL) == SCM_OK) {
+        for (a = 0; a < n * n; a++)
+            scale = fmax(scale, fabs(dx[a]));
+        for (a = 0; a < n; a++)
+            for (b = a + 1; b < n; b++)
+                if (fabs(dx[a * n + b] + dx[b * n + a]) > worst) {
+                    worst = fabs(dx[a * n + b] + dx[b * n + a]);
+                    worst_a = a;
+                    worst_b = b;
+                }
+        warned = worst > 1e-12 * scale;
+    }
+    if (warned) {
+        char va[256], vb[256];
+        vertex_name(sp, corners[worst_a], va, sizeof va);
+        vertex_name(sp, corners[worst_b], vb, sizeof vb);
+        fprintf(stderr, "scm: warning: model '%s', parameter '%s': the differences of the zone "
+                "with corners %s and %s are not antisymmetric (dx + dx' = %g there): every "
+                "move adds their symmetric part, even a move of length 0\n",
+                scm_scene_model_name(sc, m), scm_model_param_name(model, p), va, vb,
+                dx[worst_a * n + worst_b] + dx[worst_b * n + worst_a]);
+    }
+    free(dx);
+    free(corners);
+    return warned;
+}
+
+/* Every zone's non-conservative differences, through warn_zone. Returns
+ * how many warnings it gave. */
 static int warn_symmetric_differences(const scm_scene *sc)
 {
-    size_t m, p, z, a, b, warnings = 0;
+    size_t m, p, z;
+    int warnings = 0;
     for (m = 0; m < scm_scene_model_count(sc); m++) {
         const scm_model *model = scm_instance_model(scm_scene_model_instance(sc, m));
-        const scm_space *sp = scm_model_space(model);
         for (p = 0; p < scm_model_param_count(model); p++) {
             size_t count = 0, *zones;
             if (scm_model_param_mode(model, p) != SCM_PARAM_NON_CONSERVATIVE ||
-                scm_model_data_zones(model, p, NULL, 0, &count, NULL) != SCM_OK || count == 0)
-                continue;
-            zones = calloc(count, sizeof *zones);
-            if (zones == NULL)
+                scm_model_data_zones(model, p, NULL, 0, &count, NULL) != SCM_OK || count == 0 ||
+                (zones = calloc(count, sizeof *zones)) == NULL)
                 continue;
             scm_model_data_zones(model, p, zones, count, &count, NULL);
-            for (z = 0; z < count; z++) {
-                size_t n = scm_space_zone_corner_count(sp, zones[z]), worst_a = 0, worst_b = 0;
-                double *dx = calloc(n * n + 1, sizeof *dx), worst = 0, scale = 0;
-                size_t *corners = calloc(n + 1, sizeof *corners);
-                if (dx == NULL || corners == NULL ||
-                    scm_model_get_zone_differences(model, p, zones[z], dx, n * n, NULL,
-                                                   NULL) != SCM_OK ||
-                    scm_space_zone_corners(sp, zones[z], corners, n, NULL) != SCM_OK) {
-                    free(dx);
-                    free(corners);
-                    continue;
-                }
-                for (a = 0; a < n * n; a++)
-                    scale = fmax(scale, fabs(dx[a]));
-                for (a = 0; a < n; a++)
-                    for (b = a + 1; b < n; b++)
-                        if (fabs(dx[a * n + b] + dx[b * n + a]) > worst) {
-                            worst = fabs(dx[a * n + b] + dx[b * n + a]);
-                            worst_a = a;
-                            worst_b = b;
-                        }
-                if (worst > 1e-12 * scale) {
-                    char va[256], vb[256];
-                    vertex_name(sp, corners[worst_a], va, sizeof va);
-                    vertex_name(sp, corners[worst_b], vb, sizeof vb);
-                    fprintf(stderr, "scm: warning: model '%s', parameter '%s': the differences "
-                            "of the zone with corners %s and %s are not antisymmetric "
-                            "(dx + dx' = %g there): every move adds their symmetric part, "
-                            "even a move of length 0\n", scm_scene_model_name(sc, m),
-                            scm_model_param_name(model, p), va, vb,
-                            dx[worst_a * n + worst_b] + dx[worst_b * n + worst_a]);
-                    warnings++;
-                }
-                free(dx);
-                free(corners);
-            }
+            for (z = 0; z < count; z++)
+                warnings += warn_zone(sc, m, p, zones[z]);
             free(zones);
         }
     }
-    return (int)warnings;
+    return warnings;
 }
 
 static int eval_models(scm_file *f, const options *o)
