@@ -298,7 +298,9 @@ static const double *relative_data(const scm_model *m, const scm_state *s,
     return scm__model_zone_data(m, p, *zone);
 }
 
-void scm__corner_data_gradient(const scm_state *s, const double *data, double *grad)
+/* grad (the zone's weight count, overwritten) = the gradient of
+ * sum_c lambda(corner c) data[c] at s, columns as scm_model_jacobian's. */
+static void corner_data_gradient(const scm_state *s, const double *data, double *grad)
 {
     scm__zone_walk z;
     size_t c = 0;
@@ -374,7 +376,7 @@ void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
     for (r = 0; r < n; r++) { /* relative values of the zone's own */
         const double *data = relative_data(m, s, params, r, &zone);
         if (data != NULL)
-            scm__corner_data_gradient(s, data, out + r * cols);
+            corner_data_gradient(s, data, out + r * cols);
     }
 }
 

@@ -113,9 +113,6 @@ static inline void scm__walk_add_gradient(const scm__zone_walk *z, double y, dou
 size_t scm__model_find_zone_data(const scm_model *m, size_t param, size_t zone, int *found);
 /* The zone's own data for param (NULL: none). */
 const double *scm__model_zone_data(const scm_model *m, size_t param, size_t zone);
-/* grad (the zone's weight count, overwritten) = the gradient of
- * sum_c lambda(corner c) data[c] at s, columns as scm_model_jacobian's. */
-void scm__corner_data_gradient(const scm_state *s, const double *data, double *grad);
 
 /* out[i] = value of parameter params[i] (params NULL: i) for i < n, at s:
  * the multilinear interpolation of the vertex configurations, or, for a

@@ -134,10 +134,6 @@ double scm__tug_descent_rate(const tug_call *c, const scm_state *s, const double
 
 /* Zone transitions (tug_zone.c). */
 
-/* The next simplex of factor i, after those *cursor (0 at first) has
- * passed, that holds s's support and is not its owner; SCM__NONE after the
- * last. */
-size_t scm__tug_next_neighbour(const scm_state *s, size_t i, size_t *cursor);
 /* Bans factor's simplex until the next step that lowers the residual. */
 void scm__tug_ban(scm_tugger *t, size_t factor, size_t simplex);
 /* At a face in the factors marked in exits: picks the neighbouring zone

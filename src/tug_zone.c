@@ -56,7 +56,10 @@ static void move_owner(scm_state *dst, const scm_state *src, size_t i, size_t si
     dst->simplex[i] = simplex;
 }
 
-size_t scm__tug_next_neighbour(const scm_state *s, size_t i, size_t *cursor)
+/* The next simplex of factor i, after those *cursor (0 at first) has
+ * passed, that holds s's support and is not its owner; SCM__NONE after the
+ * last. */
+static size_t next_neighbour(const scm_state *s, size_t i, size_t *cursor)
 {
     const scm_complex *cx = s->space->factors[i];
     const size_t *symbols = SCM__STATE_SIMPLEX_SYMBOLS(s, i);
@@ -163,7 +166,7 @@ scm_status scm__tug_choose_zone(tug_call *c, const scm_state *s, const unsigned 
         size_t cursor = 0, simplex;
         if (!exits[i] || c->locked[i])
             continue;
-        while (st == SCM_OK && (simplex = scm__tug_next_neighbour(s, i, &cursor)) != SCM__NONE) {
+        while (st == SCM_OK && (simplex = next_neighbour(s, i, &cursor)) != SCM__NONE) {
             double score;
             size_t zone;
             if (is_banned(tg, i, simplex))
@@ -200,7 +203,7 @@ scm_status scm__tug_steepest(tug_call *c, const scm_state *s, double res, double
         *rate = r > *rate ? r : *rate;
         if (!scm__tug_has_zero_weight(s, i))
             continue;
-        while ((simplex = scm__tug_next_neighbour(s, i, &cursor)) != SCM__NONE) {
+        while ((simplex = next_neighbour(s, i, &cursor)) != SCM__NONE) {
             unsigned char empty[SCM_MAX_SIMPLEX_SIZE];
             scm_status st;
             scm_state_copy(tg->candidate, s, NULL);
@@ -343,7 +346,7 @@ static scm_status cross_factor(tug_call *c, scm_state *s, size_t i, double res,
     scm_status st;
     tg->hold_generation++;
     st = visit(c, s, i, s->simplex[i], SCM__NONE, &tail);
-    while (st == SCM_OK && (simplex = scm__tug_next_neighbour(s, i, &cursor)) != SCM__NONE)
+    while (st == SCM_OK && (simplex = next_neighbour(s, i, &cursor)) != SCM__NONE)
         st = visit(c, s, i, simplex, SCM__NONE, &tail);
     while (st == SCM_OK && head < tail && target == SCM__NONE) {
         size_t v = tg->hold_queue[head++];
