@@ -705,15 +705,14 @@ static void write_frame_svg(FILE *out, const char *svg, int frame, double fps, i
 /* More frames than this is a mistake (--fps 1e9), not an animation. */
 #define MAX_FRAMES 100000
 
-/* The clip (or behaviours) animate plays, started on f's scene. */
+/* The clip animate plays (if any), started on f's scene, which is at the
+ * --state already. */
 static scm_status start_animation(scm_file *f, const options *o, scm_error *err)
 {
     scm_scene *sc = scm_file_scene(f);
     size_t c;
     scm_status st = SCM_OK;
-    if (o->state != NULL)
-        st = scm_scene_set_spec(sc, o->state, err);
-    if (st == SCM_OK && o->clip)
+    if (o->clip)
         st = scm_file_clip_index(f, o->clip, &c, err);
     if (st == SCM_OK && o->clip)
         st = scm_scene_play_clip(sc, scm_file_clip(f, c), NULL, NULL, scm_scene_time(sc),
@@ -729,6 +728,8 @@ static scm_status animation_box(const options *o, int frames, double box[4], scm
     scm_display_list *dl = NULL;
     scm_status st = scm_file_load(NULL, o->file, &copy, err);
     int i, any = 0;
+    if (st == SCM_OK && o->state != NULL) /* as main set the file's own */
+        st = scm_scene_set_spec(scm_file_scene(copy), o->state, err);
     if (st == SCM_OK)
         st = start_animation(copy, o, err);
     if (st == SCM_OK)

@@ -295,9 +295,8 @@ MAX_FRAMES = 100000
 
 
 def _start_animation(f, args):
+    """The clip animate plays (if any), on f's scene, at the --state already."""
     sc = f.scene
-    if args.state is not None:
-        sc.spec = args.state
     if args.clip:
         sc.play_clip(f.clip(args.clip), start=sc.time, loop=not args.no_loop)
 
@@ -305,6 +304,8 @@ def _start_animation(f, args):
 def _animation_box(args, frames):
     """The box every frame covers: the animation run on a fresh copy."""
     copy = File(args.file)
+    if args.state is not None:  # as main set the file's own
+        copy.scene.spec = args.state
     _start_animation(copy, args)
     box = None
     for i in range(frames):
