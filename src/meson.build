@@ -31,7 +31,8 @@ if jansson_dep.found()
   # Scene files parse with a private copy of jansson (third_party/jansson):
   # its allocator hooks are libscm's alone, so they can be the caller's.
   subdir('third_party/jansson')
-  scm_sources += files('io_json.c')
+  scm_sources += files('io_json_memory.c', 'io_json_locate.c', 'io_json_read.c',
+                       'io_json_write.c')
   scm_link_whole += jansson_private_lib
   scm_inc_private += jansson_inc
 endif

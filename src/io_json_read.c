@@ -1,6 +1,5 @@
-/* io_json.c: scene files: strict JSON loading (jansson) into scenes, and
- * saving. Errors name the JSON path and, through a scan of the text, its
- * line and column. */
+/* io_json_read.c: loading scene files: strict JSON (jansson) into scenes.
+ * Errors name the JSON path and its line and column (io_json_locate.c). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -8,37 +7,21 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include <jansson.h>
-
 #if !defined(S_ISREG) && defined(S_IFMT) && defined(S_IFREG) /* Windows */
 #define S_ISREG(m) (((m) & S_IFMT) == S_IFREG)
 #endif
 
 #include "complex.h" /* SCM__NONE */
 #include "graphic.h"
+#include "io_json.h"
 #include "scm_behavior.h"
-#include "scm_file.h"
 
-#define FORMAT_NAME "scm-scene"
-#define FORMAT_VERSION 1
-#define MAX_GRAPHICS 256
-
-typedef struct named_graphic {
-    const char *name;
-    scm_graphic *graphic;
-    json_t *params; /* its parameter names */
-} named_graphic;
-
-struct scm_file {
-    scm_allocator alloc;
-    json_t *root;
-    scm_scene *scene;
-    scm_clip **clips;
-    const char **clip_names;
-    size_t n_clips;
-    const char **behavior_names; /* per scene behaviour; NULL: unnamed */
-    size_t n_behaviors;
-};
+/* Short local names for the error-location functions every reader calls. */
+#define fail_at scm__json_fail
+#define passed_on scm__json_passed_on
+#define enter_key scm__json_enter_key
+#define enter_index scm__json_enter_index
+#define leave scm__json_leave
 
 /* Where name is among the first n names (NULL entries are unnamed), or
  * SCM__NONE: clips and behaviours by name. */
@@ -49,256 +32,6 @@ static size_t find_name(const char *const *names, size_t n, const char *name)
         if (names[i] != NULL && strcmp(names[i], name) == 0)
             return i;
     return SCM__NONE;
-}
-
-/* ---- jansson's memory: the caller's allocator --------------------------- */
-
-/* libscm parses with its own copy of jansson (src/third_party/jansson), so
- * jansson's process-wide hooks are libscm's alone. They allocate from the
- * allocator of the file being loaded or saved on this thread, and every
- * block records the allocator that made it, so it is freed by that one
- * whenever it is (a file's tree outlives its load). */
-#if defined(_MSC_VER)
-#define SCM__THREAD_LOCAL __declspec(thread)
-#else
-#define SCM__THREAD_LOCAL __thread
-#endif
-
-static SCM__THREAD_LOCAL const scm_allocator *json_allocator;
-/* Set when an allocation failed since the allocator was set: jansson
- * reports some of those as syntax errors ("string or '}' expected"). */
-static SCM__THREAD_LOCAL int json_out_of_memory;
-
-typedef union json_block {
-    const scm_allocator *allocator;
-    long double align_ld;
-    long long align_ll;
-    void *align_p;
-} json_block;
-
-static void *json_block_alloc(size_t size)
-{
-    const scm_allocator *a = json_allocator;
-    json_block *b;
-    if (size > SIZE_MAX - sizeof *b)
-        return NULL;
-    b = a != NULL ? a->alloc(size + sizeof *b, a->user_data) : malloc(size + sizeof *b);
-    if (b == NULL) {
-        json_out_of_memory = 1;
-        return NULL;
-    }
-    b->allocator = a;
-    return b + 1;
-}
-
-static void json_block_free(void *p)
-{
-    json_block *b;
-    if (p == NULL)
-        return;
-    b = (json_block *)p - 1;
-    if (b->allocator != NULL)
-        b->allocator->free(b, b->allocator->user_data);
-    else
-        free(b);
-}
-
-/* Makes a the allocator jansson uses on this thread; returns the one
- * before, for the caller to restore. */
-static const scm_allocator *use_json_allocator(const scm_allocator *a)
-{
-    const scm_allocator *before = json_allocator;
-    json_set_alloc_funcs(json_block_alloc, json_block_free); /* the same every time */
-    json_allocator = a;
-    json_out_of_memory = 0;
-    return before;
-}
-
-/* ---- errors with positions --------------------------------------------- */
-
-typedef struct loader {
-    scm_file *file;
-    const char *text, *name;
-    size_t len;
-    scm_file_def def;
-    char path[512];
-    size_t path_len;
-    named_graphic graphics[MAX_GRAPHICS];
-    size_t n_graphics;
-    scm_error *err;
-} loader;
-
-/* Scans the JSON text for the value at `want` (a path like
- * "models[2].vertices[5]"), counting lines and columns; the text parsed
- * already, so it is well formed. */
-typedef struct scan {
-    const char *p, *end;
-    size_t line, col;
-    const char *want;
-    int found;
-    size_t found_line, found_col;
-} scan;
-
-static void advance(scan *s)
-{
-    if (*s->p == '\n') {
-        s->line++;
-        s->col = 1;
-    } else {
-        s->col++;
-    }
-    s->p++;
-}
-
-static void skip_ws(scan *s)
-{
-    while (s->p < s->end && (*s->p == ' ' || *s->p == '\t' || *s->p == '\n' || *s->p == '\r'))
-        advance(s);
-}
-
-static void skip_string(scan *s, char *out, size_t cap)
-{
-    size_t n = 0;
-    advance(s); /* the quote */
-    while (s->p < s->end && *s->p != '"') {
-        if (*s->p == '\\') {
-            advance(s);
-            if (s->p >= s->end)
-                break;
-        }
-        if (out != NULL && n + 1 < cap)
-            out[n++] = *s->p;
-        advance(s);
-    }
-    if (out != NULL)
-        out[n] = '\0';
-    if (s->p < s->end)
-        advance(s);
-}
-
-static void scan_value(scan *s, char *path, size_t len, int depth)
-{
-    skip_ws(s);
-    if (s->found || s->p >= s->end || depth > 200)
-        return;
-    if (strcmp(path, s->want) == 0) {
-        s->found = 1;
-        s->found_line = s->line;
-        s->found_col = s->col;
-        return;
-    }
-    if (*s->p == '{') {
-        advance(s);
-        for (;;) {
-            char key[128];
-            skip_ws(s);
-            if (s->p >= s->end || *s->p == '}')
-                break;
-            skip_string(s, key, sizeof key);
-            skip_ws(s);
-            if (s->p >= s->end)
-                break;
-            advance(s); /* the colon */
-            snprintf(path + len, 512 - len, "%s%s", len ? "." : "", key);
-            scan_value(s, path, strlen(path), depth + 1);
-            path[len] = '\0';
-            if (s->found)
-                return;
-            skip_ws(s);
-            if (s->p < s->end && *s->p == ',')
-                advance(s);
-        }
-        if (s->p < s->end)
-            advance(s);
-    } else if (*s->p == '[') {
-        size_t i = 0;
-        advance(s);
-        for (;; i++) {
-            skip_ws(s);
-            if (s->p >= s->end || *s->p == ']')
-                break;
-            const char *before = s->p;
-            snprintf(path + len, 512 - len, "[%zu]", i);
-            scan_value(s, path, strlen(path), depth + 1);
-            path[len] = '\0';
-            if (s->found)
-                return;
-            if (s->p == before) /* too deep to descend: step over it */
-                advance(s);
-            skip_ws(s);
-            if (s->p < s->end && *s->p == ',')
-                advance(s);
-        }
-        if (s->p < s->end)
-            advance(s);
-    } else if (*s->p == '"') {
-        skip_string(s, NULL, 0);
-    } else { /* a scalar: at least one character, so every loop advances
-              * (strchr finds the terminating NUL: a NUL byte in the text
-              * counted as a delimiter and the scan stood still) */
-        do
-            advance(s);
-        while (s->p < s->end && *s->p != '\0' && !strchr(",]} \t\r\n", *s->p));
-    }
-}
-
-static scm_status fail_at(loader *ld, scm_status status, const char *fmt, ...)
-    SCM__PRINTF(3, 4);
-
-static scm_status fail_at(loader *ld, scm_status status, const char *fmt, ...)
-{
-    char what[384], path[512];
-    scan s;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    memset(&s, 0, sizeof s);
-    s.p = ld->text;
-    s.end = ld->text + ld->len;
-    s.line = s.col = 1;
-    s.want = ld->path;
-    path[0] = '\0';
-    scan_value(&s, path, 0, 0);
-    if (s.found)
-        return scm__fail(ld->err, status, "%s:%zu:%zu: %s: %s", ld->name, s.found_line,
-                         s.found_col, ld->path_len ? ld->path : "(document)", what);
-    return scm__fail(ld->err, status, "%s: %s: %s", ld->name,
-                     ld->path_len ? ld->path : "(document)", what);
-}
-
-/* The path stack: enter a member or an element, leave it again. */
-static size_t enter_key(loader *ld, const char *key)
-{
-    size_t old = ld->path_len;
-    ld->path_len += (size_t)snprintf(ld->path + old, sizeof ld->path - old, "%s%s",
-                                     old ? "." : "", key);
-    if (ld->path_len >= sizeof ld->path)
-        ld->path_len = sizeof ld->path - 1;
-    return old;
-}
-
-static size_t enter_index(loader *ld, size_t i)
-{
-    size_t old = ld->path_len;
-    ld->path_len += (size_t)snprintf(ld->path + old, sizeof ld->path - old, "[%zu]", i);
-    if (ld->path_len >= sizeof ld->path)
-        ld->path_len = sizeof ld->path - 1;
-    return old;
-}
-
-static void leave(loader *ld, size_t old)
-{
-    ld->path_len = old;
-    ld->path[old] = '\0';
-}
-
-/* A building function failed: its message, behind the path. */
-static scm_status passed_on(loader *ld, scm_status st)
-{
-    char inner[SCM_ERROR_MESSAGE_SIZE];
-    snprintf(inner, sizeof inner, "%s", ld->err ? ld->err->message : "");
-    return fail_at(ld, st, "%s", inner);
 }
 
 /* ---- typed reading ----------------------------------------------------- */
@@ -1920,148 +1653,6 @@ scm_file_def scm_file_default_def(void)
     return d;
 }
 
-/* The JSON path of the value being read at byte `offset` of the text
- * ("models[0].vertices[0][0]"), for jansson's own errors, which give only
- * a line and column. "(document)" at the top. */
-static void path_at(const char *text, size_t len, size_t offset, char *out, size_t cap)
-{
-    struct {
-        int object, has_key;
-        size_t index;
-        char key[64];
-    } level[64];
-    size_t depth = 0, i = 0, n = 0, k;
-    int want_key = 0;
-    if (offset > len)
-        offset = len;
-    while (i < offset) {
-        char ch = text[i];
-        if (ch == '"') { /* a string: a key when one is wanted */
-            size_t j = i + 1, m = 0;
-            int key = depth > 0 && level[depth - 1].object && want_key;
-            while (j < len && text[j] != '"') {
-                if (text[j] == '\\')
-                    j++;
-                if (key && m + 1 < sizeof level[0].key && j < len)
-                    level[depth - 1].key[m++] = text[j];
-                j++;
-            }
-            if (key) {
-                level[depth - 1].key[m] = '\0';
-                level[depth - 1].has_key = 1;
-                want_key = 0;
-            }
-            i = j + 1;
-            continue;
-        }
-        if ((ch == '{' || ch == '[') && depth < 64) {
-            level[depth].object = ch == '{';
-            level[depth].has_key = 0;
-            level[depth].index = 0;
-            want_key = ch == '{';
-            depth++;
-        } else if ((ch == '}' || ch == ']') && depth > 0) {
-            depth--;
-        } else if (ch == ',' && depth > 0) {
-            if (level[depth - 1].object) {
-                level[depth - 1].has_key = 0;
-                want_key = 1;
-            } else {
-                level[depth - 1].index++;
-            }
-        }
-        i++;
-    }
-    out[0] = '\0';
-    for (k = 0; k < depth && n < cap; k++) {
-        if (level[k].object && level[k].has_key)
-            n += (size_t)snprintf(out + n, cap - n, "%s%s", n ? "." : "", level[k].key);
-        else if (!level[k].object)
-            n += (size_t)snprintf(out + n, cap - n, "[%zu]", level[k].index);
-    }
-    if (out[0] == '\0')
-        snprintf(out, cap, "(document)");
-}
-
-/* ---- the size of the tree, before it is built ------------------------- */
-
-/* What jansson's tree costs, roughly, per value (the struct, its malloc
- * header, an array's or object's table), and the bound the loader keeps
- * the tree under: TREE_FACTOR times the text plus TREE_SLACK. A text of
- * "[],[],..." would otherwise take some 50 times its size. */
-#define SCALAR_COST 48
-#define CONTAINER_COST 160
-#define MEMBER_COST 16
-#define TREE_FACTOR 32
-#define TREE_SLACK ((size_t)1 << 20)
-
-/* Walks the text once without building anything: the deepest nesting, the
- * longest array or object and the tree's estimated bytes, each refused
- * past its limit with the line and column where it was passed. The syntax
- * is jansson's to check: anything unexpected is stepped over. */
-static scm_status measure_text(const loader *ld, scm_error *err)
-{
-    size_t count[64], depth = 0, line = 1, col = 1, cost = 0;
-    size_t budget = ld->len <= (SIZE_MAX - TREE_SLACK) / TREE_FACTOR
-                        ? ld->len * TREE_FACTOR + TREE_SLACK
-                        : SIZE_MAX;
-    size_t max_depth = ld->def.max_depth < 63 ? ld->def.max_depth : 63;
-    const char *p = ld->text, *end = ld->text + ld->len;
-    int value_start = 1;
-    while (p < end) {
-        char ch = *p;
-        size_t item_cost = 0;
-        if (ch == '"') { /* a string: to its closing quote */
-            const char *q = p + 1;
-            while (q < end && *q != '"')
-                q += (*q == '\\' && q + 1 < end) ? 2 : 1;
-            item_cost = SCALAR_COST + (size_t)(q - p);
-            for (; p < end && p <= q; p++)
-                col++;
-        } else if (ch == '[' || ch == '{') {
-            item_cost = CONTAINER_COST;
-            if (depth >= max_depth)
-                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: nested deeper than the "
-                                 "limit %zu", ld->name, line, col, ld->def.max_depth);
-        } else if (ch == ']' || ch == '}') {
-            if (depth > 0)
-                depth--;
-        } else if (ch == '\n') {
-            line++;
-            col = 0;
-        } else if (strchr(",: \t\r", ch) == NULL) { /* a number or a literal */
-            while (p + 1 < end && strchr(",:]} \t\r\n\"[{", p[1]) == NULL) {
-                p++;
-                col++;
-            }
-            item_cost = SCALAR_COST;
-        }
-        if (item_cost > 0) {
-            if (value_start && depth > 0 && ++count[depth - 1] > ld->def.max_items)
-                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: more than %zu entries in "
-                                 "one array or object (the limit)", ld->name, line, col,
-                                 ld->def.max_items);
-            cost += item_cost + MEMBER_COST;
-            if (cost > budget)
-                return scm__fail(err, SCM_ERR_LIMIT, "%s:%zu:%zu: the document's tree would "
-                                 "take more than %zu bytes (%d times its size): too many "
-                                 "small values", ld->name, line, col, budget, TREE_FACTOR);
-            value_start = 0;
-            if (ch == '[' || ch == '{')
-                count[depth++] = 0;
-        }
-        if (ch == ',' || ch == '[' || ch == '{') /* an entry begins next; after a
-                                                    key's ':' it does not */
-            value_start = 1;
-        if (ch != '"') {
-            p++;
-            col++;
-        }
-    }
-    return SCM_OK;
-}
-
-
 /* Each top-level section through its loader, entry by entry. */
 static scm_status load_section(loader *ld, const char *key,
                                scm_status (*each)(loader *, json_t *, size_t))
@@ -2223,19 +1814,19 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     }
     ld->file->alloc = alloc;
-    previous = use_json_allocator(&ld->file->alloc);
-    st = measure_text(ld, err);
+    previous = scm__json_use_allocator(&ld->file->alloc);
+    st = scm__json_measure_text(ld, err);
     ld->file->root = st == SCM_OK ? json_loadb(data, len, JSON_REJECT_DUPLICATES, &jerr) : NULL;
     if (st != SCM_OK) {
         /* refused before any tree was built */
     } else if (ld->file->root == NULL) {
         /* jansson says nothing when its first allocation fails */
-        if (json_out_of_memory || json_error_code(&jerr) == json_error_out_of_memory ||
+        if (scm__json_out_of_memory() || json_error_code(&jerr) == json_error_out_of_memory ||
             jerr.text[0] == '\0')
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory while parsing", name);
         else {
             char where[256];
-            path_at(data, len, (size_t)(jerr.position > 0 ? jerr.position - 1 : 0), where,
+            scm__json_path_at(data, len, (size_t)(jerr.position > 0 ? jerr.position - 1 : 0), where,
                     sizeof where);
             st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s: %s", name, jerr.line,
                            jerr.column, where, jerr.text);
@@ -2245,7 +1836,7 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         st = scm_scene_create(&sdef, &ld->file->scene, err);
         if (st == SCM_OK)
             st = load_document(ld);
-        if (st == SCM_OK && json_out_of_memory) /* an allocation jansson let pass */
+        if (st == SCM_OK && scm__json_out_of_memory()) /* an allocation jansson let pass */
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", name);
     }
     for (i = 0; i < ld->n_graphics; i++) /* the models hold what they use */
@@ -2256,7 +1847,7 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     } else {
         scm_file_destroy(ld->file);
     }
-    use_json_allocator(previous);
+    scm__json_use_allocator(previous);
     scm__free(&alloc, ld);
     return st;
 }
@@ -2360,119 +1951,4 @@ scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip
         return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no clip named '%s'", name);
     *clip = i;
     return scm__ok(err);
-}
-
-/* ---- saving ------------------------------------------------------------ */
-
-typedef struct dump_target {
-    scm_write_fn fn;
-    void *closure;
-} dump_target;
-
-static int dump_to(const char *buffer, size_t size, void *data)
-{
-    const dump_target *t = data;
-    return t->fn(t->closure, (const unsigned char *)buffer, size) == 0 ? 0 : -1;
-}
-
-/* Each model's "actual": the hysteretic parameters' values, which are not
- * a function of state and so must be saved. Returns 0, or -1 out of memory. */
-static int save_actual(scm_file *f)
-{
-    json_t *models = json_object_get(f->root, "models");
-    size_t i, p;
-    for (i = 0; i < json_array_size(models); i++) {
-        const scm_instance *inst = scm_scene_model_instance(f->scene, i);
-        const scm_model *m = scm_instance_model(inst);
-        json_t *actual = NULL;
-        for (p = 0; p < scm_model_param_count(m); p++) {
-            double value;
-            if (scm_model_param_mode(m, p) == SCM_PARAM_CONSERVATIVE)
-                continue;
-            if (actual == NULL && (actual = json_object()) == NULL)
-                return -1;
-            scm_instance_get_actual(inst, p, &value, NULL);
-            if (json_object_set_new(actual, scm_model_param_name(m, p), json_real(value)) != 0) {
-                json_decref(actual);
-                return -1;
-            }
-        }
-        if (actual != NULL && json_object_set_new(json_array_get(models, i), "actual",
-                                                  actual) != 0)
-            return -1;
-    }
-    return 0;
-}
-
-/* The document with the scene's current states into jansson's tree. */
-static scm_status update_document(scm_file *f, const char *fn_name, scm_error *err)
-{
-    json_t *factors = json_object_get(f->root, "factors");
-    size_t i, j;
-    for (i = 0; i < json_array_size(factors); i++) { /* the current states */
-        json_t *fo = json_array_get(factors, i), *state = json_object();
-        const scm_complex *c = scm_scene_factor_complex(f->scene, i);
-        size_t n = scm_complex_symbol_count(c);
-        double *w = scm__calloc(&f->alloc, n, sizeof(double));
-        if (state == NULL || w == NULL) {
-            json_decref(state);
-            scm__free(&f->alloc, w);
-            return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
-        }
-        scm_scene_get_factor(f->scene, i, NULL, w, n, NULL);
-        for (j = 0; j < n; j++)
-            if (w[j] != 0.0)
-                json_object_set_new(state, scm_complex_symbol_name(c, j), json_real(w[j]));
-        json_object_set_new(fo, "state", state);
-        scm__free(&f->alloc, w);
-    }
-    if (save_actual(f) != 0)
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
-    return SCM_OK;
-}
-
-scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error *err)
-{
-    static const char fn_name[] = "scm_file_write";
-    const scm_allocator *previous;
-    scm_status st;
-    SCM__CHECK_ARG(err, fn_name, f);
-    SCM__CHECK_ARG(err, fn_name, fn);
-    previous = use_json_allocator(&f->alloc);
-    st = update_document(f, fn_name, err);
-    if (st == SCM_OK && json_out_of_memory) /* a member jansson could not add */
-        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name);
-    if (st == SCM_OK) {
-        dump_target t;
-        t.fn = fn;
-        t.closure = closure;
-        if (json_dump_callback(f->root, dump_to, &t,
-                               JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
-            st = json_out_of_memory
-                     ? scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn_name)
-                     : scm__fail(err, SCM_ERR_IO, "%s: writing failed", fn_name);
-    }
-    use_json_allocator(previous);
-    return st == SCM_OK ? scm__ok(err) : st;
-}
-
-static int write_file(void *closure, const unsigned char *data, size_t len)
-{
-    return fwrite(data, 1, len, (FILE *)closure) == len ? 0 : 1;
-}
-
-static scm_status save_body(void *closure, FILE *out, scm_error *err)
-{
-    scm_status st = scm_file_write(closure, write_file, out, err);
-    if (st == SCM_OK && fputc('\n', out) == EOF)
-        st = scm__fail(err, SCM_ERR_IO, "scm_file_save: writing failed");
-    return st;
-}
-
-scm_status scm_file_save(scm_file *f, const char *path, scm_error *err)
-{
-    static const char fn[] = "scm_file_save";
-    SCM__CHECK_ARG(err, fn, f);
-    SCM__CHECK_ARG(err, fn, path);
-    return scm__write_file(&f->alloc, path, save_body, f, fn, err);
 }
