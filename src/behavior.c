@@ -1,5 +1,6 @@
 /* behavior.c: behaviours that drive scenes: oscillators, mass-springs,
- * squash and stretch. They act on factors and tug points only. */
+ * squash and stretch. They plug into the scene as drivers (scene.h) and act
+ * on factors, tug points and placements only. */
 #include <math.h>
 #include <string.h>
 
@@ -50,27 +51,75 @@ scm_squash_def scm_squash_default_def(void)
     return d;
 }
 
-size_t scm_scene_behavior_count(const scm_scene *sc) { return sc ? sc->n_behaviors : 0; }
+enum { BEHAVIOR_OSCILLATOR, BEHAVIOR_MASS_SPRING, BEHAVIOR_SQUASH };
 
-void scm__scene_free_behaviors(scm_scene *sc)
+/* One behaviour: a driver of the scene. */
+typedef struct sbehavior {
+    int kind;
+    size_t factor, point, model;
+    double *dense; /* scratch: one weight per symbol of the factor */
+    /* oscillator */
+    scm_oscillator_def osc;
+    size_t *path, n_path;
+    int closed;
+    /* mass-spring */
+    scm_mass_spring_def ms;
+    double anchor[2], anchor_prev[2], pos[2], vel[2];
+    /* squash and stretch */
+    scm_squash_def sq;
+    size_t sym_squash, sym_neutral, sym_stretch;
+    double prev[2], sq_vel[2], impact_left;
+} sbehavior;
+
+static void free_behavior(void *self, const scm_allocator *a)
 {
-    size_t i;
-    for (i = 0; i < sc->n_behaviors; i++)
-        scm__free(&sc->alloc, sc->behaviors[i].path);
-    scm__free(&sc->alloc, sc->behaviors);
+    sbehavior *b = self;
+    scm__free(a, b->path);
+    scm__free(a, b->dense);
+    scm__free(a, b);
 }
 
-static scm_status push_behavior(scm_scene *sc, sbehavior *b, size_t *index, const char *fn,
-                                scm_error *err)
+static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
+                               scm_error *err);
+
+static const scm__driver_ops behavior_ops = {SCM__PHASE_BEHAVIORS, run_behavior,
+                                             free_behavior};
+
+size_t scm_scene_behavior_count(const scm_scene *sc)
 {
-    if (!scm__grow(&sc->alloc, (void **)&sc->behaviors, &sc->behaviors_cap, sc->n_behaviors,
-                   sizeof *b))
+    return scm__scene_driver_count(sc, &behavior_ops);
+}
+
+/* The behaviour b (a copy, with its arrays) handed to the scene, which
+ * owns it from then on; *added is the scene's copy. */
+static scm_status push_behavior(scm_scene *sc, const sbehavior *b, size_t *index,
+                                sbehavior **added, const char *fn, scm_error *err)
+{
+    const scm_allocator *a = scm__scene_allocator(sc);
+    sbehavior *copy = scm__calloc(a, 1, sizeof *copy);
+    scm_status st;
+    if (copy == NULL) {
+        scm__free(a, b->path);
+        scm__free(a, b->dense);
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    sc->behaviors[sc->n_behaviors] = *b;
+    }
+    *copy = *b;
+    st = scm__scene_add_driver(sc, &behavior_ops, copy, err);
+    if (st != SCM_OK)
+        return scm__fail(err, st, "%s: out of memory", fn);
     if (index != NULL)
-        *index = sc->n_behaviors;
-    sc->n_behaviors++;
+        *index = scm_scene_behavior_count(sc) - 1;
+    if (added != NULL)
+        *added = copy;
     return scm__ok(err);
+}
+
+/* The factor's dense-weight scratch, for behaviours that set a factor. */
+static scm_status alloc_dense(scm_scene *sc, sbehavior *b, const char *fn, scm_error *err)
+{
+    size_t n = scm_complex_symbol_count(scm_scene_factor_complex(sc, b->factor));
+    b->dense = scm__calloc(scm__scene_allocator(sc), n, sizeof(double));
+    return b->dense ? SCM_OK : scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
 }
 
 /* Reads a def of the given size into `out` (defaults for missing fields). */
@@ -139,9 +188,10 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
     static const char fn[] = "scm_scene_add_oscillator";
     sbehavior b;
     const scm_complex *c;
+    const scm_allocator *a;
     size_t i, n;
     SCM__CHECK_ARG(err, fn, sc);
-    if (factor >= sc->n_factors)
+    if (factor >= scm_scene_factor_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor %zu is out of range", fn,
                          factor);
     memset(&b, 0, sizeof b);
@@ -149,23 +199,25 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
     if (!(b.osc.period > 0) || !isfinite(b.osc.period) || !isfinite(b.osc.phase))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: period %g or phase %g", fn,
                          b.osc.period, b.osc.phase);
-    c = sc->factors[factor].complex;
+    c = scm_scene_factor_complex(sc, factor);
+    a = scm__scene_allocator(sc);
     b.kind = BEHAVIOR_OSCILLATOR;
     b.factor = factor;
-    b.path = scm__calloc(&sc->alloc, c->n_symbols + 1, sizeof(size_t));
+    b.path = scm__calloc(a, c->n_symbols + 1, sizeof(size_t));
     if (b.path == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (b.osc.path == NULL) {
         n = own_path(c, b.path, &b.closed);
         if (n == 0) {
-            scm__free(&sc->alloc, b.path);
+            scm__free(a, b.path);
             return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s' is neither a "
-                             "ring nor a chain; give a path", fn, sc->factors[factor].name);
+                             "ring nor a chain; give a path", fn,
+                             scm_scene_factor_name(sc, factor));
         }
     } else {
         n = b.osc.n_path;
         if (n < 2 || n > c->n_symbols + 1) {
-            scm__free(&sc->alloc, b.path);
+            scm__free(a, b.path);
             return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: a path of %zu symbols (2 to "
                              "%zu)", fn, n, c->n_symbols + 1);
         }
@@ -182,7 +234,7 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
                                    "%zu share no simplex", fn, i - 1, i);
             }
             if (st != SCM_OK) {
-                scm__free(&sc->alloc, b.path);
+                scm__free(a, b.path);
                 return st;
             }
         }
@@ -196,7 +248,7 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
         pair[0] = b.path[n - 1];
         pair[1] = b.path[0];
         if (scm__complex_find_simplex(c, pair, 2, SCM__NONE) == SCM__NONE) {
-            scm__free(&sc->alloc, b.path);
+            scm__free(a, b.path);
             return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the path's ends share no "
                              "simplex, so it cannot go round", fn);
         }
@@ -208,9 +260,15 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
     {
         /* It acts from now: the factor shows its pose at the scene's time
          * at once, so the first frame does not jump. */
-        scm_status st = push_behavior(sc, &b, behavior, fn, err);
+        sbehavior *added;
+        scm_status st = alloc_dense(sc, &b, fn, err);
+        if (st != SCM_OK) {
+            scm__free(a, b.path);
+            return st;
+        }
+        st = push_behavior(sc, &b, behavior, &added, fn, err);
         if (st == SCM_OK)
-            st = run_oscillator(sc, &sc->behaviors[sc->n_behaviors - 1], sc->time, err);
+            st = run_oscillator(sc, added, scm_scene_time(sc), err);
         return st == SCM_OK ? scm__ok(err) : st;
     }
 }
@@ -228,12 +286,11 @@ static scm_status run_oscillator(scm_scene *sc, sbehavior *b, double t, scm_erro
     if (e >= edges)
         e = edges - 1;
     frac = u - (double)e;
-    nsym = scm_complex_symbol_count(sc->factors[b->factor].complex);
-    memset(sc->dense, 0, nsym * sizeof(double));
-    sc->dense[b->path[e]] += 1 - frac;
-    sc->dense[b->path[(e + 1) % b->n_path]] += frac;
-    sc->factors[b->factor].driven = 1;
-    return scm__scene_set_dense(sc, b->factor, sc->dense, err);
+    nsym = scm_complex_symbol_count(scm_scene_factor_complex(sc, b->factor));
+    memset(b->dense, 0, nsym * sizeof(double));
+    b->dense[b->path[e]] += 1 - frac;
+    b->dense[b->path[(e + 1) % b->n_path]] += frac;
+    return scm__scene_drive_factor(sc, b->factor, b->dense, err);
 }
 
 /* ---- mass-spring ------------------------------------------------------- */
@@ -246,7 +303,7 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
     sbehavior b;
     scm_status st;
     SCM__CHECK_ARG(err, fn, sc);
-    if (tug_point >= sc->n_points)
+    if (tug_point >= scm_scene_tug_point_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range", fn,
                          tug_point);
     memset(&b, 0, sizeof b);
@@ -265,29 +322,31 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
         return st;
     b.anchor[0] = b.anchor_prev[0] = b.pos[0];
     b.anchor[1] = b.anchor_prev[1] = b.pos[1];
-    return push_behavior(sc, &b, behavior, fn, err);
+    return push_behavior(sc, &b, behavior, NULL, fn, err);
 }
 
-static scm_status check_behavior(const scm_scene *sc, size_t i, int kind, const char *fn,
-                                 scm_error *err)
+/* Behaviour i, when it is a mass-spring (else NULL and an error). */
+static sbehavior *mass_spring(const scm_scene *sc, size_t i, const char *fn, scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, sc);
-    if (i >= sc->n_behaviors || sc->behaviors[i].kind != kind)
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: behaviour %zu is not a "
-                         "mass-spring", fn, i);
-    return SCM_OK;
+    sbehavior *b = sc ? scm__scene_driver(sc, &behavior_ops, i) : NULL;
+    if (sc == NULL)
+        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: scene is NULL", fn);
+    else if (b == NULL || b->kind != BEHAVIOR_MASS_SPRING)
+        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: behaviour %zu is not a mass-spring", fn,
+                  i);
+    return b != NULL && b->kind == BEHAVIOR_MASS_SPRING ? b : NULL;
 }
 
 scm_status scm_scene_set_anchor(scm_scene *sc, size_t i, double x, double y, scm_error *err)
 {
     static const char fn[] = "scm_scene_set_anchor";
-    scm_status st = check_behavior(sc, i, BEHAVIOR_MASS_SPRING, fn, err);
-    if (st != SCM_OK)
-        return st;
+    sbehavior *b = mass_spring(sc, i, fn, err);
+    if (b == NULL)
+        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
     if (!isfinite(x) || !isfinite(y))
         return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: anchor (%g, %g)", fn, x, y);
-    sc->behaviors[i].anchor[0] = x;
-    sc->behaviors[i].anchor[1] = y;
+    b->anchor[0] = x;
+    b->anchor[1] = y;
     return scm__ok(err);
 }
 
@@ -295,13 +354,13 @@ scm_status scm_scene_get_mass(const scm_scene *sc, size_t i, double position[2],
                               double velocity[2], scm_error *err)
 {
     static const char fn[] = "scm_scene_get_mass";
-    scm_status st = check_behavior(sc, i, BEHAVIOR_MASS_SPRING, fn, err);
-    if (st != SCM_OK)
-        return st;
+    const sbehavior *b = mass_spring(sc, i, fn, err);
+    if (b == NULL)
+        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
     if (position != NULL)
-        memcpy(position, sc->behaviors[i].pos, 2 * sizeof(double));
+        memcpy(position, b->pos, 2 * sizeof(double));
     if (velocity != NULL)
-        memcpy(velocity, sc->behaviors[i].vel, 2 * sizeof(double));
+        memcpy(velocity, b->vel, 2 * sizeof(double));
     return scm__ok(err);
 }
 
@@ -354,7 +413,7 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
     size_t i, pair[2];
     scm_status st;
     SCM__CHECK_ARG(err, fn, sc);
-    if (model >= sc->n_models || factor >= sc->n_factors)
+    if (model >= scm_scene_model_count(sc) || factor >= scm_scene_factor_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu or factor %zu is out of "
                          "range", fn, model, factor);
     memset(&b, 0, sizeof b);
@@ -364,7 +423,7 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
         !isfinite(b.sq.velocity[0]) || !isfinite(b.sq.velocity[1]) || !(b.sq.radius >= 0))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: full_speed, impact_time and "
                          "substep must be > 0, restitution in [0, 1]", fn);
-    c = sc->factors[factor].complex;
+    c = scm_scene_factor_complex(sc, factor);
     st = scm_complex_symbol_index(c, b.sq.squash ? b.sq.squash : "", &b.sym_squash, err);
     if (st == SCM_OK)
         st = scm_complex_symbol_index(c, b.sq.neutral ? b.sq.neutral : "", &b.sym_neutral,
@@ -374,32 +433,39 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
                                       err);
     if (st != SCM_OK)
         return scm__fail(err, st, "%s: factor '%s' lacks the squash, neutral or stretch "
-                         "symbol", fn, sc->factors[factor].name);
+                         "symbol", fn, scm_scene_factor_name(sc, factor));
     for (i = 0; i < 2; i++) { /* squash - neutral and neutral - stretch share simplices */
         pair[0] = b.sym_neutral;
         pair[1] = i == 0 ? b.sym_squash : b.sym_stretch;
         if (scm__complex_find_simplex(c, pair, 2, SCM__NONE) == SCM__NONE)
             return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: factor '%s': neutral and %s "
-                             "share no simplex", fn, sc->factors[factor].name,
+                             "share no simplex", fn, scm_scene_factor_name(sc, factor),
                              i == 0 ? "squash" : "stretch");
     }
     b.kind = BEHAVIOR_SQUASH;
     b.model = model;
     b.factor = factor;
-    b.prev[0] = sc->models[model].placement[0];
-    b.prev[1] = sc->models[model].placement[1];
+    {
+        double place[3];
+        scm_scene_get_placement(sc, model, place, NULL);
+        b.prev[0] = place[0];
+        b.prev[1] = place[1];
+    }
     b.sq_vel[0] = b.sq.velocity[0];
     b.sq_vel[1] = b.sq.velocity[1];
-    return push_behavior(sc, &b, behavior, fn, err);
+    st = alloc_dense(sc, &b, fn, err);
+    return st == SCM_OK ? push_behavior(sc, &b, behavior, NULL, fn, err) : st;
 }
 
 static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *err)
 {
     const scm_squash_def *d = &b->sq;
-    double *place = sc->models[b->model].placement, speed, amount;
-    size_t nsym = scm_complex_symbol_count(sc->factors[b->factor].complex);
+    double place[3], speed, amount;
+    size_t nsym = scm_complex_symbol_count(scm_scene_factor_complex(sc, b->factor));
     size_t steps = (size_t)ceil(dt / d->substep - 1e-9), k;
     double h = dt / (double)(steps ? steps : 1);
+    scm_status st;
+    scm_scene_get_placement(sc, b->model, place, NULL);
     if (!d->ballistic) { /* the host moved it: read the flight */
         double vy_before = b->sq_vel[1];
         b->sq_vel[0] = (place[0] - b->prev[0]) / dt;
@@ -425,43 +491,34 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *
     b->prev[0] = place[0];
     b->prev[1] = place[1];
     speed = sqrt(b->sq_vel[0] * b->sq_vel[0] + b->sq_vel[1] * b->sq_vel[1]);
-    memset(sc->dense, 0, nsym * sizeof(double));
+    memset(b->dense, 0, nsym * sizeof(double));
     if (b->impact_left > 0) { /* squashed, easing back to neutral */
         amount = b->impact_left / d->impact_time;
-        sc->dense[b->sym_squash] = amount;
-        sc->dense[b->sym_neutral] = 1 - amount;
+        b->dense[b->sym_squash] = amount;
+        b->dense[b->sym_neutral] = 1 - amount;
         place[2] = 0; /* flat against the ground */
     } else {
         amount = speed / d->full_speed;
         amount = amount > 1 ? 1 : amount;
-        sc->dense[b->sym_stretch] = amount;
-        sc->dense[b->sym_neutral] = 1 - amount;
+        b->dense[b->sym_stretch] = amount;
+        b->dense[b->sym_neutral] = 1 - amount;
         if (speed > 1e-9) /* the model's y axis along the flight */
             place[2] = atan2(b->sq_vel[1], b->sq_vel[0]) - M_PI / 2;
     }
-    sc->factors[b->factor].driven = 1;
-    return scm__scene_set_dense(sc, b->factor, sc->dense, err);
+    st = scm_scene_set_placement(sc, b->model, place[0], place[1], place[2], err);
+    return st == SCM_OK ? scm__scene_drive_factor(sc, b->factor, b->dense, err) : st;
 }
 
-scm_status scm__scene_run_behaviors(scm_scene *sc, double dt, scm_error *err)
+static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
+                               scm_error *err)
 {
-    size_t i;
-    for (i = 0; i < sc->n_behaviors; i++) {
-        sbehavior *b = &sc->behaviors[i];
-        scm_status st = SCM_OK;
-        switch (b->kind) {
-        case BEHAVIOR_OSCILLATOR:
-            st = run_oscillator(sc, b, sc->time + dt, err);
-            break;
-        case BEHAVIOR_MASS_SPRING:
-            st = run_mass_spring(sc, b, dt, err);
-            break;
-        case BEHAVIOR_SQUASH:
-            st = run_squash(sc, b, dt, err);
-            break;
-        }
-        if (st != SCM_OK)
-            return st;
+    sbehavior *b = self;
+    switch (b->kind) {
+    case BEHAVIOR_OSCILLATOR:
+        return run_oscillator(sc, b, now, err);
+    case BEHAVIOR_MASS_SPRING:
+        return run_mass_spring(sc, b, dt, err);
+    default:
+        return run_squash(sc, b, dt, err);
     }
-    return SCM_OK;
 }

@@ -565,28 +565,40 @@ scm_status scm_complex_match(const scm_complex *from, const scm_complex *to, siz
 
 /* ---- playback and recording -------------------------------------------- */
 
-void scm__scene_free_players(scm_scene *sc)
+/* A clip being played: a driver of the scene (scene.h). */
+typedef struct splayer {
+    scm_clip *clip;
+    size_t *factor; /* per track */
+    size_t **map;   /* per track: clip symbol -> scene symbol */
+    double *dense;  /* scratch: one weight per symbol of the largest track */
+    double *scene_dense; /* scratch: one weight per symbol of the widest factor */
+    double start;
+    int loop, active;
+} splayer;
+
+static void free_player(void *self, const scm_allocator *a)
 {
-    size_t i, j;
-    for (i = 0; i < sc->n_players; i++) {
-        splayer *p = &sc->players[i];
-        if (p->map != NULL)
-            for (j = 0; j < p->clip->n_tracks; j++)
-                scm__free(&sc->alloc, p->map[j]);
-        scm__free(&sc->alloc, p->map);
-        scm__free(&sc->alloc, p->factor);
-        scm__free(&sc->alloc, p->dense);
-        scm_clip_destroy(p->clip);
-    }
-    scm__free(&sc->alloc, sc->players);
+    splayer *p = self;
+    size_t j;
+    if (p->map != NULL)
+        for (j = 0; j < p->clip->n_tracks; j++)
+            scm__free(a, p->map[j]);
+    scm__free(a, p->map);
+    scm__free(a, p->factor);
+    scm__free(a, p->dense);
+    scm__free(a, p->scene_dense);
+    scm_clip_destroy(p->clip);
+    scm__free(a, p);
 }
 
 /* Sets the factors of player p's tracks to the clip at scene time now
  * (nothing before the player's start). */
-static scm_status play_one(scm_scene *sc, splayer *p, double now, scm_error *err)
+static scm_status play_one(void *self, scm_scene *sc, double now, double dt, scm_error *err)
 {
+    splayer *p = self;
     size_t t, j;
     double local = now - p->start, duration = scm_clip_duration(p->clip);
+    (void)dt;
     if (!p->active || local < 0)
         return SCM_OK;
     if (p->loop && duration > 0)
@@ -598,30 +610,35 @@ static scm_status play_one(scm_scene *sc, splayer *p, double now, scm_error *err
         if (tr->n_keys == 0)
             continue;
         scm_clip_sample(p->clip, t, local, &simplex, p->dense, tr->complex->n_symbols, NULL);
-        memset(sc->dense, 0, scm_complex_symbol_count(sc->factors[f].complex) * sizeof(double));
+        memset(p->scene_dense, 0,
+               scm_complex_symbol_count(scm_scene_factor_complex(sc, f)) * sizeof(double));
         for (j = 0; j < tr->complex->n_symbols; j++)
-            sc->dense[p->map[t][j]] = p->dense[j];
-        st = scm__scene_set_dense(sc, f, sc->dense, err);
+            p->scene_dense[p->map[t][j]] = p->dense[j];
+        st = scm__scene_drive_factor(sc, f, p->scene_dense, err);
         if (st != SCM_OK)
             return st;
-        sc->factors[f].driven = 1;
     }
     return SCM_OK;
 }
 
-static scm_status bind_track(scm_scene *sc, splayer *p, size_t t, const char *factor,
-                             const char *const *names, const char *fn, scm_error *err)
+static const scm__driver_ops player_ops = {SCM__PHASE_CLIPS, play_one, free_player};
+
+static scm_status bind_track(scm_scene *sc, const scm_allocator *a, splayer *p, size_t t,
+                             const char *factor, const char *const *names, const char *fn,
+                             scm_error *err)
 {
     const ctrack *tr = &p->clip->tracks[t];
     const scm_complex *to;
+    const char *to_name;
     size_t i, s;
     scm_status st = scm_scene_factor_index(sc, factor ? factor : tr->name, &p->factor[t],
                                            err);
     if (st != SCM_OK)
         return scm__fail(err, st, "%s: track '%s': no scene factor named '%s'", fn, tr->name,
                          factor ? factor : tr->name);
-    to = sc->factors[p->factor[t]].complex;
-    p->map[t] = scm__calloc(&sc->alloc, tr->complex->n_symbols, sizeof(size_t));
+    to = scm_scene_factor_complex(sc, p->factor[t]);
+    to_name = scm_scene_factor_name(sc, p->factor[t]);
+    p->map[t] = scm__calloc(a, tr->complex->n_symbols, sizeof(size_t));
     if (p->map[t] == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (names == NULL) {
@@ -631,7 +648,7 @@ static scm_status bind_track(scm_scene *sc, splayer *p, size_t t, const char *fa
             char inner[sizeof err->message];
             memcpy(inner, err->message, sizeof inner);
             scm__fail(err, st, "%s: track %zu '%s' does not fit factor '%s' (give a symbol "
-                      "map): %s", fn, t, tr->name, sc->factors[p->factor[t]].name, inner);
+                      "map): %s", fn, t, tr->name, to_name, inner);
         }
         return st;
     }
@@ -648,7 +665,7 @@ static scm_status bind_track(scm_scene *sc, splayer *p, size_t t, const char *fa
         if (scm__complex_find_simplex(to, img, n, SCM__NONE) == SCM__NONE)
             return scm__fail(err, SCM_ERR_MISMATCH, "%s: track '%s': the symbol map puts "
                              "simplex %zu outside every simplex of factor '%s'", fn,
-                             tr->name, s, sc->factors[p->factor[t]].name);
+                             tr->name, s, to_name);
     }
     return SCM_OK;
 }
@@ -658,111 +675,90 @@ scm_status scm_scene_play_clip(scm_scene *sc, scm_clip *clip, const char *const 
                                int loop, size_t *player, scm_error *err)
 {
     static const char fn[] = "scm_scene_play_clip";
-    splayer p;
-    size_t t, widest = 1;
+    const scm_allocator *a;
+    splayer *p;
+    size_t t, widest = 1, widest_factor = 1, f;
     scm_status st = SCM_OK;
     SCM__CHECK_ARG(err, fn, sc);
     SCM__CHECK_ARG(err, fn, clip);
     if (!isfinite(start))
         return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: start %g", fn, start);
-    memset(&p, 0, sizeof p);
-    p.clip = clip;
-    p.start = start;
-    p.loop = loop != 0;
-    p.active = 1;
+    a = scm__scene_allocator(sc);
+    p = scm__calloc(a, 1, sizeof *p);
+    if (p == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    p->clip = clip;
+    scm__ref_inc(&clip->refs);
+    p->start = start;
+    p->loop = loop != 0;
+    p->active = 1;
     for (t = 0; t < clip->n_tracks; t++)
         if (clip->tracks[t].complex->n_symbols > widest)
             widest = clip->tracks[t].complex->n_symbols;
-    p.factor = scm__calloc(&sc->alloc, clip->n_tracks, sizeof(size_t));
-    p.map = scm__calloc(&sc->alloc, clip->n_tracks, sizeof(size_t *));
-    p.dense = scm__calloc(&sc->alloc, widest, sizeof(double));
-    if (!p.factor || !p.map || !p.dense)
+    for (f = 0; f < scm_scene_factor_count(sc); f++)
+        if (scm_complex_symbol_count(scm_scene_factor_complex(sc, f)) > widest_factor)
+            widest_factor = scm_complex_symbol_count(scm_scene_factor_complex(sc, f));
+    p->factor = scm__calloc(a, clip->n_tracks + 1, sizeof(size_t));
+    p->map = scm__calloc(a, clip->n_tracks + 1, sizeof(size_t *));
+    p->dense = scm__calloc(a, widest, sizeof(double));
+    p->scene_dense = scm__calloc(a, widest_factor, sizeof(double));
+    if (!p->factor || !p->map || !p->dense || !p->scene_dense)
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     for (t = 0; t < clip->n_tracks && st == SCM_OK; t++)
-        st = bind_track(sc, &p, t, factors ? factors[t] : NULL,
+        st = bind_track(sc, a, p, t, factors ? factors[t] : NULL,
                         symbol_maps ? symbol_maps[t] : NULL, fn, err);
-    if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->players, &sc->players_cap,
-                                   sc->n_players, sizeof p))
-        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
-        if (p.map != NULL)
-            for (t = 0; t < clip->n_tracks; t++)
-                scm__free(&sc->alloc, p.map[t]);
-        scm__free(&sc->alloc, p.map);
-        scm__free(&sc->alloc, p.factor);
-        scm__free(&sc->alloc, p.dense);
+        free_player(p, a);
         return st;
     }
-    scm__ref_inc(&clip->refs);
-    sc->players[sc->n_players] = p;
+    st = scm__scene_add_driver(sc, &player_ops, p, err);
+    if (st != SCM_OK)
+        return scm__fail(err, st, "%s: out of memory", fn);
     if (player != NULL)
-        *player = sc->n_players;
-    sc->n_players++;
+        *player = scm__scene_driver_count(sc, &player_ops) - 1;
     /* A clip that has started shows at once: the first frame does not jump. */
-    st = play_one(sc, &sc->players[sc->n_players - 1], sc->time, err);
+    st = play_one(p, sc, scm_scene_time(sc), 0.0, err);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
 scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
 {
+    splayer *p;
     SCM__CHECK_ARG(err, "scm_scene_stop_clip", sc);
-    if (player >= sc->n_players)
+    p = scm__scene_driver(sc, &player_ops, player);
+    if (p == NULL)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "scm_scene_stop_clip: player %zu is out "
                          "of range", player);
-    sc->players[player].active = 0;
+    p->active = 0;
     return scm__ok(err);
 }
 
-scm_status scm__scene_play_clips(scm_scene *sc, double now, scm_error *err)
+/* The recorder: a driver that keys every factor after each step and tug. */
+typedef struct srecorder {
+    scm_clip *clip; /* NULL: stopped */
+    double start;
+} srecorder;
+
+static void free_recorder(void *self, const scm_allocator *a)
 {
-    size_t i;
-    for (i = 0; i < sc->n_players; i++) {
-        scm_status st = play_one(sc, &sc->players[i], now, err);
-        if (st != SCM_OK)
-            return st;
-    }
-    return SCM_OK;
+    srecorder *r = self;
+    scm_clip_destroy(r->clip);
+    scm__free(a, r);
 }
 
-scm_status scm_scene_record(scm_scene *sc, scm_clip *clip, scm_error *err)
+static scm_status record_key(void *self, scm_scene *sc, double now, double dt,
+                             scm_error *err)
 {
-    static const char fn[] = "scm_scene_record";
+    srecorder *r = self;
+    scm_clip *c = r->clip;
+    double t = now - r->start;
     size_t f;
-    scm_status st = SCM_OK;
-    SCM__CHECK_ARG(err, fn, sc);
-    SCM__CHECK_ARG(err, fn, clip);
-    if (clip->n_tracks != 0)
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the clip must be empty", fn);
-    for (f = 0; f < sc->n_factors && st == SCM_OK; f++)
-        st = scm_clip_add_track(clip, sc->factors[f].name, sc->factors[f].complex, NULL, err);
-    if (st != SCM_OK)
-        return st;
-    scm_clip_destroy(sc->recording);
-    scm__ref_inc(&clip->refs);
-    sc->recording = clip;
-    sc->recording_start = sc->time;
-    st = scm__scene_record_key(sc, err);
-    return st == SCM_OK ? scm__ok(err) : st;
-}
-
-scm_status scm_scene_stop_recording(scm_scene *sc, scm_error *err)
-{
-    SCM__CHECK_ARG(err, "scm_scene_stop_recording", sc);
-    scm_clip_destroy(sc->recording);
-    sc->recording = NULL;
-    return scm__ok(err);
-}
-
-scm_status scm__scene_record_key(scm_scene *sc, scm_error *err)
-{
-    scm_clip *c = sc->recording;
-    double t = sc->time - sc->recording_start;
-    size_t f;
+    (void)dt;
     if (c == NULL)
         return SCM_OK;
-    for (f = 0; f < sc->n_factors; f++) {
+    for (f = 0; f < c->n_tracks; f++) { /* the factors when recording began */
         ctrack *tr = &c->tracks[f];
-        const scm_state *s = sc->factors[f].state;
+        const scm_state *s = scm__scene_factor_state(sc, f);
         size_t size;
         const double *w = scm_state_simplex_weights(s, 0, &size);
         scm_status st;
@@ -773,4 +769,49 @@ scm_status scm__scene_record_key(scm_scene *sc, scm_error *err)
             return st;
     }
     return SCM_OK;
+}
+
+static const scm__driver_ops recorder_ops = {SCM__PHASE_RECORD, record_key, free_recorder};
+
+scm_status scm_scene_record(scm_scene *sc, scm_clip *clip, scm_error *err)
+{
+    static const char fn[] = "scm_scene_record";
+    srecorder *r;
+    size_t f;
+    scm_status st = SCM_OK;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, clip);
+    if (clip->n_tracks != 0)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the clip must be empty", fn);
+    r = scm__scene_driver(sc, &recorder_ops, 0);
+    if (r == NULL) { /* the scene's one recorder, made on first use */
+        r = scm__calloc(scm__scene_allocator(sc), 1, sizeof *r);
+        if (r == NULL)
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+        if ((st = scm__scene_add_driver(sc, &recorder_ops, r, err)) != SCM_OK)
+            return scm__fail(err, st, "%s: out of memory", fn);
+    }
+    for (f = 0; f < scm_scene_factor_count(sc) && st == SCM_OK; f++)
+        st = scm_clip_add_track(clip, scm_scene_factor_name(sc, f),
+                                scm_scene_factor_complex(sc, f), NULL, err);
+    if (st != SCM_OK)
+        return st;
+    scm_clip_destroy(r->clip);
+    scm__ref_inc(&clip->refs);
+    r->clip = clip;
+    r->start = scm_scene_time(sc);
+    st = record_key(r, sc, r->start, 0.0, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_stop_recording(scm_scene *sc, scm_error *err)
+{
+    srecorder *r;
+    SCM__CHECK_ARG(err, "scm_scene_stop_recording", sc);
+    r = scm__scene_driver(sc, &recorder_ops, 0);
+    if (r != NULL) {
+        scm_clip_destroy(r->clip);
+        r->clip = NULL;
+    }
+    return scm__ok(err);
 }

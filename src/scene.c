@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "graphic.h"
-#include "scene.h"
+#include "scene_layout.h"
 #include "state.h"
 #include "complex.h"
 #include <stdio.h>
@@ -48,8 +48,9 @@ void scm_scene_destroy(scm_scene *sc)
     if (sc == NULL)
         return;
     a = sc->alloc;
-    scm__scene_free_players(sc);
-    scm__scene_free_behaviors(sc);
+    for (i = 0; i < sc->n_drivers; i++)
+        sc->drivers[i].ops->destroy(sc->drivers[i].self, &a);
+    scm__free(&a, sc->drivers);
     for (i = 0; i < sc->n_factors; i++) {
         scm__free(&a, sc->factors[i].name);
         scm_state_destroy(sc->factors[i].state);
@@ -68,14 +69,15 @@ void scm_scene_destroy(scm_scene *sc)
     }
     for (i = 0; i < sc->n_points; i++)
         scm__free(&a, sc->points[i].name);
-    scm_clip_destroy(sc->recording);
     scm_display_list_destroy(sc->scratch_list);
     scm__free(&a, sc->factors);
     scm__free(&a, sc->models);
     scm__free(&a, sc->points);
-    scm__free(&a, sc->dense);
     scm__free(&a, sc);
 }
+
+static scm_status run_phase(scm_scene *sc, scm__phase phase, double now, double dt,
+                            scm_error *err);
 
 /* ---- names ------------------------------------------------------------- */
 
@@ -197,18 +199,6 @@ scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *co
         st = scm_space_create(&sdef, 1, &complex, &name, &f.space, err);
     if (st == SCM_OK)
         st = scm_state_create(&tdef, f.space, &f.state, err);
-    if (st == SCM_OK && scm_complex_symbol_count(complex) > sc->dense_cap) {
-        /* The scratch for dense weights fits the widest factor. */
-        double *wider = scm__calloc(&sc->alloc, scm_complex_symbol_count(complex),
-                                    sizeof(double));
-        if (wider == NULL) {
-            st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-        } else {
-            scm__free(&sc->alloc, sc->dense);
-            sc->dense = wider;
-            sc->dense_cap = scm_complex_symbol_count(complex);
-        }
-    }
     if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->factors, &sc->factors_cap,
                                    sc->n_factors, sizeof f))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
@@ -300,8 +290,8 @@ scm_status scm_scene_set_factor(scm_scene *sc, size_t f, size_t simplex,
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
-scm_status scm__scene_set_dense(scm_scene *sc, size_t f, const double *dense,
-                                scm_error *err)
+/* Sets factor f from dense weights and moves the models using it. */
+static scm_status set_dense(scm_scene *sc, size_t f, const double *dense, scm_error *err)
 {
     scm_status st = scm_state_set_factor_weights(
         sc->factors[f].state, 0, dense, scm_complex_symbol_count(sc->factors[f].complex), err);
@@ -322,7 +312,7 @@ scm_status scm_scene_set_factor_weights(scm_scene *sc, size_t f, const double *w
         return scm__fail(err, SCM_ERR_SIZE, "%s: factor '%s' has %zu symbols, %zu weights "
                          "given", fn, sc->factors[f].name,
                          scm_complex_symbol_count(sc->factors[f].complex), n);
-    st = scm__scene_set_dense(sc, f, weights, err);
+    st = set_dense(sc, f, weights, err);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
@@ -667,7 +657,7 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
                              "the scene has %zu factors", fn, i, extra[i], sc->n_factors);
     st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, err);
     if (st == SCM_OK)
-        st = scm__scene_record_key(sc, err);
+        st = run_phase(sc, SCM__PHASE_RECORD, sc->time, 0.0, err);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
@@ -687,6 +677,68 @@ scm_status scm_scene_request_tug(scm_scene *sc, size_t p, const double goal[2],
     return scm__ok(err);
 }
 
+/* ---- drivers ----------------------------------------------------------- */
+
+scm_status scm__scene_add_driver(scm_scene *sc, const scm__driver_ops *ops, void *self,
+                                 scm_error *err)
+{
+    if (!scm__grow(&sc->alloc, (void **)&sc->drivers, &sc->drivers_cap, sc->n_drivers,
+                   sizeof *sc->drivers)) {
+        ops->destroy(self, &sc->alloc);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    }
+    sc->drivers[sc->n_drivers].ops = ops;
+    sc->drivers[sc->n_drivers].self = self;
+    sc->n_drivers++;
+    return SCM_OK;
+}
+
+size_t scm__scene_driver_count(const scm_scene *sc, const scm__driver_ops *ops)
+{
+    size_t i, n = 0;
+    for (i = 0; sc != NULL && i < sc->n_drivers; i++)
+        n += sc->drivers[i].ops == ops;
+    return n;
+}
+
+void *scm__scene_driver(const scm_scene *sc, const scm__driver_ops *ops, size_t index)
+{
+    size_t i;
+    for (i = 0; sc != NULL && i < sc->n_drivers; i++)
+        if (sc->drivers[i].ops == ops && index-- == 0)
+            return sc->drivers[i].self;
+    return NULL;
+}
+
+scm_status scm__scene_drive_factor(scm_scene *sc, size_t f, const double *dense,
+                                   scm_error *err)
+{
+    sc->factors[f].driven = 1;
+    return set_dense(sc, f, dense, err);
+}
+
+const scm_allocator *scm__scene_allocator(const scm_scene *sc) { return &sc->alloc; }
+
+const scm_state *scm__scene_factor_state(const scm_scene *sc, size_t f)
+{
+    return sc->factors[f].state;
+}
+
+/* Runs the drivers of one phase, in the order they were added. */
+static scm_status run_phase(scm_scene *sc, scm__phase phase, double now, double dt,
+                            scm_error *err)
+{
+    size_t i;
+    for (i = 0; i < sc->n_drivers; i++) {
+        const sdriver *d = &sc->drivers[i];
+        scm_status st = d->ops->phase == phase ? d->ops->run(d->self, sc, now, dt, err)
+                                               : SCM_OK;
+        if (st != SCM_OK)
+            return st;
+    }
+    return SCM_OK;
+}
+
 /* ---- time -------------------------------------------------------------- */
 
 double scm_scene_time(const scm_scene *sc) { return sc ? sc->time : 0.0; }
@@ -702,9 +754,9 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
                          dt);
     for (i = 0; i < sc->n_factors; i++)
         sc->factors[i].driven = 0;
-    st = scm__scene_play_clips(sc, sc->time + dt, err);
+    st = run_phase(sc, SCM__PHASE_CLIPS, sc->time + dt, dt, err);
     if (st == SCM_OK)
-        st = scm__scene_run_behaviors(sc, dt, err);
+        st = run_phase(sc, SCM__PHASE_BEHAVIORS, sc->time + dt, dt, err);
     for (i = 0; i < sc->n_points && st == SCM_OK; i++)
         if (sc->points[i].pending) {
             sc->points[i].pending = 0;
@@ -713,7 +765,7 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
     if (st != SCM_OK)
         return st;
     sc->time += dt;
-    st = scm__scene_record_key(sc, err);
+    st = run_phase(sc, SCM__PHASE_RECORD, sc->time, dt, err);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
@@ -834,7 +886,7 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
                 st = scm__complex_locate(sc->factors[fi].complex, w, SCM_WEIGHT_TOLERANCE,
                                          SCM__NONE, what, &simplex, err);
             } else {
-                st = scm__scene_set_dense(sc, fi, w, err);
+                st = set_dense(sc, fi, w, err);
             }
             if (*p == ';')
                 p++;
