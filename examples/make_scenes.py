@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Writes the bundled scene files (examples/*.json): the paper's S1 x S2, the
-arm (section 3), the wheel and the walker (appendix A.2). Run it after
-changing a scene here; the JSON files are committed."""
+arm (section 3), the wheel and the walker (appendix A.2), the trapeze guy and
+the cartoon character (section 4, cartoon.py). Run it after changing a scene
+here; the JSON files are committed."""
 import json
 import math
 import os
+
+from cartoon import cartoon
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -244,3 +247,4 @@ if __name__ == "__main__":
     write("arm.json", arm())
     write("wheel.json", wheel())
     write("walker.json", walker())
+    write("cartoon.json", cartoon())

@@ -31,6 +31,7 @@ scm_mass_spring_def scm_mass_spring_default_def(void)
     d.damping = 2.0;
     d.viscosity = 0.5;
     d.substep = 1.0 / 240.0;
+    d.anchor_point = SCM_SCENE_NONE;
     return d;
 }
 
@@ -48,6 +49,7 @@ scm_squash_def scm_squash_default_def(void)
     d.gravity = 980.0;
     d.restitution = 0.75;
     d.substep = 1.0 / 240.0;
+    d.ground_point = SCM_SCENE_NONE;
     return d;
 }
 
@@ -310,18 +312,29 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
     READ_DEF(b.ms, def, scm_mass_spring_default_def(), fn, err);
     if (!(b.ms.mass > 0) || !(b.ms.stiffness >= 0) || !(b.ms.damping >= 0) ||
         !(b.ms.viscosity >= 0) || !(b.ms.substep > 0 && b.ms.substep <= 0.1) ||
-        !isfinite(b.ms.mass + b.ms.stiffness + b.ms.damping + b.ms.viscosity))
+        !isfinite(b.ms.mass + b.ms.stiffness + b.ms.damping + b.ms.viscosity) ||
+        (b.ms.anchor_given && !(isfinite(b.ms.anchor[0]) && isfinite(b.ms.anchor[1]))))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: mass %g must be > 0, stiffness "
-                         "%g, damping %g, viscosity %g >= 0, substep %g in (0, 0.1]", fn,
-                         b.ms.mass, b.ms.stiffness, b.ms.damping, b.ms.viscosity,
-                         b.ms.substep);
+                         "%g, damping %g, viscosity %g >= 0, substep %g in (0, 0.1], a "
+                         "given anchor finite", fn, b.ms.mass, b.ms.stiffness, b.ms.damping,
+                         b.ms.viscosity, b.ms.substep);
+    if (b.ms.anchor_point != SCM_SCENE_NONE &&
+        (b.ms.anchor_point >= scm_scene_tug_point_count(sc) || b.ms.anchor_point == tug_point))
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: anchor_point %zu is not another "
+                         "scene tug point (the mass is on %zu; %zu tug points)", fn,
+                         b.ms.anchor_point, tug_point, scm_scene_tug_point_count(sc));
     b.kind = BEHAVIOR_MASS_SPRING;
     b.point = tug_point;
     st = scm_scene_tug_point_position(sc, tug_point, b.pos, err);
     if (st != SCM_OK)
         return st;
-    b.anchor[0] = b.anchor_prev[0] = b.pos[0];
-    b.anchor[1] = b.anchor_prev[1] = b.pos[1];
+    b.anchor[0] = b.ms.anchor_given ? b.ms.anchor[0] : b.pos[0];
+    b.anchor[1] = b.ms.anchor_given ? b.ms.anchor[1] : b.pos[1];
+    if (b.ms.anchor_point != SCM_SCENE_NONE &&
+        (st = scm_scene_tug_point_position(sc, b.ms.anchor_point, b.anchor, err)) != SCM_OK)
+        return st;
+    b.anchor_prev[0] = b.anchor[0];
+    b.anchor_prev[1] = b.anchor[1];
     return push_behavior(sc, &b, behavior, NULL, fn, err);
 }
 
@@ -373,6 +386,11 @@ static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double dt, scm_er
     const scm_mass_spring_def *d = &b->ms;
     size_t steps = (size_t)ceil(dt / d->substep - 1e-9), k;
     double h = dt / (double)(steps ? steps : 1), anchor_vel[2];
+    if (d->anchor_point != SCM_SCENE_NONE) {
+        scm_status st = scm_scene_tug_point_position(sc, d->anchor_point, b->anchor, err);
+        if (st != SCM_OK)
+            return st;
+    }
     anchor_vel[0] = (b->anchor[0] - b->anchor_prev[0]) / dt;
     anchor_vel[1] = (b->anchor[1] - b->anchor_prev[1]) / dt;
     b->anchor_prev[0] = b->anchor[0];
@@ -402,6 +420,22 @@ static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double dt, scm_er
 }
 
 /* ---- squash and stretch ------------------------------------------------ */
+
+/* Where the flight is: a ballistic model's placement (which the behaviour
+ * moves), else the model's origin in the scene (placed by the host or
+ * carried by what it rides on). */
+static scm_status flight_position(const scm_scene *sc, const sbehavior *b, double *xy,
+                                  scm_error *err)
+{
+    double t[6];
+    scm_status st = b->sq.ballistic ? scm_scene_get_placement(sc, b->model, t, err)
+                                    : scm_scene_model_transform(sc, b->model, t, err);
+    if (st != SCM_OK)
+        return st;
+    xy[0] = b->sq.ballistic ? t[0] : t[4];
+    xy[1] = b->sq.ballistic ? t[1] : t[5];
+    return SCM_OK;
+}
 
 scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t factor,
                                         const scm_squash_def *def, size_t *behavior,
@@ -445,12 +479,14 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
     b.kind = BEHAVIOR_SQUASH;
     b.model = model;
     b.factor = factor;
-    {
-        double place[3];
-        scm_scene_get_placement(sc, model, place, NULL);
-        b.prev[0] = place[0];
-        b.prev[1] = place[1];
-    }
+    if (b.sq.ground_point != SCM_SCENE_NONE &&
+        b.sq.ground_point >= scm_scene_tug_point_count(sc))
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: ground_point %zu is out of range "
+                         "(%zu tug points)", fn, b.sq.ground_point,
+                         scm_scene_tug_point_count(sc));
+    st = flight_position(sc, &b, b.prev, err);
+    if (st != SCM_OK)
+        return st;
     b.sq_vel[0] = b.sq.velocity[0];
     b.sq_vel[1] = b.sq.velocity[1];
     st = alloc_dense(sc, &b, fn, err);
@@ -463,33 +499,44 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *
     double place[3], speed, amount;
     size_t nsym = scm_complex_symbol_count(scm_scene_factor_complex(sc, b->factor));
     size_t steps = (size_t)ceil(dt / d->substep - 1e-9), k;
-    double h = dt / (double)(steps ? steps : 1);
-    scm_status st;
+    double h = dt / (double)(steps ? steps : 1), ground = d->ground;
+    scm_status st = SCM_OK;
+    if (d->ground_point != SCM_SCENE_NONE) {
+        double xy[2];
+        st = scm_scene_tug_point_position(sc, d->ground_point, xy, err);
+        ground = xy[1];
+    }
+    if (st != SCM_OK)
+        return st;
     scm_scene_get_placement(sc, b->model, place, NULL);
-    if (!d->ballistic) { /* the host moved it: read the flight */
-        double vy_before = b->sq_vel[1];
-        b->sq_vel[0] = (place[0] - b->prev[0]) / dt;
-        b->sq_vel[1] = (place[1] - b->prev[1]) / dt;
-        if (place[1] + d->radius >= d->ground && vy_before > 0 && b->sq_vel[1] <= 0)
+    if (!d->ballistic) { /* moved by the host or by what it rides on: read the flight */
+        double vy_before = b->sq_vel[1], pos[2];
+        if ((st = flight_position(sc, b, pos, err)) != SCM_OK)
+            return st;
+        b->sq_vel[0] = (pos[0] - b->prev[0]) / dt;
+        b->sq_vel[1] = (pos[1] - b->prev[1]) / dt;
+        if (pos[1] + d->radius >= ground && vy_before > 0 && b->sq_vel[1] <= 0)
             b->impact_left = d->impact_time;
         else if (b->impact_left > 0)
             b->impact_left -= dt;
+        b->prev[0] = pos[0];
+        b->prev[1] = pos[1];
     } else {
         for (k = 0; k < steps; k++) {
             b->sq_vel[1] += d->gravity * h;
             place[0] += b->sq_vel[0] * h;
             place[1] += b->sq_vel[1] * h;
-            if (place[1] + d->radius > d->ground && b->sq_vel[1] > 0) {
-                place[1] = d->ground - d->radius;
+            if (place[1] + d->radius > ground && b->sq_vel[1] > 0) {
+                place[1] = ground - d->radius;
                 b->sq_vel[1] = -b->sq_vel[1] * d->restitution;
                 b->impact_left = d->impact_time;
             } else if (b->impact_left > 0) {
                 b->impact_left -= h;
             }
         }
+        b->prev[0] = place[0];
+        b->prev[1] = place[1];
     }
-    b->prev[0] = place[0];
-    b->prev[1] = place[1];
     speed = sqrt(b->sq_vel[0] * b->sq_vel[0] + b->sq_vel[1] * b->sq_vel[1]);
     memset(b->dense, 0, nsym * sizeof(double));
     if (b->impact_left > 0) { /* squashed, easing back to neutral */

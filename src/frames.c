@@ -139,18 +139,11 @@ double scm__resolve(const gnest *ctx, scm_binding b, int64_t *param)
 
 /* ---- transforms with sparse derivatives -------------------------------- */
 
-/* A transform and its derivatives with respect to the (few) top-level
- * parameters it depends on. */
-typedef struct sparse_tf {
-    double t[6];
-    size_t n;
-    size_t key[SCM_MAX_POINT_PARAMS];
-    double d[SCM_MAX_POINT_PARAMS][6];
-} sparse_tf;
+static const double identity[6] = {1, 0, 0, 1, 0, 0};
 
 /* The derivative slot of parameter key (added, zeroed, if new); NULL when
  * more than SCM_MAX_POINT_PARAMS parameters are involved. */
-static double *slot(sparse_tf *st, size_t key)
+static double *slot(scm__sparse_tf *st, size_t key)
 {
     size_t i;
     for (i = 0; i < st->n; i++)
@@ -163,15 +156,22 @@ static double *slot(sparse_tf *st, size_t key)
     return st->d[st->n++];
 }
 
-static void sparse_identity(sparse_tf *st)
+void scm__sparse_set(scm__sparse_tf *st, const double *t)
 {
-    static const double identity[6] = {1, 0, 0, 1, 0, 0};
-    memcpy(st->t, identity, sizeof identity);
+    memcpy(st->t, t, sizeof st->t);
     st->n = 0;
 }
 
+void scm__sparse_then(scm__sparse_tf *st, const double *t)
+{
+    size_t i;
+    for (i = 0; i < st->n; i++) /* d(W T) = dW T */
+        scm__affine_compose(st->d[i], t, st->d[i]);
+    scm__affine_compose(st->t, t, st->t);
+}
+
 /* st := st (the parent's world transform) followed by frame f. */
-static scm_status sparse_frame(sparse_tf *st, const gframe *f, const gnest *ctx,
+static scm_status sparse_frame(scm__sparse_tf *st, const gframe *f, const gnest *ctx,
                                scm_error *err)
 {
     double v[6], local[6], dv[6][6];
@@ -199,7 +199,7 @@ static scm_status sparse_frame(sparse_tf *st, const gframe *f, const gnest *ctx,
             double *d;
             if (key[k] < 0)
                 continue;
-            if ((d = slot(st, (size_t)key[k])) == NULL)
+            if ((d = slot(st, ctx->values->key_base + (size_t)key[k])) == NULL)
                 goto too_many;
             if (k < 2) { /* ox, oy: through the parent's linear part */
                 d[4] += parent[k == 0 ? 0 : 2];
@@ -222,7 +222,7 @@ static scm_status sparse_frame(sparse_tf *st, const gframe *f, const gnest *ctx,
             double *d, pd[6];
             if (key[k] < 0)
                 continue;
-            if ((d = slot(st, (size_t)key[k])) == NULL)
+            if ((d = slot(st, ctx->values->key_base + (size_t)key[k])) == NULL)
                 goto too_many;
             linear_compose(parent, dv[k], pd);
             for (i = 0; i < 6; i++)
@@ -236,7 +236,7 @@ too_many:
 }
 
 /* World transform of frame f of ctx's graphic, from its root transform. */
-static scm_status sparse_world(sparse_tf *st, const gnest *ctx, size_t f, scm_error *err)
+static scm_status sparse_world(scm__sparse_tf *st, const gnest *ctx, size_t f, scm_error *err)
 {
     const scm_graphic *g = ctx->graphic;
     size_t chain[SCM_MAX_FRAME_DEPTH + 1], n = 0;
@@ -252,18 +252,8 @@ static scm_status sparse_world(sparse_tf *st, const gnest *ctx, size_t f, scm_er
     return SCM_OK;
 }
 
-/* Image position of tug point `point` of ctx's graphic whose root frame has
- * world transform st (consumed), with derivatives: xy, and per parameter
- * key[i] the pair dxy[i]. */
-typedef struct sparse_point {
-    double xy[2];
-    size_t n;
-    size_t key[SCM_MAX_POINT_PARAMS];
-    double dxy[SCM_MAX_POINT_PARAMS][2];
-} sparse_point;
-
-static scm_status eval_point(const gnest *ctx, size_t point, sparse_tf *st,
-                             sparse_point *out, scm_error *err)
+static scm_status eval_point(const gnest *ctx, size_t point, scm__sparse_tf *st,
+                             scm__sparse_point *out, scm_error *err)
 {
     const scm_graphic *g = ctx->graphic;
     const gtug *tp = &g->tugs[point];
@@ -305,17 +295,18 @@ static scm_status eval_point(const gnest *ctx, size_t point, sparse_tf *st,
         out->dxy[i][1] = d[1] * q[0] + d[3] * q[1] + d[5];
     }
     for (i = 0; i < 2; i++) { /* + L dq */
-        size_t j;
+        size_t j, key;
         if (qkey[i] < 0)
             continue;
-        for (j = 0; j < out->n && out->key[j] != (size_t)qkey[i]; j++)
+        key = ctx->values->key_base + (size_t)qkey[i];
+        for (j = 0; j < out->n && out->key[j] != key; j++)
             ;
         if (j == out->n) {
             if (out->n == SCM_MAX_POINT_PARAMS)
                 return scm__fail(err, SCM_ERR_LIMIT, "tug point '%s' depends on more "
                                  "than SCM_MAX_POINT_PARAMS (%d) parameters", tp->name,
                                  SCM_MAX_POINT_PARAMS);
-            out->key[j] = (size_t)qkey[i];
+            out->key[j] = key;
             out->dxy[j][0] = out->dxy[j][1] = 0.0;
             out->n++;
         }
@@ -325,17 +316,50 @@ static scm_status eval_point(const gnest *ctx, size_t point, sparse_tf *st,
     return SCM_OK;
 }
 
-static scm_status eval_top_point(const scm_graphic *g, size_t point, const gvalues *values,
-                                 sparse_point *out, scm_error *err)
+scm_status scm__sparse_tug_point(const scm_graphic *g, size_t point, const gvalues *values,
+                                 scm__sparse_tf *st, scm__sparse_point *out, scm_error *err)
 {
     gnest top;
-    sparse_tf st;
     top.graphic = g;
     top.bind = NULL;
     top.outer = NULL;
     top.values = values;
-    sparse_identity(&st);
-    return eval_point(&top, point, &st, out, err);
+    return eval_point(&top, point, st, out, err);
+}
+
+scm_status scm__sparse_frame_world(const scm_graphic *g, size_t frame, const gvalues *values,
+                                   scm__sparse_tf *st, scm_error *err)
+{
+    gnest top;
+    top.graphic = g;
+    top.bind = NULL;
+    top.outer = NULL;
+    top.values = values;
+    return sparse_world(st, &top, frame, err);
+}
+
+static scm_status eval_top_point(const scm_graphic *g, size_t point, const gvalues *values,
+                                 scm__sparse_point *out, scm_error *err)
+{
+    scm__sparse_tf st;
+    scm__sparse_set(&st, identity);
+    return scm__sparse_tug_point(g, point, values, &st, out, err);
+}
+
+void scm__graphic_frame_world(const scm_graphic *g, size_t frame, const double *config,
+                              const double *outer, double *out)
+{
+    size_t chain[SCM_MAX_FRAME_DEPTH + 1], n = 0, k;
+    memcpy(out, outer, 6 * sizeof(double));
+    for (; frame != 0; frame = g->frames[frame].parent)
+        chain[n++] = frame;
+    while (n-- > 0) {
+        const gframe *f = &g->frames[chain[n]];
+        double v[6];
+        for (k = 0; k < f->n_params; k++)
+            v[k] = f->params[k].param < 0 ? f->params[k].value : config[f->params[k].param];
+        scm__frame_world(f, v, out, out);
+    }
 }
 
 scm_status scm_graphic_tug_point_position(const scm_graphic *g, size_t point,
@@ -344,7 +368,7 @@ scm_status scm_graphic_tug_point_position(const scm_graphic *g, size_t point,
 {
     static const char fn[] = "scm_graphic_tug_point_position";
     gvalues values;
-    sparse_point sp;
+    scm__sparse_point sp;
     scm_status st;
     size_t i;
     SCM__CHECK_ARG(err, fn, g);
@@ -393,7 +417,7 @@ typedef struct point_target {
     size_t keys[MAX_TUG_POINTS * SCM_MAX_POINT_PARAMS]; /* all points' parameters */
     double vals[MAX_TUG_POINTS * SCM_MAX_POINT_PARAMS];
     size_t n_keys;
-    sparse_point sp; /* scratch */
+    scm__sparse_point sp; /* scratch */
 } point_target;
 
 static scm_status eval_points(void *user_data, const scm_state *trial, double *values,
@@ -409,6 +433,7 @@ static scm_status eval_points(void *user_data, const scm_state *trial, double *v
     gv.keys = pt->keys;
     gv.vals = pt->vals;
     gv.n_keys = pt->n_keys;
+    gv.key_base = 0;
     if (jac != NULL)
         memset(jac, 0, 2 * pt->n_points * cols * sizeof(double));
     for (i = 0; i < pt->n_points; i++) {

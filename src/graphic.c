@@ -48,6 +48,8 @@ static void graphic_free(scm_graphic *g)
     }
     for (i = 0; i < g->n_tugs; i++)
         scm__free(&a, g->tugs[i].name);
+    for (i = 0; i < g->n_frames; i++)
+        scm__free(&a, g->frames[i].name);
     scm__free(&a, g->frames);
     scm__free(&a, g->paths);
     scm__free(&a, g->groups);
@@ -166,6 +168,7 @@ scm_status scm_graphic_add_frame(scm_graphic *g, size_t parent, scm_transform_ki
                    sizeof *g->frames))
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     f = &g->frames[g->n_frames];
+    f->name = NULL;
     f->parent = parent;
     f->depth = g->frames[parent].depth + 1;
     f->kind = kind;
@@ -481,11 +484,64 @@ scm_status scm_graphic_tug_point_index(const scm_graphic *g, const char *name,
     return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no tug point named '%s'", name);
 }
 
+/* ---- frame names ------------------------------------------------------- */
+
+scm_status scm_graphic_name_frame(scm_graphic *g, size_t frame, const char *name,
+                                  scm_error *err)
+{
+    static const char fn[] = "scm_graphic_name_frame";
+    size_t i;
+    char *copy;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, g);
+    if (frame == 0 || frame >= g->n_frames)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: frame %zu is not an added frame (1 "
+                         "to %zu)", fn, frame, g->n_frames - 1);
+    st = scm__check_name(name, "frame", g->n_frames, err);
+    if (st != SCM_OK)
+        return st;
+    for (i = 0; i < g->n_frames; i++)
+        if (i != frame && strcmp(scm_graphic_frame_name(g, i) ? scm_graphic_frame_name(g, i)
+                                                              : "", name) == 0)
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: frame %zu is already named "
+                             "'%s'", fn, i, name);
+    copy = scm__strdup(&g->alloc, name);
+    if (copy == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    scm__free(&g->alloc, g->frames[frame].name);
+    g->frames[frame].name = copy;
+    return scm__ok(err);
+}
+
+const char *scm_graphic_frame_name(const scm_graphic *g, size_t frame)
+{
+    if (g == NULL || frame >= g->n_frames)
+        return NULL;
+    return frame == 0 ? "root" : g->frames[frame].name;
+}
+
+scm_status scm_graphic_frame_index(const scm_graphic *g, const char *name, size_t *frame,
+                                   scm_error *err)
+{
+    static const char fn[] = "scm_graphic_frame_index";
+    size_t i;
+    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_ARG(err, fn, name);
+    SCM__CHECK_ARG(err, fn, frame);
+    for (i = 0; i < g->n_frames; i++)
+        if (scm_graphic_frame_name(g, i) && strcmp(scm_graphic_frame_name(g, i), name) == 0) {
+            *frame = i;
+            return scm__ok(err);
+        }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no frame named '%s'", name);
+}
+
 /* ---- display lists ----------------------------------------------------- */
 
 typedef struct ditem {
     scm_item_kind kind;
     size_t path, op_start, n_ops, point_start, n_points;
+    size_t model, nest_start, n_nest; /* where it came from (scm_display_item) */
     int fill, stroke;
     double fill_rgba[4], stroke_rgba[4], stroke_width, opacity;
     scm_line_join join;
@@ -500,6 +556,8 @@ struct scm_display_list {
     size_t n_ops, ops_cap;
     double *points; /* x, y */
     size_t n_points, points_cap; /* in doubles */
+    size_t *nest;   /* per path, the instances it is nested in */
+    size_t n_nest, nest_cap;
     double *frames; /* world transforms, a stack over nesting levels */
     size_t n_frames, frames_cap; /* in doubles */
     double *config; /* scm_instance_render's configuration */
@@ -539,6 +597,7 @@ void scm_display_list_destroy(scm_display_list *dl)
     scm__free(&a, dl->frames);
     scm__free(&a, dl->config);
     scm__free(&a, dl->order);
+    scm__free(&a, dl->nest);
     scm__free(&a, dl);
 }
 
@@ -557,6 +616,8 @@ static double clamp01(double v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
 typedef struct render_ctx {
     scm_display_list *dl;
     scm_error *err;
+    size_t nest[SCM__MAX_NEST]; /* the instances being rendered, outermost first */
+    size_t depth;
 } render_ctx;
 
 static scm_status out_of_memory(render_ctx *rc)
@@ -574,6 +635,7 @@ static scm_status emit_marker(render_ctx *rc, scm_item_kind kind, double opacity
     it = &dl->items[dl->n_items++];
     memset(it, 0, sizeof *it);
     it->kind = kind;
+    it->model = SCM_NO_MODEL;
     it->opacity = clamp01(opacity);
     return SCM_OK;
 }
@@ -591,11 +653,19 @@ static scm_status emit_path(render_ctx *rc, const gnest *ctx, size_t index,
         !reserve(&dl->alloc, (void **)&dl->ops, &dl->ops_cap, dl->n_ops, p->n_ops,
                  sizeof *dl->ops) ||
         !reserve(&dl->alloc, (void **)&dl->points, &dl->points_cap, dl->n_points,
-                 2 * p->n_points, sizeof(double)))
+                 2 * p->n_points, sizeof(double)) ||
+        !reserve(&dl->alloc, (void **)&dl->nest, &dl->nest_cap, dl->n_nest, rc->depth,
+                 sizeof *dl->nest))
         return out_of_memory(rc);
     it = &dl->items[dl->n_items++];
     it->kind = SCM_ITEM_PATH;
     it->path = index;
+    it->model = SCM_NO_MODEL;
+    it->nest_start = dl->n_nest;
+    it->n_nest = rc->depth;
+    if (rc->depth > 0)
+        memcpy(dl->nest + dl->n_nest, rc->nest, rc->depth * sizeof *rc->nest);
+    dl->n_nest += rc->depth;
     it->op_start = dl->n_ops;
     it->n_ops = p->n_ops;
     it->point_start = dl->n_points;
@@ -669,7 +739,9 @@ static scm_status render_graphic(render_ctx *rc, const gnest *ctx, const double 
             inner.outer = ctx;
             inner.values = ctx->values;
             memcpy(at, world + 6 * in->frame, sizeof at); /* the stack may move */
+            rc->nest[rc->depth++] = order ? (size_t)order[k] : k;
             st = render_graphic(rc, &inner, at, NULL);
+            rc->depth--;
             world = dl->frames + base;
         }
     }
@@ -725,7 +797,7 @@ scm_status scm_graphic_render(const scm_graphic *g, const double *config, size_t
             }
         }
     }
-    dl->n_items = dl->n_ops = dl->n_points = dl->n_frames = 0;
+    dl->n_items = dl->n_ops = dl->n_points = dl->n_frames = dl->n_nest = 0;
     memset(&values, 0, sizeof values);
     values.dense = config;
     top.graphic = g;
@@ -734,6 +806,7 @@ scm_status scm_graphic_render(const scm_graphic *g, const double *config, size_t
     top.values = &values;
     rc.dl = dl;
     rc.err = err;
+    rc.depth = 0;
     st = render_graphic(&rc, &top, identity, order);
     if (st != SCM_OK) {
         dl->n_items = dl->n_ops = dl->n_points = 0; /* no half list */
@@ -778,6 +851,7 @@ scm_display_item scm_display_item_init(void)
     scm_display_item it;
     memset(&it, 0, sizeof it);
     it.struct_size = sizeof it;
+    it.model = SCM_NO_MODEL;
     return it;
 }
 
@@ -814,6 +888,9 @@ scm_status scm_display_list_item(const scm_display_list *dl, size_t index,
     full.join = d->join;
     full.cap = d->cap;
     full.opacity = d->opacity;
+    full.model = d->model;
+    full.n_nesting = d->n_nest;
+    full.nesting = d->n_nest ? dl->nest + d->nest_start : NULL;
     /* Only as much as the caller's struct holds. */
     memcpy((char *)item + sizeof(size_t), (const char *)&full + sizeof(size_t),
            item->struct_size - sizeof(size_t));
@@ -866,7 +943,7 @@ scm_status scm_display_list_append(scm_display_list *dst, const scm_display_list
                              transform[i]);
     {
         scm_status st = scm__display_list_append(dst, src, transform ? transform : identity,
-                                                 err);
+                                                 SCM_NO_MODEL, err);
         return st == SCM_OK ? scm__ok(err) : scm__fail(err, st, "%s: out of memory", fn);
     }
 }
@@ -877,11 +954,11 @@ const scm_allocator *scm__display_list_allocator(const scm_display_list *dl)
 }
 
 scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,
-                                    const double *t, scm_error *err)
+                                    const double *t, size_t model, scm_error *err)
 {
-    size_t i, op0, pt0, it0;
+    size_t i, op0, pt0, it0, nest0;
     if (src == NULL) { /* start over */
-        dst->n_items = dst->n_ops = dst->n_points = 0;
+        dst->n_items = dst->n_ops = dst->n_points = dst->n_nest = 0;
         return SCM_OK;
     }
     if (!reserve(&dst->alloc, (void **)&dst->items, &dst->items_cap, dst->n_items,
@@ -889,22 +966,32 @@ scm_status scm__display_list_append(scm_display_list *dst, const scm_display_lis
         !reserve(&dst->alloc, (void **)&dst->ops, &dst->ops_cap, dst->n_ops, src->n_ops,
                  sizeof *dst->ops) ||
         !reserve(&dst->alloc, (void **)&dst->points, &dst->points_cap, dst->n_points,
-                 src->n_points, sizeof(double)))
+                 src->n_points, sizeof(double)) ||
+        !reserve(&dst->alloc, (void **)&dst->nest, &dst->nest_cap, dst->n_nest, src->n_nest,
+                 sizeof *dst->nest))
         return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_render: out of memory");
     op0 = dst->n_ops;
     pt0 = dst->n_points;
     it0 = dst->n_items;
+    nest0 = dst->n_nest;
     if (src->n_ops > 0) /* an empty list may have no buffers: memcpy(NULL) is undefined */
         memcpy(dst->ops + op0, src->ops, src->n_ops * sizeof *src->ops);
+    if (src->n_nest > 0)
+        memcpy(dst->nest + nest0, src->nest, src->n_nest * sizeof *src->nest);
     for (i = 0; i < src->n_points; i += 2)
         scm__affine_apply(t, src->points[i], src->points[i + 1], dst->points + pt0 + i);
     for (i = 0; i < src->n_items; i++) {
-        dst->items[it0 + i] = src->items[i];
-        dst->items[it0 + i].op_start += op0;
-        dst->items[it0 + i].point_start += pt0;
+        ditem *d = &dst->items[it0 + i];
+        *d = src->items[i];
+        d->op_start += op0;
+        d->point_start += pt0;
+        d->nest_start += nest0;
+        if (model != SCM_NO_MODEL)
+            d->model = model;
     }
     dst->n_ops += src->n_ops;
     dst->n_points += src->n_points;
+    dst->n_nest += src->n_nest;
     dst->n_items += src->n_items;
     return SCM_OK;
 }

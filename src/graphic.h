@@ -10,6 +10,7 @@
 #define SCM__MAX_NEST 16
 
 typedef struct gframe {
+    char *name; /* NULL: unnamed */
     size_t parent, depth;
     scm_transform_kind kind;
     size_t n_params;
@@ -78,6 +79,8 @@ typedef struct gvalues {
     const size_t *keys;
     const double *vals;
     size_t n_keys;
+    size_t key_base; /* derivatives are keyed key_base + parameter (a scene
+                        keys several models' parameters in one transform) */
 } gvalues;
 
 typedef struct gnest {
@@ -101,12 +104,50 @@ void scm__local_transform(scm_transform_kind kind, const double *v, double *t,
 /* The world transform of child frame f given its parent's. */
 void scm__frame_world(const gframe *f, const double *v, const double *parent, double *out);
 
+/* A transform and its derivatives with respect to the (few) top-level
+ * parameters it depends on. */
+typedef struct scm__sparse_tf {
+    double t[6];
+    size_t n;
+    size_t key[SCM_MAX_POINT_PARAMS];
+    double d[SCM_MAX_POINT_PARAMS][6];
+} scm__sparse_tf;
+
+
+/* Image position of tug point `point` of ctx's graphic whose root frame has
+ * world transform st (consumed), with derivatives: xy, and per parameter
+ * key[i] the pair dxy[i]. */
+typedef struct sparse_point {
+    double xy[2];
+    size_t n;
+    size_t key[SCM_MAX_POINT_PARAMS];
+    double dxy[SCM_MAX_POINT_PARAMS][2];
+} scm__sparse_point;
+
+/* st := st (a constant transform, no derivatives yet), and st := st
+ * followed by the constant t. */
+void scm__sparse_set(scm__sparse_tf *st, const double *t);
+void scm__sparse_then(scm__sparse_tf *st, const double *t);
+/* st := st followed by the world transform of g's frame `frame`, for the
+ * given values, with derivatives. */
+scm_status scm__sparse_frame_world(const scm_graphic *g, size_t frame, const gvalues *values,
+                                   scm__sparse_tf *st, scm_error *err);
+/* The image of g's tug point `point` when g's root frame has world
+ * transform st (consumed), with derivatives. */
+scm_status scm__sparse_tug_point(const scm_graphic *g, size_t point, const gvalues *values,
+                                 scm__sparse_tf *st, scm__sparse_point *out, scm_error *err);
+/* out := outer followed by the world transform of g's frame `frame`, for
+ * configuration config (dense; no derivatives). out may be outer. */
+void scm__graphic_frame_world(const scm_graphic *g, size_t frame, const double *config,
+                              const double *outer, double *out);
+
 /* The allocator the list was made with (for work done on its behalf). */
 const scm_allocator *scm__display_list_allocator(const scm_display_list *dl);
 
-/* Appends src to dst with every point transformed by t; src NULL empties
- * dst (scenes compose their models' lists this way). */
+/* Appends src to dst with every point transformed by t, its items marked
+ * as model's (SCM_NO_MODEL: as they were); src NULL empties dst (scenes
+ * compose their models' lists this way). */
 scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,
-                                    const double *t, scm_error *err);
+                                    const double *t, size_t model, scm_error *err);
 
 #endif

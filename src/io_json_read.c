@@ -383,6 +383,14 @@ static scm_status load_frame(loader *ld, gbuild *gb, json_t *obj)
                                &f, ld->err);
     if (st != SCM_OK)
         return passed_on(ld, st);
+    { /* named in the graphic too: attachments refer to it */
+        size_t old = enter_key(ld, "name");
+        if ((st = scm_graphic_name_frame(gb->g, f, name, ld->err)) != SCM_OK)
+            st = passed_on(ld, st);
+        leave(ld, old);
+        if (st != SCM_OK)
+            return st;
+    }
     gb->frame_names[gb->n_frames] = name;
     gb->frame_index[gb->n_frames++] = f;
     return SCM_OK;
@@ -1076,11 +1084,81 @@ static scm_status load_actual(loader *ld, size_t model, json_t *actual)
     return SCM_OK;
 }
 
+static scm_status find_model(loader *ld, json_t *obj, const char *key, size_t *model);
+
+/* A true or false member, when present. */
+static scm_status get_flag(loader *ld, json_t *obj, const char *key, int *out)
+{
+    json_t *v = json_object_get(obj, key);
+    scm_status st = SCM_OK;
+    if (v == NULL)
+        return SCM_OK;
+    if (json_is_boolean(v)) {
+        *out = json_is_true(v);
+    } else {
+        size_t old = enter_key(ld, key);
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected true or false");
+        leave(ld, old);
+    }
+    return st;
+}
+
+/* A name the parent model's graphic must know: a frame or a tug point. */
+static scm_status graphic_name(loader *ld, json_t *obj, const char *key, const scm_graphic *g,
+                               const char *parent, size_t *index)
+{
+    const char *name;
+    scm_status st;
+    size_t old;
+    MEMBER(ld, obj, key, get_string(ld, v_, &name));
+    st = g == NULL ? SCM_ERR_UNKNOWN_NAME
+         : strcmp(key, "frame") == 0 ? scm_graphic_frame_index(g, name, index, NULL)
+                                     : scm_graphic_tug_point_index(g, name, index, NULL);
+    if (st == SCM_OK)
+        return SCM_OK;
+    old = enter_key(ld, key);
+    st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "model '%s''s graphic has no %s named '%s'", parent,
+                 strcmp(key, "frame") == 0 ? "frame" : "tug point", name);
+    leave(ld, old);
+    return st;
+}
+
+/* "attach": {"parent": "head", "frame": "skull" | "point": "nose",
+ * "parent_follows": true}. */
+static scm_status load_attach(loader *ld, size_t model, json_t *obj)
+{
+    static const char *const allowed[] = {"parent", "frame", "point", "parent_follows", NULL};
+    static const char *const required[] = {"parent", NULL};
+    scm_scene *sc = ld->file->scene;
+    scm_attach_def d = scm_attach_default_def();
+    const scm_graphic *g;
+    size_t parent;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st == SCM_OK)
+        st = find_model(ld, obj, "parent", &parent);
+    if (st != SCM_OK)
+        return st;
+    g = scm_scene_model_graphic(sc, parent);
+    if (json_object_get(obj, "frame") && json_object_get(obj, "point"))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "give a frame or a point to ride on, not "
+                       "both");
+    if (json_object_get(obj, "frame"))
+        st = graphic_name(ld, obj, "frame", g, scm_scene_model_name(sc, parent), &d.frame);
+    if (st == SCM_OK && json_object_get(obj, "point"))
+        st = graphic_name(ld, obj, "point", g, scm_scene_model_name(sc, parent),
+                          &d.tug_point);
+    if (st == SCM_OK)
+        st = get_flag(ld, obj, "parent_follows", &d.parent_follows);
+    if (st == SCM_OK && (st = scm_scene_attach(sc, model, parent, &d, ld->err)) != SCM_OK)
+        st = passed_on(ld, st);
+    return st;
+}
+
 static scm_status load_model(loader *ld, json_t *obj)
 {
     static const char *const allowed[] = {"name",      "factors",    "parameters", "vertices",
                                           "discrete",  "hysteresis", "graphic",    "placement",
-                                          "actual",    NULL};
+                                          "actual",    "attach",     NULL};
     static const char *const required[] = {"name", "factors", "parameters", "vertices", NULL};
     static const char *const modes[] = {"conservative", "semi-conservative",
                                         "non-conservative", NULL};
@@ -1233,6 +1311,11 @@ static scm_status load_model(loader *ld, json_t *obj)
     if (st == SCM_OK && json_object_get(obj, "actual")) {
         size_t old = enter_key(ld, "actual");
         st = load_actual(ld, index, json_object_get(obj, "actual"));
+        leave(ld, old);
+    }
+    if (st == SCM_OK && json_object_get(obj, "attach")) {
+        size_t old = enter_key(ld, "attach");
+        st = load_attach(ld, index, json_object_get(obj, "attach"));
         leave(ld, old);
     }
 done:
@@ -1549,13 +1632,13 @@ static scm_status load_behavior(loader *ld, json_t *obj)
     static const char *const osc_allowed[] = {"kind", "name", "factor", "period", "phase",
                                               "path", "ping_pong", NULL};
     static const char *const ms_allowed[] = {"kind", "name", "tug_point", "mass", "stiffness",
-                                             "damping", "viscosity", "substep", NULL};
+                                             "damping", "viscosity", "substep", "anchor", NULL};
     static const char *const sq_allowed[] = {"kind",    "name",      "model",   "factor",
                                              "squash",  "neutral",   "stretch", "full_speed",
                                              "ground",
                                              "radius",      "impact_time", "ballistic",
                                              "gravity",     "restitution", "velocity",
-                                             "substep",     NULL};
+                                             "substep",     "ground_point", NULL};
     scm_scene *sc = ld->file->scene;
     int kind;
     scm_status st;
@@ -1596,6 +1679,13 @@ static scm_status load_behavior(loader *ld, json_t *obj)
         if (st != SCM_OK)
             return st;
         st = read_numbers(ld, obj, fields);
+        if (st == SCM_OK && json_is_string(json_object_get(obj, "anchor")))
+            st = find_in_scene(ld, obj, "anchor", "tug point", scm_scene_tug_point_index,
+                               &d.anchor_point);
+        else if (st == SCM_OK && json_object_get(obj, "anchor")) { /* a fixed point */
+            MEMBER(ld, obj, "anchor", get_numbers(ld, v_, d.anchor, 2));
+            d.anchor_given = 1;
+        }
         if (st == SCM_OK && (st = scm_scene_add_mass_spring(sc, point, &d, NULL, ld->err)))
             st = passed_on(ld, st);
         return st;
@@ -1617,6 +1707,9 @@ static scm_status load_behavior(loader *ld, json_t *obj)
             st = read_numbers(ld, obj, fields);
         if (st == SCM_OK && json_object_get(obj, "velocity"))
             MEMBER(ld, obj, "velocity", get_numbers(ld, v_, d.velocity, 2));
+        if (st == SCM_OK && json_object_get(obj, "ground_point"))
+            st = find_in_scene(ld, obj, "ground_point", "tug point",
+                               scm_scene_tug_point_index, &d.ground_point);
         if (st == SCM_OK && json_object_get(obj, "ballistic")) {
             json_t *b = json_object_get(obj, "ballistic");
             ballistic = json_is_true(b);
@@ -1716,10 +1809,112 @@ static scm_status each_behavior(loader *ld, json_t *v, size_t i)
     return st;
 }
 
+/* A list of every model's name, once each, into order. */
+static scm_status model_order(loader *ld, json_t *obj, size_t *order)
+{
+    scm_scene *sc = ld->file->scene;
+    const char **names;
+    size_t n, i;
+    scm_status st;
+    names = scm__calloc(&ld->file->alloc, scm_scene_model_count(sc) + 1, sizeof *names);
+    if (names == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    {
+        size_t old = enter_key(ld, "models");
+        st = get_names(ld, json_object_get(obj, "models"), names, scm_scene_model_count(sc) + 1,
+                       &n);
+        if (st == SCM_OK && n != scm_scene_model_count(sc))
+            st = fail_at(ld, SCM_ERR_SIZE, "%zu models named, the scene has %zu (name each "
+                         "once)", n, scm_scene_model_count(sc));
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            size_t o = enter_index(ld, i);
+            if (scm_scene_model_index(sc, names[i], &order[i], NULL) != SCM_OK)
+                st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no model named '%s'", names[i]);
+            leave(ld, o);
+        }
+        leave(ld, old);
+    }
+    scm__free(&ld->file->alloc, names);
+    return st;
+}
+
+/* "draw_order": {"models": [...], "zones": [{"zone": {"turn": 1}, "models":
+ * [...]}]}: the scene's draw order and its per-zone alternatives. */
+static scm_status load_draw_order(loader *ld)
+{
+    static const char *const allowed[] = {"models", "zones", NULL};
+    static const char *const zone_allowed[] = {"zone", "models", NULL};
+    scm_scene *sc = ld->file->scene;
+    json_t *obj = json_object_get(ld->file->root, "draw_order"), *zones;
+    size_t *order, old, n = 0, i;
+    scm_status st;
+    if (obj == NULL)
+        return SCM_OK;
+    old = enter_key(ld, "draw_order");
+    order = scm__calloc(&ld->file->alloc, scm_scene_model_count(sc) + 1, sizeof *order);
+    st = order ? check_object(ld, obj, allowed, NULL)
+               : scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if (st == SCM_OK && json_object_get(obj, "models")) {
+        st = model_order(ld, obj, order);
+        if (st == SCM_OK && (st = scm_scene_set_draw_order(sc, order,
+                                                           scm_scene_model_count(sc),
+                                                           ld->err)) != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    zones = json_object_get(obj, "zones");
+    if (st == SCM_OK && zones != NULL) {
+        size_t o = enter_key(ld, "zones");
+        st = get_array(ld, zones, &n);
+        for (i = 0; i < n && st == SCM_OK; i++) {
+            json_t *z = json_array_get(zones, i), *zone;
+            size_t factors[SCM_MAX_FACTORS], simplices[SCM_MAX_FACTORS], k = 0, o2;
+            const char *key;
+            json_t *v;
+            o2 = enter_index(ld, i);
+            st = check_object(ld, z, zone_allowed, zone_allowed);
+            zone = st == SCM_OK ? json_object_get(z, "zone") : NULL;
+            if (st == SCM_OK && (!json_is_object(zone) || json_object_size(zone) == 0 ||
+                                 json_object_size(zone) > SCM_MAX_FACTORS)) {
+                size_t o3 = enter_key(ld, "zone");
+                st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected an object of 1 to %d "
+                             "factors, each with a simplex index", SCM_MAX_FACTORS);
+                leave(ld, o3);
+            }
+            if (st == SCM_OK) {
+                size_t o3 = enter_key(ld, "zone");
+                json_object_foreach(zone, key, v) {
+                    size_t o4 = enter_key(ld, key);
+                    if (scm_scene_factor_index(sc, key, &factors[k], NULL) != SCM_OK)
+                        st = fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no factor named '%s'", key);
+                    else
+                        st = get_index(ld, v, &simplices[k]);
+                    leave(ld, o4);
+                    k++;
+                    if (st != SCM_OK)
+                        break;
+                }
+                leave(ld, o3);
+            }
+            if (st == SCM_OK)
+                st = model_order(ld, z, order);
+            if (st == SCM_OK &&
+                (st = scm_scene_add_zone_draw_order(sc, factors, simplices, k, order,
+                                                    scm_scene_model_count(sc), ld->err)))
+                st = passed_on(ld, st);
+            leave(ld, o2);
+        }
+        leave(ld, o);
+    }
+    scm__free(&ld->file->alloc, order);
+    leave(ld, old);
+    return st;
+}
+
 static scm_status load_document(loader *ld)
 {
     static const char *const allowed[] = {"format", "version", "factors", "graphics",
-                                          "models", "tug_points", "clips", "behaviors", NULL};
+                                          "models", "draw_order", "tug_points", "clips",
+                                          "behaviors", NULL};
     static const char *const required[] = {"format", "version", NULL};
     const char *format;
     double version;
@@ -1745,6 +1940,7 @@ static scm_status load_document(loader *ld)
     if ((st = load_section(ld, "factors", each_factor)) != SCM_OK ||
         (st = load_section(ld, "graphics", each_graphic)) != SCM_OK ||
         (st = load_section(ld, "models", each_model)) != SCM_OK ||
+        (st = load_draw_order(ld)) != SCM_OK ||
         (st = load_section(ld, "tug_points", each_point)) != SCM_OK ||
         (st = load_section(ld, "clips", each_clip)) != SCM_OK ||
         (st = load_section(ld, "behaviors", each_behavior)) != SCM_OK)

@@ -12,7 +12,7 @@ scm_sources = files(
   'hysteresis.c',
   'graphic.c',
   'frames.c',
-  'scene.c',
+  'scene.c', 'scene_attach.c',
   'clip.c',
   'behavior.c',
 )

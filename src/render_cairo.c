@@ -97,6 +97,10 @@ scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *er
     if ((cs = cairo_status(cr)) != CAIRO_STATUS_SUCCESS)
         return cairo_failure(cs, fn, err);
     cairo_save(cr);
+    /* The display list's paint rules (scm_graphic.h), whatever the host's
+     * context had. */
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+    cairo_set_miter_limit(cr, SCM_MITER_LIMIT);
     n = scm_display_list_count(dl);
     for (i = 0; i < n; i++) {
         scm_display_item it = scm_display_item_init();

@@ -67,8 +67,14 @@ void scm_scene_destroy(scm_scene *sc)
         scm_graphic_destroy(m->graphic);
         scm_model_destroy(m->model);
     }
-    for (i = 0; i < sc->n_points; i++)
+    for (i = 0; i < sc->n_points; i++) {
         scm__free(&a, sc->points[i].name);
+        scm__chain_free(sc, sc->points[i].chain);
+    }
+    for (i = 0; i < sc->n_zorders; i++)
+        scm__free(&a, sc->zorders[i].models);
+    scm__free(&a, sc->zorders);
+    scm__free(&a, sc->draw_order);
     scm_display_list_destroy(sc->scratch_list);
     scm__free(&a, sc->factors);
     scm__free(&a, sc->models);
@@ -78,6 +84,7 @@ void scm_scene_destroy(scm_scene *sc)
 
 static scm_status run_phase(scm_scene *sc, scm__phase phase, double now, double dt,
                             scm_error *err);
+static const size_t *current_order(const scm_scene *sc);
 
 /* ---- names ------------------------------------------------------------- */
 
@@ -226,16 +233,16 @@ static scm_status check_factor(const scm_scene *sc, size_t f, const char *fn,
     return SCM_OK;
 }
 
-/* Moves every model that uses any factor marked in changed (or every model
- * except `skip`) to the scene factors' states. */
-static scm_status sync_models(scm_scene *sc, const unsigned char *changed, size_t skip,
-                              scm_error *err)
+scm_status scm__scene_sync(scm_scene *sc, const unsigned char *changed,
+                           const size_t *skip, size_t n_skip, scm_error *err)
 {
     size_t m, i;
     for (m = 0; m < sc->n_models; m++) {
         smodel *mo = &sc->models[m];
-        int touched = 0;
-        if (m == skip)
+        int touched = 0, skipped = 0;
+        for (i = 0; i < n_skip; i++)
+            skipped |= skip[i] == m;
+        if (skipped)
             continue;
         for (i = 0; i < mo->n_factors; i++)
             touched |= changed[mo->factor[i]];
@@ -272,7 +279,7 @@ static scm_status sync_one(scm_scene *sc, size_t f, scm_error *err)
     }
     memset(mark, 0, sc->n_factors);
     mark[f] = 1;
-    st = sync_models(sc, mark, SCM__NONE_MODEL, err);
+    st = scm__scene_sync(sc, mark, NULL, 0, err);
     if (mark != changed)
         scm__free(&sc->alloc, mark);
     return st;
@@ -380,6 +387,8 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
                          scm_model_param_count(model));
     memset(&mo, 0, sizeof mo);
     mo.n_factors = n;
+    mo.parent = SCM_SCENE_NONE;
+    mo.attach = scm_attach_default_def();
     for (i = 0; i < n; i++) {
         st = scm_scene_factor_index(sc, factor_names[i], &mo.factor[i], err);
         if (st != SCM_OK)
@@ -480,11 +489,11 @@ scm_status scm_scene_get_placement(const scm_scene *sc, size_t m, double placeme
 }
 
 /* The placement as an affine transform (rotate, then translate). */
-static void placement_transform(const smodel *mo, double *t)
+void scm__placement_transform(const double *placement, double *t)
 {
-    double c = cos(mo->placement[2]), s = sin(mo->placement[2]);
+    double c = cos(placement[2]), s = sin(placement[2]);
     t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
-    t[4] = mo->placement[0], t[5] = mo->placement[1];
+    t[4] = placement[0], t[5] = placement[1];
 }
 
 /* ---- tug points -------------------------------------------------------- */
@@ -524,13 +533,16 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
     }
     st = new_name(sc, "tug point", name, sc->n_points, scm_scene_tug_point_name, &p.name,
                   err);
+    if (st == SCM_OK)
+        st = scm__chain_build(sc, m, &p.chain, err);
     if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
-                                   sc->n_points, sizeof p)) {
-        scm__free(&sc->alloc, p.name);
+                                   sc->n_points, sizeof p))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    }
-    if (st != SCM_OK)
+    if (st != SCM_OK) {
+        scm__free(&sc->alloc, p.name);
+        scm__chain_free(sc, p.chain);
         return st;
+    }
     sc->points[sc->n_points] = p;
     if (point != NULL)
         *point = sc->n_points;
@@ -576,67 +588,12 @@ scm_status scm_scene_tug_point_position(const scm_scene *sc, size_t p, double xy
     if (st == SCM_OK)
         st = scm_graphic_tug_point_position(mo->graphic, sc->points[p].graphic_point,
                                             mo->config, P, local, NULL, 0, err);
+    if (st == SCM_OK)
+        st = scm__scene_world(sc, sc->points[p].model, t, err);
     if (st != SCM_OK)
         return st;
-    placement_transform(mo, t);
     scm__affine_apply(t, local[0], local[1], xy);
     return scm__ok(err);
-}
-
-scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const size_t *extra,
-                          size_t n_extra, const scm_tug_options *opts,
-                          scm_tug_report *report, scm_error *err)
-{
-    const spoint *pt = &sc->points[p];
-    smodel *mo = &sc->models[pt->model];
-    scm_tug_options o = opts ? *opts : scm_tug_default_options();
-    size_t locked[SCM_MAX_FACTORS], n_locked = 0, i, j;
-    double t[6], dx, dy, local[2];
-    unsigned char *changed;
-    scm_status st;
-    if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
-        o = scm_tug_default_options();
-        memcpy(&o, opts, opts->struct_size);
-        o.struct_size = sizeof o;
-    }
-    /* The goal in the model's own coordinates: undo the placement. */
-    placement_transform(mo, t);
-    dx = goal[0] - t[4];
-    dy = goal[1] - t[5];
-    local[0] = t[0] * dx + t[1] * dy;
-    local[1] = t[2] * dx + t[3] * dy;
-    /* The model factors to lock: the point's, the caller's, the driven. */
-    for (i = 0; i < mo->n_factors; i++) {
-        size_t f = mo->factor[i];
-        int lock = sc->factors[f].driven;
-        for (j = 0; j < pt->n_locked; j++)
-            lock |= pt->locked[j] == f;
-        for (j = 0; j < n_extra; j++)
-            lock |= extra[j] == f;
-        if (lock)
-            locked[n_locked++] = i;
-    }
-    o.locked_factors = locked;
-    o.n_locked_factors = n_locked;
-    st = scm_instance_tug_points(mo->inst, mo->tugger, mo->graphic, &pt->graphic_point, 1,
-                                 local, NULL, &o, report, err);
-    if (st != SCM_OK)
-        return st;
-    /* The model's factors back into the scene, then every other model. */
-    changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
-    if (changed == NULL)
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_tug: out of memory");
-    for (i = 0; i < mo->n_factors; i++) {
-        const scm_state *s = scm_instance_state(mo->inst);
-        size_t size;
-        const double *w = scm_state_simplex_weights(s, i, &size);
-        sfactor *f = &sc->factors[mo->factor[i]];
-        scm_state_set_factor(f->state, 0, scm_state_factor_simplex(s, i), w, size, NULL);
-        changed[mo->factor[i]] = 1;
-    }
-    st = sync_models(sc, changed, pt->model, err);
-    scm__free(&sc->alloc, changed);
-    return st;
 }
 
 scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
@@ -772,22 +729,147 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
 scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
 {
     static const char fn[] = "scm_scene_render";
-    size_t m;
+    const size_t *order = current_order(sc);
+    size_t k;
     scm_status st = SCM_OK;
     SCM__CHECK_ARG(err, fn, sc);
     SCM__CHECK_ARG(err, fn, dl);
-    st = scm__display_list_append(dl, NULL, NULL, err); /* empties it */
-    for (m = 0; m < sc->n_models && st == SCM_OK; m++) {
+    st = scm__display_list_append(dl, NULL, NULL, SCM_NO_MODEL, err); /* empties it */
+    for (k = 0; k < sc->n_models && st == SCM_OK; k++) {
+        size_t m = order ? order[k] : k;
         const smodel *mo = &sc->models[m];
         double t[6];
         if (mo->graphic == NULL)
             continue;
         st = scm_instance_render(mo->inst, mo->graphic, sc->scratch_list, err);
-        placement_transform(mo, t);
         if (st == SCM_OK)
-            st = scm__display_list_append(dl, sc->scratch_list, t, err);
+            st = scm__scene_world(sc, m, t, err);
+        if (st == SCM_OK)
+            st = scm__display_list_append(dl, sc->scratch_list, t, m, err);
     }
     return st == SCM_OK ? scm__ok(err) : st;
+}
+
+/* ---- draw order -------------------------------------------------------- */
+
+/* The order to draw in now: the first zone order whose zone holds, else
+ * the default; NULL for the order of addition. */
+static const size_t *current_order(const scm_scene *sc)
+{
+    size_t z, i;
+    for (z = 0; z < sc->n_zorders; z++) {
+        const szorder *zo = &sc->zorders[z];
+        int holds = 1;
+        for (i = 0; i < zo->n_factors; i++)
+            holds &= scm_state_factor_simplex(sc->factors[zo->factor[i]].state, 0) ==
+                     zo->simplex[i];
+        if (holds)
+            return zo->models;
+    }
+    return sc->draw_order;
+}
+
+/* A copy of models (n must be the model count, each once), or NULL with
+ * an error. */
+static size_t *copy_order(scm_scene *sc, const size_t *models, size_t n, const char *fn,
+                          scm_error *err)
+{
+    size_t i, j, *copy;
+    if (n != sc->n_models) {
+        scm__fail(err, SCM_ERR_SIZE, "%s: the order has %zu models, the scene %zu", fn, n,
+                  sc->n_models);
+        return NULL;
+    }
+    if (n > 0 && models == NULL) {
+        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: argument 'models' is NULL", fn);
+        return NULL;
+    }
+    for (i = 0; i < n; i++) {
+        if (models[i] >= n) {
+            scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: models[%zu] = %zu is out of range (%zu "
+                      "models)", fn, i, models[i], n);
+            return NULL;
+        }
+        for (j = 0; j < i; j++)
+            if (models[j] == models[i]) {
+                scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: model '%s' appears twice in "
+                          "the order", fn, sc->models[models[i]].name);
+                return NULL;
+            }
+    }
+    copy = scm__calloc(&sc->alloc, n + 1, sizeof *copy);
+    if (copy == NULL)
+        scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    else if (n > 0)
+        memcpy(copy, models, n * sizeof *copy);
+    return copy;
+}
+
+scm_status scm_scene_set_draw_order(scm_scene *sc, const size_t *models, size_t n,
+                                    scm_error *err)
+{
+    static const char fn[] = "scm_scene_set_draw_order";
+    size_t *copy = NULL;
+    SCM__CHECK_ARG(err, fn, sc);
+    if (n > 0 && (copy = copy_order(sc, models, n, fn, err)) == NULL)
+        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+    scm__free(&sc->alloc, sc->draw_order);
+    sc->draw_order = copy;
+    return scm__ok(err);
+}
+
+scm_status scm_scene_add_zone_draw_order(scm_scene *sc, const size_t *factors,
+                                         const size_t *simplices, size_t n_factors,
+                                         const size_t *models, size_t n, scm_error *err)
+{
+    static const char fn[] = "scm_scene_add_zone_draw_order";
+    szorder zo;
+    size_t i;
+    SCM__CHECK_ARG(err, fn, sc);
+    if (n_factors == 0 || n_factors > SCM_MAX_FACTORS)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: %zu factors (1 to %d)", fn, n_factors,
+                         SCM_MAX_FACTORS);
+    SCM__CHECK_ARG(err, fn, factors);
+    SCM__CHECK_ARG(err, fn, simplices);
+    for (i = 0; i < n_factors; i++) {
+        if (factors[i] >= sc->n_factors)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factors[%zu] = %zu is out of "
+                             "range (%zu factors)", fn, i, factors[i], sc->n_factors);
+        if (simplices[i] >= scm_complex_simplex_count(sc->factors[factors[i]].complex))
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor '%s' has no simplex %zu",
+                             fn, sc->factors[factors[i]].name, simplices[i]);
+    }
+    memset(&zo, 0, sizeof zo);
+    zo.n_factors = n_factors;
+    memcpy(zo.factor, factors, n_factors * sizeof *factors);
+    memcpy(zo.simplex, simplices, n_factors * sizeof *simplices);
+    if ((zo.models = copy_order(sc, models, n, fn, err)) == NULL)
+        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+    if (!scm__grow(&sc->alloc, (void **)&sc->zorders, &sc->zorders_cap, sc->n_zorders,
+                   sizeof zo)) {
+        scm__free(&sc->alloc, zo.models);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    }
+    sc->zorders[sc->n_zorders++] = zo;
+    return scm__ok(err);
+}
+
+scm_status scm_scene_draw_order(const scm_scene *sc, size_t *models, size_t n,
+                                scm_error *err)
+{
+    static const char fn[] = "scm_scene_draw_order";
+    const size_t *order;
+    size_t i;
+    SCM__CHECK_ARG(err, fn, sc);
+    if (n != sc->n_models)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the scene has %zu models, buffer holds %zu",
+                         fn, sc->n_models, n);
+    if (n > 0)
+        SCM__CHECK_ARG(err, fn, models);
+    order = current_order(sc);
+    for (i = 0; i < n; i++)
+        models[i] = order ? order[i] : i;
+    return scm__ok(err);
 }
 
 /* ---- state specs ------------------------------------------------------- */

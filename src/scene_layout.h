@@ -1,5 +1,5 @@
-/* scene_layout.h: the scene's layout, for the scene's own files (scene.c);
- * drivers see only scene.h. */
+/* scene_layout.h: the scene's layout, for the scene's own files (scene.c,
+ * scene_attach.c); drivers see only scene.h. */
 #ifndef SCM_SCENE_LAYOUT_H
 #define SCM_SCENE_LAYOUT_H
 
@@ -24,7 +24,25 @@ typedef struct smodel {
     size_t n_factors;
     size_t factor[SCM_MAX_FACTORS]; /* scene factor of each model factor */
     double placement[3];            /* x, y, angle */
+    size_t parent;                  /* SCM_SCENE_NONE: rides on nothing */
+    scm_attach_def attach;          /* how, when parent is a model */
 } smodel;
+
+/* What tugging a point moves: its model and every model it rides on, and
+ * the state space of their factors (scene_attach.c). */
+typedef struct schain {
+    size_t n_models, model[SCM_MAX_ATTACH_DEPTH]; /* the point's model, then up */
+    size_t n_followers;              /* model[0 .. n_followers-1] may move */
+    size_t n_factors, factor[SCM_MAX_FACTORS]; /* scene factors of the space */
+    size_t column[SCM_MAX_ATTACH_DEPTH][SCM_MAX_FACTORS]; /* model factor -> chain factor */
+    /* A chain of one model tugs that model's own state with its tugger
+     * (these are NULL); a longer one, a state of its own space. */
+    scm_space *space;
+    scm_state *state;
+    scm_tugger *tugger;
+    scm_state *part[SCM_MAX_ATTACH_DEPTH];   /* per model: its part of a state */
+    scm_state *before[SCM_MAX_ATTACH_DEPTH]; /* per model: its state before a tug */
+} schain;
 
 typedef struct spoint {
     char *name;
@@ -32,7 +50,14 @@ typedef struct spoint {
     size_t locked[SCM_MAX_FACTORS];
     int pending;
     double goal[2];
+    schain *chain;
 } spoint;
+
+/* A scene-level draw order for a zone of some factors. */
+typedef struct szorder {
+    size_t n_factors, factor[SCM_MAX_FACTORS], simplex[SCM_MAX_FACTORS];
+    size_t *models;
+} szorder;
 
 typedef struct sdriver {
     const scm__driver_ops *ops;
@@ -50,9 +75,26 @@ struct scm_scene {
     size_t n_points, points_cap;
     sdriver *drivers;
     size_t n_drivers, drivers_cap;
+    size_t *draw_order;  /* NULL: the order of addition */
+    szorder *zorders;
+    size_t n_zorders, zorders_cap;
     scm_display_list *scratch_list;
 };
 
 #define SCM__NONE_MODEL ((size_t)-1)
+
+/* scene.c, for scene_attach.c: the affine transform of a placement, and
+ * moving every model that uses a factor marked in changed (except the
+ * n_skip models in skip) to the scene factors' states. */
+void scm__placement_transform(const double *placement, double *t);
+scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
+                           const size_t *skip, size_t n_skip, scm_error *err);
+
+/* scene_attach.c, for scene.c: the chain a point on model m tugs (built
+ * anew; NULL on error) and freeing one; model m's world transform, and the
+ * configuration it renders with in m's scratch. */
+scm_status scm__chain_build(scm_scene *scene, size_t model, schain **out, scm_error *err);
+void scm__chain_free(scm_scene *scene, schain *chain);
+scm_status scm__scene_world(const scm_scene *scene, size_t model, double *t, scm_error *err);
 
 #endif

@@ -72,6 +72,9 @@ endif
 if jansson_dep.found()
   file_exe = executable('test_file', 'test_file.c', dependencies: support_dep)
   test('file', file_exe, suite: 'unit', args: [meson.project_source_root() / 'examples'])
+  attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
+  test('attach', attach_exe, suite: 'unit', timeout: 120,
+    args: [meson.project_source_root() / 'examples'])
 endif
 
 # Text is the same in any locale: run in a German one (scripts/test makes

@@ -5,13 +5,16 @@
  *  - Oscillator: drives a factor round a ring, or back and forth along a
  *    chain (waves, a clock), one cycle per `period` seconds.
  *  - Mass-spring: a mass in a viscous medium on a damped spring to an
- *    anchor the host moves; a model's (x, y) tug point follows the mass,
- *    and the mass stays where the model can follow (so the trapeze guy's
- *    feet swing under the trapeze whatever his state space). Integrated by
- *    symplectic Euler in fixed substeps: stable at the defaults.
- *  - Squash and stretch: watches a model's flight (its placement, moved by
- *    the host or, with `ballistic`, by gravity and bounces on the ground
- *    line), drives a factor with symbols squash - neutral - stretch
+ *    anchor (a point the host moves, or a scene tug point of another model
+ *    that the anchor follows: the trapeze bar the user drags); a model's
+ *    (x, y) tug point follows the mass, and the mass stays where the model
+ *    can follow (so the trapeze guy's feet swing under the trapeze whatever
+ *    his state space). Integrated by symplectic Euler in fixed substeps:
+ *    stable at the defaults.
+ *  - Squash and stretch: watches a model's flight (its position in the
+ *    scene, its placement moved by the host or by what it rides on, or,
+ *    with `ballistic`, its placement moved by gravity and bounces on the
+ *    ground line, fixed or a scene tug point's height), drives a factor with symbols squash - neutral - stretch
  *    (stretch with speed, squash at an impact, neutral at rest) and turns
  *    the model's placement to the direction of flight.
  *
@@ -55,10 +58,22 @@ typedef struct scm_mass_spring_def {
     double damping;     /* spring damping (relative velocity); default 2 */
     double viscosity;   /* drag of the medium (absolute velocity); default 0.5 */
     double substep;     /* integration step, seconds; default 1/240 */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
+    size_t anchor_point; /* SCM_SCENE_NONE (default): the anchor is where
+                            scm_scene_set_anchor puts it (at first the
+                            mass's start); else it follows this scene tug
+                            point (not the mass's own), read at the start
+                            of each step, so a drag of it in one step pulls
+                            from the next */
+    int anchor_given;    /* 1: the anchor starts at `anchor`, at rest */
+    double anchor[2];
 } scm_mass_spring_def;
 
 SCM_API scm_mass_spring_def scm_mass_spring_default_def(void);
-/* On a scene tug point: the mass and the anchor start at its position. */
+/* On a scene tug point: the mass starts at its position, and so does the
+ * anchor unless the def places it (anchor_point, anchor_given). Moving the
+ * anchor later (scm_scene_set_anchor) gives it a velocity, which the
+ * spring's damping feels. */
 SCM_API scm_status scm_scene_add_mass_spring(scm_scene *scene, size_t tug_point,
                                              const scm_mass_spring_def *def,
                                              size_t *behavior, scm_error *err);
@@ -82,6 +97,10 @@ typedef struct scm_squash_def {
     double restitution;  /* bounce, for ballistic; default 0.75 */
     double velocity[2];  /* starting velocity, for ballistic */
     double substep;      /* seconds; default 1/240 */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
+    size_t ground_point; /* SCM_SCENE_NONE (default): the ground line is
+                            `ground`; else the y of this scene tug point,
+                            read every step (a floor another model moves) */
 } scm_squash_def;
 
 SCM_API scm_squash_def scm_squash_default_def(void);

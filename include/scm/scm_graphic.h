@@ -174,6 +174,17 @@ SCM_API scm_status scm_graphic_add_instance(scm_graphic *graphic, size_t frame,
 SCM_API scm_status scm_graphic_add_tug_point(scm_graphic *graphic, const char *name,
                                              size_t path, size_t index, size_t *point,
                                              scm_error *err);
+/* Frame names, for hosts and files that refer to a frame by name (a model
+ * attached to another's "head" frame, scm_scene.h). Frame 0 is "root";
+ * an added frame has no name until given one (distinct within the
+ * graphic). */
+SCM_API scm_status scm_graphic_name_frame(scm_graphic *graphic, size_t frame,
+                                          const char *name, scm_error *err);
+/* NULL for an unnamed frame or one out of range. */
+SCM_API const char *scm_graphic_frame_name(const scm_graphic *graphic, size_t frame);
+SCM_API scm_status scm_graphic_frame_index(const scm_graphic *graphic, const char *name,
+                                           size_t *frame, scm_error *err);
+
 /* A named frame origin. */
 SCM_API scm_status scm_graphic_add_tug_frame(scm_graphic *graphic, const char *name,
                                              size_t frame, size_t *point, scm_error *err);
@@ -253,9 +264,38 @@ typedef enum scm_item_kind {
     SCM_ITEM_GROUP_END = 2
 } scm_item_kind;
 
+/* The model of an item that no scene rendered (scm_graphic_render). */
+#define SCM_NO_MODEL ((size_t)-1)
+/* The miter limit of every miter join: cairo's and SVG's default. */
+#define SCM_MITER_LIMIT 10.0
+
 /* One display item, read with scm_display_list_item (struct_size set by
  * scm_display_item_init; fields are only appended). Pointers stay valid
- * until the list is next rendered into or destroyed. */
+ * until the list is next rendered into or destroyed.
+ *
+ * How a host paints the list, as scm_cairo_draw does:
+ *  - Items in list order, each over what is drawn before (source over).
+ *  - A path is traced from its ops and absolute points; then filled (when
+ *    `fill`) by the nonzero winding rule, then stroked (when `stroke` and
+ *    stroke_width > 0) centred on the outline, with `join` (a miter join
+ *    whose length exceeds SCM_MITER_LIMIT times the width is bevelled, as
+ *    in cairo and SVG) and `cap` on the open ends. Colours are straight (not premultiplied) RGBA.
+ *  - stroke_width is in absolute units: frames, placements and scene
+ *    transforms move and turn the points but do not scale the width.
+ *  - A path's opacity multiplies its fill's and stroke's alpha when only
+ *    one of them is drawn; with both and opacity below 1, the path is
+ *    drawn opaque offscreen and composited with that opacity, so the
+ *    stroke's inner half does not darken the fill.
+ *  - GROUP_BEGIN .. GROUP_END: the items between are drawn offscreen onto
+ *    a transparent layer, which is composited with the group's opacity
+ *    (groups nest; the items' own opacities apply inside the layer).
+ *
+ * Where an item came from: `model` (the scene's model index, SCM_NO_MODEL
+ * outside a scene), `nesting` (the top-level item indices of the nested
+ * instances it lies in, from the model's graphic inward: n_nesting = 0 for
+ * the model's own paths) and `path` (the document index of the path in
+ * the innermost graphic): enough to hit-test or style per model and per
+ * part. */
 typedef struct scm_display_item {
     size_t struct_size;
     scm_item_kind kind;
@@ -272,6 +312,10 @@ typedef struct scm_display_item {
     scm_line_join join;
     scm_line_cap cap;
     double opacity;              /* of the path, or of the group it begins */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
+    size_t model;                /* scene model index, or SCM_NO_MODEL */
+    size_t n_nesting;
+    const size_t *nesting;       /* n_nesting top-level item indices */
 } scm_display_item;
 
 SCM_API scm_display_item scm_display_item_init(void);

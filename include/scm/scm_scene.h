@@ -16,6 +16,14 @@
  * picture and its tug points, which hosts and behaviours set (a trapeze
  * that the user drags, a ball in flight).
  *
+ * Models can ride on other models (paper section 3: "entire models ... can
+ * depend on other coordinate transformations"): attached to a frame of
+ * another model's graphic (a hand on a forearm, eyes on a head), a model's
+ * picture and tug points are carried by that frame as the other model's
+ * configuration moves it, without joining their state spaces. Dragging a
+ * tug point then moves the factors of the point's model and of every model
+ * it rides on, through the chained frames (the hybrid scheme of section 3).
+ *
  * A scene is mutable and used by one thread at a time. It holds references
  * to the complexes, models and graphics given to it.
  */
@@ -105,17 +113,88 @@ SCM_API scm_status scm_scene_model_eval(const scm_scene *scene, size_t model, do
 SCM_API scm_status scm_scene_set_model_actual(scm_scene *scene, size_t model, size_t param,
                                               double value, scm_error *err);
 /* Placement of the model's picture: rotate by angle radians, then translate
- * by (x, y). Starts at (0, 0, 0). */
+ * by (x, y), in the scene's coordinates or, for an attached model, in the
+ * coordinates of what it rides on (the eye's place on the head). Starts at
+ * (0, 0, 0). */
 SCM_API scm_status scm_scene_set_placement(scm_scene *scene, size_t model, double x,
                                            double y, double angle, scm_error *err);
 SCM_API scm_status scm_scene_get_placement(const scm_scene *scene, size_t model,
                                            double placement[3], scm_error *err);
 
+/* ---- attachments ------------------------------------------------------- */
+
+/* No model (an unattached model's parent), no tug point. */
+#define SCM_SCENE_NONE ((size_t)-1)
+/* Models ride on each other at most this deep (a chain of this many). */
+#define SCM_MAX_ATTACH_DEPTH 16
+
+typedef struct scm_attach_def {
+    size_t struct_size;  /* sizeof(scm_attach_def) */
+    size_t frame;        /* the parent graphic's frame to ride on; default
+                            0, its root (the parent's own placement) */
+    size_t tug_point;    /* SCM_SCENE_NONE (default), or a tug point of
+                            the parent's graphic to ride on instead: the
+                            child follows its position by translation only
+                            and keeps the scene's axes */
+    int parent_follows;  /* 1 (default): dragging the child's tug points may
+                            move the parent's factors, and its parent's
+                            while they follow too; 0: the parent and what
+                            it rides on stay (drag an eye without turning
+                            the head), except factors the child shares */
+} scm_attach_def;
+
+SCM_API scm_attach_def scm_attach_default_def(void);
+/* Attaches model child to model parent (replacing any attachment child
+ * had): child's world transform becomes parent's world transform, then
+ * the frame (at parent's configuration) or the tug point's position, then
+ * child's placement. A model can carry several children; chains are at
+ * most SCM_MAX_ATTACH_DEPTH models long. SCM_ERR_INVALID_ARGUMENT names
+ * the models of a cycle ("attaching 'torso' to 'hand' makes a cycle: hand
+ * -> forearm -> torso"); SCM_ERR_OUT_OF_RANGE a frame or tug point the
+ * parent's graphic lacks; SCM_ERR_LIMIT a chain too long or whose models
+ * use more than SCM_MAX_FACTORS factors between them. On any error nothing
+ * changes. */
+SCM_API scm_status scm_scene_attach(scm_scene *scene, size_t child, size_t parent,
+                                    const scm_attach_def *def, scm_error *err);
+/* Detaches child: its placement is in scene coordinates again. */
+SCM_API scm_status scm_scene_detach(scm_scene *scene, size_t child, scm_error *err);
+/* The model's parent (SCM_SCENE_NONE when it rides on nothing) and, when
+ * def is not NULL (struct_size set), the attachment. */
+SCM_API scm_status scm_scene_model_parent(const scm_scene *scene, size_t model,
+                                          size_t *parent, scm_attach_def *def,
+                                          scm_error *err);
+/* The model's world transform (affine a, b, c, d, e, f as the graphic's
+ * frames): what takes its picture's coordinates to the scene's, its
+ * placement and every attachment above it included. */
+SCM_API scm_status scm_scene_model_transform(const scm_scene *scene, size_t model,
+                                             double transform[6], scm_error *err);
+
+/* ---- draw order -------------------------------------------------------- */
+
+/* Models with graphics are drawn in the order they were added, or in the
+ * order set here (each model index once, first drawn first); n = 0
+ * restores the order of addition. */
+SCM_API scm_status scm_scene_set_draw_order(scm_scene *scene, const size_t *models,
+                                            size_t n, scm_error *err);
+/* A scene-level discrete value (section 2.4, as a model's per-zone draw
+ * order is for its items): while each of the n_factors scene factors is in
+ * the given simplex (its state's owning simplex), the models are drawn in
+ * `models` (every model once). Entries are tried in the order added; the
+ * first that matches wins, and with none the order above applies (an arm
+ * in front of the body or behind it as a rotation factor turns). */
+SCM_API scm_status scm_scene_add_zone_draw_order(scm_scene *scene, const size_t *factors,
+                                                 const size_t *simplices, size_t n_factors,
+                                                 const size_t *models, size_t n,
+                                                 scm_error *err);
+/* The order scm_scene_render uses now (n = the model count). */
+SCM_API scm_status scm_scene_draw_order(const scm_scene *scene, size_t *models, size_t n,
+                                        scm_error *err);
+
 /* ---- tug points -------------------------------------------------------- */
 
 /* A scene tug point: tug point `graphic_point` of the model's graphic, in
- * scene coordinates (after the placement). The n_locked scene factors named
- * in locked stay put whenever it is tugged. */
+ * scene coordinates (through the model's world transform). The n_locked
+ * scene factors named in locked stay put whenever it is tugged. */
 SCM_API scm_status scm_scene_add_tug_point(scm_scene *scene, const char *name,
                                            size_t model, size_t graphic_point,
                                            const char *const *locked, size_t n_locked,
@@ -129,10 +208,24 @@ SCM_API scm_status scm_scene_tug_point_model(const scm_scene *scene, size_t poin
 SCM_API scm_status scm_scene_tug_point_position(const scm_scene *scene, size_t point,
                                                 double xy[2], scm_error *err);
 
-/* Tugs a point toward goal (scene coordinates) now: the model's factors
- * move (except the point's locked factors, the n_extra scene factors in
- * extra_locked, and factors driven by behaviours or clips), and every model
- * sharing them follows. opts' own locked_factors are ignored. */
+/* The point's Jacobian with respect to the scene's factor weights at the
+ * current state: 2 rows (x, y) of one column per symbol of every factor,
+ * factors in scene order (jac_len = 2 x the symbols of all factors). The
+ * columns of a factor's owning simplex hold d(x, y)/d(weight) of the map's
+ * multilinear form in the current zone, through every attachment above
+ * the point's model; the other columns are 0. A move of weight t from
+ * symbol a to symbol b of a simplex changes the point by t (J_b - J_a) at
+ * first order: what tugging inverts. */
+SCM_API scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t point,
+                                                double *jac, size_t jac_len,
+                                                scm_error *err);
+
+/* Tugs a point toward goal (scene coordinates) now. The factors of the
+ * point's model move, and those of the models it rides on while each
+ * attachment lets its parent follow -- except the point's locked factors,
+ * the n_extra scene factors in extra_locked and factors driven by
+ * behaviours or clips in the current step -- and every model sharing a
+ * moved factor follows. opts' own locked_factors are ignored. */
 SCM_API scm_status scm_scene_tug(scm_scene *scene, size_t point, const double goal[2],
                                  const size_t *extra_locked, size_t n_extra,
                                  const scm_tug_options *opts, scm_tug_report *report,
@@ -160,9 +253,10 @@ SCM_API double scm_scene_time(const scm_scene *scene);
  * inputs gives bit-identical results. */
 SCM_API scm_status scm_scene_step(scm_scene *scene, double dt, scm_error *err);
 
-/* Renders every model with a graphic, in the order models were added, each
- * with its placement, into one display list (scm_instance_render for each:
- * per-zone draw orders apply within a model). */
+/* Renders every model with a graphic, in the draw order above, each
+ * through its world transform, into one display list (scm_instance_render
+ * for each: per-zone draw orders apply within a model); each item's
+ * `model` says whose it is. */
 SCM_API scm_status scm_scene_render(scm_scene *scene, scm_display_list *list,
                                     scm_error *err);
 

@@ -22,6 +22,10 @@ def test_examples_validate(path):
     lambda d: d["factors"][0].update(name="a b"),
     lambda d: d.update(version=2),
     lambda d: d["models"][0]["parameters"].append({"name": "z", "mode": "sticky"}),
+    lambda d: d["models"][0].update(attach={"parent": "x", "frame": "a", "point": "b"}),
+    lambda d: d["models"][0].update(attach={"frame": "a"}),
+    lambda d: d.update(draw_order={"zones": [{"zone": {"S1": -1}, "models": ["point"]}]}),
+    lambda d: d.update(draw_order={"order": ["point"]}),
 ])
 def test_schema_refuses(change):
     doc = json.loads((ROOT / "examples" / "s1xs2.json").read_text())

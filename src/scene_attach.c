@@ -1,0 +1,738 @@
+/* scene_attach.c: the hierarchy across models (paper section 3): models
+ * attached to a frame or tug point of another model, their world
+ * transforms, and tugging a point through the chain of models it rides on
+ * (the image depends on every model's configuration through the chained
+ * frames; the Jacobian chains analytically). */
+#include <stdio.h>
+#include <string.h>
+
+#include "graphic.h"
+#include "hysteresis.h"
+#include "scene_layout.h"
+#include "state.h"
+
+static const double identity[6] = {1, 0, 0, 1, 0, 0};
+
+scm_attach_def scm_attach_default_def(void)
+{
+    scm_attach_def d;
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    d.tug_point = SCM_SCENE_NONE;
+    d.parent_follows = 1;
+    return d;
+}
+
+static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
+                              scm_error *err)
+{
+    SCM__CHECK_ARG(err, fn, sc);
+    if (m >= sc->n_models)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu is out of range (%zu "
+                         "models)", fn, m, sc->n_models);
+    return SCM_OK;
+}
+
+/* ---- world transforms -------------------------------------------------- */
+
+scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error *err)
+{
+    const smodel *mo = &sc->models[m];
+    double carrier[6], place[6];
+    if (mo->parent == SCM_SCENE_NONE) {
+        memcpy(carrier, identity, sizeof carrier);
+    } else {
+        const smodel *pa = &sc->models[mo->parent];
+        size_t P = scm_model_param_count(pa->model);
+        double outer[6];
+        scm_status st = scm__scene_world(sc, mo->parent, outer, err);
+        if (st == SCM_OK)
+            st = scm_instance_eval(pa->inst, pa->config, P, err);
+        if (st != SCM_OK)
+            return st;
+        if (mo->attach.tug_point == SCM_SCENE_NONE) {
+            scm__graphic_frame_world(pa->graphic, mo->attach.frame, pa->config, outer,
+                                     carrier);
+        } else { /* a point: translation only */
+            double local[2];
+            st = scm_graphic_tug_point_position(pa->graphic, mo->attach.tug_point,
+                                                pa->config, P, local, NULL, 0, err);
+            if (st != SCM_OK)
+                return st;
+            memcpy(carrier, identity, sizeof carrier);
+            scm__affine_apply(outer, local[0], local[1], carrier + 4);
+        }
+    }
+    scm__placement_transform(mo->placement, place);
+    scm__affine_compose(carrier, place, t);
+    return SCM_OK;
+}
+
+scm_status scm_scene_model_transform(const scm_scene *sc, size_t m, double transform[6],
+                                     scm_error *err)
+{
+    static const char fn[] = "scm_scene_model_transform";
+    scm_status st = check_model(sc, m, fn, err);
+    if (st != SCM_OK)
+        return st;
+    SCM__CHECK_ARG(err, fn, transform);
+    st = scm__scene_world(sc, m, transform, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+/* ---- chains ------------------------------------------------------------ */
+
+void scm__chain_free(scm_scene *sc, schain *ch)
+{
+    size_t k;
+    if (ch == NULL)
+        return;
+    for (k = 0; k < ch->n_models; k++) {
+        scm_state_destroy(ch->part[k]);
+        scm_state_destroy(ch->before[k]);
+    }
+    scm_tugger_destroy(ch->tugger);
+    scm_state_destroy(ch->state);
+    scm_space_destroy(ch->space);
+    scm__free(&sc->alloc, ch);
+}
+
+/* The chain factor of scene factor f, added when new; SCM_SCENE_NONE when
+ * the chain already has SCM_MAX_FACTORS. */
+static size_t chain_factor(schain *ch, size_t f)
+{
+    size_t c;
+    for (c = 0; c < ch->n_factors; c++)
+        if (ch->factor[c] == f)
+            return c;
+    if (ch->n_factors == SCM_MAX_FACTORS)
+        return SCM_SCENE_NONE;
+    ch->factor[ch->n_factors] = f;
+    return ch->n_factors++;
+}
+
+/* The chain's own space, state and tugger, and per model its scratch
+ * states (only for chains of more than one model). */
+static scm_status chain_space(scm_scene *sc, schain *ch, scm_error *err)
+{
+    scm_complex *complexes[SCM_MAX_FACTORS];
+    const char *names[SCM_MAX_FACTORS];
+    scm_space_def sdef = scm_space_default_def();
+    scm_state_def tdef = scm_state_default_def();
+    scm_tugger_def gdef = scm_tugger_default_def();
+    size_t c, k;
+    scm_status st;
+    for (c = 0; c < ch->n_factors; c++) {
+        complexes[c] = sc->factors[ch->factor[c]].complex;
+        names[c] = sc->factors[ch->factor[c]].name;
+    }
+    sdef.allocator = tdef.allocator = gdef.allocator = &sc->alloc;
+    st = scm_space_create(&sdef, ch->n_factors, complexes, names, &ch->space, err);
+    if (st == SCM_OK)
+        st = scm_state_create(&tdef, ch->space, &ch->state, err);
+    if (st == SCM_OK)
+        st = scm_tugger_create(&gdef, ch->space, 2, &ch->tugger, err);
+    for (k = 0; k < ch->n_models && st == SCM_OK; k++) {
+        scm_space *sp = scm_model_space(sc->models[ch->model[k]].model);
+        st = scm_state_create(&tdef, sp, &ch->part[k], err);
+        if (st == SCM_OK)
+            st = scm_state_create(&tdef, sp, &ch->before[k], err);
+    }
+    return st;
+}
+
+scm_status scm__chain_build(scm_scene *sc, size_t m, schain **out, scm_error *err)
+{
+    schain *ch = scm__calloc(&sc->alloc, 1, sizeof *ch);
+    int following = 1;
+    size_t k, i;
+    scm_status st = SCM_OK;
+    *out = NULL;
+    if (ch == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (; m != SCM_SCENE_NONE; m = sc->models[m].parent) {
+        const smodel *mo = &sc->models[m];
+        if (ch->n_models == SCM_MAX_ATTACH_DEPTH) {
+            scm__free(&sc->alloc, ch);
+            return scm__fail(err, SCM_ERR_LIMIT, "model '%s' rides on more than %d models",
+                             sc->models[ch->model[0]].name, SCM_MAX_ATTACH_DEPTH - 1);
+        }
+        k = ch->n_models++;
+        ch->model[k] = m;
+        if (following)
+            ch->n_followers = k + 1;
+        following = following && mo->attach.parent_follows;
+        for (i = 0; i < mo->n_factors; i++) {
+            ch->column[k][i] = chain_factor(ch, mo->factor[i]);
+            if (ch->column[k][i] == SCM_SCENE_NONE) {
+                scm__free(&sc->alloc, ch);
+                return scm__fail(err, SCM_ERR_LIMIT, "model '%s' and the models it rides on "
+                                 "use more than %d factors", sc->models[ch->model[0]].name,
+                                 SCM_MAX_FACTORS);
+            }
+        }
+    }
+    if (ch->n_models > 1)
+        st = chain_space(sc, ch, err);
+    if (st != SCM_OK) {
+        scm__chain_free(sc, ch);
+        return st;
+    }
+    *out = ch;
+    return SCM_OK;
+}
+
+/* The chains of every tug point, built again after model m's attachment
+ * changed: all built first, then swapped in, so a failure changes
+ * nothing. */
+static scm_status rebuild_chains(scm_scene *sc, scm_error *err)
+{
+    schain **fresh = scm__calloc(&sc->alloc, sc->n_points + 1, sizeof *fresh);
+    size_t p;
+    scm_status st = SCM_OK;
+    if (fresh == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (p = 0; p < sc->n_points && st == SCM_OK; p++)
+        st = scm__chain_build(sc, sc->points[p].model, &fresh[p], err);
+    for (p = 0; p < sc->n_points; p++) {
+        schain *old = st == SCM_OK ? sc->points[p].chain : fresh[p];
+        if (st == SCM_OK)
+            sc->points[p].chain = fresh[p];
+        scm__chain_free(sc, old);
+    }
+    scm__free(&sc->alloc, fresh);
+    return st;
+}
+
+/* ---- attaching --------------------------------------------------------- */
+
+/* The chain parent -> ... as "a -> b -> c" (for a cycle's message). */
+static void chain_names(const scm_scene *sc, size_t from, size_t to, char *out, size_t cap)
+{
+    size_t n = 0, m;
+    out[0] = '\0';
+    for (m = from; m != SCM_SCENE_NONE && n < cap; m = sc->models[m].parent) {
+        n += (size_t)snprintf(out + n, cap - n, "%s%s", n ? " -> " : "", sc->models[m].name);
+        if (m == to)
+            break;
+    }
+}
+
+/* How many models ride one on the other from m up to the root (m
+ * included), and the longest such run from m down (m included). */
+static size_t depth_above(const scm_scene *sc, size_t m)
+{
+    size_t n = 0;
+    for (; m != SCM_SCENE_NONE; m = sc->models[m].parent)
+        n++;
+    return n;
+}
+
+static size_t depth_below(const scm_scene *sc, size_t m)
+{
+    size_t k, deepest = 1;
+    for (k = 0; k < sc->n_models; k++) {
+        size_t a, n = 1;
+        for (a = k; a != SCM_SCENE_NONE && a != m; a = sc->models[a].parent)
+            n++;
+        if (a == m && n > deepest)
+            deepest = n;
+    }
+    return deepest;
+}
+
+static scm_status check_attach(const scm_scene *sc, size_t child, size_t parent,
+                               const scm_attach_def *d, const char *fn, scm_error *err)
+{
+    const smodel *pa = &sc->models[parent];
+    size_t m;
+    if (child == parent)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: model '%s' cannot ride on "
+                         "itself", fn, pa->name);
+    for (m = parent; m != SCM_SCENE_NONE; m = sc->models[m].parent)
+        if (m == child) {
+            char path[256];
+            chain_names(sc, parent, child, path, sizeof path);
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: attaching '%s' to '%s' "
+                             "makes a cycle: %s", fn, sc->models[child].name, pa->name, path);
+        }
+    if (depth_above(sc, parent) + depth_below(sc, child) > SCM_MAX_ATTACH_DEPTH)
+        return scm__fail(err, SCM_ERR_LIMIT, "%s: attaching '%s' to '%s' makes a chain of %zu "
+                         "models, more than %d", fn, sc->models[child].name, pa->name,
+                         depth_above(sc, parent) + depth_below(sc, child),
+                         SCM_MAX_ATTACH_DEPTH);
+    if (d->tug_point != SCM_SCENE_NONE) {
+        size_t n = pa->graphic ? scm_graphic_tug_point_count(pa->graphic) : 0;
+        if (d->tug_point >= n)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model '%s''s graphic has %zu tug "
+                             "points, not %zu", fn, pa->name, n, d->tug_point + 1);
+    } else {
+        size_t n = pa->graphic ? scm_graphic_frame_count(pa->graphic) : 1;
+        if (d->frame >= n)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model '%s''s graphic has %zu "
+                             "frames, not %zu", fn, pa->name, n, d->frame + 1);
+    }
+    return SCM_OK;
+}
+
+/* Sets child's attachment (parent SCM_SCENE_NONE: none) and rebuilds the
+ * tug points' chains; on failure everything is as it was. */
+static scm_status set_attachment(scm_scene *sc, size_t child, size_t parent,
+                                 const scm_attach_def *d, scm_error *err)
+{
+    smodel *mo = &sc->models[child];
+    size_t old_parent = mo->parent;
+    scm_attach_def old = mo->attach;
+    scm_status st;
+    mo->parent = parent;
+    mo->attach = *d;
+    st = rebuild_chains(sc, err);
+    if (st != SCM_OK) {
+        mo->parent = old_parent;
+        mo->attach = old;
+    }
+    return st;
+}
+
+scm_status scm_scene_attach(scm_scene *sc, size_t child, size_t parent,
+                            const scm_attach_def *def, scm_error *err)
+{
+    static const char fn[] = "scm_scene_attach";
+    scm_attach_def d = scm_attach_default_def();
+    scm_status st = check_model(sc, child, fn, err);
+    if (st == SCM_OK)
+        st = check_model(sc, parent, fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (def != NULL) {
+        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
+        if (st != SCM_OK)
+            return st;
+        memcpy(&d, def, def->struct_size);
+        d.struct_size = sizeof d;
+    }
+    d.parent_follows = d.parent_follows != 0;
+    st = check_attach(sc, child, parent, &d, fn, err);
+    if (st == SCM_OK)
+        st = set_attachment(sc, child, parent, &d, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_detach(scm_scene *sc, size_t child, scm_error *err)
+{
+    static const char fn[] = "scm_scene_detach";
+    scm_attach_def d = scm_attach_default_def();
+    scm_status st = check_model(sc, child, fn, err);
+    if (st == SCM_OK)
+        st = set_attachment(sc, child, SCM_SCENE_NONE, &d, err);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
+
+scm_status scm_scene_model_parent(const scm_scene *sc, size_t m, size_t *parent,
+                                  scm_attach_def *def, scm_error *err)
+{
+    static const char fn[] = "scm_scene_model_parent";
+    scm_status st = check_model(sc, m, fn, err);
+    if (st != SCM_OK)
+        return st;
+    if (def != NULL) {
+        scm_attach_def full = sc->models[m].attach;
+        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
+        if (st != SCM_OK)
+            return st;
+        memcpy((char *)def + sizeof(size_t), (const char *)&full + sizeof(size_t),
+               def->struct_size - sizeof(size_t));
+    }
+    if (parent != NULL)
+        *parent = sc->models[m].parent;
+    return scm__ok(err);
+}
+
+/* ---- tugging through the chain ----------------------------------------- */
+
+/* A tug of one scene tug point, as a target of scm_tugger_tug: the image
+ * of the point through every model of its chain, at a trial state of the
+ * chain's space. */
+typedef struct chain_target {
+    scm_scene *sc;
+    const spoint *pt;
+    schain *ch;
+    /* The parameters the image depends on, per model a range of keys. */
+    size_t key[SCM_MAX_POINT_PARAMS];
+    double val[SCM_MAX_POINT_PARAMS];
+    size_t key_start[SCM_MAX_ATTACH_DEPTH + 1];
+    size_t base[SCM_MAX_ATTACH_DEPTH]; /* model k's keys are base[k] + parameter */
+    gvalues values[SCM_MAX_ATTACH_DEPTH];
+    scm__sparse_point sp;
+} chain_target;
+
+/* Model k's part of a state of the chain's space: the state itself for a
+ * chain of one model. */
+static const scm_state *part_of(const schain *ch, size_t k, const scm_state *s)
+{
+    size_t i, n;
+    if (ch->space == NULL)
+        return s;
+    n = scm_space_factor_count(ch->part[k]->space);
+    for (i = 0; i < n; i++) {
+        size_t c = ch->column[k][i];
+        ch->part[k]->simplex[i] = s->simplex[c];
+        memcpy(SCM__STATE_WEIGHTS(ch->part[k], i), SCM__STATE_WEIGHTS(s, c),
+               SCM__STATE_SIMPLEX_SIZE(s, c) * sizeof(double));
+    }
+    return ch->part[k];
+}
+
+/* The image of the point and its derivatives with respect to the keyed
+ * parameters, for the values in ct->values: the chain's transforms from
+ * the root model down, then the point. */
+static scm_status image(chain_target *ct, scm_error *err)
+{
+    const schain *ch = ct->ch;
+    const scm_scene *sc = ct->sc;
+    scm__sparse_tf st;
+    double place[6];
+    size_t k = ch->n_models - 1;
+    scm_status s;
+    scm__placement_transform(sc->models[ch->model[k]].placement, place);
+    scm__sparse_set(&st, place);
+    for (; k > 0; k--) {
+        const smodel *parent = &sc->models[ch->model[k]];
+        const smodel *child = &sc->models[ch->model[k - 1]];
+        if (child->attach.tug_point == SCM_SCENE_NONE) {
+            s = scm__sparse_frame_world(parent->graphic, child->attach.frame, &ct->values[k],
+                                        &st, err);
+        } else { /* translation to the point's image */
+            size_t i;
+            s = scm__sparse_tug_point(parent->graphic, child->attach.tug_point,
+                                      &ct->values[k], &st, &ct->sp, err);
+            scm__sparse_set(&st, identity);
+            st.t[4] = ct->sp.xy[0];
+            st.t[5] = ct->sp.xy[1];
+            st.n = ct->sp.n;
+            for (i = 0; i < ct->sp.n; i++) {
+                st.key[i] = ct->sp.key[i];
+                memset(st.d[i], 0, 4 * sizeof(double));
+                st.d[i][4] = ct->sp.dxy[i][0];
+                st.d[i][5] = ct->sp.dxy[i][1];
+            }
+        }
+        if (s != SCM_OK)
+            return s;
+        scm__placement_transform(child->placement, place);
+        scm__sparse_then(&st, place);
+    }
+    return scm__sparse_tug_point(sc->models[ch->model[0]].graphic, ct->pt->graphic_point,
+                                 &ct->values[0], &st, &ct->sp, err);
+}
+
+/* Which model a key belongs to. */
+static size_t model_of_key(const chain_target *ct, size_t key)
+{
+    size_t k = ct->ch->n_models - 1;
+    while (k > 0 && key < ct->base[k])
+        k--;
+    return k;
+}
+
+/* Collects the keys the image depends on (evaluated with no values) and
+ * lays them out per model. */
+static scm_status collect_keys(chain_target *ct, scm_error *err)
+{
+    const schain *ch = ct->ch;
+    size_t k, i, n = 0, base = 0;
+    scm_status st;
+    for (k = 0; k < ch->n_models; k++) {
+        memset(&ct->values[k], 0, sizeof ct->values[k]);
+        ct->base[k] = base;
+        ct->values[k].key_base = base;
+        base += scm_model_param_count(ct->sc->models[ch->model[k]].model);
+    }
+    st = image(ct, err);
+    if (st != SCM_OK)
+        return st;
+    for (k = 0; k < ch->n_models; k++) { /* by model, in model order */
+        ct->key_start[k] = n;
+        for (i = 0; i < ct->sp.n; i++)
+            if (model_of_key(ct, ct->sp.key[i]) == k)
+                ct->key[n++] = ct->sp.key[i] - ct->base[k];
+        ct->values[k].keys = ct->key + ct->key_start[k];
+        ct->values[k].vals = ct->val + ct->key_start[k];
+        ct->values[k].n_keys = n - ct->key_start[k];
+    }
+    ct->key_start[ch->n_models] = n;
+    return SCM_OK;
+}
+
+/* Column offsets of each factor's zone weights in state s. */
+static void zone_offsets(const scm_state *s, size_t *off)
+{
+    size_t i, n = scm_space_factor_count(s->space), total = 0;
+    for (i = 0; i < n; i++) {
+        off[i] = total;
+        total += SCM__STATE_SIMPLEX_SIZE(s, i);
+    }
+}
+
+static scm_status eval_chain(void *user_data, const scm_state *trial, double *values,
+                             double *jac, size_t rows, size_t cols, scm_error *err)
+{
+    chain_target *ct = user_data;
+    const schain *ch = ct->ch;
+    const scm_state *part[SCM_MAX_ATTACH_DEPTH];
+    size_t k, j, chain_off[SCM_MAX_FACTORS];
+    scm_status st;
+    (void)rows;
+    for (k = 0; k < ch->n_models; k++) {
+        scm_instance *inst = ct->sc->models[ch->model[k]].inst;
+        part[k] = part_of(ch, k, trial);
+        for (j = ct->key_start[k]; j < ct->key_start[k + 1]; j++)
+            ct->val[j] = scm__instance_trial_value(inst, part[k], ct->key[j], 0);
+    }
+    st = image(ct, err);
+    if (st != SCM_OK)
+        return st;
+    values[0] = ct->sp.xy[0];
+    values[1] = ct->sp.xy[1];
+    if (jac == NULL)
+        return SCM_OK;
+    /* d(image)/d(weights): per parameter its d(image) times its row of the
+     * model's Jacobian, each model's columns put in the chain's. */
+    memset(jac, 0, 2 * cols * sizeof(double));
+    zone_offsets(trial, chain_off);
+    for (j = 0; j < ct->sp.n; j++) {
+        size_t key = ct->sp.key[j], m_off[SCM_MAX_FACTORS], i, c, n;
+        double dx = ct->sp.dxy[j][0], dy = ct->sp.dxy[j][1];
+        scm_instance *inst;
+        k = model_of_key(ct, key);
+        inst = ct->sc->models[ch->model[k]].inst;
+        scm__instance_trial_value(inst, part[k], key - ct->base[k], 1);
+        zone_offsets(part[k], m_off);
+        n = scm_space_factor_count(part[k]->space);
+        for (i = 0; i < n; i++) {
+            size_t size = SCM__STATE_SIMPLEX_SIZE(part[k], i);
+            const double *row = inst->row + m_off[i];
+            double *jx = jac + chain_off[ch->column[k][i]], *jy = jx + cols;
+            for (c = 0; c < size; c++) {
+                jx[c] += dx * row[c];
+                jy[c] += dy * row[c];
+            }
+        }
+    }
+    return SCM_OK;
+}
+
+/* Told of every committed move: the chain's models accumulate their
+ * hysteresis, and (for a chain of its own space) follow the move. */
+static void chain_moved(void *user_data, const scm_state *from, const scm_state *to,
+                        int crossed)
+{
+    chain_target *ct = user_data;
+    const schain *ch = ct->ch;
+    size_t k;
+    (void)from;
+    for (k = 0; k < ch->n_models; k++) {
+        scm_instance *inst = ct->sc->models[ch->model[k]].inst;
+        const scm_state *next = part_of(ch, k, to);
+        if (!crossed)
+            scm__instance_accumulate(inst, inst->state, next);
+        if (ch->space != NULL)
+            scm_state_copy(inst->state, next, NULL);
+    }
+}
+
+static int chain_accumulates(const scm_scene *sc, const schain *ch)
+{
+    size_t k;
+    for (k = 0; k < ch->n_models; k++)
+        if (scm__instance_accumulates(sc->models[ch->model[k]].inst))
+            return 1;
+    return 0;
+}
+
+/* Whether scene factor f may move in a tug of pt: a factor of a follower
+ * and not locked by the point, the caller or a driver. */
+static int is_free(const scm_scene *sc, const spoint *pt, size_t f, const size_t *extra,
+                   size_t n_extra)
+{
+    const schain *ch = pt->chain;
+    size_t k, i;
+    int follower = 0;
+    if (sc->factors[f].driven)
+        return 0;
+    for (i = 0; i < pt->n_locked; i++)
+        if (pt->locked[i] == f)
+            return 0;
+    for (i = 0; i < n_extra; i++)
+        if (extra[i] == f)
+            return 0;
+    for (k = 0; k < ch->n_followers; k++) {
+        const smodel *mo = &sc->models[ch->model[k]];
+        for (i = 0; i < mo->n_factors; i++)
+            follower |= mo->factor[i] == f;
+    }
+    return follower;
+}
+
+/* The chain's own state (if any) from the scene factors' states. */
+static void load_chain_state(const scm_scene *sc, schain *ch)
+{
+    size_t c;
+    for (c = 0; c < ch->n_factors && ch->space != NULL; c++) {
+        const scm_state *fs = sc->factors[ch->factor[c]].state;
+        ch->state->simplex[c] = fs->simplex[0];
+        memcpy(SCM__STATE_WEIGHTS(ch->state, c), SCM__STATE_WEIGHTS(fs, 0),
+               SCM__STATE_SIMPLEX_SIZE(fs, 0) * sizeof(double));
+    }
+}
+
+/* The chain's state from the scene, and each model's state and actual
+ * values kept to restore after a failure. */
+static void begin_tug(scm_scene *sc, schain *ch)
+{
+    size_t k;
+    load_chain_state(sc, ch);
+    for (k = 0; k < ch->n_models; k++) {
+        scm_instance *inst = sc->models[ch->model[k]].inst;
+        memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
+        if (ch->space != NULL)
+            scm_state_copy(ch->before[k], inst->state, NULL);
+    }
+}
+
+static void undo_tug(scm_scene *sc, schain *ch)
+{
+    size_t k;
+    for (k = 0; k < ch->n_models; k++) {
+        scm_instance *inst = sc->models[ch->model[k]].inst;
+        memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
+        if (ch->space != NULL)
+            scm_state_copy(inst->state, ch->before[k], NULL);
+    }
+}
+
+/* After a tug: the chain's models at the new state (when no hook moved
+ * them), the scene factors from it, then every other model sharing them. */
+static scm_status end_tug(scm_scene *sc, schain *ch, const scm_state *s, int hooked,
+                          scm_error *err)
+{
+    unsigned char *changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
+    size_t c, k;
+    scm_status st = SCM_OK;
+    if (changed == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_tug: out of memory");
+    for (k = 0; k < ch->n_models && ch->space != NULL && !hooked; k++)
+        scm_state_copy(sc->models[ch->model[k]].inst->state, part_of(ch, k, s), NULL);
+    for (c = 0; c < ch->n_factors; c++) {
+        sfactor *f = &sc->factors[ch->factor[c]];
+        f->state->simplex[0] = s->simplex[c];
+        memcpy(SCM__STATE_WEIGHTS(f->state, 0), SCM__STATE_WEIGHTS(s, c),
+               SCM__STATE_SIMPLEX_SIZE(s, c) * sizeof(double));
+        changed[ch->factor[c]] = 1;
+    }
+    st = scm__scene_sync(sc, changed, ch->model, ch->n_models, err);
+    scm__free(&sc->alloc, changed);
+    return st;
+}
+
+/* The state a tug of pt moves: the chain's own, or its one model's. */
+static scm_state *tugged_state(const scm_scene *sc, const spoint *pt)
+{
+    return pt->chain->space ? pt->chain->state : sc->models[pt->model].inst->state;
+}
+
+scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const size_t *extra,
+                          size_t n_extra, const scm_tug_options *opts,
+                          scm_tug_report *report, scm_error *err)
+{
+    spoint *pt = &sc->points[p];
+    schain *ch = pt->chain;
+    scm_tug_options o = opts ? *opts : scm_tug_default_options();
+    scm_tug_target target = scm_tug_target_init();
+    size_t locked[SCM_MAX_FACTORS], n_locked = 0, c;
+    chain_target ct;
+    scm_state *s;
+    scm_status st;
+    if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
+        o = scm_tug_default_options();
+        memcpy(&o, opts, opts->struct_size);
+        o.struct_size = sizeof o;
+    }
+    for (c = 0; c < ch->n_factors; c++)
+        if (!is_free(sc, pt, ch->factor[c], extra, n_extra))
+            locked[n_locked++] = c;
+    o.locked_factors = locked;
+    o.n_locked_factors = n_locked;
+    ct.sc = sc;
+    ct.pt = pt;
+    ct.ch = ch;
+    st = collect_keys(&ct, err);
+    if (st != SCM_OK)
+        return st;
+    target.rows = 2;
+    target.goal = goal;
+    target.eval = eval_chain;
+    target.user_data = &ct;
+    target.moved = chain_accumulates(sc, ch) ? chain_moved : NULL;
+    begin_tug(sc, ch);
+    s = tugged_state(sc, pt);
+    st = scm_tugger_tug(ch->space ? ch->tugger : sc->models[pt->model].tugger, s, &target,
+                        &o, report, err);
+    if (st != SCM_OK) {
+        undo_tug(sc, ch);
+        return st;
+    }
+    return end_tug(sc, ch, s, target.moved != NULL, err);
+}
+
+scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double *jac,
+                                        size_t jac_len, scm_error *err)
+{
+    static const char fn[] = "scm_scene_tug_point_jacobian";
+    scm_scene *sc = (scm_scene *)scene; /* evaluation writes scratch only */
+    chain_target ct;
+    const schain *ch;
+    const scm_state *s;
+    double xy[2], *zone_jac;
+    size_t f, total = 0, cols, c, zone_col = 0;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_ARG(err, fn, jac);
+    if (p >= sc->n_points)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range (%zu "
+                         "tug points)", fn, p, sc->n_points);
+    for (f = 0; f < sc->n_factors; f++)
+        total += scm_complex_symbol_count(sc->factors[f].complex);
+    if (jac_len != 2 * total)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the Jacobian is 2 x %zu = %zu values, "
+                         "buffer holds %zu", fn, total, 2 * total, jac_len);
+    ch = sc->points[p].chain;
+    load_chain_state(sc, sc->points[p].chain);
+    s = tugged_state(sc, &sc->points[p]);
+    cols = scm_state_zone_weight_count(s);
+    zone_jac = scm__calloc(&sc->alloc, 2 * cols, sizeof(double));
+    if (zone_jac == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    ct.sc = sc;
+    ct.pt = &sc->points[p];
+    ct.ch = sc->points[p].chain;
+    st = collect_keys(&ct, err);
+    if (st == SCM_OK)
+        st = eval_chain(&ct, s, xy, zone_jac, 2, cols, err);
+    if (st == SCM_OK) { /* zone columns to the dense columns of each factor */
+        memset(jac, 0, 2 * total * sizeof(double));
+        for (c = 0; c < ch->n_factors; c++) {
+            size_t first = 0, size = SCM__STATE_SIMPLEX_SIZE(s, c), i;
+            const size_t *syms = SCM__STATE_SIMPLEX_SYMBOLS(s, c);
+            for (f = 0; f < ch->factor[c]; f++)
+                first += scm_complex_symbol_count(sc->factors[f].complex);
+            for (i = 0; i < size; i++) {
+                jac[first + syms[i]] = zone_jac[zone_col + i];
+                jac[total + first + syms[i]] = zone_jac[cols + zone_col + i];
+            }
+            zone_col += size;
+        }
+    }
+    scm__free(&sc->alloc, zone_jac);
+    return st == SCM_OK ? scm__ok(err) : st;
+}
