@@ -10,7 +10,9 @@
 #include <scm/scm_file.h>
 
 static const char *examples;
-static const char *const names[] = {"s1xs2.json", "arm.json", "wheel.json", "walker.json"};
+static const char *const names[] = {"s1xs2.json", "arm.json", "wheel.json", "walker.json",
+                                    "trapeze.json", "cartoon.json"};
+#define N_NAMES (sizeof names / sizeof names[0])
 
 typedef struct buffer {
     char *data;
@@ -45,7 +47,7 @@ static void examples_load(void **unused)
 {
     size_t i;
     (void)unused;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < N_NAMES; i++) {
         scm_file *f = load(names[i]);
         scm_scene *sc = scm_file_scene(f);
         assert_true(scm_scene_model_count(sc) >= 1);
@@ -58,7 +60,7 @@ static void save_then_load_is_identical(void **unused)
 {
     size_t i;
     (void)unused;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < N_NAMES; i++) {
         scm_file *a = load(names[i]), *b = NULL;
         buffer first = {NULL, 0, 0}, second = {NULL, 0, 0};
         char spec_a[4096], spec_b[4096];
