@@ -127,15 +127,10 @@ static scm_status alloc_dense(scm_scene *sc, sbehavior *b, const char *fn, scm_e
 /* Reads a def of the given size into `out` (defaults for missing fields). */
 #define READ_DEF(out, in, deflt, fn, err)                                         \
     do {                                                                          \
+        scm_status st_;                                                           \
         (out) = (deflt);                                                          \
-        if ((in) != NULL) {                                                       \
-            scm_status st_ = scm__check_def((in)->struct_size, sizeof(size_t),    \
-                                            sizeof *(in), fn, err);               \
-            if (st_ != SCM_OK)                                                    \
-                return st_;                                                       \
-            memcpy(&(out), (in), (in)->struct_size);                              \
-            (out).struct_size = sizeof(out);                                      \
-        }                                                                         \
+        if ((st_ = scm__def_read(&(out), (in), sizeof(out), fn, err)) != SCM_OK)  \
+            return st_;                                                           \
     } while (0)
 
 /* ---- oscillator -------------------------------------------------------- */
@@ -355,7 +350,7 @@ scm_status scm_scene_set_anchor(scm_scene *sc, size_t i, double x, double y, scm
     static const char fn[] = "scm_scene_set_anchor";
     sbehavior *b = mass_spring(sc, i, fn, err);
     if (b == NULL)
-        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+        return SCM_ERR_INVALID_ARGUMENT; /* the only way it fails */
     if (!isfinite(x) || !isfinite(y))
         return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: anchor (%g, %g)", fn, x, y);
     b->anchor[0] = x;
@@ -369,7 +364,7 @@ scm_status scm_scene_get_mass(const scm_scene *sc, size_t i, double position[2],
     static const char fn[] = "scm_scene_get_mass";
     const sbehavior *b = mass_spring(sc, i, fn, err);
     if (b == NULL)
-        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+        return SCM_ERR_INVALID_ARGUMENT; /* the only way it fails */
     if (position != NULL)
         memcpy(position, b->pos, 2 * sizeof(double));
     if (velocity != NULL)

@@ -246,6 +246,36 @@ scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size
     return SCM_OK;
 }
 
+scm_status scm__def_read(void *out, const void *in, size_t known_size, const char *fn,
+                         scm_error *err)
+{
+    size_t size;
+    scm_status st;
+    if (in == NULL)
+        return SCM_OK;
+    memcpy(&size, in, sizeof size);
+    st = scm__check_def(size, sizeof(size_t), known_size, fn, err);
+    if (st != SCM_OK)
+        return st;
+    memcpy(out, in, size);
+    memcpy(out, &known_size, sizeof known_size);
+    return SCM_OK;
+}
+
+scm_status scm__def_write(void *out, const void *full, size_t known_size, const char *fn,
+                          scm_error *err)
+{
+    size_t size;
+    scm_status st;
+    memcpy(&size, out, sizeof size);
+    st = scm__check_def(size, sizeof(size_t), known_size, fn, err);
+    if (st != SCM_OK)
+        return st;
+    memcpy((char *)out + sizeof(size_t), (const char *)full + sizeof(size_t),
+           size - sizeof(size_t));
+    return SCM_OK;
+}
+
 scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *allocator,
                               size_t known_size, const scm_allocator *fallback,
                               scm_allocator *alloc, const char *fn, scm_error *err)

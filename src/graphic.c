@@ -891,9 +891,7 @@ scm_status scm_display_list_item(const scm_display_list *dl, size_t index,
     full.model = d->model;
     full.n_nesting = d->n_nest;
     full.nesting = d->n_nest ? dl->nest + d->nest_start : NULL;
-    /* Only as much as the caller's struct holds. */
-    memcpy((char *)item + sizeof(size_t), (const char *)&full + sizeof(size_t),
-           item->struct_size - sizeof(size_t));
+    scm__def_write(item, &full, sizeof full, fn, err); /* as much as the caller's holds */
     return scm__ok(err);
 }
 

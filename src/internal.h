@@ -59,6 +59,16 @@ int scm__mul(size_t a, size_t b, size_t *out);
  * defaults. A larger one comes from a newer header and is refused. */
 scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
                           const char *fn, scm_error *err);
+/* A caller's def or options struct `in` (NULL: none), whose first field is
+ * its struct_size, into `out` (known_size bytes, holding the defaults
+ * already): the fields an older caller's struct does not reach keep their
+ * defaults, and out's struct_size becomes known_size. */
+scm_status scm__def_read(void *out, const void *in, size_t known_size, const char *fn,
+                         scm_error *err);
+/* The other way: `full` (known_size bytes) into a caller's struct `out`, as
+ * much of it as out's struct_size says. */
+scm_status scm__def_write(void *out, const void *full, size_t known_size, const char *fn,
+                          scm_error *err);
 /* True when def (of struct type `type`) is long enough to hold `member`. */
 #define SCM__DEF_HAS(def, type, member)                                       \
     ((def)->struct_size >= offsetof(type, member) + sizeof((def)->member))

@@ -1982,13 +1982,8 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
         name = "(buffer)";
     {
         scm_file_def d = scm_file_default_def();
-        if (def != NULL) {
-            st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-            if (st != SCM_OK)
-                return st;
-            memcpy(&d, def, def->struct_size);
-            d.struct_size = sizeof d;
-        }
+        if ((st = scm__def_read(&d, def, sizeof d, fn, err)) != SCM_OK)
+            return st;
         st = scm__allocator_init(&alloc, d.allocator, fn, err);
         if (st != SCM_OK)
             return st;

@@ -124,14 +124,10 @@ scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *er
 static scm_status read_options(const scm_render_options *in, scm_render_options *o,
                                const char *fn, scm_error *err)
 {
+    scm_status st;
     *o = scm_render_default_options();
-    if (in != NULL) {
-        scm_status st = scm__check_def(in->struct_size, sizeof(size_t), sizeof *in, fn, err);
-        if (st != SCM_OK)
-            return st;
-        memcpy(o, in, in->struct_size);
-        o->struct_size = sizeof *o;
-    }
+    if ((st = scm__def_read(o, in, sizeof *o, fn, err)) != SCM_OK)
+        return st;
     if (o->width <= 0 || o->height <= 0 || o->width > 32768 || o->height > 32768)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: size %d x %d is not in 1 to "
                          "32768", fn, o->width, o->height);

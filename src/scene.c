@@ -436,8 +436,8 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     return scm__ok(err);
 }
 
-static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
-                              scm_error *err)
+scm_status scm__scene_check_model(const scm_scene *sc, size_t m, const char *fn,
+                                 scm_error *err)
 {
     SCM__CHECK_ARG(err, fn, sc);
     if (m >= sc->n_models)
@@ -449,14 +449,14 @@ static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
 scm_status scm_scene_model_eval(const scm_scene *sc, size_t m, double *out, size_t n,
                                 scm_error *err)
 {
-    scm_status st = check_model(sc, m, "scm_scene_model_eval", err);
+    scm_status st = scm__scene_check_model(sc, m, "scm_scene_model_eval", err);
     return st == SCM_OK ? scm_instance_eval(sc->models[m].inst, out, n, err) : st;
 }
 
 scm_status scm_scene_set_model_actual(scm_scene *sc, size_t m, size_t param, double value,
                                       scm_error *err)
 {
-    scm_status st = check_model(sc, m, "scm_scene_set_model_actual", err);
+    scm_status st = scm__scene_check_model(sc, m, "scm_scene_set_model_actual", err);
     return st == SCM_OK ? scm_instance_set_actual(sc->models[m].inst, param, value, err) : st;
 }
 
@@ -464,7 +464,7 @@ scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,
                                    double angle, scm_error *err)
 {
     static const char fn[] = "scm_scene_set_placement";
-    scm_status st = check_model(sc, m, fn, err);
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
         return st;
     if (!isfinite(x) || !isfinite(y) || !isfinite(angle))
@@ -480,7 +480,7 @@ scm_status scm_scene_get_placement(const scm_scene *sc, size_t m, double placeme
                                    scm_error *err)
 {
     static const char fn[] = "scm_scene_get_placement";
-    scm_status st = check_model(sc, m, fn, err);
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, placement);
@@ -505,7 +505,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
     static const char fn[] = "scm_scene_add_tug_point";
     spoint p;
     size_t i;
-    scm_status st = check_model(sc, m, fn, err);
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
         return st;
     if (sc->models[m].graphic == NULL)
@@ -769,40 +769,31 @@ static const size_t *current_order(const scm_scene *sc)
     return sc->draw_order;
 }
 
-/* A copy of models (n must be the model count, each once), or NULL with
- * an error. */
-static size_t *copy_order(scm_scene *sc, const size_t *models, size_t n, const char *fn,
-                          scm_error *err)
+/* *copy := a copy of models (n must be the model count, each once). */
+static scm_status copy_order(scm_scene *sc, const size_t *models, size_t n, size_t **copy,
+                             const char *fn, scm_error *err)
 {
-    size_t i, j, *copy;
-    if (n != sc->n_models) {
-        scm__fail(err, SCM_ERR_SIZE, "%s: the order has %zu models, the scene %zu", fn, n,
-                  sc->n_models);
-        return NULL;
-    }
-    if (n > 0 && models == NULL) {
-        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: argument 'models' is NULL", fn);
-        return NULL;
-    }
+    size_t i, j;
+    if (n != sc->n_models)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: the order has %zu models, the scene %zu", fn,
+                         n, sc->n_models);
+    if (n > 0)
+        SCM__CHECK_ARG(err, fn, models);
     for (i = 0; i < n; i++) {
-        if (models[i] >= n) {
-            scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: models[%zu] = %zu is out of range (%zu "
-                      "models)", fn, i, models[i], n);
-            return NULL;
-        }
+        if (models[i] >= n)
+            return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: models[%zu] = %zu is out of "
+                             "range (%zu models)", fn, i, models[i], n);
         for (j = 0; j < i; j++)
-            if (models[j] == models[i]) {
-                scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: model '%s' appears twice in "
-                          "the order", fn, sc->models[models[i]].name);
-                return NULL;
-            }
+            if (models[j] == models[i])
+                return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: model '%s' appears "
+                                 "twice in the order", fn, sc->models[models[i]].name);
     }
-    copy = scm__calloc(&sc->alloc, n + 1, sizeof *copy);
-    if (copy == NULL)
-        scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    else if (n > 0)
-        memcpy(copy, models, n * sizeof *copy);
-    return copy;
+    *copy = scm__calloc(&sc->alloc, n + 1, sizeof **copy);
+    if (*copy == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    if (n > 0)
+        memcpy(*copy, models, n * sizeof **copy);
+    return SCM_OK;
 }
 
 scm_status scm_scene_set_draw_order(scm_scene *sc, const size_t *models, size_t n,
@@ -811,8 +802,11 @@ scm_status scm_scene_set_draw_order(scm_scene *sc, const size_t *models, size_t 
     static const char fn[] = "scm_scene_set_draw_order";
     size_t *copy = NULL;
     SCM__CHECK_ARG(err, fn, sc);
-    if (n > 0 && (copy = copy_order(sc, models, n, fn, err)) == NULL)
-        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+    if (n > 0) {
+        scm_status st = copy_order(sc, models, n, &copy, fn, err);
+        if (st != SCM_OK)
+            return st;
+    }
     scm__free(&sc->alloc, sc->draw_order);
     sc->draw_order = copy;
     return scm__ok(err);
@@ -825,6 +819,7 @@ scm_status scm_scene_add_zone_draw_order(scm_scene *sc, const size_t *factors,
     static const char fn[] = "scm_scene_add_zone_draw_order";
     szorder zo;
     size_t i;
+    scm_status st;
     SCM__CHECK_ARG(err, fn, sc);
     if (n_factors == 0 || n_factors > SCM_MAX_FACTORS)
         return scm__fail(err, SCM_ERR_SIZE, "%s: %zu factors (1 to %d)", fn, n_factors,
@@ -843,8 +838,9 @@ scm_status scm_scene_add_zone_draw_order(scm_scene *sc, const size_t *factors,
     zo.n_factors = n_factors;
     memcpy(zo.factor, factors, n_factors * sizeof *factors);
     memcpy(zo.simplex, simplices, n_factors * sizeof *simplices);
-    if ((zo.models = copy_order(sc, models, n, fn, err)) == NULL)
-        return err ? err->status : SCM_ERR_INVALID_ARGUMENT;
+    st = copy_order(sc, models, n, &zo.models, fn, err);
+    if (st != SCM_OK)
+        return st;
     if (!scm__grow(&sc->alloc, (void **)&sc->zorders, &sc->zorders_cap, sc->n_zorders,
                    sizeof zo)) {
         scm__free(&sc->alloc, zo.models);

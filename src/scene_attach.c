@@ -23,16 +23,6 @@ scm_attach_def scm_attach_default_def(void)
     return d;
 }
 
-static scm_status check_model(const scm_scene *sc, size_t m, const char *fn,
-                              scm_error *err)
-{
-    SCM__CHECK_ARG(err, fn, sc);
-    if (m >= sc->n_models)
-        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu is out of range (%zu "
-                         "models)", fn, m, sc->n_models);
-    return SCM_OK;
-}
-
 /* ---- world transforms -------------------------------------------------- */
 
 scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error *err)
@@ -72,7 +62,7 @@ scm_status scm_scene_model_transform(const scm_scene *sc, size_t m, double trans
                                      scm_error *err)
 {
     static const char fn[] = "scm_scene_model_transform";
-    scm_status st = check_model(sc, m, fn, err);
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, transform);
@@ -299,18 +289,14 @@ scm_status scm_scene_attach(scm_scene *sc, size_t child, size_t parent,
 {
     static const char fn[] = "scm_scene_attach";
     scm_attach_def d = scm_attach_default_def();
-    scm_status st = check_model(sc, child, fn, err);
+    scm_status st = scm__scene_check_model(sc, child, fn, err);
     if (st == SCM_OK)
-        st = check_model(sc, parent, fn, err);
+        st = scm__scene_check_model(sc, parent, fn, err);
     if (st != SCM_OK)
         return st;
-    if (def != NULL) {
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-        memcpy(&d, def, def->struct_size);
-        d.struct_size = sizeof d;
-    }
+    st = scm__def_read(&d, def, sizeof d, fn, err);
+    if (st != SCM_OK)
+        return st;
     d.parent_follows = d.parent_follows != 0;
     st = check_attach(sc, child, parent, &d, fn, err);
     if (st == SCM_OK)
@@ -322,7 +308,7 @@ scm_status scm_scene_detach(scm_scene *sc, size_t child, scm_error *err)
 {
     static const char fn[] = "scm_scene_detach";
     scm_attach_def d = scm_attach_default_def();
-    scm_status st = check_model(sc, child, fn, err);
+    scm_status st = scm__scene_check_model(sc, child, fn, err);
     if (st == SCM_OK)
         st = set_attachment(sc, child, SCM_SCENE_NONE, &d, err);
     return st == SCM_OK ? scm__ok(err) : st;
@@ -332,17 +318,12 @@ scm_status scm_scene_model_parent(const scm_scene *sc, size_t m, size_t *parent,
                                   scm_attach_def *def, scm_error *err)
 {
     static const char fn[] = "scm_scene_model_parent";
-    scm_status st = check_model(sc, m, fn, err);
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
         return st;
-    if (def != NULL) {
-        scm_attach_def full = sc->models[m].attach;
-        st = scm__check_def(def->struct_size, sizeof(size_t), sizeof *def, fn, err);
-        if (st != SCM_OK)
-            return st;
-        memcpy((char *)def + sizeof(size_t), (const char *)&full + sizeof(size_t),
-               def->struct_size - sizeof(size_t));
-    }
+    if (def != NULL && (st = scm__def_write(def, &sc->models[m].attach, sizeof *def, fn,
+                                            err)) != SCM_OK)
+        return st;
     if (parent != NULL)
         *parent = sc->models[m].parent;
     return scm__ok(err);

@@ -83,9 +83,12 @@ struct scm_scene {
 
 #define SCM__NONE_MODEL ((size_t)-1)
 
-/* scene.c, for scene_attach.c: the affine transform of a placement, and
+/* scene.c, for scene_attach.c: SCM_ERR_OUT_OF_RANGE (naming fn) unless m
+ * is a model of the scene; the affine transform of a placement; and
  * moving every model that uses a factor marked in changed (except the
  * n_skip models in skip) to the scene factors' states. */
+scm_status scm__scene_check_model(const scm_scene *scene, size_t m, const char *fn,
+                                 scm_error *err);
 void scm__placement_transform(const double *placement, double *t);
 scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
                            const size_t *skip, size_t n_skip, scm_error *err);

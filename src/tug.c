@@ -199,14 +199,8 @@ static scm_status read_options(tug_call *c, const scm_tug_options *o, scm_error 
     scm_tug_options d = scm_tug_default_options();
     size_t i;
     scm_status st;
-    if (o != NULL) {
-        st = scm__check_def(o->struct_size, sizeof(size_t), sizeof *o, fn, err);
-        if (st != SCM_OK)
-            return st;
-        /* Fields an older caller's struct does not reach keep defaults. */
-        memcpy(&d, o, o->struct_size);
-        d.struct_size = sizeof d;
-    }
+    if ((st = scm__def_read(&d, o, sizeof d, fn, err)) != SCM_OK)
+        return st;
     if (!(d.tolerance >= 0.0) || !isfinite(d.tolerance))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: tolerance %g is not a finite "
                          "number >= 0", fn, d.tolerance);

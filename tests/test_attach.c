@@ -810,6 +810,75 @@ static void file_errors_are_located(void **unused)
     }
 }
 
+/* Every allocation of loading a rig, tugging through it, its Jacobian,
+ * attaching, zone orders and rendering fails in turn: each failure is
+ * SCM_ERR_NO_MEMORY, the scene stays usable (its points still evaluate to
+ * where they were), and nothing leaks. */
+static void allocation_failures(void **unused)
+{
+    char text[8192];
+    long n;
+    int done = 0, with_err;
+    (void)unused;
+    snprintf(text, sizeof text, "%s%s%s", RIG_BEFORE,
+             "{\"parent\": \"upper\", \"frame\": \"elbow\"}", RIG_AFTER);
+    /* Twice: with an error struct and without (a status must not depend on
+     * it). */
+    for (with_err = 0; with_err < 2; with_err++, done = 0)
+    for (n = 0; !done; n++) {
+        test_allocator ta;
+        scm_file_def def = scm_file_default_def();
+        scm_file *f = NULL;
+        scm_display_list *dl = NULL;
+        scm_attach_def d = scm_attach_default_def();
+        scm_scene *sc;
+        scm_error err_struct, *err = with_err ? &err_struct : NULL;
+        double goal[2], jac[8], before[2], after[2];
+        const size_t order[] = {2, 1, 0}, factor = 0, simplex = 0;
+        scm_status st;
+        int step;
+        test_allocator_init(&ta, n);
+        def.allocator = &ta.hooks;
+        st = scm_file_load_buffer(&def, text, strlen(text), "rig", &f, err);
+        if (st != SCM_OK) {
+            if (st != SCM_ERR_NO_MEMORY)
+                fail_msg("allocation %ld: %s", n, err ? err->message : scm_status_name(st));
+            assert_int_equal(ta.allocs, ta.frees);
+            continue;
+        }
+        sc = scm_file_scene(f);
+        tip_at(0.6, 0.4, goal);
+        d.tug_point = 0;
+        for (step = 0, st = SCM_OK; step < 6 && st == SCM_OK; step++) {
+            expect_ok(scm_scene_tug_point_position(sc, 0, before, NULL));
+            switch (step) {
+            case 0: st = scm_scene_tug(sc, 0, goal, NULL, 0, NULL, NULL, err); break;
+            case 1: st = scm_scene_tug_point_jacobian(sc, 0, jac, 8, err); break;
+            case 2: st = scm_scene_attach(sc, 2, 0, &d, err); break;
+            case 3: st = scm_scene_add_zone_draw_order(sc, &factor, &simplex, 1, order, 3,
+                                                       err); break;
+            case 4:
+                st = scm_display_list_create(&ta.hooks, &dl, err);
+                if (st == SCM_OK)
+                    st = scm_scene_render(sc, dl, err);
+                break;
+            default: st = scm_scene_detach(sc, 2, err); break;
+            }
+            if (st != SCM_OK) {
+                if (st != SCM_ERR_NO_MEMORY)
+                    fail_msg("allocation %ld, step %d: %s", n, step,
+                             err ? err->message : scm_status_name(st));
+                expect_ok(scm_scene_tug_point_position(sc, 0, after, NULL));
+                assert_true(before[0] == after[0] && before[1] == after[1]);
+            }
+        }
+        done = st == SCM_OK;
+        scm_display_list_destroy(dl);
+        scm_file_destroy(f);
+        assert_int_equal(ta.allocs, ta.frees);
+    }
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -827,6 +896,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(cartoon_turns_its_arm_behind),
         cmocka_unit_test(files_round_trip),
         cmocka_unit_test(file_errors_are_located),
+        cmocka_unit_test(allocation_failures),
     };
     examples = argc > 1 ? argv[1] : "examples";
     return cmocka_run_group_tests(tests, NULL, NULL);

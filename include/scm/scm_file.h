@@ -3,16 +3,20 @@
  *
  * A file holds a whole scene: factors, named graphics, models (parameters
  * and modes, vertex configurations, per-zone discrete values, hysteresis
- * data, graphic, placement), tug points with their locks, clips and
- * behaviours. Loading validates strictly: an unknown field, a wrong array
- * length, a dangling name, a duplicate name, a number that is not finite
- * are all errors, each naming its JSON path and its line and column:
+ * data, graphic, placement, what the model rides on), the draw order, tug
+ * points with their locks, clips and behaviours. Loading validates
+ * strictly: an unknown field, a wrong array length, a dangling name, a
+ * duplicate name, a number that is not finite are all errors, each naming
+ * its JSON path and its line and column:
  *
  *     scene.json:14:21: models[2].vertices[5]: expected 24 numbers, got 23
  *
  * A loaded file keeps its document: saving writes it back with the scene's
- * current factor states, numbers printed so that they read back exactly, so
- * load -> save -> load gives an identical scene.
+ * current factor states (and hysteretic "actual" values), numbers printed
+ * so that they read back exactly, so load -> save -> load gives an
+ * identical scene. What a host changes through the scene's own functions
+ * -- placements, attachments, draw orders -- is not written: the document's
+ * are.
  */
 #ifndef SCM_FILE_H
 #define SCM_FILE_H

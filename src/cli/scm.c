@@ -226,12 +226,37 @@ static void print_json(json_t *v)
     json_decref(v);
 }
 
+/* What model m rides on: null, or {parent, frame (a name, an index when
+ * unnamed, or null), point (a name or null), parent_follows}. */
+static json_t *attachment(const scm_scene *sc, size_t m)
+{
+    scm_attach_def d = scm_attach_default_def();
+    size_t parent;
+    const scm_graphic *g;
+    json_t *frame = json_null(), *point = json_null();
+    scm_scene_model_parent(sc, m, &parent, &d, NULL);
+    if (parent == SCM_SCENE_NONE)
+        return json_null();
+    g = scm_scene_model_graphic(sc, parent);
+    if (d.tug_point != SCM_SCENE_NONE)
+        point = json_string(scm_graphic_tug_point_name(g, d.tug_point));
+    else if (g == NULL || d.frame == 0)
+        frame = json_string("root");
+    else if (scm_graphic_frame_name(g, d.frame) != NULL)
+        frame = json_string(scm_graphic_frame_name(g, d.frame));
+    else
+        frame = json_integer((json_int_t)d.frame);
+    return json_pack("{s:s,s:o,s:o,s:b}", "parent", scm_scene_model_name(sc, parent), "frame",
+                     frame, "point", point, "parent_follows", d.parent_follows);
+}
+
 static int info(scm_file *f, const options *o)
 {
     scm_scene *sc = scm_file_scene(f);
-    size_t i, j, k;
-    json_t *doc = json_pack("{s:[],s:[],s:[],s:[]}", "factors", "models", "tug_points",
-                            "clips");
+    size_t i, j, k, n_models = scm_scene_model_count(sc);
+    size_t *order = calloc(n_models + 1, sizeof *order);
+    json_t *doc = json_pack("{s:[],s:[],s:[],s:[],s:[]}", "factors", "models", "draw_order",
+                            "tug_points", "clips");
     for (i = 0; i < scm_scene_factor_count(sc); i++) {
         scm_complex *c = scm_scene_factor_complex(sc, i);
         json_t *syms = json_array(), *simps = json_array();
@@ -260,10 +285,16 @@ static int info(scm_file *f, const options *o)
             json_array_append_new(modes, json_string(mode_name(scm_model_param_mode(m, j))));
         }
         json_array_append_new(json_object_get(doc, "models"),
-                              json_pack("{s:s,s:o,s:o,s:o}", "name", scm_scene_model_name(sc, i),
-                                        "factors", factors, "parameters", params, "modes",
-                                        modes));
+                              json_pack("{s:s,s:o,s:o,s:o,s:o}", "name",
+                                        scm_scene_model_name(sc, i), "factors", factors,
+                                        "parameters", params, "modes", modes, "attach",
+                                        attachment(sc, i)));
     }
+    if (order != NULL && scm_scene_draw_order(sc, order, n_models, NULL) == SCM_OK)
+        for (i = 0; i < n_models; i++)
+            json_array_append_new(json_object_get(doc, "draw_order"),
+                                  json_string(scm_scene_model_name(sc, order[i])));
+    free(order);
     for (i = 0; i < scm_scene_tug_point_count(sc); i++) {
         size_t m = 0;
         scm_scene_tug_point_model(sc, i, &m, NULL);
@@ -300,6 +331,29 @@ static int info(scm_file *f, const options *o)
         }
         printf("\n");
         free(fs);
+    }
+    for (i = 0; i < scm_scene_model_count(sc); i++) {
+        json_t *a = json_object_get(json_array_get(json_object_get(doc, "models"), i),
+                                    "attach");
+        json_t *point = json_object_get(a, "point"), *frame = json_object_get(a, "frame");
+        if (json_is_null(a))
+            continue;
+        printf("model %s rides on %s, %s ", scm_scene_model_name(sc, i),
+               json_string_value(json_object_get(a, "parent")),
+               json_is_string(point) ? "point" : "frame");
+        if (json_is_string(point) || json_is_string(frame))
+            printf("%s", json_string_value(json_is_string(point) ? point : frame));
+        else
+            printf("%lld", (long long)json_integer_value(frame));
+        printf("%s\n", json_is_true(json_object_get(a, "parent_follows"))
+                           ? "" : " (the parent does not follow)");
+    }
+    if (json_array_size(json_object_get(doc, "draw_order")) > 0) {
+        printf("draw order:");
+        for (i = 0; i < json_array_size(json_object_get(doc, "draw_order")); i++)
+            printf(" %s", json_string_value(json_array_get(json_object_get(doc, "draw_order"),
+                                                           i)));
+        printf("\n");
     }
     for (i = 0; i < scm_scene_tug_point_count(sc); i++) {
         json_t *p = json_array_get(json_object_get(doc, "tug_points"), i);

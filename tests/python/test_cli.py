@@ -31,6 +31,20 @@ def test_info_json(scm_tool, examples):
     walker = json.loads(run(scm_tool, "info", examples / "walker.json", "--json").stdout)
     assert walker["models"][0]["modes"][0] == "non-conservative"
     assert walker["clips"][0]["name"] == "stroll"
+    assert doc["models"][0]["attach"] is None and doc["draw_order"] == ["arm"]
+
+
+def test_info_shows_attachments(scm_tool, examples):
+    doc = json.loads(run(scm_tool, "info", examples / "cartoon.json", "--json").stdout)
+    models = {m["name"]: m for m in doc["models"]}
+    assert models["l_eye"]["attach"] == {"parent": "head", "frame": "face", "point": None,
+                                         "parent_follows": False}
+    assert models["l_hand"]["attach"]["parent"] == "l_forearm"
+    assert models["torso"]["attach"] is None
+    assert doc["draw_order"][:2] == ["legs", "torso"]
+    text = run(scm_tool, "info", examples / "cartoon.json").stdout
+    assert "model head rides on torso, frame neck\n" in text
+    assert "model l_eye rides on head, frame face (the parent does not follow)" in text
 
 
 def test_eval_paper_state(scm_tool, examples):

@@ -34,7 +34,8 @@ def c(*args):
     ["tug", "arm.json", "--point", "hand", "--to", "1500,200"],
     ["tug", "arm.json", "--point", "hand", "--to", "150,200", "--steps", "1",
      "--max-iterations", "1"],
-    ["validate", "trapeze.json"],
+    ["validate", "trapeze.json"], ["info", "cartoon.json"],
+    ["tug", "cartoon.json", "--point", "l_hand", "--to", "120,160"],
 ])
 def test_same_text_output(args):
     args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
@@ -44,6 +45,7 @@ def test_same_text_output(args):
 
 @needs_tool
 @pytest.mark.parametrize("args", [["info", "wheel.json", "--json"], ["eval", "arm.json", "--json"],
+                                  ["info", "cartoon.json", "--json"],
                                   ["tug", "wheel.json", "--point", "rim", "--to", "0,0", "--json"],
                                   ["tug", "arm.json", "--point", "hand", "--to", "1500,200",
                                    "--json"]])

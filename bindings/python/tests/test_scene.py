@@ -103,7 +103,7 @@ def test_behaviours_from_files_are_deterministic():
     def run():
         f = scm.File(EXAMPLES / "trapeze.json")
         sc = f.scene
-        sc.set_anchor(0, *(sc.tug_point_position("feet") + [40, 0]))
+        sc.set_placement("trapeze", 200, 60)  # the bar moves; the spring's anchor follows
         out = []
         for _ in range(60):
             sc.step(1 / 60)

@@ -109,7 +109,8 @@ def warn_symmetric_differences(scene):
 
 def info(f, args):
     sc = f.scene
-    doc = {"factors": [], "models": [], "tug_points": [], "clips": []}
+    doc = {"factors": [], "models": [], "draw_order": sc.draw_order, "tug_points": [],
+           "clips": []}
     for name in sc.factors:
         c = sc.factor_complex(name)
         doc["factors"].append({"name": name, "symbols": list(c.symbols),
@@ -118,7 +119,8 @@ def info(f, args):
         m = sc.model(name)
         doc["models"].append({"name": name, "factors": list(m.space.factor_names),
                               "parameters": list(m.param_names),
-                              "modes": [m.mode(p) for p in range(m.param_count)]})
+                              "modes": [m.mode(p) for p in range(m.param_count)],
+                              "attach": sc.attachment(name)})
     for i, name in enumerate(sc.tug_points):
         doc["tug_points"].append({"name": name, "model": sc.models[sc.tug_point_model(i)]})
     for name, clip in f.clips.items():
@@ -133,6 +135,14 @@ def info(f, args):
         params = "".join(f" {p}{_mode_suffix(m)}" for p, m in zip(mo["parameters"], mo["modes"]))
         print(f"model {mo['name']} over {json.dumps(mo['factors'], separators=(',', ':'))}:"
               f"{params}")
+    for mo in doc["models"]:
+        a = mo["attach"]
+        if a is not None:
+            where = f"point {a['point']}" if a["point"] is not None else f"frame {a['frame']}"
+            print(f"model {mo['name']} rides on {a['parent']}, {where}"
+                  f"{'' if a['parent_follows'] else ' (the parent does not follow)'}")
+    if doc["draw_order"]:
+        print("draw order: " + " ".join(doc["draw_order"]))
     for p in doc["tug_points"]:
         print(f"tug point {p['name']} on {p['model']}")
     for c in doc["clips"]:

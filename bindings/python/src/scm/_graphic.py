@@ -5,7 +5,8 @@ from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._core import UnknownName, Unsupported, _call, _def, _in, _name_list, _out, ffi, lib
+from ._core import (UnknownName, Unsupported, _call, _def, _in, _name_list, _out, _string,
+                    ffi, lib)
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
 
@@ -36,6 +37,8 @@ _CAPS = {"butt": lib.SCM_CAP_BUTT, "round": lib.SCM_CAP_ROUND, "square": lib.SCM
 _ITEM_KINDS = {lib.SCM_ITEM_PATH: "path", lib.SCM_ITEM_GROUP_BEGIN: "group_begin",
                lib.SCM_ITEM_GROUP_END: "group_end"}
 NO_GROUP = ffi.cast("size_t", -1)
+# SCM_NO_MODEL and SCM_SCENE_NONE: "no index" ((size_t)-1).
+NO_INDEX = int(ffi.cast("size_t", -1))
 
 
 def _choice(table, value, name):
@@ -89,14 +92,36 @@ class Graphic:
             arr[i] = self._binding(v, f"{where}[{i}]")
         return arr
 
-    def add_frame(self, kind: str, params: Sequence[Number], parent: int = 0) -> int:
-        """A frame under parent: "translate" (tx, ty), "rotate" (angle, px,
-        py), "scale" (sx, sy, px, py), "affine" (a, b, c, d, e, f) or
-        "rubber" (ox, oy, angle, stretch). Returns its index."""
+    def add_frame(self, kind: str, params: Sequence[Number], parent: Union[int, str] = 0,
+                  name: Optional[str] = None) -> int:
+        """A frame under parent (an index or a frame name): "translate" (tx,
+        ty), "rotate" (angle, px, py), "scale" (sx, sy, px, py), "affine" (a,
+        b, c, d, e, f) or "rubber" (ox, oy, angle, stretch); named when name
+        is given (what Scene.attach refers to). Returns its index."""
         k, count = _choice(_KINDS, kind, "kind")
         out = ffi.new("size_t *")
-        _call(lib.scm_graphic_add_frame, self._ptr, parent, k, self._bindings(params, kind),
-              len(params), out)
+        _call(lib.scm_graphic_add_frame, self._ptr, self.frame_index(parent), k,
+              self._bindings(params, kind), len(params), out)
+        if name is not None:
+            self.name_frame(out[0], name)
+        return out[0]
+
+    def name_frame(self, frame: int, name: str):
+        """Names an added frame (distinct within the graphic; frame 0 is "root")."""
+        _call(lib.scm_graphic_name_frame, self._ptr, frame, name.encode())
+
+    @property
+    def frames(self) -> Tuple[Optional[str], ...]:
+        """Frame names, in index order (None for an unnamed frame)."""
+        return tuple(_string(lib.scm_graphic_frame_name(self._ptr, i))
+                     for i in range(self.frame_count))
+
+    def frame_index(self, frame: Union[int, str]) -> int:
+        """The index of a frame given by name or index."""
+        if isinstance(frame, (int, np.integer)):
+            return int(frame)
+        out = ffi.new("size_t *")
+        _call(lib.scm_graphic_frame_index, self._ptr, frame.encode(), out)
         return out[0]
 
     def add_path(self, commands: Sequence[tuple], frames: Optional[Sequence[int]] = None,
@@ -228,7 +253,11 @@ class Graphic:
 @dataclass
 class DisplayItem:
     """One entry of a display list: a path with absolute geometry and its
-    paints, or the beginning or end of a group."""
+    paints, or the beginning or end of a group; `model` is the scene model
+    it came from (None outside a scene), `nesting` the top-level items of the
+    nested instances it lies in, and `path` its path in the innermost
+    graphic. The paint rules are scm_graphic.h's (nonzero fill, miter limit
+    10, absolute stroke widths, group opacity composited offscreen)."""
     kind: str
     path: int
     commands: List[tuple]
@@ -239,6 +268,8 @@ class DisplayItem:
     join: str
     cap: str
     opacity: float
+    model: Optional[int] = None
+    nesting: Tuple[int, ...] = ()
 
 
 @ffi.def_extern(error=1)  # an exception in Python stops the writer
@@ -308,7 +339,9 @@ class DisplayList:
                            tuple(it.fill_rgba) if it.fill else None,
                            tuple(it.stroke_rgba) if it.stroke else None, it.stroke_width,
                            {v: k for k, v in _JOINS.items()}[it.join],
-                           {v: k for k, v in _CAPS.items()}[it.cap], it.opacity)
+                           {v: k for k, v in _CAPS.items()}[it.cap], it.opacity,
+                           None if it.model == NO_INDEX else it.model,
+                           tuple(it.nesting[i] for i in range(it.n_nesting)))
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))

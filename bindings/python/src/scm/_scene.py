@@ -7,7 +7,7 @@ import numpy as np
 
 from ._core import (Complex, Model, Report, State, UnknownName, Unsupported, _call, _def, _in,
                     _name_list, _names, _options, _out, _report, _string, ffi, lib)
-from ._graphic import DisplayList, Graphic, HAS_CAIRO
+from ._graphic import DisplayList, Graphic, HAS_CAIRO, NO_INDEX
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
 
@@ -229,7 +229,8 @@ class Scene:
         return out
 
     def set_placement(self, model, x: float, y: float, angle: float = 0.0):
-        """Rotates the model's picture by angle radians, then moves it by (x, y)."""
+        """Rotates the model's picture by angle radians, then moves it by (x, y)
+        (in the scene, or in what the model rides on)."""
         _call(lib.scm_scene_set_placement, self._ptr, self.model_index(model), x, y, angle)
 
     def placement(self, model) -> np.ndarray:
@@ -237,6 +238,81 @@ class Scene:
         out, p = _out(None, (3,), "placement")
         _call(lib.scm_scene_get_placement, self._ptr, self.model_index(model), p)
         return out
+
+    # ---- attachments and draw order
+    def attach(self, child, parent, frame: Union[int, str, None] = None,
+               point: Union[int, str, None] = None, parent_follows: bool = True):
+        """Makes child ride on parent (section 3): on a frame of parent's
+        graphic (index or name; default its root) or, given `point`, on one
+        of its graphic's tug points (translation only). With parent_follows,
+        dragging child's tug points may move parent's factors too."""
+        c, p = self._model_checked(child), self._model_checked(parent)
+        graphic = self.model_graphic(p)
+        d = _def("scm_attach_def")
+        if frame is not None and point is not None:
+            raise ValueError("attach: give a frame or a point to ride on, not both")
+        if frame is not None:
+            d.frame = graphic.frame_index(frame) if graphic is not None else int(frame)
+        if point is not None:
+            d.tug_point = graphic.tug_point_index(point) if graphic is not None else int(point)
+        d.parent_follows = int(bool(parent_follows))
+        _call(lib.scm_scene_attach, self._ptr, c, p, d)
+
+    def detach(self, child):
+        """child rides on nothing again (its placement is in the scene)."""
+        _call(lib.scm_scene_detach, self._ptr, self._model_checked(child))
+
+    def attachment(self, model) -> Optional[dict]:
+        """What the model rides on: None, or {"parent", "frame" (a name or
+        index, or None), "point" (likewise), "parent_follows"}."""
+        m = self._model_checked(model)
+        parent = ffi.new("size_t *")
+        d = _def("scm_attach_def")
+        _call(lib.scm_scene_model_parent, self._ptr, m, parent, d)
+        if parent[0] == NO_INDEX:
+            return None
+        graphic = self.model_graphic(parent[0])
+        frame = point = None
+        if graphic is not None and d.tug_point != NO_INDEX:
+            point = graphic.tug_points[d.tug_point]
+        else:
+            frame = graphic.frames[d.frame] if graphic is not None else "root"
+            frame = d.frame if frame is None else frame
+        return {"parent": self.models[parent[0]], "frame": frame, "point": point,
+                "parent_follows": bool(d.parent_follows)}
+
+    def model_transform(self, model) -> np.ndarray:
+        """The model's world transform (a, b, c, d, e, f): its placement and
+        everything it rides on."""
+        out, p = _out(None, (6,), "transform")
+        _call(lib.scm_scene_model_transform, self._ptr, self._model_checked(model), p)
+        return out
+
+    @property
+    def draw_order(self) -> List[str]:
+        """Model names in the order they are drawn now (zone orders
+        included). Setting it sets the default order (every model once);
+        setting [] restores the order of addition."""
+        n = len(self.models)
+        out = ffi.new("size_t[]", max(n, 1))
+        _call(lib.scm_scene_draw_order, self._ptr, out, n)
+        return [self.models[out[i]] for i in range(n)]
+
+    @draw_order.setter
+    def draw_order(self, models: Sequence):
+        idx = [self.model_index(m) for m in models]
+        _call(lib.scm_scene_set_draw_order, self._ptr, ffi.new("size_t[]", idx or [0]),
+              len(idx))
+
+    def add_zone_draw_order(self, zone: Dict[str, int], models: Sequence):
+        """While each named factor is in the given simplex (an index), draw the
+        models in this order (section 2.4's discrete value, scene-wide)."""
+        factors = [self.factor_index(f) for f in zone]
+        simplices = [int(s) for s in zone.values()]
+        idx = [self.model_index(m) for m in models]
+        _call(lib.scm_scene_add_zone_draw_order, self._ptr,
+              ffi.new("size_t[]", factors or [0]), ffi.new("size_t[]", simplices or [0]),
+              len(factors), ffi.new("size_t[]", idx or [0]), len(idx))
 
     # ---- tug points
     def add_tug_point(self, name: str, model, graphic_point: Union[int, str],
@@ -269,6 +345,16 @@ class Scene:
         """The point's position in scene coordinates."""
         out, p = _out(None, (2,), "xy")
         _call(lib.scm_scene_tug_point_position, self._ptr, self.tug_point_index(point), p)
+        return out
+
+    def tug_point_jacobian(self, point) -> np.ndarray:
+        """d(x, y)/d(weights) of the point at the current state: 2 rows, a
+        column per symbol of every factor in scene order (0 outside each
+        factor's owning simplex), through every model the point rides on."""
+        total = sum(len(self.factor_complex(f).symbols) for f in range(len(self.factors)))
+        out, p = _out(None, (2, total), "jacobian")
+        _call(lib.scm_scene_tug_point_jacobian, self._ptr, self.tug_point_index(point), p,
+              out.size)
         return out
 
     def tug(self, point, goal, locked: Sequence[str] = (), **options) -> Report:
@@ -355,12 +441,21 @@ class Scene:
 
     def add_mass_spring(self, point, mass: float = 1.0, stiffness: float = 40.0,
                         damping: float = 2.0, viscosity: float = 0.5,
-                        substep: float = 1 / 240) -> int:
-        """A mass on a spring whose anchor the host moves (set_anchor); the
-        mass tugs the point every step (a trapeze, a hanging toy)."""
+                        substep: float = 1 / 240, anchor=None) -> int:
+        """A mass on a spring; the mass tugs the point every step (a trapeze,
+        a hanging toy). anchor: None (it rests where the mass starts, for
+        set_anchor to move), a scene tug point (name or index) it follows,
+        or a fixed (x, y)."""
         d = _def("scm_mass_spring_def")
         d.mass, d.stiffness, d.damping, d.viscosity, d.substep = \
             mass, stiffness, damping, viscosity, substep
+        if isinstance(anchor, str):
+            d.anchor_point = self.tug_point_index(anchor)
+        elif isinstance(anchor, (int, np.integer)):
+            d.anchor_point = int(anchor)
+        elif anchor is not None:
+            a, _ = _in(anchor, "anchor", 2)
+            d.anchor_given, d.anchor[0], d.anchor[1] = 1, a[0], a[1]
         out = ffi.new("size_t *")
         _call(lib.scm_scene_add_mass_spring, self._ptr, self.tug_point_index(point), d, out)
         return out[0]
@@ -382,9 +477,11 @@ class Scene:
                            radius: float = 0.0, impact_time: float = 0.2,
                            ballistic: bool = False, gravity: float = 980.0,
                            restitution: float = 0.75, velocity=(0.0, 0.0),
-                           substep: float = 1 / 240) -> int:
-        """Stretches a factor with the model's speed and squashes it on
-        impact with the ground; ballistic also flies the model."""
+                           substep: float = 1 / 240, ground_point=None) -> int:
+        """Stretches a factor with the model's speed (its position in the
+        scene) and squashes it on impact with the ground (at y = ground, or
+        the height of the scene tug point ground_point); ballistic also
+        flies the model."""
         d = _def("scm_squash_def")
         keep = [ffi.new("char[]", s.encode()) for s in (squash, neutral, stretch)]
         d.squash, d.neutral, d.stretch = keep
@@ -393,6 +490,8 @@ class Scene:
             d.ground = ground
         d.ballistic, d.gravity, d.restitution, d.substep = int(ballistic), gravity, \
             restitution, substep
+        if ground_point is not None:
+            d.ground_point = self.tug_point_index(ground_point)
         v, _ = _in(velocity, "velocity", 2)
         d.velocity[0], d.velocity[1] = v[0], v[1]
         out = ffi.new("size_t *")
@@ -407,7 +506,8 @@ class Scene:
 
     # ---- pictures
     def render(self) -> DisplayList:
-        """Every model's picture, with its placement, in one display list."""
+        """Every model's picture, through its world transform, in the draw
+        order, in one display list (each item says its model)."""
         dl = DisplayList()
         _call(lib.scm_scene_render, self._ptr, dl._ptr)
         return dl
