@@ -23,6 +23,9 @@ static const char *examples;
  * shoulder, a forearm riding on its "elbow" frame turning 0 .. 1 about the
  * elbow, a knob nested in the upper arm's graphic, and a ball riding on
  * the forearm's tip point. ATTACH is the forearm's attachment object. */
+#ifndef LOWER_PARAMS
+#define LOWER_PARAMS "\"parameters\": [\"angle\"],"
+#endif
 #define RIG_BEFORE                                                                            \
     "{\"format\": \"scm-scene\", \"version\": 1,"                                             \
     " \"factors\": [{\"name\": \"sh\", \"symbols\": [\"a\", \"b\"], \"simplices\": [[\"a\", " \
@@ -42,8 +45,8 @@ static const char *examples;
     "[100, 0]], \"stroke\": [0, 0, 0, 1]}},"                                                  \
     "     {\"instance\": {\"graphic\": \"knob\", \"frame\": \"elbow\", \"bind\": []}}],"      \
     "    \"tug_points\": [{\"name\": \"elbow\", \"frame\": \"elbow\"}]}},"                    \
-    "  {\"name\": \"lower\", \"factors\": [\"el\"], \"parameters\": [\"angle\"],"             \
-    "   \"vertices\": [[0], [1]],"                                                            \
+    "  {\"name\": \"lower\", \"factors\": [\"el\"], \"vertices\": [[0], [1]], "              \
+    LOWER_PARAMS                                                                              \
     "   \"graphic\": {\"frames\": [{\"name\": \"fore\", \"kind\": \"rotate\", \"params\": "   \
     "[\"angle\", 0, 0]},"                                                                     \
     "     {\"name\": \"tip\", \"parent\": \"fore\", \"kind\": \"translate\", \"params\": "    \
@@ -60,6 +63,8 @@ static const char *examples;
     "   \"attach\": {\"parent\": \"lower\", \"point\": \"tip\"}, \"placement\": [2, 3, 0]}],"  \
     " \"tug_points\": [{\"name\": \"tip\", \"model\": \"lower\", \"point\": \"tip\"},"         \
     "  {\"name\": \"elbow\", \"model\": \"upper\", \"point\": \"elbow\"}]}"
+
+static void edit(char *text, const char *from, const char *to);
 
 static scm_file *load_text(const char *text)
 {
@@ -409,6 +414,87 @@ static void draw_orders(void **unused)
                  SCM_ERR_SIZE, "0 factors");
     expect_ok(scm_scene_set_draw_order(sc, NULL, 0, NULL)); /* back to addition */
     scm_display_list_destroy(dl);
+    scm_file_destroy(f);
+}
+
+/* The rig with the forearm's angle non-conservative (it accumulates: a
+ * move from weights l to l' adds l^T D l'). */
+static scm_file *hysteretic_rig(const char *attach)
+{
+    static const char *const params =
+        "\"parameters\": [{\"name\": \"angle\", \"mode\": \"non-conservative\"}], "
+        "\"hysteresis\": [{\"parameter\": \"angle\", \"zone\": [0], \"differences\": [[0, 1],"
+        " [-1, 0]]}],";
+    char text[8192];
+    snprintf(text, sizeof text, "%s%s%s", RIG_BEFORE, attach, RIG_AFTER);
+    edit(text, LOWER_PARAMS, params);
+    if (strstr(text, "\"attach\": \"none\"") != NULL) /* unattached, placed where the
+                                                          elbow is (the shoulder at 0) */
+        edit(text, "\"attach\": \"none\"", "\"placement\": [110, 20, 0]");
+    return load_text(text);
+}
+
+/* The forearm riding on the upper arm (held) or placed where the upper arm
+ * would carry it: the same drag, there and part way back, gives the same
+ * history, accumulated per step through the chain. */
+static void hysteresis_through_a_chain(void **unused)
+{
+    double angle[2], tip[2][2];
+    int k, step;
+    (void)unused;
+    for (k = 0; k < 2; k++) {
+        scm_file *f = hysteretic_rig(k == 0 ? "{\"parent\": \"upper\", \"frame\": \"elbow\", "
+                                              "\"parent_follows\": false}"
+                                            : "\"none\"");
+        scm_scene *sc = scm_file_scene(f);
+        for (step = 1; step <= 5; step++) {
+            double g[2], u = step <= 3 ? step / 3.0 : 1 - (step - 3) / 4.0;
+            g[0] = 110 + 50 * cos(0.5 * u);
+            g[1] = 20 + 50 * sin(0.5 * u);
+            expect_ok(scm_scene_tug(sc, 0, g, NULL, 0, NULL, NULL, NULL));
+        }
+        expect_ok(scm_scene_model_eval(sc, 1, &angle[k], 1, NULL));
+        position(sc, "tip", tip[k]);
+        assert_true(weight(sc, "sh", 1) == 0);
+        scm_file_destroy(f);
+    }
+    assert_true(angle[0] != 0);
+    assert_near(angle[0], angle[1], 1e-9);
+    assert_near(tip[0][0], tip[1][0], 1e-9);
+    assert_near(tip[0][1], tip[1][1], 1e-9);
+}
+
+/* A ball carried by another model's frame squashes and stretches with
+ * its flight in the scene, though its own placement never moves. */
+static void flight_is_read_in_the_scene(void **unused)
+{
+    static const char text[] =
+        "{\"format\": \"scm-scene\", \"version\": 1,"
+        " \"factors\": [{\"name\": \"slide\", \"symbols\": [\"l\", \"r\"], \"simplices\": [[\"l\","
+        " \"r\"]]}, {\"name\": \"shape\", \"symbols\": [\"squash\", \"neutral\", \"stretch\"],"
+        " \"simplices\": [[\"squash\", \"neutral\"], [\"neutral\", \"stretch\"]],"
+        " \"state\": {\"neutral\": 1}}],"
+        " \"models\": [{\"name\": \"cart\", \"factors\": [\"slide\"], \"parameters\": [\"x\"],"
+        "  \"vertices\": [[0], [100]], \"graphic\": {\"frames\": [{\"name\": \"seat\", \"kind\":"
+        "  \"translate\", \"params\": [\"x\", 0]}], \"items\": []}},"
+        "  {\"name\": \"ball\", \"factors\": [\"shape\"], \"parameters\": [\"s\"],"
+        "   \"vertices\": [[0], [0], [0]], \"attach\": {\"parent\": \"cart\", \"frame\": \"seat\"}}],"
+        " \"behaviors\": [{\"kind\": \"squash_stretch\", \"model\": \"ball\", \"factor\": \"shape\","
+        "  \"full_speed\": 400}]}";
+    scm_file *f = load_text(text);
+    scm_scene *sc = scm_file_scene(f);
+    double w[3], place[3];
+    int k;
+    (void)unused;
+    for (k = 1; k <= 6; k++) { /* 5 units a frame at 60 frames a second: 300 a second */
+        set_weights(sc, "slide", 1 - 0.05 * k);
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+    }
+    expect_ok(scm_scene_get_factor(sc, 1, NULL, w, 3, NULL));
+    assert_near(w[2], 300.0 / 400.0, 1e-9); /* stretched by the speed */
+    expect_ok(scm_scene_get_placement(sc, 1, place, NULL));
+    assert_true(place[0] == 0 && place[1] == 0);
+    assert_near(place[2], -M_PI / 2, 1e-12); /* its y axis along the flight */
     scm_file_destroy(f);
 }
 
@@ -888,6 +974,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(jacobian_through_attachments),
         cmocka_unit_test(cycles_and_limits_change_nothing),
         cmocka_unit_test(draw_orders),
+        cmocka_unit_test(hysteresis_through_a_chain),
+        cmocka_unit_test(flight_is_read_in_the_scene),
         cmocka_unit_test(anchor_follows_a_point),
         cmocka_unit_test(ground_follows_a_point),
         cmocka_unit_test(cartoon_is_a_character),
