@@ -44,6 +44,7 @@ py.install_sources('src/scm/examples/__init__.py', subdir: 'scm/examples')
 py.install_sources(
   files(
     '../../examples/arm.json',
+    '../../examples/cartoon.json',
     '../../examples/s1xs2.json',
     '../../examples/trapeze.json',
     '../../examples/walker.json',

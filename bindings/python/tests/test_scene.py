@@ -277,7 +277,7 @@ def test_clip_keys_by_symbol_and_the_default_state_as_written():
 
 def test_sample_scenes_ship_with_the_package():
     import scm.examples
-    assert {"arm", "s1xs2", "wheel", "walker", "trapeze"} <= set(scm.examples.names())
+    assert {"arm", "s1xs2", "wheel", "walker", "trapeze", "cartoon"} <= set(scm.examples.names())
     for name in scm.examples.names():
         path = scm.examples.path(name)
         assert path.read_bytes() == (EXAMPLES / f"{name}.json").read_bytes()

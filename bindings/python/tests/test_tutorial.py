@@ -58,3 +58,5 @@ def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
         (tmp_path / "tutorial-py-tugged.png").read_bytes()
     assert before.startswith(b"\x89PNG") and after.startswith(b"\x89PNG")
     assert before != after  # the pictures show the square move
+    assert "'parent': 'head'" in printed and "drawn first: ['l_upper_arm'" in printed
+    assert (tmp_path / "tutorial-cartoon.png").read_bytes().startswith(b"\x89PNG")
