@@ -153,7 +153,9 @@ SCM_API scm_attach_def scm_attach_default_def(void);
  * -> forearm -> torso"); SCM_ERR_OUT_OF_RANGE a frame or tug point the
  * parent's graphic lacks; SCM_ERR_LIMIT a chain too long or whose models
  * use more than SCM_MAX_FACTORS factors between them. On any error nothing
- * changes. */
+ * changes. A tug point may depend on at most SCM_MAX_POINT_PARAMS
+ * parameters counting those of every model it rides on (a tug past that
+ * is SCM_ERR_LIMIT; its position and the picture have no such limit). */
 SCM_API scm_status scm_scene_attach(scm_scene *scene, size_t child, size_t parent,
                                     const scm_attach_def *def, scm_error *err);
 /* Detaches child: its placement is in scene coordinates again. */
