@@ -57,7 +57,7 @@ enum { BEHAVIOR_OSCILLATOR, BEHAVIOR_MASS_SPRING, BEHAVIOR_SQUASH };
 
 /* One behaviour: a driver of the scene. */
 typedef struct sbehavior {
-    int kind;
+    int kind, disabled;
     size_t factor, point, model;
     double *dense; /* scratch: one weight per symbol of the factor */
     /* oscillator */
@@ -555,6 +555,8 @@ static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
                                scm_error *err)
 {
     sbehavior *b = self;
+    if (b->disabled)
+        return SCM_OK;
     switch (b->kind) {
     case BEHAVIOR_OSCILLATOR:
         return run_oscillator(sc, b, now, err);
@@ -563,4 +565,24 @@ static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
     default:
         return run_squash(sc, b, dt, err);
     }
+}
+
+scm_status scm_scene_enable_behavior(scm_scene *sc, size_t i, int enabled, scm_error *err)
+{
+    static const char fn[] = "scm_scene_enable_behavior";
+    sbehavior *b;
+    SCM__CHECK_ARG(err, fn, sc);
+    b = scm__scene_driver(sc, &behavior_ops, i);
+    if (b == NULL)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: behaviour %zu is out of range (%zu "
+                         "behaviours)", fn, i, scm_scene_behavior_count(sc));
+    if (enabled && b->disabled && b->kind == BEHAVIOR_MASS_SPRING) {
+        /* At rest where the point is: the model may have been tugged. */
+        scm_status st = scm_scene_tug_point_position(sc, b->point, b->pos, err);
+        if (st != SCM_OK)
+            return st;
+        b->vel[0] = b->vel[1] = 0;
+    }
+    b->disabled = !enabled;
+    return scm__ok(err);
 }

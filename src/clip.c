@@ -573,7 +573,7 @@ typedef struct splayer {
     double *dense;  /* scratch: one weight per symbol of the largest track */
     double *scene_dense; /* scratch: one weight per symbol of the widest factor */
     double start;
-    int loop, active;
+    int loop, active, paused;
 } splayer;
 
 static void free_player(void *self, const scm_allocator *a)
@@ -597,8 +597,12 @@ static scm_status play_one(void *self, scm_scene *sc, double now, double dt, scm
 {
     splayer *p = self;
     size_t t, j;
-    double local = now - p->start, duration = scm_clip_duration(p->clip);
-    (void)dt;
+    double local, duration = scm_clip_duration(p->clip);
+    if (p->paused) { /* its clock stands still */
+        p->start += dt;
+        return SCM_OK;
+    }
+    local = now - p->start;
     if (!p->active || local < 0)
         return SCM_OK;
     if (p->loop && duration > 0)
@@ -730,6 +734,18 @@ scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "scm_scene_stop_clip: player %zu is out "
                          "of range", player);
     p->active = 0;
+    return scm__ok(err);
+}
+
+scm_status scm_scene_pause_clip(scm_scene *sc, size_t player, int paused, scm_error *err)
+{
+    splayer *p;
+    SCM__CHECK_ARG(err, "scm_scene_pause_clip", sc);
+    p = scm__scene_driver(sc, &player_ops, player);
+    if (p == NULL)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "scm_scene_pause_clip: player %zu is out "
+                         "of range", player);
+    p->paused = paused != 0;
     return scm__ok(err);
 }
 

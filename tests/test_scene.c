@@ -365,6 +365,52 @@ static void record_and_replay(void **unused)
 
 /* ---- behaviours -------------------------------------------------------- */
 
+/* A paused clip's clock stands still and it drives nothing; resumed, it
+ * goes on from where it stood. A behaviour turned off does nothing. */
+static void pausing_clips_and_behaviours(void **unused)
+{
+    scm_scene *sc = NULL;
+    scm_clip *clip = sweep_clip();
+    scm_complex *c = make_complex("a b c", "a b|b c");
+    scm_complex *ring = make_complex("r0 r1 r2 r3", "r0 r1|r1 r2|r2 r3|r3 r0");
+    size_t f, fr, player, osc;
+    double w[4], held[4];
+    scm_error err;
+    (void)unused;
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "sweep", c, &f, NULL));
+    expect_ok(scm_scene_add_factor(sc, "ring", ring, &fr, NULL));
+    expect_ok(scm_scene_play_clip(sc, clip, NULL, NULL, 0.0, 0, &player, NULL));
+    expect_ok(scm_scene_step(sc, 0.25, NULL));
+    expect_ok(scm_scene_pause_clip(sc, player, 1, NULL));
+    expect_ok(scm_scene_get_factor(sc, f, NULL, held, 3, NULL));
+    expect_ok(scm_scene_step(sc, 1.0, NULL));
+    expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+    assert_memory_equal(w, held, 3 * sizeof *w); /* held */
+    expect_ok(scm_scene_pause_clip(sc, player, 0, NULL));
+    expect_ok(scm_scene_step(sc, 0.25, NULL)); /* local time 0.5: at b */
+    expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+    assert_near(w[1], 1, 1e-12);
+    expect_error(&err, scm_scene_pause_clip(sc, 7, 1, &err), SCM_ERR_OUT_OF_RANGE,
+                 "player 7 is out of range");
+    expect_ok(scm_scene_add_oscillator(sc, fr, NULL, &osc, NULL));
+    expect_ok(scm_scene_enable_behavior(sc, osc, 0, NULL));
+    expect_ok(scm_scene_get_factor(sc, fr, NULL, held, 4, NULL));
+    expect_ok(scm_scene_step(sc, 0.5, NULL));
+    expect_ok(scm_scene_get_factor(sc, fr, NULL, w, 4, NULL));
+    assert_memory_equal(w, held, 4 * sizeof *w);
+    expect_ok(scm_scene_enable_behavior(sc, osc, 1, NULL));
+    expect_ok(scm_scene_step(sc, 0.5, NULL));
+    expect_ok(scm_scene_get_factor(sc, fr, NULL, w, 4, NULL));
+    assert_true(memcmp(w, held, 4 * sizeof *w) != 0);
+    expect_error(&err, scm_scene_enable_behavior(sc, 3, 1, &err), SCM_ERR_OUT_OF_RANGE,
+                 "behaviour 3 is out of range (1 behaviours)");
+    scm_complex_destroy(c);
+    scm_complex_destroy(ring);
+    scm_clip_destroy(clip);
+    scm_scene_destroy(sc);
+}
+
 static void oscillator_goes_round_and_back(void **unused)
 {
     scm_scene *sc = NULL;
@@ -704,6 +750,7 @@ int main(void)
         cmocka_unit_test(clip_keys_in_one_simplex_interpolate),
         cmocka_unit_test(one_clip_two_unrelated_models),
         cmocka_unit_test(record_and_replay),
+        cmocka_unit_test(pausing_clips_and_behaviours),
         cmocka_unit_test(oscillator_goes_round_and_back),
         cmocka_unit_test(mass_spring_decays_and_follows),
         cmocka_unit_test(squash_and_stretch),

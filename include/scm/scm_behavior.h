@@ -109,6 +109,11 @@ SCM_API scm_status scm_scene_add_squash_stretch(scm_scene *scene, size_t model,
                                                 size_t *behavior, scm_error *err);
 
 SCM_API size_t scm_scene_behavior_count(const scm_scene *scene);
+/* Turns a behaviour off (it does nothing in steps, and its factors are
+ * free to tug) or on again (default on). A mass-spring turned on starts
+ * at rest where its point is. */
+SCM_API scm_status scm_scene_enable_behavior(scm_scene *scene, size_t behavior,
+                                             int enabled, scm_error *err);
 
 #ifdef __cplusplus
 }

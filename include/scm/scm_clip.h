@@ -86,6 +86,11 @@ SCM_API scm_status scm_scene_play_clip(scm_scene *scene, scm_clip *clip,
                                        scm_error *err);
 /* Stops a playback (the factors keep their states). */
 SCM_API scm_status scm_scene_stop_clip(scm_scene *scene, size_t player, scm_error *err);
+/* Pauses a playback (1) or resumes it (0): while paused its clock stands
+ * still and it drives nothing (its factors are free to tug); resumed, it
+ * goes on from where it stood. */
+SCM_API scm_status scm_scene_pause_clip(scm_scene *scene, size_t player, int paused,
+                                        scm_error *err);
 
 /* Records the scene into clip (empty, no tracks): a track per scene factor
  * (named like it, over its complex) with a key now, then one after every

@@ -181,3 +181,18 @@ def test_cartoon_eyes_move_together():
     s.tug("l_pupil", s.tug_point_position("l_pupil") + [0, -3])
     assert s.tug_point_position("r_pupil")[1] == pytest.approx(right[1] - 3, abs=1e-6)
     np.testing.assert_array_equal(s.model_transform("head"), head)
+
+
+def test_pause_clip_and_enable_behavior():
+    f = scm.File(EXAMPLES / "walker.json")
+    s = f.scene
+    s.step(0.1)
+    before = s.spec
+    s.pause_clip(0)
+    s.step(0.5)
+    assert s.spec == before
+    s.pause_clip(0, False)
+    s.step(0.1)
+    assert s.spec != before
+    with pytest.raises(scm.OutOfRange):
+        s.enable_behavior(5)

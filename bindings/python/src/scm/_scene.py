@@ -415,6 +415,11 @@ class Scene:
         """Stops a playback; the factors keep their states."""
         _call(lib.scm_scene_stop_clip, self._ptr, player)
 
+    def pause_clip(self, player: int, paused: bool = True):
+        """Pauses a playback (its clock stands still, it drives nothing) or
+        resumes it from where it stood."""
+        _call(lib.scm_scene_pause_clip, self._ptr, player, int(bool(paused)))
+
     def record(self, clip: Clip):
         """Records the scene into an empty clip, a key after every step and tug."""
         _call(lib.scm_scene_record, self._ptr, clip._ptr)
@@ -498,6 +503,10 @@ class Scene:
         _call(lib.scm_scene_add_squash_stretch, self._ptr, self.model_index(model),
               self.factor_index(factor), d, out)
         return out[0]
+
+    def enable_behavior(self, behavior: int, enabled: bool = True):
+        """Turns a behaviour off (it does nothing, its factors are free) or on."""
+        _call(lib.scm_scene_enable_behavior, self._ptr, behavior, int(bool(enabled)))
 
     @property
     def behavior_count(self) -> int:
