@@ -13,11 +13,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include <scm/scm.h>
-#include <scm/scm_file.h>
+#include "player.h"
 #if SCM_HAS_CAIRO
-#include <scm/scm_cairo.h>
-
 #include "view.h"
 #endif
 
@@ -56,235 +53,10 @@ static void on_signal(int sig)
     stop_signal = sig;
 }
 
-typedef struct event {
-    double time, a, b, c;
-    int kind; /* 0 tug, 1 anchor, 2 place */
-    char name[65];
-    size_t index;
-} event;
-
-/* A script tug under way: from where the point was to the goal, eased. */
-typedef struct glide {
-    int active;
-    double t0, t1, from[2], to[2];
-} glide;
-
-/* Ease in and out (smoothstep) over [t0, t1]. */
-static void glide_goal(const glide *g, double t, double goal[2])
-{
-    double u = g->t1 > g->t0 ? (t - g->t0) / (g->t1 - g->t0) : 1.0, k;
-    u = u < 0 ? 0 : (u > 1 ? 1 : u);
-    k = u * u * (3 - 2 * u);
-    goal[0] = g->from[0] + (g->to[0] - g->from[0]) * k;
-    goal[1] = g->from[1] + (g->to[1] - g->from[1]) * k;
-}
-
-/* What drives a scene frame by frame: the script's events (or the attract
- * mode) and the eased tugs under way. */
-typedef struct player {
-    scm_scene *sc;
-    const event *events;
-    size_t n_events, next_event;
-    int scripted;
-    double fps;
-    glide *glides;     /* per tug point */
-    double (*home)[2]; /* per tug point: where the attract mode circles */
-} player;
-
-static int player_open(player *pl, scm_scene *sc, const event *events, size_t n_events,
-                       int scripted, double fps)
-{
-    size_t p, n = scm_scene_tug_point_count(sc);
-    memset(pl, 0, sizeof *pl);
-    pl->sc = sc;
-    pl->events = events;
-    pl->n_events = n_events;
-    pl->scripted = scripted;
-    pl->fps = fps;
-    pl->glides = calloc(n + 1, sizeof *pl->glides);
-    pl->home = calloc(n + 1, sizeof *pl->home);
-    for (p = 0; p < n && pl->home != NULL; p++)
-        scm_scene_tug_point_position(sc, p, pl->home[p], NULL);
-    return pl->glides != NULL && pl->home != NULL;
-}
-
-static void player_close(player *pl)
-{
-    free(pl->glides);
-    free(pl->home);
-}
-
-/* The inputs of frame `frame` (events due, eased tugs, the attract mode),
- * then the step to it. */
-static scm_status play_frame(player *pl, int frame, scm_error *err)
-{
-    scm_scene *sc = pl->sc;
-    double t = frame / pl->fps;
-    size_t p, n_points = scm_scene_tug_point_count(sc);
-    scm_status st = SCM_OK;
-    while (st == SCM_OK && pl->next_event < pl->n_events &&
-           pl->events[pl->next_event].time <= t) {
-        const event *e = &pl->events[pl->next_event++];
-        if (e->kind == 0) { /* ease there, as a hand would */
-            glide *g = &pl->glides[e->index];
-            size_t k;
-            g->active = 1;
-            g->t0 = e->time;
-            g->t1 = e->time + 0.5;
-            for (k = pl->next_event; k < pl->n_events; k++)
-                if (pl->events[k].kind == 0 && pl->events[k].index == e->index) {
-                    g->t1 = pl->events[k].time < g->t1 ? pl->events[k].time : g->t1;
-                    break;
-                }
-            scm_scene_tug_point_position(sc, e->index, g->from, NULL);
-            g->to[0] = e->a;
-            g->to[1] = e->b;
-        } else if (e->kind == 1) {
-            st = scm_scene_set_anchor(sc, e->index, e->a, e->b, err);
-        } else {
-            st = scm_scene_set_placement(sc, e->index, e->a, e->b, e->c, err);
-        }
-    }
-    for (p = 0; p < n_points && st == SCM_OK; p++) {
-        double goal[2];
-        if (!pl->glides[p].active)
-            continue;
-        glide_goal(&pl->glides[p], t, goal);
-        st = scm_scene_request_tug(sc, p, goal, err);
-        if (t >= pl->glides[p].t1)
-            pl->glides[p].active = 0;
-    }
-    if (st == SCM_OK && !pl->scripted && n_points > 0) {
-        double goal[2], r = 15, w = 2 * 3.14159265358979 / 4;
-        p = (size_t)(t / 4.0) % n_points; /* one point at a time, 4 s each */
-        goal[0] = pl->home[p][0] + r * sin(w * t);
-        goal[1] = pl->home[p][1] + r * (1 - cos(w * t));
-        scm_scene_request_tug(sc, p, goal, NULL);
-    }
-    if (st == SCM_OK && frame > 0)
-        st = scm_scene_step(sc, 1 / pl->fps, err);
-    return st;
-}
-
-#if SCM_HAS_CAIRO
-/* One view for the run: its first 10 seconds (or all of it) played once on
- * a fresh copy of the file with the same inputs, their pictures' bounds
- * joined (a walker walks out of its first frame, a swing swings). */
-static void fit_run(const char *path, const event *events, size_t n_events, int scripted,
-                    double fps, double seconds, scm_render_options *ro)
-{
-    scm_file *copy = NULL;
-    scm_display_list *dl = NULL;
-    player pl;
-    double box[4] = {0, 0, 1, 1};
-    int frame, frames = (int)ceil(fmin(seconds, 10.0) * fps), any = 0;
-    if (scm_file_load(NULL, path, &copy, NULL) != SCM_OK ||
-        scm_display_list_create(NULL, &dl, NULL) != SCM_OK ||
-        !player_open(&pl, scm_file_scene(copy), events, n_events, scripted, fps)) {
-        scm_display_list_destroy(dl);
-        scm_file_destroy(copy);
-        return;
-    }
-    for (frame = 0; frame < frames; frame++) {
-        double b[4];
-        if (play_frame(&pl, frame, NULL) != SCM_OK ||
-            scm_scene_render(scm_file_scene(copy), dl, NULL) != SCM_OK)
-            break;
-        if (scm_display_list_bounds(dl, b, NULL) != SCM_OK)
-            continue;
-        join_box(box, b, &any);
-    }
-    if (any)
-        fixed_view_box(box, 1.1, ro);
-    player_close(&pl);
-    scm_display_list_destroy(dl);
-    scm_file_destroy(copy);
-}
-#endif
-
 static int fail(const scm_error *err)
 {
     fprintf(stderr, "scm-play: %s\n", err->message);
     return err->status == SCM_ERR_IO ? 3 : 1;
-}
-
-static int read_script(const char *path, const scm_file *file, event **events, size_t *n)
-{
-    FILE *f = fopen(path, "r");
-    scm_scene *sc = scm_file_scene(file);
-    char line[512];
-    size_t cap = 0, lineno = 0;
-    if (f == NULL) {
-        fprintf(stderr, "scm-play: cannot open script %s\n", path);
-        return 3;
-    }
-    *events = NULL;
-    *n = 0;
-    while (fgets(line, sizeof line, f)) {
-        event e;
-        char kind[16];
-        int got;
-        lineno++;
-        if (strchr(line, '#'))
-            *strchr(line, '#') = '\0';
-        memset(&e, 0, sizeof e);
-        got = sscanf(line, "%lf %15s %64s %lf %lf %lf", &e.time, kind, e.name, &e.a, &e.b, &e.c);
-        if (got <= 0)
-            continue;
-        if (got < 5 || !isfinite(e.time) || !isfinite(e.a) || !isfinite(e.b)) {
-            fprintf(stderr, "scm-play: %s:%zu: expected 'TIME tug|anchor|place NAME X Y'\n",
-                    path, lineno);
-            fclose(f);
-            return 1;
-        }
-        if (*n > 0 && e.time < (*events)[*n - 1].time) {
-            fprintf(stderr, "scm-play: %s:%zu: time %g is before the previous line's %g "
-                            "(times must not decrease)\n", path, lineno, e.time,
-                    (*events)[*n - 1].time);
-            fclose(f);
-            return 1;
-        }
-        if (strcmp(kind, "tug") == 0) {
-            e.kind = 0;
-            if (scm_scene_tug_point_index(sc, e.name, &e.index, NULL) != SCM_OK)
-                goto unknown;
-        } else if (strcmp(kind, "anchor") == 0) {
-            char *end;
-            e.kind = 1;
-            if (scm_file_behavior_index(file, e.name, &e.index, NULL) != SCM_OK) {
-                e.index = strtoul(e.name, &end, 10); /* or its index */
-                if (*end != '\0' || end == e.name || e.index >= scm_scene_behavior_count(sc))
-                    goto unknown;
-            }
-        } else if (strcmp(kind, "place") == 0) {
-            e.kind = 2;
-            if (got < 6 || scm_scene_model_index(sc, e.name, &e.index, NULL) != SCM_OK)
-                goto unknown;
-        } else {
-            fprintf(stderr, "scm-play: %s:%zu: unknown event '%s'\n", path, lineno, kind);
-            fclose(f);
-            return 1;
-        }
-        if (*n == cap) {
-            cap = cap ? 2 * cap : 64;
-            *events = realloc(*events, cap * sizeof **events);
-        }
-        (*events)[(*n)++] = e;
-        continue;
-    unknown:
-        fprintf(stderr, "scm-play: %s:%zu: no %s named '%s'\n", path, lineno, kind, e.name);
-        fclose(f);
-        return 1;
-    }
-    fclose(f);
-    return 0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 int main(int argc, char **argv)
@@ -350,7 +122,7 @@ int main(int argc, char **argv)
     if (scm_file_load(NULL, file, &f, &err) != SCM_OK)
         return fail(&err);
     sc = scm_file_scene(f);
-    if (script != NULL && (status = read_script(script, f, &events, &n_events)) != 0)
+    if (script != NULL && (status = read_script("scm-play", script, f, &events, &n_events)) != 0)
         goto done;
     if (frames != NULL && mkdir(frames, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "scm-play: cannot create %s\n", frames);
@@ -382,18 +154,11 @@ int main(int argc, char **argv)
     }
 #endif
     n_frames = (int)ceil(seconds * fps);
-    t0 = now();
+    t0 = clock_now();
     for (frame = 0; frame < n_frames && !stop_signal && status == 0 && !pipe_closed; frame++) {
         double t = frame / fps;
-        if (realtime) { /* wait for the frame's wall-clock time */
-            double wait = t0 + t - now();
-            if (wait > 0) {
-                struct timespec ts;
-                ts.tv_sec = (time_t)wait;
-                ts.tv_nsec = (long)((wait - (double)ts.tv_sec) * 1e9);
-                nanosleep(&ts, NULL);
-            }
-        }
+        if (realtime) /* wait for the frame's wall-clock time */
+            sleep_until(t0 + t);
         if (play_frame(&pl, frame, &err) != SCM_OK)
             status = fail(&err);
 #if SCM_HAS_CAIRO
@@ -419,7 +184,7 @@ int main(int argc, char **argv)
         }
 #endif
     }
-    elapsed = now() - t0;
+    elapsed = clock_now() - t0;
     fprintf(stderr, "scm-play: %d frames in %.2f s: %.1f frames per second%s\n", frame,
             elapsed, elapsed > 0 ? frame / elapsed : 0.0,
             stop_signal ? " (stopped by a signal)"
