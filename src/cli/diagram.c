@@ -1,0 +1,377 @@
+/* diagram.c: state-space diagrams for scm-view (diagram.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "diagram.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* ---- layout ------------------------------------------------------------ */
+
+/* Classical multidimensional scaling of the symbols' distances along the
+ * complex's edges (symbols sharing a simplex are 1 apart): chains come out
+ * straight, rings round, a kite as a kite. The two leading eigenvectors of
+ * the double-centred squared distances, by power iteration from fixed
+ * starts, so the layout is the same every run. */
+static void mds_layout(const scm_complex *c, double (*p)[2])
+{
+    size_t n = scm_complex_symbol_count(c), i, j, k, s, axis, it;
+    double *d = calloc(n * n, sizeof *d), *v = calloc(n, sizeof *v), *u = calloc(n, sizeof *u);
+    double *axes = calloc(2 * n, sizeof *axes), lambda[2] = {0, 0};
+    for (i = 0; i < n; i++)
+        p[i][0] = p[i][1] = 0.5;
+    if (d == NULL || v == NULL || u == NULL || axes == NULL || n < 2)
+        goto done;
+    for (i = 0; i < n * n; i++) /* graph distances: Floyd-Warshall (small) */
+        d[i] = i % (n + 1) == 0 ? 0 : 1e9;
+    for (s = 0; s < scm_complex_simplex_count(c); s++) {
+        size_t size, a, b;
+        const size_t *sym = scm_complex_simplex_symbols(c, s, &size);
+        for (a = 0; a < size; a++)
+            for (b = 0; b < size; b++)
+                if (a != b)
+                    d[sym[a] * n + sym[b]] = 1;
+    }
+    for (k = 0; k < n; k++)
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++)
+                if (d[i * n + k] + d[k * n + j] < d[i * n + j])
+                    d[i * n + j] = d[i * n + k] + d[k * n + j];
+    for (i = 0; i < n * n; i++) /* unconnected parts: a little apart */
+        d[i] = d[i] >= 1e9 ? (double)n : d[i];
+    { /* B = -1/2 J D^2 J */
+        double *row = calloc(n, sizeof *row), all = 0;
+        if (row == NULL)
+            goto done;
+        for (i = 0; i < n; i++) {
+            for (j = 0; j < n; j++)
+                row[i] += d[i * n + j] * d[i * n + j] / (double)n;
+            all += row[i] / (double)n;
+        }
+        for (i = 0; i < n; i++)
+            for (j = 0; j < n; j++)
+                d[i * n + j] = -0.5 * (d[i * n + j] * d[i * n + j] - row[i] - row[j] + all);
+        free(row);
+    }
+    for (axis = 0; axis < 2; axis++) {
+        for (i = 0; i < n; i++) /* a fixed, uneven start */
+            v[i] = 1.0 + (double)((i * 7 + axis * 3) % 11) / 11.0 - (double)(i % 2);
+        for (it = 0; it < 500; it++) {
+            double norm = 0, dot = 0;
+            for (i = 0; i < n; i++) {
+                u[i] = 0;
+                for (j = 0; j < n; j++)
+                    u[i] += d[i * n + j] * v[j];
+            }
+            if (axis == 1) { /* deflate: orthogonal to the first axis */
+                for (i = 0; i < n; i++)
+                    dot += u[i] * axes[i];
+                for (i = 0; i < n; i++)
+                    u[i] -= dot * axes[i];
+            }
+            for (i = 0; i < n; i++)
+                norm += u[i] * u[i];
+            norm = sqrt(norm);
+            if (norm < 1e-12)
+                break;
+            for (i = 0; i < n; i++)
+                v[i] = u[i] / norm;
+            lambda[axis] = norm;
+        }
+        for (i = 0; i < n; i++)
+            axes[axis * n + i] = v[i];
+    }
+    for (i = 0; i < n; i++) {
+        p[i][0] = axes[i] * sqrt(fmax(lambda[0], 0));
+        p[i][1] = axes[n + i] * sqrt(fmax(lambda[1], 0));
+    }
+    for (i = 0; i < n; i++) /* symmetric symbols land together: set them apart */
+        for (j = 0; j < i; j++)
+            if (hypot(p[i][0] - p[j][0], p[i][1] - p[j][1]) < 0.05)
+                p[i][1] += 0.35;
+done:
+    free(d);
+    free(v);
+    free(u);
+    free(axes);
+}
+
+/* Scales unit-square positions into the cell, keeping the aspect ratio,
+ * with room for labels. */
+static void fit_cell(double (*p)[2], size_t n, const double *cell)
+{
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, s, pad = 16;
+    size_t i, a;
+    for (i = 0; i < n; i++)
+        for (a = 0; a < 2; a++) {
+            lo[a] = fmin(lo[a], p[i][a]);
+            hi[a] = fmax(hi[a], p[i][a]);
+        }
+    s = fmin((cell[2] - 2 * pad) / fmax(hi[0] - lo[0], 1e-9),
+             (cell[3] - 2 * pad - 14) / fmax(hi[1] - lo[1], 1e-9));
+    for (i = 0; i < n; i++) {
+        double cx = n > 1 ? p[i][0] - (lo[0] + hi[0]) / 2 : 0;
+        double cy = n > 1 ? p[i][1] - (lo[1] + hi[1]) / 2 : 0;
+        p[i][0] = cell[0] + cell[2] / 2 + s * cx;
+        p[i][1] = cell[1] + 14 + (cell[3] - 14) / 2 + s * cy;
+    }
+}
+
+void diagrams_free(diagrams *dg)
+{
+    size_t i;
+    for (i = 0; i < dg->n; i++)
+        free(dg->d[i].pos);
+    free(dg->d);
+    dg->d = NULL;
+    dg->n = 0;
+}
+
+void diagrams_layout(diagrams *dg, const scm_scene *sc, double x, double y, double w,
+                     double h)
+{
+    size_t n = scm_scene_factor_count(sc), i, cols = n > 6 ? 2 : 1;
+    size_t rows = (n + cols - 1) / (cols ? cols : 1);
+    diagrams_free(dg);
+    dg->d = calloc(n + 1, sizeof *dg->d);
+    if (dg->d == NULL)
+        return;
+    for (i = 0; i < n; i++) {
+        diagram *d = &dg->d[dg->n];
+        const scm_complex *c = scm_scene_factor_complex(sc, i);
+        d->factor = i;
+        d->n_symbols = scm_complex_symbol_count(c);
+        d->pos = calloc(d->n_symbols + 1, sizeof *d->pos);
+        if (d->pos == NULL)
+            break;
+        d->cell[0] = x + w * (double)(i % cols) / (double)cols;
+        d->cell[1] = y + h * (double)(i / cols) / (double)rows;
+        d->cell[2] = w / (double)cols;
+        d->cell[3] = h / (double)rows;
+        mds_layout(c, d->pos);
+        fit_cell(d->pos, d->n_symbols, d->cell);
+        dg->n++;
+    }
+}
+
+/* ---- drawing ----------------------------------------------------------- */
+
+/* The simplex's symbols in angular order about their centroid (a filled
+ * polygon, for simplices of three or more). */
+static size_t hull_order(const diagram *d, const size_t *sym, size_t size, size_t *out)
+{
+    double cx = 0, cy = 0, ang[64];
+    size_t i, j;
+    if (size > 64)
+        size = 64;
+    for (i = 0; i < size; i++) {
+        cx += d->pos[sym[i]][0] / (double)size;
+        cy += d->pos[sym[i]][1] / (double)size;
+    }
+    for (i = 0; i < size; i++) {
+        out[i] = sym[i];
+        ang[i] = atan2(d->pos[sym[i]][1] - cy, d->pos[sym[i]][0] - cx);
+    }
+    for (i = 1; i < size; i++) /* insertion sort: a handful */
+        for (j = i; j > 0 && ang[j - 1] > ang[j]; j--) {
+            double ta = ang[j];
+            size_t ts = out[j];
+            ang[j] = ang[j - 1], out[j] = out[j - 1];
+            ang[j - 1] = ta, out[j - 1] = ts;
+        }
+    return size;
+}
+
+/* Text centred at (x, y), kept inside the cell. */
+static void label(cairo_t *cr, const diagram *d, double x, double y, const char *text)
+{
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, text, &e);
+    x -= e.width / 2 + e.x_bearing;
+    x = fmax(d->cell[0] + 3, fmin(x, d->cell[0] + d->cell[2] - 3 - e.width));
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, text);
+}
+
+static void draw_one(const diagram *d, const scm_scene *sc, int locked, cairo_t *cr)
+{
+    const scm_complex *c = scm_scene_factor_complex(sc, d->factor);
+    size_t s, i, simplex, size;
+    const size_t *sym;
+    double w[256], dot[2] = {0, 0};
+    cairo_set_source_rgba(cr, locked ? 0.93 : 0.97, 0.96, locked ? 0.9 : 0.97, 1);
+    cairo_rectangle(cr, d->cell[0] + 2, d->cell[1] + 2, d->cell[2] - 4, d->cell[3] - 4);
+    cairo_fill(cr);
+    for (s = 0; s < scm_complex_simplex_count(c); s++) {
+        size_t order[64], n;
+        sym = scm_complex_simplex_symbols(c, s, &size);
+        n = hull_order(d, sym, size, order);
+        cairo_new_path(cr);
+        for (i = 0; i < n; i++)
+            cairo_line_to(cr, d->pos[order[i]][0], d->pos[order[i]][1]);
+        cairo_close_path(cr);
+        cairo_set_source_rgba(cr, 0.55, 0.7, 0.9, size >= 3 ? 0.35 : 0);
+        cairo_fill_preserve(cr);
+        cairo_set_source_rgba(cr, 0.35, 0.45, 0.6, 1);
+        cairo_set_line_width(cr, 1.2);
+        cairo_stroke(cr);
+    }
+    cairo_set_font_size(cr, 9);
+    for (i = 0; i < d->n_symbols; i++) {
+        cairo_new_path(cr);
+        cairo_arc(cr, d->pos[i][0], d->pos[i][1], 2.5, 0, 2 * M_PI);
+        cairo_set_source_rgba(cr, 0.3, 0.35, 0.45, 1);
+        cairo_fill(cr);
+        label(cr, d, d->pos[i][0], d->pos[i][1] + 11, scm_complex_symbol_name(c, i));
+    }
+    if (d->n_symbols <= 256 &&
+        scm_scene_get_factor(sc, d->factor, &simplex, w, d->n_symbols, NULL) == SCM_OK)
+        for (i = 0; i < d->n_symbols; i++) {
+            dot[0] += w[i] * d->pos[i][0];
+            dot[1] += w[i] * d->pos[i][1];
+        }
+    cairo_new_path(cr);
+    cairo_arc(cr, dot[0], dot[1], 5, 0, 2 * M_PI);
+    cairo_set_source_rgba(cr, 0.9, 0.3, 0.1, 1);
+    cairo_fill(cr);
+    cairo_set_source_rgba(cr, 0.15, 0.15, 0.15, 1);
+    cairo_set_font_size(cr, 11);
+    cairo_move_to(cr, d->cell[0] + 6, d->cell[1] + 14);
+    cairo_show_text(cr, scm_scene_factor_name(sc, d->factor));
+    if (locked)
+        cairo_show_text(cr, " (locked)");
+}
+
+void diagrams_draw(const diagrams *dg, const scm_scene *sc, unsigned long locked, cairo_t *cr)
+{
+    size_t i;
+    for (i = 0; i < dg->n; i++)
+        draw_one(&dg->d[i], sc, dg->d[i].factor < 64 && (locked >> dg->d[i].factor & 1), cr);
+}
+
+/* ---- clicks back into states ------------------------------------------- */
+
+/* The point of segment or triangle (k = 2 or 3 corners) nearest q, as
+ * weights on the corners; returns its distance. */
+static double nearest(const double (*corner)[2], size_t k, const double *q, double *w)
+{
+    if (k == 1) {
+        w[0] = 1;
+        return hypot(q[0] - corner[0][0], q[1] - corner[0][1]);
+    }
+    if (k == 2) {
+        double dx = corner[1][0] - corner[0][0], dy = corner[1][1] - corner[0][1];
+        double t = ((q[0] - corner[0][0]) * dx + (q[1] - corner[0][1]) * dy) /
+                   fmax(dx * dx + dy * dy, 1e-12);
+        t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        w[0] = 1 - t, w[1] = t;
+        return hypot(q[0] - corner[0][0] - t * dx, q[1] - corner[0][1] - t * dy);
+    }
+    {
+        /* Inside the triangle: barycentric; outside: the nearest edge. */
+        double x1 = corner[1][0] - corner[0][0], y1 = corner[1][1] - corner[0][1];
+        double x2 = corner[2][0] - corner[0][0], y2 = corner[2][1] - corner[0][1];
+        double qx = q[0] - corner[0][0], qy = q[1] - corner[0][1];
+        double det = x1 * y2 - x2 * y1, a, b, best = 1e300, ew[2];
+        size_t e;
+        if (fabs(det) > 1e-12) {
+            a = (qx * y2 - x2 * qy) / det;
+            b = (x1 * qy - qx * y1) / det;
+            if (a >= 0 && b >= 0 && a + b <= 1) {
+                w[0] = 1 - a - b, w[1] = a, w[2] = b;
+                return 0;
+            }
+        }
+        for (e = 0; e < 3; e++) {
+            double seg[2][2], d;
+            size_t u = e, v = (e + 1) % 3;
+            memcpy(seg[0], corner[u], sizeof seg[0]);
+            memcpy(seg[1], corner[v], sizeof seg[1]);
+            d = nearest((const double (*)[2])seg, 2, q, ew);
+            if (d < best) {
+                best = d;
+                w[0] = w[1] = w[2] = 0;
+                w[u] = ew[0];
+                w[v] = ew[1];
+            }
+        }
+        return best;
+    }
+}
+
+/* The best point so far of a factor's complex for a click. */
+typedef struct pick {
+    double q[2], dist, w[64];
+    size_t simplex;
+} pick;
+
+/* Tries the face of simplex s (symbols sym, size of them) whose corners
+ * are the k positions `at` in it. */
+static void try_face(const diagram *d, const size_t *sym, size_t size, size_t s,
+                     const size_t *at, size_t k, pick *best)
+{
+    double corner[3][2], w[3], dist;
+    size_t j;
+    for (j = 0; j < k; j++)
+        memcpy(corner[j], d->pos[sym[at[j]]], sizeof corner[j]);
+    dist = nearest((const double (*)[2])corner, k, best->q, w);
+    if (dist >= best->dist)
+        return;
+    best->dist = dist;
+    best->simplex = s;
+    memset(best->w, 0, size * sizeof *best->w);
+    for (j = 0; j < k; j++)
+        best->w[at[j]] = w[j];
+}
+
+void diagrams_set(const diagrams *dg, scm_scene *sc, size_t f, double x, double y)
+{
+    const diagram *d = NULL;
+    const scm_complex *c;
+    size_t i, s, size;
+    pick best;
+    for (i = 0; i < dg->n; i++)
+        if (dg->d[i].factor == f)
+            d = &dg->d[i];
+    if (d == NULL)
+        return;
+    c = scm_scene_factor_complex(sc, f);
+    best.q[0] = x, best.q[1] = y;
+    best.dist = 1e300;
+    best.simplex = 0;
+    for (s = 0; s < scm_complex_simplex_count(c); s++) {
+        const size_t *sym = scm_complex_simplex_symbols(c, s, &size);
+        size_t at[3] = {0, 1, 2}, a, b, e;
+        if (size > 64)
+            continue;
+        if (size <= 3) {
+            try_face(d, sym, size, s, at, size, &best);
+            continue;
+        }
+        /* Four corners or more: flattened, the best of its triangles. */
+        for (a = 0; a < size; a++)
+            for (b = a + 1; b < size; b++)
+                for (e = b + 1; e < size; e++) {
+                    at[0] = a, at[1] = b, at[2] = e;
+                    try_face(d, sym, size, s, at, 3, &best);
+                }
+    }
+    scm_complex_simplex_symbols(c, best.simplex, &size);
+    scm_scene_set_factor(sc, f, best.simplex, best.w, size, NULL);
+}
+
+int diagrams_click(const diagrams *dg, scm_scene *sc, double x, double y)
+{
+    size_t i;
+    for (i = 0; i < dg->n; i++) {
+        const double *cell = dg->d[i].cell;
+        if (x >= cell[0] && x < cell[0] + cell[2] && y >= cell[1] && y < cell[1] + cell[3]) {
+            diagrams_set(dg, sc, dg->d[i].factor, x, y);
+            return (int)dg->d[i].factor;
+        }
+    }
+    return -1;
+}
