@@ -8,6 +8,9 @@ import math
 import os
 
 from cartoon import cartoon
+from bounce import bounce
+from fern import fern
+from trapeze import trapeze
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -203,62 +206,6 @@ def walker():
     }
 
 
-def trapeze():
-    """The trapeze guy (section 4): a ring of 8 (rotation about the bar) x a
-    chain of 5 (how far his feet hang). He rides on the trapeze's bar (a
-    model of its own, which a host or scm-play's script moves), and a
-    mass-spring hangs his feet from a point below the bar: move the bar and
-    he swings."""
-    turn = [f"a{i}" for i in range(8)]
-    reach = [f"d{i}" for i in range(5)]
-    vertices = []
-    for i in range(8):
-        for j in range(5):
-            angle = math.pi / 2 + 2 * math.pi * i / 8
-            r = 40 + 6 * j
-            vertices.append([r * math.cos(angle), r * math.sin(angle), 14 + 2 * j])
-    body = {"path": {"ops": "M L", "points": [[0, 0], ["fx", "fy"]],
-                     "stroke": [0.2, 0.3, 0.7, 1], "width": "thick", "cap": "round"}}
-    bar = {"path": {"ops": "M L", "frame": "bar", "points": [[-30, 0], [30, 0]],
-                    "stroke": [0.4, 0.25, 0.1, 1], "width": 4, "cap": "round"}}
-    ropes = {"path": {"ops": "M L M L", "frame": "bar",
-                      "points": [[-30, -50], [-30, 0], [30, -50], [30, 0]],
-                      "stroke": [0.55, 0.45, 0.3, 1], "width": 1.5}}
-    return {
-        "format": "scm-scene", "version": 1,
-        "factors": [
-            {"name": "turn", "symbols": turn,
-             "simplices": [[turn[i], turn[(i + 1) % 8]] for i in range(8)]},
-            {"name": "reach", "symbols": reach,
-             "simplices": [[reach[i], reach[i + 1]] for i in range(4)]},
-            {"name": "sway", "symbols": ["left", "middle", "right"],
-             "simplices": [["left", "middle"], ["middle", "right"]], "state": {"middle": 1}},
-        ],
-        "models": [
-            {"name": "trapeze", "factors": ["sway"], "parameters": ["x"],
-             "vertices": [[-40], [0], [40]],
-             "graphic": {"frames": [{"name": "bar", "kind": "translate", "params": ["x", 0]},
-                                    {"name": "hang", "parent": "bar", "kind": "translate",
-                                     "params": [0, 50]}],
-                         "items": [ropes, bar],
-                         "tug_points": [{"name": "bar", "frame": "bar"},
-                                        {"name": "hang", "frame": "hang"}]},
-             "placement": [160, 60, 0]},
-            {"name": "guy", "factors": ["turn", "reach"],
-             "parameters": ["fx", "fy", "thick"], "vertices": vertices,
-             "graphic": {"frames": [{"name": "feet", "kind": "translate",
-                                     "params": ["fx", "fy"]}],
-                         "items": [body],
-                         "tug_points": [{"name": "feet", "frame": "feet"}]},
-             "attach": {"parent": "trapeze", "point": "bar", "parent_follows": False}}],
-        "tug_points": [{"name": "feet", "model": "guy", "point": "feet"},
-                       {"name": "bar", "model": "trapeze", "point": "bar"},
-                       {"name": "hang", "model": "trapeze", "point": "hang"}],
-        "behaviors": [{"kind": "mass_spring", "name": "swing", "tug_point": "feet", "mass": 1,
-                       "stiffness": 30, "damping": 1, "viscosity": 0.3, "anchor": "hang"}],
-    }
-
-
 if __name__ == "__main__":
     write("trapeze.json", trapeze())
     write("s1xs2.json", s1xs2())
@@ -266,3 +213,5 @@ if __name__ == "__main__":
     write("wheel.json", wheel())
     write("walker.json", walker())
     write("cartoon.json", cartoon())
+    write("fern.json", fern())
+    write("bounce.json", bounce())
