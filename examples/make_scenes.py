@@ -8,6 +8,7 @@ import math
 import os
 
 from cartoon import cartoon
+from beach import beach
 from bounce import bounce
 from fern import fern
 from trapeze import trapeze
@@ -215,3 +216,4 @@ if __name__ == "__main__":
     write("cartoon.json", cartoon())
     write("fern.json", fern())
     write("bounce.json", bounce())
+    write("beach.json", beach())

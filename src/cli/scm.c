@@ -33,7 +33,7 @@
 enum { EXIT_REFUSED = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
 
 typedef struct options {
-    const char *command, *file, *state, *out, *point, *clip;
+    const char *command, *file, *state, *out, *point, *clip, *animate;
     int json, behaviors, width, height, steps, no_fit, loop;
     long max_iterations; /* 0: the library's default */
     double to[2], seconds, fps;
@@ -50,14 +50,15 @@ static const char *const usage_text =
     "  render FILE [--state SPEC] [--size WxH] [--no-fit] -o OUT.png|.svg|.pdf\n"
     "          (fitted into the view, or with --no-fit one unit a pixel)\n"
     "  tug FILE --point NAME --to X,Y [--state SPEC] [--steps N] [--max-iterations N]\n"
-    "          [--json] [-o OUT]\n"
+    "          [--json] [-o OUT] [--animate OUT [--fps F] [--size WxH]]\n"
     "          drags the point to X,Y as a mouse would: N equal moves (default 20),\n"
     "          one tug call each, every call a local optimum; more moves follow a\n"
     "          curved path more closely, and --steps 1 jumps (it may end on another\n"
     "          local optimum). --max-iterations caps each call's steps inside a\n"
     "          zone (default 500). A call that stops short says why. -o draws\n"
     "          the drag on the picture: a line from where the point was, a cross\n"
-    "          at the target, a ring where it ended.\n"
+    "          at the target, a ring where it ended. --animate writes the drag as\n"
+    "          an animation, a frame a move (default 15 a second), as animate does.\n"
     "  animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F\n"
     "          [--state SPEC] [--size WxH] -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
@@ -157,6 +158,9 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
             NEED_VALUE;
             o->out = next;
+        } else if (strcmp(a, "--animate") == 0) {
+            NEED_VALUE;
+            o->animate = next;
         } else if (strcmp(a, "--point") == 0) {
             NEED_VALUE;
             o->point = next;
@@ -620,24 +624,21 @@ static const char *stop_name(scm_tug_stop stop)
 
 /* The drag: o->steps equal moves from where the point is to --to, one tug
  * call each; the totals over the calls and the last call's stop. */
-static int tug(scm_file *f, const options *o)
+/* What the moves of a drag did, summed. */
+typedef struct drag_totals {
+    size_t steps, zones, restarts;
+} drag_totals;
+
+/* Drags the point from `from` to o->to as a mouse would: o->steps equal
+ * moves, one tug call each, calling each(closure, scene, move) before the
+ * first and after every move (each may be NULL). 0 or an exit status. */
+static int drag(scm_scene *sc, size_t point, const double from[2], const options *o,
+                const scm_tug_options *opts, scm_tug_report *rep, drag_totals *t,
+                int (*each)(void *, const scm_scene *, int), void *closure)
 {
-    scm_scene *sc = scm_file_scene(f);
-    size_t point, steps = 0, zones = 0, restarts = 0;
-    double from[2], at[2];
-    scm_tug_options opts = scm_tug_default_options();
-    scm_tug_report rep = scm_tug_report_init();
     scm_error err;
-    char spec[4096];
-    int i;
-    if (o->point == NULL || !o->have_to)
-        return usage("tug needs --point NAME and --to X,Y");
-    if (o->max_iterations > 0)
-        opts.max_iterations = (size_t)o->max_iterations;
-    if (scm_scene_tug_point_index(sc, o->point, &point, &err) != SCM_OK ||
-        scm_scene_tug_point_position(sc, point, from, &err) != SCM_OK)
-        return refused(&err);
-    for (i = 1; i <= o->steps; i++) { /* as a mouse drags: N equal moves */
+    int i, status = each ? each(closure, sc, 0) : 0;
+    for (i = 1; i <= o->steps && status == 0; i++) {
         double goal[2];
         goal[0] = from[0] + (o->to[0] - from[0]) * i / o->steps;
         goal[1] = from[1] + (o->to[1] - from[1]) * i / o->steps;
@@ -646,19 +647,52 @@ static int tug(scm_file *f, const options *o)
                     "moves overflow\n", o->to[0], o->to[1], from[0], from[1]);
             return EXIT_REFUSED;
         }
-        if (scm_scene_tug(sc, point, goal, NULL, 0, &opts, &rep, &err) != SCM_OK)
+        if (scm_scene_tug(sc, point, goal, NULL, 0, opts, rep, &err) != SCM_OK)
             return refused(&err);
-        steps += rep.steps;
-        zones += rep.zones_entered;
-        restarts += rep.restarts;
+        t->steps += rep->steps;
+        t->zones += rep->zones_entered;
+        t->restarts += rep->restarts;
+        if (each)
+            status = each(closure, sc, i);
     }
+    return status;
+}
+
+static int tug_animation(scm_file *f, size_t point, const double from[2], const options *o,
+                         const scm_tug_options *opts, scm_tug_report *rep, drag_totals *t);
+
+static int tug(scm_file *f, const options *o)
+{
+    scm_scene *sc = scm_file_scene(f);
+    size_t point;
+    double from[2], at[2];
+    scm_tug_options opts = scm_tug_default_options();
+    scm_tug_report rep = scm_tug_report_init();
+    drag_totals totals = {0, 0, 0};
+    scm_error err;
+    char spec[4096];
+    int status;
+    if (o->point == NULL || !o->have_to)
+        return usage("tug needs --point NAME and --to X,Y");
+    if (o->max_iterations > 0)
+        opts.max_iterations = (size_t)o->max_iterations;
+    if (scm_scene_tug_point_index(sc, o->point, &point, &err) != SCM_OK ||
+        scm_scene_tug_point_position(sc, point, from, &err) != SCM_OK)
+        return refused(&err);
+    if (o->animate != NULL) /* the same drag, drawn: moves the scene as the drag does */
+        status = tug_animation(f, point, from, o, &opts, &rep, &totals);
+    else
+        status = drag(sc, point, from, o, &opts, &rep, &totals, NULL, NULL);
+    if (status != 0)
+        return status;
     scm_scene_tug_point_position(sc, point, at, NULL);
     if (o->json) {
         print_json(json_pack("{s:o,s:[f,f],s:f,s:s,s:I,s:I,s:I,s:f,s:i}", "state",
                              state_json(sc), "point", at[0], at[1], "residual",
                              rep.residual_after, "stop", stop_name(rep.stop), "steps",
-                             (json_int_t)steps, "zones_entered", (json_int_t)zones,
-                             "restarts", (json_int_t)restarts, "stationarity",
+                             (json_int_t)totals.steps, "zones_entered",
+                             (json_int_t)totals.zones, "restarts",
+                             (json_int_t)totals.restarts, "stationarity",
                              rep.stationarity, "moves", o->steps));
     } else {
         scm_scene_get_spec(sc, spec, sizeof spec, NULL, NULL);
@@ -820,19 +854,225 @@ static void remove_frames(const char *folder, int frames, int made_folder)
 }
 #endif
 
+#if SCM_HAS_CAIRO
+/* Where an animation's frames go: a folder of PNGs, an animated SVG
+ * (written beside OUT, renamed over it when complete) or a video through
+ * ffmpeg. */
+typedef struct sink {
+    const char *out;
+    scm_render_options ro;
+    double fps;
+    int folder, made_folder, written;
+    FILE *pipe, *svg;
+    char svg_temp[4200];
+    unsigned char *rgba;
+} sink;
+
+/* Opens the sink for frames of ro's size; 0 or an exit status (said). */
+static int sink_open(sink *k, const char *out, const scm_render_options *ro, double fps,
+                     double seconds, int loop)
+{
+    const char *ext = extension(out);
+    memset(k, 0, sizeof *k);
+    k->out = out;
+    k->ro = *ro;
+    k->fps = fps;
+    k->folder = strchr(out, '.') == NULL || strrchr(out, '/') > strrchr(out, '.');
+    if (k->folder) {
+        if (mkdir(out, 0777) == 0) {
+            k->made_folder = 1;
+        } else if (errno != EEXIST) {
+            fprintf(stderr, "scm: cannot create folder %s\n", out);
+            return EXIT_IO;
+        }
+    } else if (strcmp(ext, "svg") == 0) {
+        snprintf(k->svg_temp, sizeof k->svg_temp, "%s.tmp-%ld", out, (long)getpid());
+        k->svg = fopen(k->svg_temp, "w");
+        if (k->svg == NULL) {
+            fprintf(stderr, "scm: cannot write %s\n", out);
+            return EXIT_IO;
+        }
+        fprintf(k->svg, "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+                        "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%d\" height=\"%d\">\n"
+                        "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s%s\" "
+                        "dur=\"%gs\"/>\n",
+                ro->width, ro->height, loop ? ";all.end" : "", seconds);
+    } else {
+        char cmd[2048];
+        if (system("ffmpeg -version >/dev/null 2>&1") != 0) {
+            fprintf(stderr, "scm: writing %s needs ffmpeg, which is not installed (write a "
+                            "folder of PNG frames or an .svg instead)\n", out);
+            return EXIT_REFUSED;
+        }
+        snprintf(cmd, sizeof cmd, "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d "
+                                  "-r %g -i - -pix_fmt yuv420p '%s'", ro->width, ro->height, fps,
+                 out);
+        k->pipe = popen(cmd, "w");
+        k->rgba = malloc((size_t)ro->width * ro->height * 4);
+        if (k->pipe == NULL || k->rgba == NULL) {
+            fprintf(stderr, "scm: cannot start ffmpeg\n");
+            return EXIT_IO;
+        }
+    }
+    return 0;
+}
+
+/* Writes frame i; 0 or an exit status (said). */
+static int sink_frame(sink *k, const scm_display_list *dl, int i)
+{
+    size_t bytes = (size_t)k->ro.width * k->ro.height * 4;
+    scm_error err;
+    if (k->folder) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/frame-%05d.png", k->out, i);
+        if (scm_cairo_write_file(dl, SCM_FORMAT_PNG, path, &k->ro, &err) != SCM_OK)
+            return refused(&err);
+        k->written = i + 1;
+    } else if (k->svg != NULL) {
+        buffer b = {NULL, 0, 0};
+        scm_status st = scm_cairo_write(dl, SCM_FORMAT_SVG, &k->ro, to_buffer, &b, &err);
+        if (st == SCM_OK)
+            write_frame_svg(k->svg, b.data, i, k->fps, 0);
+        free(b.data);
+        if (st != SCM_OK)
+            return refused(&err);
+    } else {
+        if (scm_cairo_render_rgba(dl, &k->ro, k->rgba, bytes, &err) != SCM_OK)
+            return refused(&err);
+        if (fwrite(k->rgba, 1, bytes, k->pipe) != bytes)
+            return EXIT_IO;
+    }
+    return 0;
+}
+
+/* Finishes (status 0) or cleans up after a failure: what a failed run wrote
+ * is removed. Returns the final status. */
+static int sink_close(sink *k, int status)
+{
+    if (k->svg != NULL) {
+        fprintf(k->svg, "</svg>\n");
+        if (fclose(k->svg) != 0 && status == 0) {
+            fprintf(stderr, "scm: writing %s failed\n", k->out);
+            status = EXIT_IO;
+        }
+        if (status == 0 && rename(k->svg_temp, k->out) != 0) {
+            fprintf(stderr, "scm: cannot replace %s\n", k->out);
+            status = EXIT_IO;
+        }
+        if (status != 0)
+            remove(k->svg_temp);
+    }
+    if (k->pipe != NULL && pclose(k->pipe) != 0 && status == 0) {
+        fprintf(stderr, "scm: ffmpeg failed writing %s\n", k->out);
+        status = EXIT_IO;
+    }
+    if (status != 0 && k->folder)
+        remove_frames(k->out, k->written, k->made_folder);
+    free(k->rgba);
+    return status;
+}
+
+/* The render options of an animation of o's size whose frames all fit
+ * box. */
+static scm_render_options animation_view(const options *o, const double box[4])
+{
+    scm_render_options ro = scm_render_default_options();
+    ro.width = o->width;
+    ro.height = o->height;
+    ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
+    ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
+    fixed_view_box(box, 1.1, &ro); /* one view for the whole animation */
+    return ro;
+}
+
+/* scm tug --animate: the drag once on a fresh copy of the file for the box
+ * its frames cover, then on the scene itself, a frame before the first
+ * move and after every move. */
+typedef struct drag_frames {
+    scm_display_list *dl;
+    double box[4];
+    int any;
+    sink *k;
+} drag_frames;
+
+static int join_frame(void *closure, const scm_scene *sc, int move)
+{
+    drag_frames *d = closure;
+    double b[4];
+    scm_error err;
+    (void)move;
+    if (scm_scene_render((scm_scene *)sc, d->dl, &err) != SCM_OK)
+        return refused(&err);
+    if (scm_display_list_bounds(d->dl, b, NULL) == SCM_OK)
+        join_box(d->box, b, &d->any);
+    return 0;
+}
+
+static int write_move(void *closure, const scm_scene *sc, int move)
+{
+    drag_frames *d = closure;
+    scm_error err;
+    if (scm_scene_render((scm_scene *)sc, d->dl, &err) != SCM_OK)
+        return refused(&err);
+    return sink_frame(d->k, d->dl, move);
+}
+
+static int tug_animation(scm_file *f, size_t point, const double from[2], const options *o,
+                         const scm_tug_options *opts, scm_tug_report *rep, drag_totals *t)
+{
+    scm_file *copy = NULL;
+    drag_frames d;
+    drag_totals ignored = {0, 0, 0};
+    scm_tug_report r = scm_tug_report_init();
+    scm_render_options ro;
+    scm_error err;
+    sink k;
+    double fps = o->fps > 0 ? o->fps : 15;
+    int status;
+    memset(&d, 0, sizeof d);
+    if (scm_file_load(NULL, o->file, &copy, &err) != SCM_OK ||
+        (o->state && scm_scene_set_spec(scm_file_scene(copy), o->state, &err) != SCM_OK) ||
+        scm_display_list_create(NULL, &d.dl, &err) != SCM_OK) {
+        scm_file_destroy(copy);
+        return refused(&err);
+    }
+    status = drag(scm_file_scene(copy), point, from, o, opts, &r, &ignored, join_frame, &d);
+    scm_file_destroy(copy);
+    if (status == 0) {
+        if (!d.any)
+            d.box[0] = d.box[1] = 0, d.box[2] = d.box[3] = 1;
+        ro = animation_view(o, d.box);
+        status = sink_open(&k, o->animate, &ro, fps, (o->steps + 1) / fps, 1);
+        d.k = &k;
+        if (status == 0)
+            status = drag(scm_file_scene(f), point, from, o, opts, rep, t, write_move, &d);
+        status = sink_close(&k, status);
+    }
+    scm_display_list_destroy(d.dl);
+    if (status == 0 && !o->json)
+        printf("%d frames written to %s (the drag)\n", o->steps + 1, o->animate);
+    return status;
+}
+#else
+static int tug_animation(scm_file *f, size_t point, const double from[2], const options *o,
+                         const scm_tug_options *opts, scm_tug_report *rep, drag_totals *t)
+{
+    (void)f, (void)point, (void)from, (void)o, (void)opts, (void)rep, (void)t;
+    fprintf(stderr, "scm: this libscm was built without cairo: cannot animate\n");
+    return EXIT_REFUSED;
+}
+#endif
+
 static int animate(scm_file *f, const options *o)
 {
 #if SCM_HAS_CAIRO
     scm_scene *sc = scm_file_scene(f);
     scm_display_list *dl = NULL;
-    scm_render_options ro = scm_render_default_options();
+    scm_render_options ro;
     scm_error err;
-    const char *ext;
-    FILE *pipe = NULL, *svg = NULL;
-    unsigned char *rgba = NULL;
-    char svg_temp[4200];
+    sink k;
     double box[4] = {0, 0, 1, 1};
-    int frames, i, status = 0, folder, made_folder = 0, written = 0;
+    int frames, i, status;
     if (!o->out || !(o->fps > 0) || !(o->seconds > 0) || (!o->clip && !o->behaviors))
         return usage("animate needs (--clip NAME | --behaviors) --seconds S --fps F -o OUT");
     if (!(o->seconds * o->fps <= MAX_FRAMES)) {
@@ -844,108 +1084,19 @@ static int animate(scm_file *f, const options *o)
     frames = (int)ceil(o->seconds * o->fps);
     if (start_animation(f, o, &err) != SCM_OK || animation_box(o, frames, box, &err) != SCM_OK)
         return refused(&err);
-    ext = extension(o->out);
-    folder = strchr(o->out, '.') == NULL || strrchr(o->out, '/') > strrchr(o->out, '.');
-    ro.width = o->width;
-    ro.height = o->height;
-    ro.margin = 0.05 * (o->width < o->height ? o->width : o->height);
-    ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
-    fixed_view_box(box, 1.1, &ro); /* one view for the whole animation */
+    ro = animation_view(o, box);
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK)
         return refused(&err);
-    if (folder) {
-        if (mkdir(o->out, 0777) == 0) {
-            made_folder = 1;
-        } else if (errno != EEXIST) {
-            fprintf(stderr, "scm: cannot create folder %s\n", o->out);
-            scm_display_list_destroy(dl);
-            return EXIT_IO;
-        }
-    } else if (strcmp(ext, "svg") == 0) {
-        /* Into a temporary beside it, renamed when complete. */
-        snprintf(svg_temp, sizeof svg_temp, "%s.tmp-%ld", o->out, (long)getpid());
-        svg = fopen(svg_temp, "w");
-        if (svg == NULL) {
-            scm_display_list_destroy(dl);
-            fprintf(stderr, "scm: cannot write %s\n", o->out);
-            return EXIT_IO;
-        }
-        fprintf(svg, "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
-                     "xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"%d\" height=\"%d\">\n"
-                     "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s%s\" "
-                     "dur=\"%gs\"/>\n",
-                o->width, o->height, o->loop ? ";all.end" : "", o->seconds);
-    } else {
-        char cmd[2048];
-        if (system("ffmpeg -version >/dev/null 2>&1") != 0) {
-            scm_display_list_destroy(dl);
-            fprintf(stderr, "scm: writing %s needs ffmpeg, which is not installed (write a "
-                            "folder of PNG frames or an .svg instead)\n", o->out);
-            return EXIT_REFUSED;
-        }
-        snprintf(cmd, sizeof cmd, "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d "
-                                  "-r %g -i - -pix_fmt yuv420p '%s'", o->width, o->height, o->fps,
-                 o->out);
-        pipe = popen(cmd, "w");
-        rgba = malloc((size_t)o->width * o->height * 4);
-        if (pipe == NULL || rgba == NULL) {
-            scm_display_list_destroy(dl);
-            fprintf(stderr, "scm: cannot start ffmpeg\n");
-            return EXIT_IO;
-        }
-    }
+    status = sink_open(&k, o->out, &ro, o->fps, o->seconds, o->loop);
     for (i = 0; i < frames && status == 0; i++) {
-        if (i > 0 && scm_scene_step(sc, 1.0 / o->fps, &err) != SCM_OK) {
+        if (i > 0 && scm_scene_step(sc, 1.0 / o->fps, &err) != SCM_OK)
             status = refused(&err);
-            break;
-        }
-        if (scm_scene_render(sc, dl, &err) != SCM_OK) {
+        else if (scm_scene_render(sc, dl, &err) != SCM_OK)
             status = refused(&err);
-            break;
-        }
-        if (folder) {
-            char path[4096];
-            snprintf(path, sizeof path, "%s/frame-%05d.png", o->out, i);
-            if (scm_cairo_write_file(dl, SCM_FORMAT_PNG, path, &ro, &err) != SCM_OK)
-                status = refused(&err);
-            else
-                written = i + 1;
-        } else if (svg != NULL) {
-            buffer b = {NULL, 0, 0};
-            if (scm_cairo_write(dl, SCM_FORMAT_SVG, &ro, to_buffer, &b, &err) != SCM_OK)
-                status = refused(&err);
-            else
-                write_frame_svg(svg, b.data, i, o->fps, frames);
-            free(b.data);
-        } else {
-            if (scm_cairo_render_rgba(dl, &ro, rgba, (size_t)o->width * o->height * 4, &err) !=
-                SCM_OK)
-                status = refused(&err);
-            else if (fwrite(rgba, 1, (size_t)o->width * o->height * 4, pipe) !=
-                     (size_t)o->width * o->height * 4)
-                status = EXIT_IO;
-        }
+        else
+            status = sink_frame(&k, dl, i);
     }
-    if (svg != NULL) {
-        fprintf(svg, "</svg>\n");
-        if (fclose(svg) != 0 && status == 0) {
-            fprintf(stderr, "scm: writing %s failed\n", o->out);
-            status = EXIT_IO;
-        }
-        if (status == 0 && rename(svg_temp, o->out) != 0) {
-            fprintf(stderr, "scm: cannot replace %s\n", o->out);
-            status = EXIT_IO;
-        }
-        if (status != 0)
-            remove(svg_temp);
-    }
-    if (pipe != NULL && pclose(pipe) != 0 && status == 0) {
-        fprintf(stderr, "scm: ffmpeg failed writing %s\n", o->out);
-        status = EXIT_IO;
-    }
-    if (status != 0 && folder)
-        remove_frames(o->out, written, made_folder);
-    free(rgba);
+    status = sink_close(&k, status);
     scm_display_list_destroy(dl);
     if (status == 0)
         printf("%d frames written to %s (%s)\n", frames, o->out,

@@ -299,3 +299,20 @@ def test_the_drag_picture_marks_target_and_point(scm_tool, examples, tmp_path):
         ry, rx = np.argwhere(red).mean(0)
         by, bx = np.argwhere(blue).mean(0)
         assert (np.hypot(rx - bx, ry - by) < 10) == reached, to
+
+
+def test_tug_animates_the_drag(scm_tool, examples, tmp_path):
+    p = run(scm_tool, "tug", examples / "fern.json", "--point", "tip", "--to", "40,-170",
+            "--steps", "12", "--animate", tmp_path / "drag.svg")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.startswith("13 frames written to")
+    assert "growth:" in p.stdout and "residual" in p.stdout  # where the state went
+    svg = (tmp_path / "drag.svg").read_text()
+    assert svg.count("<g visibility") == 13 and 'begin="0s;all.end"' in svg
+    p = run(scm_tool, "tug", examples / "fern.json", "--point", "tip", "--to", "40,-170",
+            "--steps", "4", "--animate", tmp_path / "frames", "--json")
+    assert p.returncode == 0 and json.loads(p.stdout)["stop"] == "converged"
+    assert len(list((tmp_path / "frames").glob("frame-*.png"))) == 5
+    p = run(scm_tool, "tug", examples / "fern.json", "--point", "tip", "--to", "40,-170",
+            "--animate", tmp_path / "no" / "such" / "drag.svg", check=False)
+    assert p.returncode == 3 and "cannot write" in p.stderr

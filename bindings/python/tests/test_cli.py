@@ -36,9 +36,11 @@ def c(*args):
      "--max-iterations", "1"],
     ["validate", "trapeze.json"], ["info", "cartoon.json"],
     ["tug", "cartoon.json", "--point", "l_hand", "--to", "120,160"],
+    ["tug", "fern.json", "--point", "tip", "--to", "40,-170", "--animate", "DRAG.svg"],
 ])
-def test_same_text_output(args):
+def test_same_text_output(args, tmp_path):
     args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
+    args = [tmp_path / a if a == "DRAG.svg" else a for a in args]  # both write there
     a, b = py(*args), c(*args)
     assert (a.returncode, a.stdout) == (b.returncode, b.stdout), a.stderr
 

@@ -49,6 +49,8 @@ def _parser():
                    help="render/tug: OUT.png, .svg or .pdf; animate: a folder of PNG frames, "
                         "an .svg, or a video (.mp4, .webm, .gif) with ffmpeg")
     p.add_argument("--point", metavar="NAME", help="tug: the tug point to drag")
+    p.add_argument("--animate", metavar="OUT",
+                   help="tug: write the drag as an animation, a frame a move (as animate)")
     p.add_argument("--clip", metavar="NAME", help="animate: the clip to play (it loops)")
     p.add_argument("--size", default="512x512", metavar="WxH",
                    help="render, animate: picture size (default 512x512)")
@@ -244,6 +246,30 @@ def _pair(text):
     return np.array(to)
 
 
+def _drag(sc, args, start, options, each):
+    """The drag as a mouse makes it: N equal moves, one tug call each, each(sc,
+    move) before the first and after every move. (last report, steps,
+    zones, restarts), or None when the moves overflow (said)."""
+    to, moves = args.to_xy, args.moves
+    report, steps, zones, restarts = None, 0, 0, 0
+    if each:
+        each(sc, 0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for i in range(1, moves + 1):
+            goal = start + (to - start) * i / moves
+            if not np.all(np.isfinite(goal)):
+                print(f"scm: --to {to[0]:g},{to[1]:g} is too far from the point at "
+                      f"{start[0]:g},{start[1]:g}: the drag's moves overflow", file=sys.stderr)
+                return None
+            report = sc.tug(args.point, goal, **options)
+            steps += report.steps
+            zones += report.zones_entered
+            restarts += report.restarts
+            if each:
+                each(sc, i)
+    return report, steps, zones, restarts
+
+
 def tug(f, args):
     if args.point is None or args.to is None:
         raise Usage("tug needs --point NAME and --to X,Y")
@@ -251,18 +277,43 @@ def tug(f, args):
     start = sc.tug_point_position(args.point)
     to, moves = args.to_xy, args.moves
     options = {} if args.max_iter is None else {"max_iterations": args.max_iter}
-    report, steps, zones, restarts = None, 0, 0, 0
-    with np.errstate(over="ignore", invalid="ignore"):
-        for i in range(1, moves + 1):  # as a mouse drags: N equal moves
-            goal = start + (to - start) * i / moves
-            if not np.all(np.isfinite(goal)):
-                print(f"scm: --to {to[0]:g},{to[1]:g} is too far from the point at "
-                      f"{start[0]:g},{start[1]:g}: the drag's moves overflow", file=sys.stderr)
-                return EXIT_REFUSED
-            report = sc.tug(args.point, goal, **options)
-            steps += report.steps
-            zones += report.zones_entered
-            restarts += report.restarts
+    if args.animate is not None:  # the same drag, drawn: a fresh copy first, for the view
+        if not HAS_CAIRO:
+            print("scm: this libscm was built without cairo: cannot animate", file=sys.stderr)
+            return EXIT_REFUSED
+        copy = File(args.file)
+        if args.state is not None:
+            copy.scene.spec = args.state
+        boxes = []
+        if _drag(copy.scene, args, start, options, lambda s, i: boxes.append(
+                s.render().bounds)) is None:
+            return EXIT_REFUSED
+        box = None
+        for b in boxes:
+            box = _join(box, b)
+        o = _render_options(args)
+        _fixed_view(box or [0, 0, 1, 1], 1.1, o)
+        fps = args.fps or 15
+        try:
+            sink = _Frames(args.animate, o, fps, (moves + 1) / fps, True)
+        except _Refused as e:
+            print(e, file=sys.stderr)
+            return EXIT_REFUSED
+        try:
+            result = _drag(sc, args, start, options, lambda s, i: sink.write(s.render(), i))
+        except Exception:
+            sink.abandon()
+            raise
+        status = sink.close()
+        if status:
+            return status
+        if not args.json:
+            print(f"{moves + 1} frames written to {args.animate} (the drag)")
+    else:
+        result = _drag(sc, args, start, options, None)
+    if result is None:
+        return EXIT_REFUSED
+    report, steps, zones, restarts = result
     at = sc.tug_point_position(args.point)
     if args.json:
         print(json.dumps({"state": _state_json(sc), "point": at.tolist(),
@@ -340,6 +391,74 @@ def _frame_svg(svg, frame, fps):
             f"{body}</g>\n")
 
 
+class _Frames:
+    """Where an animation's frames go (as the C tool's sink): a folder of
+    PNGs, an animated SVG (replaced atomically when complete) or a video
+    through ffmpeg."""
+
+    def __init__(self, out, o, fps, seconds, loop):
+        self.out, self.o, self.fps, self.written = out, o, fps, 0
+        self.folder = "." not in os.path.basename(out)
+        self.video = self.svg = None
+        self.made_folder = False
+        if self.folder:
+            self.made_folder = not os.path.isdir(out)
+            os.makedirs(out, exist_ok=True)
+        elif out.rsplit(".", 1)[-1] == "svg":
+            begin = "0s;all.end" if loop else "0s"
+            self.svg = [f'<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
+                        f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{o["width"]}" '
+                        f'height="{o["height"]}">\n<animate id="all" attributeName="x" '
+                        f'from="0" to="0" begin="{begin}" dur="{seconds:g}s"/>\n']
+        else:
+            if shutil.which("ffmpeg") is None:
+                raise _Refused(f"scm: writing {out} needs ffmpeg, which is not installed "
+                               "(write a folder of PNG frames or an .svg instead)")
+            self.video = subprocess.Popen(
+                ["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba",
+                 "-s", f"{o['width']}x{o['height']}", "-r", f"{fps:g}", "-i", "-",
+                 "-pix_fmt", "yuv420p", out], stdin=subprocess.PIPE)
+
+    def write(self, dl, i):
+        if self.folder:
+            dl.save(os.path.join(self.out, f"frame-{i:05d}.png"), **self.o)
+            self.written = i + 1
+        elif self.svg is not None:
+            self.svg.append(_frame_svg(dl.to_svg(**self.o), i, self.fps))
+        else:
+            self.video.stdin.write(dl.to_rgba(**self.o).tobytes())
+
+    def abandon(self):
+        """Nothing half-written is left behind."""
+        if self.folder:
+            for i in range(self.written):
+                os.remove(os.path.join(self.out, f"frame-{i:05d}.png"))
+            if self.made_folder:
+                os.rmdir(self.out)
+
+    def close(self):
+        if self.video is not None:
+            self.video.stdin.close()
+            if self.video.wait() != 0:
+                print(f"scm: ffmpeg failed writing {self.out}", file=sys.stderr)
+                return EXIT_IO
+        elif self.svg is not None:
+            temp = f"{self.out}.tmp-{os.getpid()}"
+            with open(temp, "w") as fh:
+                fh.write("".join(self.svg) + "</svg>\n")
+            os.replace(temp, self.out)
+        return 0
+
+
+class _Refused(Exception):
+    """A refusal already worded: print it, exit 1."""
+
+
+def _join(box, b):
+    return list(b) if box is None else [min(box[0], b[0]), min(box[1], b[1]),
+                                        max(box[2], b[2]), max(box[3], b[3])]
+
+
 def animate(f, args):
     if not HAS_CAIRO:
         print("scm: this libscm was built without cairo: cannot animate", file=sys.stderr)
@@ -359,57 +478,22 @@ def animate(f, args):
     _start_animation(f, args)
     o = _render_options(args)
     _fixed_view(_animation_box(args, frames), 1.1, o)  # one view for every frame
-    base = os.path.basename(out)
-    folder = "." not in base
-    ext = out.rsplit(".", 1)[-1]
-    video, made_folder, written = None, False, 0
-    if folder:
-        made_folder = not os.path.isdir(out)
-        os.makedirs(out, exist_ok=True)
-    elif ext == "svg":
-        begin = "0s;all.end" if not args.no_loop else "0s"
-        svg = [f'<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
-               f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{o["width"]}" '
-               f'height="{o["height"]}">\n<animate id="all" attributeName="x" from="0" to="0" '
-               f'begin="{begin}" dur="{args.seconds:g}s"/>\n']
-    else:
-        if shutil.which("ffmpeg") is None:
-            print(f"scm: writing {out} needs ffmpeg, which is not installed (write a folder "
-                  "of PNG frames or an .svg instead)", file=sys.stderr)
-            return EXIT_REFUSED
-        video = subprocess.Popen(["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo",
-                                  "-pix_fmt", "rgba", "-s", f"{o['width']}x{o['height']}",
-                                  "-r", f"{args.fps:g}", "-i", "-", "-pix_fmt", "yuv420p", out],
-                                 stdin=subprocess.PIPE)
+    try:
+        sink = _Frames(out, o, args.fps, args.seconds, not args.no_loop)
+    except _Refused as e:
+        print(e, file=sys.stderr)
+        return EXIT_REFUSED
     try:
         for i in range(frames):
             if i > 0:
                 sc.step(1 / args.fps)
-            dl = sc.render()
-            if folder:
-                dl.save(os.path.join(out, f"frame-{i:05d}.png"), **o)
-                written = i + 1
-            elif video is None:
-                svg.append(_frame_svg(dl.to_svg(**o), i, args.fps))
-            else:
-                video.stdin.write(dl.to_rgba(**o).tobytes())
+            sink.write(sc.render(), i)
     except Exception:
-        if folder:  # nothing half-written is left behind
-            for i in range(written):
-                os.remove(os.path.join(out, f"frame-{i:05d}.png"))
-            if made_folder:
-                os.rmdir(out)
+        sink.abandon()
         raise
-    if video is not None:
-        video.stdin.close()
-        if video.wait() != 0:
-            print(f"scm: ffmpeg failed writing {out}", file=sys.stderr)
-            return EXIT_IO
-    elif not folder:
-        temp = f"{out}.tmp-{os.getpid()}"
-        with open(temp, "w") as fh:
-            fh.write("".join(svg) + "</svg>\n")
-        os.replace(temp, out)
+    status = sink.close()
+    if status:
+        return status
     what = "behaviours" if not args.clip else "the clip once" if args.no_loop else \
         "the clip loops"
     print(f"{frames} frames written to {out} ({what})")
