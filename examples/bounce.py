@@ -55,11 +55,13 @@ def bounce():
     for k in range(3):
         block_paths.append((f"grain{k}", "M C", "root",
                             {"stroke": [0.55, 0.35, 0.15, 1], "width": 1.5, "cap": "round"}))
+    # The tops: dragged (with time paused) they squash and stretch by hand.
     ball = model("ball", [("ball_shape", SHAPE)], lambda v: ball_pose({"shape": v["ball_shape"]}),
-                 paths=ball_paths, placement=[60, 120, 0])
+                 paths=ball_paths, placement=[60, 120, 0],
+                 tug_points=[{"name": "top", "path": 0, "point": 9}])
     block = model("block", [("block_shape", SHAPE)],
                   lambda v: block_pose({"shape": v["block_shape"]}), paths=block_paths,
-                  placement=[420, 60, 0])
+                  placement=[420, 60, 0], tug_points=[{"name": "top", "path": 0, "point": 1}])
     sand = {"path": {"ops": "M L L L Z", "points": [[-40, GROUND], [540, GROUND],
                                                     [540, GROUND + 40], [-40, GROUND + 40]],
                      "fill": [0.93, 0.84, 0.6, 1], "stroke": [0.7, 0.6, 0.4, 1], "width": 2}}
@@ -74,6 +76,8 @@ def bounce():
                     {"name": "still", "symbols": ["s"], "simplices": [["s"]]}],
         "models": [{"name": "sand", "factors": ["still"], "parameters": ["unused"],
                     "vertices": [[0]], "graphic": {"items": [sand]}}, ball, block],
+        "tug_points": [{"name": "ball", "model": "ball", "point": "top"},
+                       {"name": "block", "model": "block", "point": "top"}],
         "behaviors": [dict(same, name="ball", model="ball", factor="ball_shape",
                            velocity=[110, 0]),
                       dict(same, name="block", model="block", factor="block_shape",

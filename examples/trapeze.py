@@ -114,6 +114,6 @@ def trapeze():
         "tug_points": [{"name": "feet", "model": "guy", "point": "feet"},
                        {"name": "bar", "model": "trapeze", "point": "bar"},
                        {"name": "hang", "model": "trapeze", "point": "hang"}],
-        "behaviors": [{"kind": "mass_spring", "name": "root", "tug_point": "feet", "mass": 1,
+        "behaviors": [{"kind": "mass_spring", "name": "swing", "tug_point": "feet", "mass": 1,
                        "stiffness": 30, "damping": 1, "viscosity": 0.3, "anchor": "hang"}],
     }

@@ -11,7 +11,8 @@
 
 static const char *examples;
 static const char *const names[] = {"s1xs2.json", "arm.json", "wheel.json", "walker.json",
-                                    "trapeze.json", "cartoon.json"};
+                                    "trapeze.json", "cartoon.json", "fern.json",
+                                    "beach.json", "bounce.json"};
 #define N_NAMES (sizeof names / sizeof names[0])
 
 typedef struct buffer {

@@ -44,7 +44,10 @@ py.install_sources('src/scm/examples/__init__.py', subdir: 'scm/examples')
 py.install_sources(
   files(
     '../../examples/arm.json',
+    '../../examples/beach.json',
+    '../../examples/bounce.json',
     '../../examples/cartoon.json',
+    '../../examples/fern.json',
     '../../examples/s1xs2.json',
     '../../examples/trapeze.json',
     '../../examples/walker.json',
