@@ -108,12 +108,17 @@ def eye(name, x):
 
 
 def lid(name, x):
+    """Shares the gaze with the eyes (part to part): the lid lifts as the
+    eyes look up and droops as they look down, as well as blinking."""
     edge = dict(zip(BLINK, [(-9, -11), (8, 10)]))  # the lid's corners and middle
+    follow = dict(zip(GAZE, [0, 0, -2.5, 0, 3]))    # centre, left, up, right, down
 
     def pose(v):
         y, mid = edge[v["blink"]]
+        if v["blink"] == "open":
+            y, mid = y + follow[v["gaze"]], mid + follow[v["gaze"]]
         return {"paths": {"lid": [(-10, -12), (10, -12), (10, y), (0, mid), (-10, y)]}}
-    return model(name, [("blink", BLINK)], pose,
+    return model(name, [("blink", BLINK), ("gaze", GAZE)], pose,
                  paths=[("lid", "M L L L L Z", "root", fill(SKIN, width=1.5))],
                  tug_points=[{"name": "lid", "path": 0, "point": 3}],
                  placement=[x, -6, 0],
@@ -235,8 +240,8 @@ def cartoon():
     behind = LEFT_ARM + [m for m in MODELS if m not in LEFT_ARM]
     points = [("chest", "torso", "chest", ["turn"]), ("crown", "head", "crown", ["turn"]),
               ("nose", "head", "nose", []), ("l_pupil", "l_eye", "pupil", []),
-              ("r_pupil", "r_eye", "pupil", []), ("l_lid", "l_lid", "lid", []),
-              ("r_lid", "r_lid", "lid", []), ("mouth_corner", "mouth", "corner", []),
+              ("r_pupil", "r_eye", "pupil", []), ("l_lid", "l_lid", "lid", ["gaze"]),
+              ("r_lid", "r_lid", "lid", ["gaze"]), ("mouth_corner", "mouth", "corner", []),
               ("lower_lip", "mouth", "lip", []), ("l_elbow", "l_upper_arm", "elbow", []),
               ("r_elbow", "r_upper_arm", "elbow", []),
               ("l_hand", "l_hand", "fingertip", []), ("r_hand", "r_hand", "fingertip", []),

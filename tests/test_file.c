@@ -236,7 +236,7 @@ static void empty_graphics_render(void **unused)
 static void allocation_failures_reach_jansson(void **unused)
 {
     size_t len;
-    char *text = read_example("trapeze.json", &len);
+    char *text = read_example("walker.json", &len); /* clips and hysteresis, small */
     long n, total = -1;
     (void)unused;
     for (n = 0;; n++) {
@@ -247,7 +247,7 @@ static void allocation_failures_reach_jansson(void **unused)
         scm_status st;
         test_allocator_init(&ta, n);
         def.allocator = &ta.hooks;
-        st = scm_file_load_buffer(&def, text, len, "trapeze", &f, &err);
+        st = scm_file_load_buffer(&def, text, len, "walker", &f, &err);
         if (st == SCM_OK) {
             buffer out = {NULL, 0, 0};
             st = scm_file_write(f, to_buffer, &out, &err);

@@ -151,6 +151,42 @@ def test_reloads_when_the_file_changes(viewer, display, examples, tmp_path):
 
 
 @needs_x
+def test_record_a_drag_and_play_it_back(viewer, display, examples, tmp_path):
+    scene = tmp_path / "arm.json"
+    shutil.copy(examples / "arm.json", scene)
+    w = Window(viewer, display, scene, tmp_path)
+    w.key("r")  # record
+    hand = w.points["hand"]
+    w.drag(hand, (hand[0] - 90, hand[1] - 110))
+    w.key("r")  # stop
+    w.key("0")  # reset to the file's state
+    w.key("s", 0.5)
+    reset = state_of(tmp_path / "arm.saved.json")
+    w.key("p", 0.8)  # play the recording back: the arm moves by itself
+    w.key("s", 0.5)
+    assert w.quit() == 0
+    assert reset == state_of(scene)
+    assert state_of(tmp_path / "arm.saved.json") != reset
+
+
+@needs_x
+def test_clips_pause_and_play(viewer, display, examples, tmp_path):
+    w = Window(viewer, display, examples / "walker.json", tmp_path, "--save",
+               str(tmp_path / "walker.saved.json"))
+    saved = tmp_path / "walker.saved.json"
+    w.key("c")  # pause the walk
+    w.key("s", 0.5)
+    first = state_of(saved)
+    time.sleep(0.5)
+    w.key("s", 0.5)
+    assert state_of(saved) == first  # held while paused
+    w.key("c", 0.6)  # play
+    w.key("s", 0.5)
+    assert w.quit() == 0
+    assert state_of(saved) != first
+
+
+@needs_x
 def test_kiosk_runs_and_quits_on_a_key(viewer, display, examples, tmp_path):
     w = Window(viewer, display, examples / "trapeze.json", tmp_path, "--kiosk")
     time.sleep(1.0)
