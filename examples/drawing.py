@@ -97,3 +97,27 @@ def model(name, factors, pose, paths, frames=(), tug_points=(), **extra):
 
 def fill(colour, stroke=INK, width=2):
     return {"fill": colour, "stroke": stroke, "width": width, "join": "round"}
+
+
+def ribbon(points, width):
+    """A limb drawn as a filled outline: the polyline `points` widened to
+    `width` (a list, one per point, or one number), mitred at its joints,
+    its ends squared off half a width beyond the end points. Always 2n
+    points, so drawings of the same limb blend."""
+    n = len(points)
+    widths = width if isinstance(width, (list, tuple)) else [width] * n
+    left, right = [], []
+    for i in range(n):
+        a = points[max(i - 1, 0)]
+        b = points[min(i + 1, n - 1)]
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        d = math.hypot(dx, dy) or 1.0
+        nx, ny = -dy / d, dx / d
+        x, y = points[i]
+        if i in (0, n - 1):  # the ends: half a width further along the limb
+            s = -1 if i == 0 else 1
+            x, y = x + s * dx / d * widths[i] / 2, y + s * dy / d * widths[i] / 2
+        h = widths[i] / 2
+        left.append((x + nx * h, y + ny * h))
+        right.append((x - nx * h, y - ny * h))
+    return left + right[::-1]

@@ -8,7 +8,7 @@ the trapeze's bar, and a mass-spring hangs his feet from a point below it:
 move the bar and he swings. make_scenes.py writes it to trapeze.json."""
 import math
 
-from drawing import INK, SKIN, ellipse, model
+from drawing import INK, SKIN, ellipse, model, ribbon
 
 TURN = [f"a{i}" for i in range(8)]
 REACH = [f"d{j}" for j in range(5)]
@@ -39,14 +39,19 @@ def pose(v):
     foot = (knee[0] - 24 * math.sin(0.8 * tuck), knee[1] + 24 * math.cos(0.8 * tuck))
     eye_h = 1.5 + (0.9 if strain else 0)  # wide eyes under strain
     paths = {
-        "arms": [(-2, 0), (-1, a), (2, 0), (3, a)],
+        "far_arm": ribbon([(-2, 0), (-1, a)], 6),
+        "near_arm": ribbon([(2, 0), (3, a)], 6),
+        "hands": ellipse(0, 0, 5, 3.5)[1],
         "torso": ellipse(0, a + 17, 9, 19)[1],
         "head": ellipse(0, a - 8, 8.5, 9)[1],
         "eye": ellipse(4, a - 11, 1.4, eye_h)[1],
         "mouth": ellipse(5, a - 4.5, 2.6 if upside_down else 2.2,
                          2.6 if upside_down else 0.5)[1],
-        "legs": [(-1.5, hip), (knee[0] - 1.5, knee[1]), (foot[0] - 1.5, foot[1]),
-                 (1.5, hip), (knee[0] + 1.5, knee[1]), (foot[0] + 1.5, foot[1])],
+        "far_leg": ribbon([(-1.5, hip), (knee[0] - 1.5, knee[1]), (foot[0] - 1.5, foot[1])],
+                          [10, 8, 7]),
+        "near_leg": ribbon([(1.5, hip), (knee[0] + 1.5, knee[1]), (foot[0] + 1.5, foot[1])],
+                           [10, 8, 7]),
+        "shoe": ellipse(foot[0] + 4 * math.cos(0.8 * tuck), foot[1] + 2, 6, 3.5)[1],
         "feet": [foot],
     }
     for k, (dx, dy) in enumerate(((-11, a - 14), (-12, a - 5), (11, a - 15))):
@@ -62,21 +67,24 @@ def pose(v):
 
 def guy():
     skin = {"fill": SKIN, "stroke": INK, "width": 1.5, "join": "round"}
-    paths = [("arms", "M L M L", "root",
-              {"stroke": SKIN, "width": 6, "cap": "round", "join": "round"}),
-             ("legs", "M L L M L L", "root",
-              {"stroke": LEOTARD, "width": 8, "cap": "round", "join": "round"}),
+    limb = {"stroke": INK, "width": 1.3, "join": "round"}
+    paths = [("far_arm", "M L L L Z", "root", dict(limb, fill=SKIN)),
+             ("far_leg", "M L L L L L Z", "root", dict(limb, fill=[0.7, 0.15, 0.2, 1])),
              ("torso", "M C C C C Z", "root", {"fill": LEOTARD, "stroke": INK, "width": 1.5}),
+             ("near_leg", "M L L L L L Z", "root", dict(limb, fill=LEOTARD)),
+             ("shoe", "M C C C C Z", "root", dict(limb, fill=[0.25, 0.2, 0.2, 1])),
+             ("near_arm", "M L L L Z", "root", dict(limb, fill=SKIN)),
              ("head", "M C C C C Z", "root", skin),
              ("eye", "M C C C C Z", "root", {"fill": INK}),
              ("mouth", "M C C C C Z", "root", {"fill": INK}),
+             ("hands", "M C C C C Z", "root", dict(limb, fill=SKIN)),
              ("feet", "M", "root", {})]
     for k in range(3):
         paths.append((f"sweat{k}", "M C L Z", "root",  # a drop: a curve, back up
                       {"fill": SWEAT, "stroke": [0.2, 0.4, 0.8, 1], "width": 0.8}))
     doc = model("guy", [("turn", TURN), ("reach", REACH)], pose,
                 paths=paths,
-                tug_points=[{"name": "feet", "path": 6, "point": 0}],
+                tug_points=[{"name": "feet", "path": 10, "point": 0}],
                 attach={"parent": "trapeze", "point": "bar", "parent_follows": False})
     return doc
 
