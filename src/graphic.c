@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "complex.h" /* SCM__NONE */
 #include "graphic.h"
 
 #define FN_PATH "scm_graphic_add_path"
@@ -28,6 +29,25 @@ scm_path_def scm_path_def_init(void)
     }
     d.stroke_width = scm_const(1.0);
     d.opacity = scm_const(1.0);
+    d.fill_rule = SCM_FILL_NONZERO;
+    d.miter_limit = scm_const(SCM_MITER_LIMIT);
+    d.dash_offset = scm_const(0.0);
+    return d;
+}
+
+scm_gradient_def scm_gradient_def_init(void)
+{
+    scm_gradient_def d;
+    size_t i, k;
+    memset(&d, 0, sizeof d);
+    d.struct_size = sizeof d;
+    d.kind = SCM_GRADIENT_LINEAR;
+    d.extend = SCM_EXTEND_PAD;
+    for (i = 0; i < 6; i++)
+        d.points[i] = scm_const(0.0);
+    for (i = 0; i < SCM_MAX_GRADIENT_STOPS; i++)
+        for (k = 0; k < 5; k++)
+            d.stops[i][k] = scm_const(k == 4 ? 1.0 : 0.0);
     return d;
 }
 
@@ -39,6 +59,8 @@ static void graphic_free(scm_graphic *g)
         scm__free(&a, g->paths[i].ops);
         scm__free(&a, g->paths[i].points);
         scm__free(&a, g->paths[i].frames);
+        scm__free(&a, g->paths[i].gradient[0]);
+        scm__free(&a, g->paths[i].gradient[1]);
     }
     for (i = 0; i < g->n_groups; i++)
         scm__free(&a, g->groups[i].paths);
@@ -180,6 +202,85 @@ scm_status scm_graphic_add_frame(scm_graphic *g, size_t parent, scm_transform_ki
     return scm__ok(err);
 }
 
+static scm_status check_gradient(const scm_graphic *g, const scm_gradient_def *gd,
+                                 const char *which, scm_error *err)
+{
+    size_t i, k, n_points;
+    double last = -1e300;
+    scm_status st = scm__check_def(gd->struct_size, sizeof *gd, sizeof *gd, FN_PATH, err);
+    if (st != SCM_OK)
+        return st;
+    if ((int)gd->kind < 0 || (int)gd->kind > SCM_GRADIENT_RADIAL ||
+        (int)gd->extend < 0 || (int)gd->extend > SCM_EXTEND_REFLECT)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": %s gradient: unknown kind "
+                         "%d or extend %d", which, (int)gd->kind, (int)gd->extend);
+    if (gd->frame >= g->n_frames)
+        return scm__fail(err, SCM_ERR_OUT_OF_RANGE, FN_PATH ": %s gradient: frame %zu does "
+                         "not exist (%zu frames)", which, gd->frame, g->n_frames);
+    if (gd->n_stops == 0 || gd->n_stops > SCM_MAX_GRADIENT_STOPS)
+        return scm__fail(err, SCM_ERR_LIMIT, FN_PATH ": %s gradient: %zu stops (1 to %d)",
+                         which, gd->n_stops, SCM_MAX_GRADIENT_STOPS);
+    n_points = gd->kind == SCM_GRADIENT_LINEAR ? 4 : 6;
+    for (i = 0; i < n_points; i++)
+        if ((st = check_binding(g, gd->points[i], FN_PATH, "gradient point", i, err)))
+            return st;
+    for (i = 0; i < gd->n_stops; i++) {
+        for (k = 0; k < 5; k++)
+            if ((st = check_binding(g, gd->stops[i][k], FN_PATH, "gradient stop", i, err)))
+                return st;
+        if (gd->stops[i][0].param < 0) { /* constant offsets must not go back */
+            if (gd->stops[i][0].value < last)
+                return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": %s gradient: stop "
+                                 "%zu's offset %g is before the previous one's %g", which,
+                                 i, gd->stops[i][0].value, last);
+            last = gd->stops[i][0].value;
+        }
+    }
+    return SCM_OK;
+}
+
+/* The paint fields added after 0.1: fill rule, miter limit, dashes,
+ * gradients (present only when the caller's struct holds them). */
+static scm_status check_paint(const scm_graphic *g, const scm_path_def *d, scm_error *err)
+{
+    size_t i;
+    int all_zero = 1, all_constant = 1;
+    scm_status st;
+    if ((int)d->fill_rule < 0 || (int)d->fill_rule > SCM_FILL_EVEN_ODD)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": unknown fill rule %d",
+                         (int)d->fill_rule);
+    if ((st = check_binding(g, d->miter_limit, FN_PATH, "miter limit", 0, err)) ||
+        (st = check_binding(g, d->dash_offset, FN_PATH, "dash offset", 0, err)))
+        return st;
+    if (d->miter_limit.param < 0 && !(d->miter_limit.value >= 1))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": miter limit %g is below 1",
+                         d->miter_limit.value);
+    if (d->n_dashes > SCM_MAX_DASHES)
+        return scm__fail(err, SCM_ERR_LIMIT, FN_PATH ": %zu dashes, at most %d", d->n_dashes,
+                         SCM_MAX_DASHES);
+    if (d->n_dashes > 0 && d->dashes == NULL)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": dashes is NULL");
+    for (i = 0; i < d->n_dashes; i++) {
+        if ((st = check_binding(g, d->dashes[i], FN_PATH, "dash", i, err)))
+            return st;
+        if (d->dashes[i].param >= 0) {
+            all_constant = 0;
+        } else if (!(d->dashes[i].value >= 0)) {
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": dash %zu is %g, not a "
+                             "length >= 0", i, d->dashes[i].value);
+        } else if (d->dashes[i].value > 0) {
+            all_zero = 0;
+        }
+    }
+    if (d->n_dashes > 0 && all_constant && all_zero)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, FN_PATH ": the dashes are all 0");
+    if (d->fill_gradient && (st = check_gradient(g, d->fill_gradient, "fill", err)))
+        return st;
+    if (d->stroke_gradient && (st = check_gradient(g, d->stroke_gradient, "stroke", err)))
+        return st;
+    return SCM_OK;
+}
+
 static scm_status check_path_def(const scm_graphic *g, const scm_path_def *d,
                                  scm_error *err)
 {
@@ -238,24 +339,49 @@ static scm_status check_path_def(const scm_graphic *g, const scm_path_def *d,
     if (d->group != SCM_NO_GROUP && d->group >= g->n_groups)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, FN_PATH ": group %zu does not exist "
                          "(%zu groups)", d->group, g->n_groups);
-    return SCM_OK;
+    return check_paint(g, d, err);
 }
 
-scm_status scm_graphic_add_path(scm_graphic *g, const scm_path_def *d, size_t *item,
+/* A copy of a gradient def for the path to keep (NULL for none). */
+static int copy_gradient(scm_graphic *g, const scm_gradient_def *in, scm_gradient_def **out)
+{
+    *out = NULL;
+    if (in == NULL)
+        return 1;
+    *out = scm__calloc(&g->alloc, 1, sizeof **out);
+    if (*out == NULL)
+        return 0;
+    **out = *in;
+    return 1;
+}
+
+scm_status scm_graphic_add_path(scm_graphic *g, const scm_path_def *in, size_t *item,
                                 scm_error *err)
 {
+    const scm_path_def *d;
     gpath p;
     size_t i;
     scm_status st;
+    scm_path_def full = scm_path_def_init();
     SCM__CHECK_ARG(err, FN_PATH, g);
-    SCM__CHECK_ARG(err, FN_PATH, d);
-    st = scm__check_def(d->struct_size, sizeof *d, sizeof *d, FN_PATH, err);
+    SCM__CHECK_ARG(err, FN_PATH, in);
+    /* A struct of 0.1's size (up to group) keeps the paint defaults. */
+    st = scm__check_def(in->struct_size, offsetof(scm_path_def, fill_rule), sizeof *in,
+                        FN_PATH, err);
+    if (st == SCM_OK)
+        st = scm__def_read(&full, in, sizeof full, FN_PATH, err);
+    d = &full;
     if (st == SCM_OK)
         st = check_path_def(g, d, err);
     if (st != SCM_OK)
         return st;
     memset(&p, 0, sizeof p);
     p.n_ops = d->n_ops;
+    if (!copy_gradient(g, d->fill_gradient, &p.gradient[0]) ||
+        !copy_gradient(g, d->stroke_gradient, &p.gradient[1])) {
+        scm__free(&g->alloc, p.gradient[0]);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, FN_PATH ": out of memory");
+    }
     p.n_points = d->n_points;
     p.ops = scm__calloc(&g->alloc, d->n_ops, sizeof *p.ops);
     p.points = scm__calloc(&g->alloc, 2 * d->n_points, sizeof *p.points);
@@ -271,6 +397,8 @@ scm_status scm_graphic_add_path(scm_graphic *g, const scm_path_def *d, size_t *i
         scm__free(&g->alloc, p.ops);
         scm__free(&g->alloc, p.points);
         scm__free(&g->alloc, p.frames);
+        scm__free(&g->alloc, p.gradient[0]);
+        scm__free(&g->alloc, p.gradient[1]);
         return scm__fail(err, SCM_ERR_NO_MEMORY, FN_PATH ": out of memory");
     }
     memcpy(p.ops, d->ops, d->n_ops * sizeof *p.ops);
@@ -287,6 +415,12 @@ scm_status scm_graphic_add_path(scm_graphic *g, const scm_path_def *d, size_t *i
     p.join = d->join;
     p.cap = d->cap;
     p.group = d->group;
+    p.fill_rule = d->fill_rule;
+    p.miter_limit = d->miter_limit;
+    p.dash_offset = d->dash_offset;
+    p.n_dashes = d->n_dashes;
+    if (d->n_dashes > 0)
+        memcpy(p.dashes, d->dashes, d->n_dashes * sizeof *p.dashes);
     g->paths[g->n_paths] = p;
     if (d->group == SCM_NO_GROUP) {
         add_item(g, GITEM_PATH, g->n_paths, item, FN_PATH, err); /* room was made */
@@ -542,6 +676,10 @@ typedef struct ditem {
     scm_item_kind kind;
     size_t path, op_start, n_ops, point_start, n_points;
     size_t model, nest_start, n_nest; /* where it came from (scm_display_item) */
+    scm_fill_rule fill_rule;
+    double miter_limit, dash_offset;
+    size_t dash_start, n_dashes;
+    size_t gradient[2]; /* fill, stroke: index into the list's gradients, or SCM__NONE */
     int fill, stroke;
     double fill_rgba[4], stroke_rgba[4], stroke_width, opacity;
     scm_line_join join;
@@ -558,6 +696,10 @@ struct scm_display_list {
     size_t n_points, points_cap; /* in doubles */
     size_t *nest;   /* per path, the instances it is nested in */
     size_t n_nest, nest_cap;
+    double *dashes; /* per path, its dash lengths */
+    size_t n_dashes, dashes_cap;
+    scm_display_gradient *gradients;
+    size_t n_gradients, gradients_cap;
     double *frames; /* world transforms, a stack over nesting levels */
     size_t n_frames, frames_cap; /* in doubles */
     double *config; /* scm_instance_render's configuration */
@@ -598,6 +740,8 @@ void scm_display_list_destroy(scm_display_list *dl)
     scm__free(&a, dl->config);
     scm__free(&a, dl->order);
     scm__free(&a, dl->nest);
+    scm__free(&a, dl->dashes);
+    scm__free(&a, dl->gradients);
     scm__free(&a, dl);
 }
 
@@ -636,8 +780,70 @@ static scm_status emit_marker(render_ctx *rc, scm_item_kind kind, double opacity
     memset(it, 0, sizeof *it);
     it->kind = kind;
     it->model = SCM_NO_MODEL;
+    it->gradient[0] = it->gradient[1] = SCM__NONE;
     it->opacity = clamp01(opacity);
     return SCM_OK;
+}
+
+/* A gradient resolved for drawing: its points through its frame's world
+ * transform, its stops' numbers clamped, offsets kept in order. */
+static void resolve_gradient(const gnest *ctx, const scm_gradient_def *gd, const double *world,
+                             scm_display_gradient *out)
+{
+    const double *t = world + 6 * gd->frame;
+    double v[6], scale = sqrt(fabs(t[0] * t[3] - t[1] * t[2]));
+    int64_t key;
+    size_t i, k;
+    for (i = 0; i < 6; i++)
+        v[i] = scm__resolve(ctx, gd->points[i], &key);
+    out->kind = gd->kind;
+    out->extend = gd->extend;
+    memset(out->points, 0, sizeof out->points);
+    scm__affine_apply(t, v[0], v[1], out->points);
+    if (gd->kind == SCM_GRADIENT_LINEAR) {
+        scm__affine_apply(t, v[2], v[3], out->points + 2);
+    } else { /* centre, radius, focus, focal radius */
+        out->points[2] = fabs(v[2]) * scale;
+        scm__affine_apply(t, v[3], v[4], out->points + 3);
+        out->points[5] = fabs(v[5]) * scale;
+    }
+    out->n_stops = gd->n_stops;
+    for (i = 0; i < gd->n_stops; i++) {
+        for (k = 0; k < 5; k++)
+            out->stops[i][k] = clamp01(scm__resolve(ctx, gd->stops[i][k], &key));
+        if (i > 0 && out->stops[i][0] < out->stops[i - 1][0])
+            out->stops[i][0] = out->stops[i - 1][0];
+    }
+}
+
+/* The paint fields of a path's item: fill rule, miter limit, dashes (room
+ * reserved), gradients (room for two reserved). */
+static void emit_paint(scm_display_list *dl, ditem *it, const gnest *ctx, const gpath *p,
+                       const double *world)
+{
+    int64_t key;
+    size_t i, k;
+    double total = 0;
+    it->fill_rule = p->fill_rule;
+    it->miter_limit = scm__resolve(ctx, p->miter_limit, &key);
+    if (!(it->miter_limit >= 1))
+        it->miter_limit = 1;
+    it->dash_offset = scm__resolve(ctx, p->dash_offset, &key);
+    it->dash_start = dl->n_dashes;
+    for (i = 0; i < p->n_dashes; i++) {
+        double len = scm__resolve(ctx, p->dashes[i], &key);
+        dl->dashes[dl->n_dashes + i] = len > 0 ? len : 0;
+        total += dl->dashes[dl->n_dashes + i];
+    }
+    it->n_dashes = total > 0 ? p->n_dashes : 0; /* all 0: solid */
+    dl->n_dashes += it->n_dashes;
+    for (k = 0; k < 2; k++) {
+        it->gradient[k] = SCM__NONE;
+        if (p->gradient[k] == NULL)
+            continue;
+        resolve_gradient(ctx, p->gradient[k], world, &dl->gradients[dl->n_gradients]);
+        it->gradient[k] = dl->n_gradients++;
+    }
 }
 
 static scm_status emit_path(render_ctx *rc, const gnest *ctx, size_t index,
@@ -655,7 +861,11 @@ static scm_status emit_path(render_ctx *rc, const gnest *ctx, size_t index,
         !reserve(&dl->alloc, (void **)&dl->points, &dl->points_cap, dl->n_points,
                  2 * p->n_points, sizeof(double)) ||
         !reserve(&dl->alloc, (void **)&dl->nest, &dl->nest_cap, dl->n_nest, rc->depth,
-                 sizeof *dl->nest))
+                 sizeof *dl->nest) ||
+        !reserve(&dl->alloc, (void **)&dl->dashes, &dl->dashes_cap, dl->n_dashes, p->n_dashes,
+                 sizeof *dl->dashes) ||
+        !reserve(&dl->alloc, (void **)&dl->gradients, &dl->gradients_cap, dl->n_gradients, 2,
+                 sizeof *dl->gradients))
         return out_of_memory(rc);
     it = &dl->items[dl->n_items++];
     it->kind = SCM_ITEM_PATH;
@@ -690,6 +900,7 @@ static scm_status emit_path(render_ctx *rc, const gnest *ctx, size_t index,
     it->opacity = clamp01(scm__resolve(ctx, p->opacity, &key));
     it->join = p->join;
     it->cap = p->cap;
+    emit_paint(dl, it, ctx, p, world);
     return SCM_OK;
 }
 
@@ -798,6 +1009,7 @@ scm_status scm_graphic_render(const scm_graphic *g, const double *config, size_t
         }
     }
     dl->n_items = dl->n_ops = dl->n_points = dl->n_frames = dl->n_nest = 0;
+    dl->n_dashes = dl->n_gradients = 0;
     memset(&values, 0, sizeof values);
     values.dense = config;
     top.graphic = g;
@@ -891,6 +1103,13 @@ scm_status scm_display_list_item(const scm_display_list *dl, size_t index,
     full.model = d->model;
     full.n_nesting = d->n_nest;
     full.nesting = d->n_nest ? dl->nest + d->nest_start : NULL;
+    full.fill_rule = d->fill_rule;
+    full.miter_limit = d->kind == SCM_ITEM_PATH ? d->miter_limit : SCM_MITER_LIMIT;
+    full.n_dashes = d->n_dashes;
+    full.dashes = d->n_dashes ? dl->dashes + d->dash_start : NULL;
+    full.dash_offset = d->dash_offset;
+    full.fill_gradient = d->gradient[0] != SCM__NONE ? dl->gradients + d->gradient[0] : NULL;
+    full.stroke_gradient = d->gradient[1] != SCM__NONE ? dl->gradients + d->gradient[1] : NULL;
     scm__def_write(item, &full, sizeof full, fn, err); /* as much as the caller's holds */
     return scm__ok(err);
 }
@@ -951,12 +1170,29 @@ const scm_allocator *scm__display_list_allocator(const scm_display_list *dl)
     return &dl->alloc;
 }
 
+/* A drawn gradient moved by t (radii by its scale, as resolve_gradient). */
+static void transform_gradient(const scm_display_gradient *in, const double *t,
+                               scm_display_gradient *out)
+{
+    double scale = sqrt(fabs(t[0] * t[3] - t[1] * t[2]));
+    *out = *in;
+    scm__affine_apply(t, in->points[0], in->points[1], out->points);
+    if (in->kind == SCM_GRADIENT_LINEAR) {
+        scm__affine_apply(t, in->points[2], in->points[3], out->points + 2);
+    } else {
+        out->points[2] = in->points[2] * scale;
+        scm__affine_apply(t, in->points[3], in->points[4], out->points + 3);
+        out->points[5] = in->points[5] * scale;
+    }
+}
+
 scm_status scm__display_list_append(scm_display_list *dst, const scm_display_list *src,
                                     const double *t, size_t model, scm_error *err)
 {
-    size_t i, op0, pt0, it0, nest0;
+    size_t i, k, op0, pt0, it0, nest0;
     if (src == NULL) { /* start over */
         dst->n_items = dst->n_ops = dst->n_points = dst->n_nest = 0;
+        dst->n_dashes = dst->n_gradients = 0;
         return SCM_OK;
     }
     if (!reserve(&dst->alloc, (void **)&dst->items, &dst->items_cap, dst->n_items,
@@ -966,7 +1202,11 @@ scm_status scm__display_list_append(scm_display_list *dst, const scm_display_lis
         !reserve(&dst->alloc, (void **)&dst->points, &dst->points_cap, dst->n_points,
                  src->n_points, sizeof(double)) ||
         !reserve(&dst->alloc, (void **)&dst->nest, &dst->nest_cap, dst->n_nest, src->n_nest,
-                 sizeof *dst->nest))
+                 sizeof *dst->nest) ||
+        !reserve(&dst->alloc, (void **)&dst->dashes, &dst->dashes_cap, dst->n_dashes,
+                 src->n_dashes, sizeof *dst->dashes) ||
+        !reserve(&dst->alloc, (void **)&dst->gradients, &dst->gradients_cap,
+                 dst->n_gradients, src->n_gradients, sizeof *dst->gradients))
         return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_render: out of memory");
     op0 = dst->n_ops;
     pt0 = dst->n_points;
@@ -976,6 +1216,10 @@ scm_status scm__display_list_append(scm_display_list *dst, const scm_display_lis
         memcpy(dst->ops + op0, src->ops, src->n_ops * sizeof *src->ops);
     if (src->n_nest > 0)
         memcpy(dst->nest + nest0, src->nest, src->n_nest * sizeof *src->nest);
+    if (src->n_dashes > 0)
+        memcpy(dst->dashes + dst->n_dashes, src->dashes, src->n_dashes * sizeof *src->dashes);
+    for (i = 0; i < src->n_gradients; i++) /* their points through t too */
+        transform_gradient(&src->gradients[i], t, &dst->gradients[dst->n_gradients + i]);
     for (i = 0; i < src->n_points; i += 2)
         scm__affine_apply(t, src->points[i], src->points[i + 1], dst->points + pt0 + i);
     for (i = 0; i < src->n_items; i++) {
@@ -984,9 +1228,15 @@ scm_status scm__display_list_append(scm_display_list *dst, const scm_display_lis
         d->op_start += op0;
         d->point_start += pt0;
         d->nest_start += nest0;
+        d->dash_start += dst->n_dashes;
+        for (k = 0; k < 2; k++)
+            if (d->gradient[k] != SCM__NONE)
+                d->gradient[k] += dst->n_gradients;
         if (model != SCM_NO_MODEL)
             d->model = model;
     }
+    dst->n_dashes += src->n_dashes;
+    dst->n_gradients += src->n_gradients;
     dst->n_ops += src->n_ops;
     dst->n_points += src->n_points;
     dst->n_nest += src->n_nest;

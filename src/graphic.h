@@ -27,6 +27,11 @@ typedef struct gpath {
     scm_line_join join;
     scm_line_cap cap;
     size_t group;
+    scm_fill_rule fill_rule;
+    scm_binding miter_limit, dash_offset;
+    size_t n_dashes;
+    scm_binding dashes[SCM_MAX_DASHES];
+    scm_gradient_def *gradient[2]; /* fill, stroke; NULL: their RGBA */
 } gpath;
 
 typedef struct ggroup {

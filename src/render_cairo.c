@@ -47,6 +47,37 @@ static void trace(cairo_t *cr, const scm_display_item *it)
     }
 }
 
+/* A drawn gradient as a cairo pattern, its stops' alpha times `alpha`. */
+static cairo_pattern_t *gradient_pattern(const scm_display_gradient *g, double alpha)
+{
+    static const cairo_extend_t extends[] = {CAIRO_EXTEND_PAD, CAIRO_EXTEND_REPEAT,
+                                             CAIRO_EXTEND_REFLECT};
+    const double *p = g->points;
+    cairo_pattern_t *pat = g->kind == SCM_GRADIENT_LINEAR
+                               ? cairo_pattern_create_linear(p[0], p[1], p[2], p[3])
+                               : cairo_pattern_create_radial(p[3], p[4], p[5], p[0], p[1],
+                                                             p[2]);
+    size_t i;
+    for (i = 0; i < g->n_stops; i++)
+        cairo_pattern_add_color_stop_rgba(pat, g->stops[i][0], g->stops[i][1], g->stops[i][2],
+                                          g->stops[i][3], g->stops[i][4] * alpha);
+    cairo_pattern_set_extend(pat, extends[g->extend]);
+    return pat;
+}
+
+/* Sets a paint as the source: a gradient, else the colour. */
+static void set_paint(cairo_t *cr, const scm_display_gradient *g, const double *rgba,
+                      double alpha)
+{
+    if (g != NULL) {
+        cairo_pattern_t *pat = gradient_pattern(g, alpha);
+        cairo_set_source(cr, pat);
+        cairo_pattern_destroy(pat);
+    } else {
+        cairo_set_source_rgba(cr, rgba[0], rgba[1], rgba[2], rgba[3] * alpha);
+    }
+}
+
 static void paint_path(cairo_t *cr, const scm_display_item *it)
 {
     static const cairo_line_join_t joins[] = {CAIRO_LINE_JOIN_MITER, CAIRO_LINE_JOIN_ROUND,
@@ -61,16 +92,18 @@ static void paint_path(cairo_t *cr, const scm_display_item *it)
         cairo_push_group(cr);
     trace(cr, it);
     if (it->fill) {
-        cairo_set_source_rgba(cr, it->fill_rgba[0], it->fill_rgba[1], it->fill_rgba[2],
-                              it->fill_rgba[3] * alpha);
+        set_paint(cr, it->fill_gradient, it->fill_rgba, alpha);
+        cairo_set_fill_rule(cr, it->fill_rule == SCM_FILL_EVEN_ODD ? CAIRO_FILL_RULE_EVEN_ODD
+                                                                   : CAIRO_FILL_RULE_WINDING);
         cairo_fill_preserve(cr);
     }
     if (it->stroke && it->stroke_width > 0) {
-        cairo_set_source_rgba(cr, it->stroke_rgba[0], it->stroke_rgba[1],
-                              it->stroke_rgba[2], it->stroke_rgba[3] * alpha);
+        set_paint(cr, it->stroke_gradient, it->stroke_rgba, alpha);
         cairo_set_line_width(cr, it->stroke_width);
         cairo_set_line_join(cr, joins[it->join]);
         cairo_set_line_cap(cr, caps[it->cap]);
+        cairo_set_miter_limit(cr, it->miter_limit);
+        cairo_set_dash(cr, it->dashes, (int)it->n_dashes, it->dash_offset);
         cairo_stroke_preserve(cr);
     }
     cairo_new_path(cr);
@@ -97,10 +130,6 @@ scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *er
     if ((cs = cairo_status(cr)) != CAIRO_STATUS_SUCCESS)
         return cairo_failure(cs, fn, err);
     cairo_save(cr);
-    /* The display list's paint rules (scm_graphic.h), whatever the host's
-     * context had. */
-    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
-    cairo_set_miter_limit(cr, SCM_MITER_LIMIT);
     n = scm_display_list_count(dl);
     for (i = 0; i < n; i++) {
         scm_display_item it = scm_display_item_init();

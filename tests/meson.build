@@ -57,6 +57,8 @@ if cairo_dep.found()
     include_directories: include_directories('../examples'),
     dependencies: support_dep)
   scenes_dep = declare_dependency(link_with: scenes_lib, dependencies: support_dep)
+  paint_exe = executable('test_paint', 'test_paint.c', dependencies: support_dep)
+  test('paint', paint_exe, suite: 'unit')
   render_exe = executable('test_render', 'test_render.c', dependencies: scenes_dep)
   test('render', render_exe, suite: 'unit', timeout: 120,
     args: [meson.current_source_dir() / 'reference', meson.current_build_dir()])

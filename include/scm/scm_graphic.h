@@ -98,6 +98,45 @@ typedef enum scm_line_cap {
     SCM_CAP_SQUARE = 2
 } scm_line_cap;
 
+/* Which points a fill covers: the nonzero winding rule (SVG's and cairo's
+ * default) or even-odd (a shape drawn inside another is a hole). */
+typedef enum scm_fill_rule {
+    SCM_FILL_NONZERO = 0,
+    SCM_FILL_EVEN_ODD = 1
+} scm_fill_rule;
+
+/* Gradients: a paint that varies across a path, from stops (offset in
+ * [0, 1] along the gradient, then RGBA), every number of them bindable so
+ * a gradient interpolates between poses like the rest of the picture. */
+typedef enum scm_gradient_kind {
+    SCM_GRADIENT_LINEAR = 0, /* points x1, y1, x2, y2: offset 0 at the first */
+    SCM_GRADIENT_RADIAL = 1  /* points cx, cy, r, fx, fy, fr: from the focal
+                                circle (fx, fy, fr) to the circle (cx, cy, r) */
+} scm_gradient_kind;
+
+/* What a gradient does past its ends (SVG's spreadMethod). */
+typedef enum scm_gradient_extend {
+    SCM_EXTEND_PAD = 0,     /* the end colours go on (default) */
+    SCM_EXTEND_REPEAT = 1,
+    SCM_EXTEND_REFLECT = 2
+} scm_gradient_extend;
+
+#define SCM_MAX_GRADIENT_STOPS 16
+#define SCM_MAX_DASHES 16
+
+typedef struct scm_gradient_def {
+    size_t struct_size;          /* sizeof(scm_gradient_def) */
+    scm_gradient_kind kind;
+    scm_binding points[6];       /* 4 (linear) or 6 (radial), in `frame` */
+    size_t frame;                /* default 0 */
+    scm_gradient_extend extend;
+    size_t n_stops;              /* 1 to SCM_MAX_GRADIENT_STOPS, offsets not
+                                    decreasing (clamped to [0, 1] when drawn) */
+    scm_binding stops[SCM_MAX_GRADIENT_STOPS][5]; /* offset, r, g, b, a */
+} scm_gradient_def;
+
+SCM_API scm_gradient_def scm_gradient_def_init(void);
+
 /* The top-level group, for paths outside any group. */
 #define SCM_NO_GROUP ((size_t)-1)
 
@@ -149,6 +188,15 @@ typedef struct scm_path_def {
     scm_line_cap cap;
     scm_binding opacity;         /* default 1 */
     size_t group;                /* default SCM_NO_GROUP */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
+    scm_fill_rule fill_rule;     /* default SCM_FILL_NONZERO */
+    scm_binding miter_limit;     /* default SCM_MITER_LIMIT; at least 1 */
+    size_t n_dashes;             /* 0 (default): a solid stroke; else dash and
+                                    gap lengths in turn, SCM_MAX_DASHES at most */
+    const scm_binding *dashes;   /* n_dashes lengths >= 0, not all 0 */
+    scm_binding dash_offset;     /* how far into the pattern the stroke starts */
+    const scm_gradient_def *fill_gradient;   /* NULL (default): fill_rgba */
+    const scm_gradient_def *stroke_gradient; /* NULL (default): stroke_rgba */
 } scm_path_def;
 
 SCM_API scm_path_def scm_path_def_init(void);
@@ -266,8 +314,19 @@ typedef enum scm_item_kind {
 
 /* The model of an item that no scene rendered (scm_graphic_render). */
 #define SCM_NO_MODEL ((size_t)-1)
-/* The miter limit of every miter join: cairo's and SVG's default. */
+/* The default miter limit: cairo's (SVG's is 4; importers set it). */
 #define SCM_MITER_LIMIT 10.0
+
+/* A gradient as drawn: its points in absolute coordinates (a radial
+ * gradient's radii scaled by the square root of its frame's determinant:
+ * exact for rotations and uniform scales) and its stops' numbers. */
+typedef struct scm_display_gradient {
+    scm_gradient_kind kind;
+    scm_gradient_extend extend;
+    double points[6];
+    size_t n_stops;
+    double stops[SCM_MAX_GRADIENT_STOPS][5]; /* offset, r, g, b, a; clamped */
+} scm_display_gradient;
 
 /* One display item, read with scm_display_list_item (struct_size set by
  * scm_display_item_init; fields are only appended). Pointers stay valid
@@ -276,12 +335,18 @@ typedef enum scm_item_kind {
  * How a host paints the list, as scm_cairo_draw does:
  *  - Items in list order, each over what is drawn before (source over).
  *  - A path is traced from its ops and absolute points; then filled (when
- *    `fill`) by the nonzero winding rule, then stroked (when `stroke` and
- *    stroke_width > 0) centred on the outline, with `join` (a miter join
- *    whose length exceeds SCM_MITER_LIMIT times the width is bevelled, as
- *    in cairo and SVG) and `cap` on the open ends. Colours are straight (not premultiplied) RGBA.
- *  - stroke_width is in absolute units: frames, placements and scene
- *    transforms move and turn the points but do not scale the width.
+ *    `fill`) by its fill_rule (nonzero or even-odd), then stroked (when
+ *    `stroke` and stroke_width > 0) centred on the outline, with `join` (a
+ *    miter join whose length exceeds miter_limit times the width is
+ *    bevelled, as in cairo and SVG), `cap` on the open ends, and the dash
+ *    pattern when n_dashes > 0 (lengths in absolute units, starting
+ *    dash_offset into the pattern). Colours are straight (not
+ *    premultiplied) RGBA; a fill_gradient or stroke_gradient, when not
+ *    NULL, paints instead of fill_rgba or stroke_rgba, its stop colours
+ *    interpolated in straight RGBA.
+ *  - stroke_width and dash lengths are in absolute units: frames,
+ *    placements and scene transforms move and turn the points (and a
+ *    gradient's points) but do not scale widths or dashes.
  *  - A path's opacity multiplies its fill's and stroke's alpha when only
  *    one of them is drawn; with both and opacity below 1, the path is
  *    drawn opaque offscreen and composited with that opacity, so the
@@ -316,6 +381,13 @@ typedef struct scm_display_item {
     size_t model;                /* scene model index, or SCM_NO_MODEL */
     size_t n_nesting;
     const size_t *nesting;       /* n_nesting top-level item indices */
+    scm_fill_rule fill_rule;
+    double miter_limit;
+    size_t n_dashes;
+    const double *dashes;        /* n_dashes lengths, or NULL */
+    double dash_offset;
+    const scm_display_gradient *fill_gradient;   /* NULL: fill_rgba */
+    const scm_display_gradient *stroke_gradient; /* NULL: stroke_rgba */
 } scm_display_item;
 
 SCM_API scm_display_item scm_display_item_init(void);
