@@ -1,7 +1,7 @@
 /* raster_host.c: a host that draws libscm's display list without cairo, as
  * a game toolkit with its own renderer does. It loads a scene file, tugs a
  * point if asked, flattens every cubic segment into a polyline (within a
- * quarter pixel), fills with the nonzero rule by scanlines, strokes each
+ * quarter pixel), fills by scanlines with the item's rule, strokes each
  * segment as a quadrilateral with round joins and caps approximated by
  * discs, and writes a binary PPM image.
  *
@@ -9,7 +9,8 @@
  *
  * It is an example of reading the display list (scm_display_list_item),
  * not a renderer: no antialiasing, group opacity is multiplied into the
- * paths, and miter joins are drawn round. */
+ * paths, miter joins are drawn round, dashes are drawn solid and a
+ * gradient by its first stop. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -147,8 +148,10 @@ static void blend(image *im, int x, int y, const double rgba[4], double opacity)
     }
 }
 
-/* Nonzero fill over every subpath (each closed back to its start). */
-static void fill_polygon(image *im, const polyline *p, const double rgba[4], double opacity)
+/* The item's fill rule over every subpath (each closed back to its start):
+ * nonzero, or even-odd (holes). */
+static void fill_polygon(image *im, const polyline *p, scm_fill_rule rule,
+                         const double rgba[4], double opacity)
 {
     int y;
     for (y = 0; y < im->height; y++) {
@@ -178,7 +181,7 @@ static void fill_polygon(image *im, const polyline *p, const double rgba[4], dou
             }
         for (i = 0, j = 0; i + 1 < n; i++) {
             j += dirs[i];
-            if (j != 0)
+            if (rule == SCM_FILL_EVEN_ODD ? (j & 1) != 0 : j != 0)
                 for (x = (int)ceil(xs[i] - 0.5); x + 0.5 <= xs[i + 1]; x++)
                     blend(im, x, y, rgba, opacity);
         }
@@ -262,10 +265,15 @@ static int draw(const scm_display_list *dl, image *im)
                 free(p.starts);
                 return 0;
             }
+            /* A gradient is drawn in its first stop's colour. */
+            const double *fill = it.fill_gradient ? it.fill_gradient->stops[0] + 1
+                                                  : it.fill_rgba;
+            const double *stroke = it.stroke_gradient ? it.stroke_gradient->stops[0] + 1
+                                                      : it.stroke_rgba;
             if (it.fill)
-                fill_polygon(im, &p, it.fill_rgba, a);
+                fill_polygon(im, &p, it.fill_rule, fill, a);
             if (it.stroke)
-                stroke_polyline(im, &p, it.stroke_width * view[0], it.stroke_rgba, a);
+                stroke_polyline(im, &p, it.stroke_width * view[0], stroke, a);
         }
     }
     free(p.xy);

@@ -433,10 +433,74 @@ static scm_status parse_ops(loader *ld, json_t *v, scm_path_op *ops, size_t cap,
     return SCM_OK;
 }
 
+/* A gradient paint: {"linear": [x1, y1, x2, y2] | "radial": [cx, cy, r, fx,
+ * fy, fr], "stops": [[offset, r, g, b, a], ...], "frame": name, "extend":
+ * "pad" | "repeat" | "reflect"}, every number a binding. */
+static scm_status get_gradient(loader *ld, const gbuild *gb, json_t *obj, scm_gradient_def *g)
+{
+    static const char *const allowed[] = {"linear", "radial", "stops", "frame", "extend", NULL};
+    static const char *const required[] = {"stops", NULL};
+    static const char *const extends[] = {"pad", "repeat", "reflect", NULL};
+    json_t *stops = json_object_get(obj, "stops");
+    size_t n, i;
+    int e;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    *g = scm_gradient_def_init();
+    if ((json_object_get(obj, "linear") != NULL) == (json_object_get(obj, "radial") != NULL))
+        return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "give \"linear\": [x1, y1, x2, y2] or "
+                       "\"radial\": [cx, cy, r, fx, fy, fr]");
+    if (json_object_get(obj, "linear")) {
+        g->kind = SCM_GRADIENT_LINEAR;
+        MEMBER(ld, obj, "linear", get_bindings(ld, gb, v_, g->points, 4));
+    } else {
+        g->kind = SCM_GRADIENT_RADIAL;
+        MEMBER(ld, obj, "radial", get_bindings(ld, gb, v_, g->points, 6));
+    }
+    if (json_object_get(obj, "frame"))
+        MEMBER(ld, obj, "frame", get_frame(ld, gb, v_, &g->frame));
+    if (json_object_get(obj, "extend")) {
+        MEMBER(ld, obj, "extend", get_enum(ld, v_, extends, &e));
+        g->extend = (scm_gradient_extend)e;
+    }
+    MEMBER(ld, obj, "stops", get_array(ld, v_, &n));
+    if (n == 0 || n > SCM_MAX_GRADIENT_STOPS) {
+        size_t old = enter_key(ld, "stops");
+        st = fail_at(ld, SCM_ERR_LIMIT, "%zu stops (1 to %d)", n, SCM_MAX_GRADIENT_STOPS);
+        leave(ld, old);
+        return st;
+    }
+    g->n_stops = n;
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t old = enter_key(ld, "stops"), old2 = enter_index(ld, i);
+        st = get_bindings(ld, gb, json_array_get(stops, i), g->stops[i], 5);
+        leave(ld, old2);
+        leave(ld, old);
+    }
+    return st;
+}
+
+/* "fill" or "stroke": an RGBA list or a gradient object. */
+static scm_status get_paint(loader *ld, const gbuild *gb, json_t *v, scm_binding *rgba,
+                            scm_gradient_def *g, const scm_gradient_def **use)
+{
+    if (json_is_object(v)) {
+        *use = g;
+        return get_gradient(ld, gb, v, g);
+    }
+    return get_bindings(ld, gb, v, rgba, 4);
+}
+
 static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
 {
     static const char *const allowed[] = {"ops",  "points", "frame", "frames",  "fill",
-                                          "stroke", "width", "join",  "cap", "opacity", NULL};
+                                          "stroke", "width", "join",  "cap", "opacity",
+                                          "fill_rule", "miter_limit", "dashes", "dash_offset",
+                                          NULL};
+    static const char *const rules[] = {"nonzero", "evenodd", NULL};
+    scm_gradient_def fill_g, stroke_g;
+    scm_binding dashes[SCM_MAX_DASHES];
     static const char *const required[] = {"ops", "points", NULL};
     static const char *const joins[] = {"miter", "round", "bevel", NULL};
     static const char *const caps[] = {"butt", "round", "square", NULL};
@@ -499,11 +563,31 @@ static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
     }
     if (json_object_get(obj, "fill")) {
         d.fill = 1;
-        TRY_MEMBER("fill", get_bindings(ld, gb, v_, d.fill_rgba, 4));
+        TRY_MEMBER("fill", get_paint(ld, gb, v_, d.fill_rgba, &fill_g, &d.fill_gradient));
     }
     if (json_object_get(obj, "stroke")) {
         d.stroke = 1;
-        TRY_MEMBER("stroke", get_bindings(ld, gb, v_, d.stroke_rgba, 4));
+        TRY_MEMBER("stroke", get_paint(ld, gb, v_, d.stroke_rgba, &stroke_g,
+                                       &d.stroke_gradient));
+    }
+    if (json_object_get(obj, "fill_rule")) {
+        TRY_MEMBER("fill_rule", get_enum(ld, v_, rules, &e));
+        d.fill_rule = (scm_fill_rule)e;
+    }
+    if (json_object_get(obj, "miter_limit"))
+        TRY_MEMBER("miter_limit", get_binding(ld, gb, v_, &d.miter_limit));
+    if (json_object_get(obj, "dash_offset"))
+        TRY_MEMBER("dash_offset", get_binding(ld, gb, v_, &d.dash_offset));
+    if (json_object_get(obj, "dashes")) {
+        TRY_MEMBER("dashes", get_array(ld, v_, &d.n_dashes));
+        if (st == SCM_OK && d.n_dashes > SCM_MAX_DASHES) {
+            size_t old = enter_key(ld, "dashes");
+            st = fail_at(ld, SCM_ERR_LIMIT, "%zu dashes, at most %d", d.n_dashes,
+                         SCM_MAX_DASHES);
+            leave(ld, old);
+        }
+        TRY_MEMBER("dashes", get_bindings(ld, gb, v_, dashes, d.n_dashes));
+        d.dashes = dashes;
     }
     if (json_object_get(obj, "width"))
         TRY_MEMBER("width", get_binding(ld, gb, v_, &d.stroke_width));

@@ -451,6 +451,71 @@ static void specs(void **unused)
     scm_file_destroy(f);
 }
 
+/* Paths' paint in files: fill rules, miter limits, dashes, gradients with
+ * bound stops, and their errors located. */
+static void paint_in_files(void **unused)
+{
+    static const char head[] =
+        "{\"format\": \"scm-scene\", \"version\": 1, \"factors\": [{\"name\": \"f\", "
+        "\"symbols\": [\"a\", \"b\"], \"simplices\": [[\"a\", \"b\"]]}], \"models\": "
+        "[{\"name\": \"m\", \"factors\": [\"f\"], \"parameters\": [\"g\"], "
+        "\"vertices\": [[0], [1]], \"graphic\": {\"frames\": [{\"name\": \"at\", "
+        "\"kind\": \"translate\", \"params\": [5, 0]}], \"items\": [{\"path\": {"
+        "\"ops\": \"M L L Z\", \"points\": [[0, 0], [10, 0], [0, 10]], ";
+    static const char tail[] = "}}]}}]}";
+    static const struct {
+        const char *paint, *error;
+    } cases[] = {
+        {"\"fill\": {\"linear\": [0, 0, 10, 0], \"frame\": \"at\", \"extend\": \"reflect\", "
+         "\"stops\": [[0, 1, 0, 0, 1], [1, 0, \"g\", 1, 1]]}, \"fill_rule\": \"evenodd\", "
+         "\"stroke\": [0, 0, 0, 1], \"dashes\": [4, 2], \"dash_offset\": 1, "
+         "\"miter_limit\": 4", NULL},
+        {"\"fill\": {\"radial\": [5, 5, 5, 5, 5, 0], \"stops\": [[0, 1, 1, 1, 1]]}", NULL},
+        {"\"fill\": {\"stops\": [[0, 1, 0, 0, 1]]}", "give \"linear\""},
+        {"\"fill\": {\"linear\": [0, 0, 1, 0], \"stops\": []}", "fill.stops: 0 stops"},
+        {"\"fill\": {\"linear\": [0, 0, 1, 0], \"stops\": [[0, 1, 0, 0]]}",
+         "fill.stops[0]: expected 5"},
+        {"\"fill_rule\": \"odd\"", "fill_rule"},
+        {"\"dashes\": [0, 0]", "the dashes are all 0"},
+        {"\"miter_limit\": 0", "miter limit 0 is below 1"},
+        {"\"fill\": {\"linear\": [0, 0, 1, 0], \"shine\": 1, \"stops\": [[0, 1, 0, 0, 1]]}",
+         "unknown field 'shine'"},
+    };
+    size_t i;
+    (void)unused;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[4096];
+        scm_file *f = NULL;
+        scm_error err;
+        scm_status st;
+        snprintf(text, sizeof text, "%s%s%s", head, cases[i].paint, tail);
+        st = scm_file_load_buffer(NULL, text, strlen(text), "paint.json", &f, &err);
+        if (cases[i].error == NULL) {
+            scm_display_list *dl = NULL;
+            scm_display_item it = scm_display_item_init();
+            if (st != SCM_OK)
+                fail_msg("case %zu: %s", i, err.message);
+            expect_ok(scm_display_list_create(NULL, &dl, NULL));
+            expect_ok(scm_scene_render(scm_file_scene(f), dl, NULL));
+            expect_ok(scm_display_list_item(dl, 0, &it, NULL));
+            assert_non_null(it.fill_gradient);
+            if (i == 0) {
+                assert_int_equal(it.fill_rule, SCM_FILL_EVEN_ODD);
+                assert_int_equal(it.fill_gradient->extend, SCM_EXTEND_REFLECT);
+                assert_near(it.fill_gradient->points[0], 5, 0); /* in frame "at" */
+                assert_int_equal(it.n_dashes, 2);
+                assert_near(it.miter_limit, 4, 0);
+            }
+            scm_display_list_destroy(dl);
+            scm_file_destroy(f);
+        } else if (st == SCM_OK || strstr(err.message, cases[i].error) == NULL ||
+                   strstr(err.message, "paint.json:1:") == NULL) {
+            fail_msg("case %zu: got \"%s\", wanted \"%s\"", i, st == SCM_OK ? "ok" :
+                     err.message, cases[i].error);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -465,6 +530,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
         cmocka_unit_test(specs),
+        cmocka_unit_test(paint_in_files),
     };
     examples = argc > 1 ? argv[1] : "examples";
     return cmocka_run_group_tests_name("file", tests, NULL, NULL);

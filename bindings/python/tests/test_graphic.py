@@ -168,3 +168,29 @@ def test_draw_on_a_host_cairo_context():
     assert tuple(pixels[7, 1]) == (255, 0, 0, 255)  # blue outside
     with pytest.raises(TypeError, match="cairocffi"):
         g.render().draw(object())
+
+
+def test_paint_model_fill_rule_dashes_gradients():
+    g = scm.Graphic(["c"])
+    ring = [("M", 5, 5), ("L", 55, 5), ("L", 55, 55), ("L", 5, 55), ("Z",),
+            ("M", 20, 20), ("L", 40, 20), ("L", 40, 40), ("L", 20, 40), ("Z",)]
+    g.add_path(ring, fill={"linear": (0, 0, 60, 0), "stops": [(0, 1, 0, 0, 1), (1, 0, "c", 1, 1)]},
+               fill_rule="evenodd", stroke=(0, 0, 0, 1), dashes=(4, 2), dash_offset=1,
+               miter_limit=4)
+    item = g.render([0.5])[0]
+    assert item.fill_rule == "evenodd" and item.dashes == (4.0, 2.0) and item.dash_offset == 1
+    assert item.miter_limit == 4
+    assert item.fill_gradient == {"kind": "linear", "extend": "pad", "points": (0, 0, 60, 0),
+                                  "stops": [(0, 1, 0, 0, 1), (1, 0, 0.5, 1, 1)]}
+    assert item.stroke_gradient is None
+    if scm.HAS_CAIRO:
+        rgba = g.render([0.5]).to_rgba(60, 60, fit=False, view=(1, 0, 0, 1, 0, 0),
+                                       background=(1, 1, 1, 1))
+        assert tuple(rgba[30, 30]) == (255, 255, 255, 255)  # the hole
+        assert rgba[10, 8][0] > 150 and rgba[10, 8][2] < 100  # red near the left
+    with pytest.raises(ValueError, match="a gradient is"):
+        g.add_path(ring, fill={"stops": [(0, 1, 0, 0, 1)]})
+    with pytest.raises(scm.InvalidArgument, match="the dashes are all 0"):
+        g.add_path(ring, stroke=(0, 0, 0, 1), dashes=(0, 0))
+    with pytest.raises(ValueError, match="fill_rule"):
+        g.add_path(ring, fill=(0, 0, 0, 1), fill_rule="odd")

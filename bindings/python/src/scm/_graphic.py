@@ -34,6 +34,9 @@ _OPS = {"M": (lib.SCM_PATH_MOVE, 1), "L": (lib.SCM_PATH_LINE, 1), "C": (lib.SCM_
 _OP_LETTER = {v[0]: k for k, v in _OPS.items()}
 _JOINS = {"miter": lib.SCM_JOIN_MITER, "round": lib.SCM_JOIN_ROUND, "bevel": lib.SCM_JOIN_BEVEL}
 _CAPS = {"butt": lib.SCM_CAP_BUTT, "round": lib.SCM_CAP_ROUND, "square": lib.SCM_CAP_SQUARE}
+_RULES = {"nonzero": lib.SCM_FILL_NONZERO, "evenodd": lib.SCM_FILL_EVEN_ODD}
+_EXTENDS = {"pad": lib.SCM_EXTEND_PAD, "repeat": lib.SCM_EXTEND_REPEAT,
+            "reflect": lib.SCM_EXTEND_REFLECT}
 _ITEM_KINDS = {lib.SCM_ITEM_PATH: "path", lib.SCM_ITEM_GROUP_BEGIN: "group_begin",
                lib.SCM_ITEM_GROUP_END: "group_end"}
 NO_GROUP = ffi.cast("size_t", -1)
@@ -124,14 +127,48 @@ class Graphic:
         _call(lib.scm_graphic_frame_index, self._ptr, frame.encode(), out)
         return out[0]
 
+    def _gradient(self, spec: dict, where: str):
+        """A scm_gradient_def from {"linear": (x1, y1, x2, y2) | "radial": (cx,
+        cy, r, fx, fy, fr), "stops": [(offset, r, g, b, a), ...], "frame": i,
+        "extend": "pad" | "repeat" | "reflect"}."""
+        g = ffi.new("scm_gradient_def *", lib.scm_gradient_def_init())
+        unknown = set(spec) - {"linear", "radial", "stops", "frame", "extend"}
+        if unknown or ("linear" in spec) == ("radial" in spec):
+            raise ValueError(f"{where}: a gradient is {{'linear': (x1, y1, x2, y2) or 'radial': "
+                             f"(cx, cy, r, fx, fy, fr), 'stops': [(offset, r, g, b, a), ...]}}")
+        kind = "linear" if "linear" in spec else "radial"
+        points = spec[kind]
+        if len(points) != (4 if kind == "linear" else 6):
+            raise ValueError(f"{where}.{kind}: expected {4 if kind == 'linear' else 6} numbers")
+        g.kind = lib.SCM_GRADIENT_LINEAR if kind == "linear" else lib.SCM_GRADIENT_RADIAL
+        for i, v in enumerate(points):
+            g.points[i] = self._binding(v, f"{where}.{kind}[{i}]")
+        stops = spec["stops"]
+        if not 1 <= len(stops) <= 16:
+            raise ValueError(f"{where}.stops: {len(stops)} stops (1 to 16)")
+        g.n_stops = len(stops)
+        for i, stop in enumerate(stops):
+            if len(stop) != 5:
+                raise ValueError(f"{where}.stops[{i}]: expected (offset, r, g, b, a)")
+            for k, v in enumerate(stop):
+                g.stops[i][k] = self._binding(v, f"{where}.stops[{i}]")
+        g.frame = self.frame_index(spec.get("frame", 0))
+        g.extend = _choice(_EXTENDS, spec.get("extend", "pad"), "extend")
+        return g
+
     def add_path(self, commands: Sequence[tuple], frames: Optional[Sequence[int]] = None,
                  frame: int = 0, fill=None, stroke=None, stroke_width: Number = 1.0,
                  join: str = "miter", cap: str = "butt", opacity: Number = 1.0,
-                 group: Optional[int] = None) -> Optional[int]:
+                 group: Optional[int] = None, fill_rule: str = "nonzero",
+                 miter_limit: Number = 10.0, dashes: Sequence[Number] = (),
+                 dash_offset: Number = 0.0) -> Optional[int]:
         """A path from commands ("M", x, y), ("L", x, y), ("C", x1, y1, x2,
-        y2, x, y), ("Z",); fill and stroke are RGBA 4-tuples or None.
-        `frames` gives each point's frame (else all in `frame`). Returns
-        its top-level item index, or None inside a group."""
+        y2, x, y), ("Z",); fill and stroke are RGBA 4-tuples, gradients
+        (a dict, see _gradient: linear or radial, stops of (offset, r, g, b,
+        a), every number bindable) or None. `frames` gives each point's frame
+        (else all in `frame`); fill_rule "nonzero" or "evenodd"; dashes are
+        dash and gap lengths (up to 16). Returns its top-level item index,
+        or None inside a group."""
         ops: List[int] = []
         coords: List[Number] = []
         for c in commands:
@@ -151,11 +188,20 @@ class Graphic:
             d.frames = keep[-1]
         d.frame = frame
         for enabled, rgba, name in ((fill, d.fill_rgba, "fill"), (stroke, d.stroke_rgba, "stroke")):
-            if enabled is not None:
+            if isinstance(enabled, dict):
+                keep.append(self._gradient(enabled, name))
+                setattr(d, f"{name}_gradient", keep[-1])
+            elif enabled is not None:
                 if len(enabled) != 4:
-                    raise ValueError(f"{name}: expected RGBA (4 numbers)")
+                    raise ValueError(f"{name}: expected RGBA (4 numbers) or a gradient")
                 for i, v in enumerate(enabled):
                     rgba[i] = self._binding(v, f"{name}[{i}]")
+        d.fill_rule = _choice(_RULES, fill_rule, "fill_rule")
+        d.miter_limit = self._binding(miter_limit, "miter_limit")
+        d.dash_offset = self._binding(dash_offset, "dash_offset")
+        if dashes:
+            keep.append(self._bindings(list(dashes), "dashes"))
+            d.n_dashes, d.dashes = len(dashes), keep[-1]
         d.fill, d.stroke = fill is not None, stroke is not None
         d.stroke_width = self._binding(stroke_width, "stroke_width")
         d.join, d.cap = _choice(_JOINS, join, "join"), _choice(_CAPS, cap, "cap")
@@ -270,6 +316,12 @@ class DisplayItem:
     opacity: float
     model: Optional[int] = None
     nesting: Tuple[int, ...] = ()
+    fill_rule: str = "nonzero"
+    miter_limit: float = 10.0
+    dashes: Tuple[float, ...] = ()
+    dash_offset: float = 0.0
+    fill_gradient: Optional[dict] = None    # {"kind", "extend", "points", "stops"}
+    stroke_gradient: Optional[dict] = None
 
 
 @ffi.def_extern(error=1)  # an exception in Python stops the writer
@@ -296,6 +348,17 @@ def _need_cairo():
     if not HAS_CAIRO:
         raise Unsupported("libscm was built without cairo (-Dcairo=disabled)",
                           "SCM_ERR_UNSUPPORTED")
+
+
+def _drawn_gradient(g) -> Optional[dict]:
+    """A display item's gradient as a dict (None for a plain colour)."""
+    if g == ffi.NULL:
+        return None
+    linear = g.kind == lib.SCM_GRADIENT_LINEAR
+    return {"kind": "linear" if linear else "radial",
+            "extend": {v: k for k, v in _EXTENDS.items()}[g.extend],
+            "points": tuple(g.points[i] for i in range(4 if linear else 6)),
+            "stops": [tuple(g.stops[i][k] for k in range(5)) for i in range(g.n_stops)]}
 
 
 class DisplayList:
@@ -341,7 +404,11 @@ class DisplayList:
                            {v: k for k, v in _JOINS.items()}[it.join],
                            {v: k for k, v in _CAPS.items()}[it.cap], it.opacity,
                            None if it.model == NO_INDEX else it.model,
-                           tuple(it.nesting[i] for i in range(it.n_nesting)))
+                           tuple(it.nesting[i] for i in range(it.n_nesting)),
+                           {v: k for k, v in _RULES.items()}[it.fill_rule], it.miter_limit,
+                           tuple(it.dashes[i] for i in range(it.n_dashes)), it.dash_offset,
+                           _drawn_gradient(it.fill_gradient),
+                           _drawn_gradient(it.stroke_gradient))
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))
