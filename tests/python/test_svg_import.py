@@ -41,9 +41,9 @@ def layer_only(svg_text, label):
         tag = match.group(0)
         tag = re.sub(r'\sstyle="display:none"', "", tag)
         if f'inkscape:label="{label}"' not in tag:
-            tag = tag.replace("<g ", '<g style="display:none" ', 1)
+            tag = re.sub(r"^<g\s", '<g style="display:none" ', tag)
         return tag
-    return re.sub(r'<g [^>]*inkscape:groupmode="layer"[^>]*>', shown, svg_text)
+    return re.sub(r'<g\s[^>]*inkscape:groupmode="layer"[^>]*>', shown, svg_text)
 
 
 def test_layers_become_configurations(tmp_path, scm_tool):
@@ -82,7 +82,7 @@ def test_vertex_renders_like_its_layer(tmp_path, scm_tool, label):
 def test_mismatch_is_reported_precisely(tmp_path):
     p = importer(DATA / "blob-mismatch.svg", "-o", tmp_path / "x.json")
     assert p.returncode == 1
-    assert "layer 'two', path 0 (b)" in p.stderr
+    assert "layer 'two', path 'b'" in p.stderr and "layer 'one' ('a')" in p.stderr
     assert "segment" in p.stderr
 
 
@@ -99,3 +99,90 @@ def test_mapping_file(tmp_path):
     (tmp_path / "bad.json").write_text(json.dumps(bad))
     p = importer(DATA / "blob.svg", "-o", out, "--map", tmp_path / "bad.json")
     assert p.returncode == 1 and "no layer for the vertex ('b',)" in p.stderr
+
+
+INKSCAPE_DATA = DATA / "inkscape"  # written by Inkscape itself (make.sh)
+
+
+def render_and_compare(tmp_path, scm_tool, svg, label, size):
+    out = tmp_path / "scene.json"
+    p = importer(svg, "-o", out)
+    assert p.returncode == 0, p.stderr
+    png = tmp_path / f"{label}.png"
+    subprocess.run([scm_tool, "render", out, "--state", f"pose:{label}=1", "--size",
+                    f"{size[0]}x{size[1]}", "--no-fit", "-o", png], check=True,
+                   capture_output=True)
+    ours = png_pixels(png.read_bytes())
+    theirs = png_pixels(cairosvg.svg2png(bytestring=layer_only(svg.read_text(), label).encode(),
+                                         output_width=size[0], output_height=size[1]))
+    assert ours.shape == theirs.shape
+    differing = (np.abs(ours - theirs).max(axis=2) > 0.1).mean()
+    assert differing < 0.01, f"{svg.name} {label}: {differing:.2%} of the pixels differ"
+    assert (np.abs(ours - 1).max(axis=2) > 0.1).mean() > 0.02  # something was drawn
+    return json.loads(out.read_text())
+
+
+@pytest.mark.parametrize("name,labels,size", [
+    ("shapes", ["calm", "surprised"], (200, 120)),      # every shape kind, a use clone
+    ("paint", ["one", "two"], (756, 454)),              # mm, opacity, joins, rule, dashes
+    ("restacked", ["day", "night"], (200, 120)),        # the same labels in another order
+])
+def test_inkscape_files_render_like_their_layers(tmp_path, scm_tool, name, labels, size):
+    for label in labels:
+        scene = render_and_compare(tmp_path, scm_tool, INKSCAPE_DATA / f"{name}.svg", label,
+                                   size)
+    names = {t["name"] for t in scene["tug_points"]}
+    if name == "shapes":
+        assert names == {"nose"}  # marked by a tug: circle, not drawn
+        params = scene["models"][0]["parameters"]
+        assert "left_eye.p0.x" in params and "hat.fill.r" not in params  # by label; constants
+    if name == "restacked":  # matched by label: the sun is drawn first in both
+        items = scene["models"][0]["graphic"]["items"]
+        assert items[0]["path"]["points"][0][0].startswith("sun.")
+
+
+def test_unsupported_elements_are_refused_or_listed(tmp_path):
+    p = importer(INKSCAPE_DATA / "text.svg", "-o", tmp_path / "x.json")
+    assert p.returncode == 1 and "text 'title'" in p.stderr
+    assert "Path > Object to Path" in p.stderr and "--skip-unsupported" in p.stderr
+    assert not (tmp_path / "x.json").exists()
+    p = importer(INKSCAPE_DATA / "text.svg", "-o", tmp_path / "x.json", "--skip-unsupported")
+    assert p.returncode == 0, p.stderr
+    assert "skipped text 'title' in layer 'a'" in p.stderr
+
+
+def test_missing_and_extra_paths_are_named(tmp_path):
+    p = importer(INKSCAPE_DATA / "missing.svg", "-o", tmp_path / "x.json")
+    assert p.returncode == 1
+    assert "layer 'b' lacks 'right eye'; has 'mole', which layer 'a' lacks" in p.stderr
+
+
+def test_the_command_never_shows_a_traceback(tmp_path):
+    bad = tmp_path / "bad.svg"
+    bad.write_text("<svg><g")
+    p = importer(bad, "-o", tmp_path / "x.json")
+    assert p.returncode == 1 and "Traceback" not in p.stderr and "bad.svg" in p.stderr
+    p = importer(tmp_path / "nowhere.svg", "-o", tmp_path / "x.json")
+    assert p.returncode == 3 and "Traceback" not in p.stderr and "nowhere.svg" in p.stderr
+    p = importer(DATA / "blob.svg", "-o", tmp_path / "no" / "such" / "x.json")
+    assert p.returncode == 3 and "cannot write" in p.stderr
+    (tmp_path / "map.json").write_text("{nope")
+    p = importer(DATA / "blob.svg", "-o", tmp_path / "x.json", "--map", tmp_path / "map.json")
+    assert p.returncode == 1 and "map.json:1:2" in p.stderr
+    assert importer("-o").returncode == 2
+    p = importer("--help")
+    assert p.returncode == 0 and "tug:NAME" in p.stdout and "Mapping file" in p.stdout
+    assert "Object to Path" in p.stdout and "--watch" in p.stdout
+
+
+def test_gradients_are_refused_not_blackened(tmp_path):
+    svg = tmp_path / "g.svg"
+    svg.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" '
+        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="50" height="50">'
+        '<defs><linearGradient id="sky"><stop offset="0" stop-color="#fff"/></linearGradient>'
+        '</defs><g inkscape:groupmode="layer" inkscape:label="a">'
+        '<rect inkscape:label="panel" width="10" height="10" style="fill:url(#sky)"/></g></svg>')
+    p = importer(svg, "-o", tmp_path / "x.json")
+    assert p.returncode == 1 and "rect 'panel' (gradient)" in p.stderr
+    assert "Flat color" in p.stderr

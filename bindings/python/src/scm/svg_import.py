@@ -1,55 +1,185 @@
-"""scm-import-svg: artists' drawings into libscm scene files.
+"""scm-import-svg: artists' drawings (Inkscape layers) into libscm scene files.
 
-Each Inkscape layer of the drawings (a group with inkscape:groupmode="layer",
-named by its inkscape:label) is one example configuration. Hidden layers
-count; transforms on layers and groups are applied. All layers must have the
-same structure: the same paths in the same order, with the same segments
-once lines, quadratic curves and arcs are turned into cubic curves. Fills,
-strokes (RGBA) and stroke widths become parameters too.
+usage: scm-import-svg DRAWING.svg [MORE.svg ...] -o SCENE.json [--map MAP.json]
+                      [--skip-unsupported] [--watch]
 
-By default the layers are the symbols of one factor, "pose", a single
-simplex, so any mix of the poses interpolates. A mapping file places layers
-at vertices of any state space instead:
+Each Inkscape layer (a top-level group with inkscape:groupmode="layer",
+named by its inkscape:label; hidden layers count) is one example drawing:
+one configuration of the model, at one vertex of its state space. Every
+number that the layers draw -- points, colours, widths, opacities, dashes
+-- becomes a parameter, so any state in between blends the drawings.
 
+What comes through
+  Paths, and every shape Inkscape writes: circle, ellipse, rect (rounded
+  corners too), line, polyline, polygon, and use clones (with their
+  transforms). Lines, quadratic curves and arcs become cubic curves (arcs by
+  svgelements, within 1e-3 of the arc). Transforms of layers and groups are
+  applied; coordinates are SVG user units after the viewBox (px, 96 to the
+  inch: a drawing in mm comes out scaled to px). Paint: fill and stroke
+  colours with their opacities, element and group opacity (multiplied into
+  each path's; overlapping paths of a half-transparent group are not
+  composited as one), stroke width, line join, line cap, miter limit, fill
+  rule, dash array and offset.
+  Refused, naming the element and the fix, unless --skip-unsupported (which
+  lists what it skipped): text ("Path > Object to Path"), images, elements
+  with a filter, mask or clip path, and gradients (not imported yet: give a
+  flat colour).
+
+Which path is which across layers
+  By inkscape:label (Object > Object Properties > Label), else by id, else --
+  when every layer has the same number of unlabelled paths, as after
+  Inkscape's "Duplicate Layer", which renames ids -- by order. A path missing
+  from a layer, or one too many, is named; so is a segment that differs
+  (each layer must draw the same path with the same segments: move the
+  points, do not add any). Parameter names come from the labels or ids.
+
+Tug points
+  An element labelled "tug:NAME" (a small circle, say) is not drawn: its
+  centre, in every layer, is the tug point NAME. Without any, each path gets
+  a tug point at its first point, named after the path.
+
+Mapping file (--map)
+  Without one, the layers are the symbols of one factor "pose", a single
+  simplex, so any mix of the poses interpolates. A mapping file places the
+  layers at the vertices of any state space, every vertex once:
     {"factors": [{"name": "mood", "symbols": ["calm", "angry"],
-                  "simplices": [["calm", "angry"]]}, ...],
-     "layers": {"calm face": {"mood": "calm", ...}, ...}}
+                  "simplices": [["calm", "angry"]]},
+                 {"name": "look", "symbols": ["left", "right"],
+                  "simplices": [["left", "right"]]}],
+     "layers": {"calm left": {"mood": "calm", "look": "left"},
+                "calm right": {"mood": "calm", "look": "right"},
+                "angry left": {"mood": "angry", "look": "left"},
+                "angry right": {"mood": "angry", "look": "right"}},
+     "model": "face"}
 
-Usage: scm-import-svg DRAWING.svg [MORE.svg ...] -o SCENE.json [--map MAP.json]
+--watch imports again whenever a drawing or the mapping changes (with
+scm-view, which reloads the scene, a live authoring loop); Ctrl-C ends it.
+
+Exit codes: 0 written, 1 refused (the drawing or the mapping: the message
+says where), 2 usage, 3 a file that cannot be read or written.
 """
 import argparse
 import json
+import os
 import re
 import sys
+import time
+import xml.etree.ElementTree as ET
 
 import svgelements as S
 
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
+EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
+JOINS = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round": "round",
+         "bevel": "bevel"}
+CAPS = {"butt": "butt", "round": "round", "square": "square"}
+FIX = {"text": "Path > Object to Path", "image": "trace it (Path > Trace Bitmap) or delete it",
+       "filter": "remove the filter (Filters > Remove Filters)",
+       "mask": "release the mask (Object > Mask > Release)",
+       "clip-path": "release the clip (Object > Clip > Release)",
+       "gradient": "give it a flat colour (Fill and Stroke: Flat color)"}
 
 
 class ImportError_(Exception):
     """A drawing that cannot become a model; the message says where."""
 
 
+class ReadError(Exception):
+    """A file that cannot be read."""
+
+
 def _name(text):
     """A libscm name from a label: forbidden characters become '_'."""
-    out = re.sub(r"[\s,;:={}\[\]]", "_", text.strip())[:64]
+    out = re.sub(r"[\s,;:={}\[\]]", "_", str(text).strip())[:64]
     return out or "_"
 
 
-def _layers(paths):
-    layers = []
+def _label(el):
+    return el.values.get(INKSCAPE + "label") or el.values.get("inkscape:label")
+
+
+def _what(el):
+    """An element as the artist knows it: its label, else its id."""
+    kind = type(el).__name__.lower()
+    name = _label(el) or el.id
+    return f"{kind} '{name}'" if name else f"an unnamed {kind}"
+
+
+# ---- reading the layers --------------------------------------------------
+
+def _own_opacity(el, parent_opacity):
+    """svgelements copies a group's opacity into its children; a child whose
+    value equals its parent's is taken to have none of its own."""
+    value = float(el.values.get("opacity", 1.0) or 1.0)
+    return 1.0 if value == parent_opacity else value
+
+
+def _unsupported(el):
+    """Why el cannot be drawn, or None."""
+    if isinstance(el, S.Text):
+        return "text"
+    if isinstance(el, S.Image):
+        return "image"
+    for attr in ("filter", "mask", "clip-path"):
+        value = el.values.get(attr)
+        if value and value != "none":
+            return attr
+    for attr in ("fill", "stroke"):
+        value = str(el.values.get(attr) or "")
+        if value.startswith("url("):
+            return "gradient"
+    return None
+
+
+def _walk(el, opacity, parent_opacity, parent_label, out, skipped):
+    """The drawable shapes under el in document order, with their opacity and
+    their own label (svgelements copies a group's label into its children
+    too: a child's equal to its parent's is not its own)."""
+    for child in el:
+        label = _label(child)
+        label = None if label == parent_label else label
+        if isinstance(child, (S.Group, S.Use)) and not isinstance(child, S.Shape):
+            mine = _own_opacity(child, parent_opacity)
+            _walk(child, opacity * mine, float(child.values.get("opacity", 1.0) or 1.0),
+                  _label(child), out, skipped)
+            continue
+        if not isinstance(child, (S.Shape, S.Text, S.Image)):
+            continue
+        why = _unsupported(child)
+        if why:
+            skipped.append((child, why))
+            continue
+        out.append((child, opacity * _own_opacity(child, parent_opacity), label))
+
+
+def _layers(paths, skip_unsupported):
+    layers, skipped = [], []
     for path in paths:
-        svg = S.SVG.parse(path, reify=True, parse_display_none=True)
+        try:
+            svg = S.SVG.parse(path, reify=True, parse_display_none=True)
+        except (ET.ParseError, ValueError) as e:
+            raise ImportError_(f"{path}: not a readable SVG ({e})") from None
+        except OSError as e:
+            raise ReadError(f"cannot read {path}: {e.strerror or e}") from None
         for el in svg:
             if isinstance(el, S.Group) and el.values.get(INKSCAPE + "groupmode") == "layer":
-                label = el.values.get(INKSCAPE + "label") or el.id or f"layer{len(layers)}"
-                drawn = [e for e in el.select() if isinstance(e, S.Path) and len(e) > 0]
-                layers.append((label, drawn))
+                label = _label(el) or el.id or f"layer{len(layers)}"
+                shapes, bad = [], []
+                _walk(el, _own_opacity(el, 1.0), float(el.values.get("opacity", 1.0) or 1.0),
+                      _label(el), shapes, bad)
+                skipped += [(label, e, why) for e, why in bad]
+                layers.append((label, shapes))
     if not layers:
         raise ImportError_("no Inkscape layers (groups with inkscape:groupmode=\"layer\")")
-    return layers
+    if skipped and not skip_unsupported:
+        label, el, why = skipped[0]
+        more = f" (and {len(skipped) - 1} more)" if len(skipped) > 1 else ""
+        raise ImportError_(f"layer '{label}': {_what(el)} ({why}) cannot be drawn by libscm"
+                           f"{more}: {FIX[why]}, or pass --skip-unsupported")
+    return layers, skipped
 
+
+# ---- paths and paint ----------------------------------------------------
 
 def _cubic(a, b):
     """A line as a cubic: control points at a third and two thirds."""
@@ -81,8 +211,6 @@ def _canonical(path):
             for c in seg.as_cubic_curves():
                 ops.append("C")
                 pts.extend([c.control1, c.control2, c.end])
-        else:
-            raise ImportError_(f"unsupported segment {type(seg).__name__}")
     return ops, [(float(p.x), float(p.y)) for p in pts]
 
 
@@ -92,34 +220,103 @@ def _rgba(color):
     return [color.red / 255, color.green / 255, color.blue / 255, color.alpha / 255]
 
 
-def _width(el):
-    w = getattr(el, "implicit_stroke_width", None)
-    return float(w if w is not None else el.stroke_width or 0.0)
+def _number(value, default):
+    try:
+        return float(str(value).strip().rstrip("px"))
+    except (TypeError, ValueError):
+        return default
 
 
-def _describe(layers):
-    """Per layer, per path: ops, points, fill, stroke, width; checked alike."""
-    described = []
-    for label, paths in layers:
-        described.append((label, [dict(zip(("ops", "points"), _canonical(p)), id=p.id,
-                                       fill=_rgba(p.fill), stroke=_rgba(p.stroke), width=_width(p))
-                                  for p in paths]))
-    first_label, first = described[0]
-    for label, paths in described[1:]:
-        if len(paths) != len(first):
-            raise ImportError_(f"layer '{label}' has {len(paths)} paths, layer "
-                               f"'{first_label}' has {len(first)}")
-        for i, (a, b) in enumerate(zip(first, paths)):
+def _paint(el):
+    """What a shape's style says, in absolute units (dashes scaled like the
+    width by the transforms applied)."""
+    width = getattr(el, "implicit_stroke_width", None)
+    width = float(width if width is not None else el.stroke_width or 0.0)
+    # Dash lengths are user units, as the style's stroke-width: scale them as
+    # the applied transforms (viewBox, groups) scaled the width.
+    raw_width = _number(el.values.get("stroke-width", 1), 1.0)
+    scale = width / raw_width if raw_width > 0 and width > 0 else 1.0
+    dashes = str(el.values.get("stroke-dasharray") or "none")
+    dash_list = [] if dashes == "none" else \
+        [_number(d, 0.0) * scale for d in re.split(r"[\s,]+", dashes.strip()) if d]
+    if len(dash_list) % 2:  # SVG repeats an odd list
+        dash_list *= 2
+    if dash_list and not any(dash_list):
+        dash_list = []
+    return {"fill": _rgba(el.fill), "stroke": _rgba(el.stroke), "width": width,
+            "join": JOINS.get(str(el.values.get("stroke-linejoin", "miter")), "miter"),
+            "cap": CAPS.get(str(el.values.get("stroke-linecap", "butt")), "butt"),
+            "miter_limit": max(1.0, _number(el.values.get("stroke-miterlimit", 4), 4.0)),
+            "fill_rule": "evenodd" if el.values.get("fill-rule") == "evenodd" else "nonzero",
+            "dashes": dash_list,
+            "dash_offset": _number(el.values.get("stroke-dashoffset", 0), 0.0) * scale}
+
+
+def _describe(label, shapes):
+    """A layer's paths (key -> description) and tug points (name -> xy)."""
+    paths, tugs, order = {}, {}, []
+    for index, (el, opacity, name) in enumerate(shapes):
+        if name and name.startswith("tug:"):
+            x0, y0, x1, y1 = el.bbox() or (0, 0, 0, 0)
+            tugs[_name(name[4:])] = ((x0 + x1) / 2, (y0 + y1) / 2)
+            continue
+        path = S.Path(el) if not isinstance(el, S.Path) else el
+        ops, points = _canonical(path)
+        if not ops:
+            continue
+        key = name or el.id or f"#{index}"
+        if key in paths:
+            raise ImportError_(f"layer '{label}': two paths are called '{key}' (labels and "
+                               "ids name paths across layers: make them unique)")
+        paths[key] = dict(key=key, ops=ops, points=points, opacity=opacity,
+                          labelled=bool(name), **_paint(el))
+        order.append(key)
+    return [(k, paths[k]) for k in order], tugs
+
+
+def _match(described):
+    """The layers' paths in one order: by label or id where the layers agree,
+    else by order (Inkscape renames ids when it duplicates a layer)."""
+    first_label, first, _ = described[0]
+    first_keys = [k for k, _ in first]
+    for label, paths, _ in described[1:]:
+        keys = [k for k, _ in paths]
+        if set(keys) == set(first_keys):
+            continue
+        labelled = any(p["labelled"] for _, p in first) or any(p["labelled"] for _, p in paths)
+        if labelled or len(keys) != len(first_keys):
+            missing = [k for k in first_keys if k not in keys]
+            extra = [k for k in keys if k not in first_keys]
+            parts = []
+            if missing:
+                parts.append("lacks " + ", ".join(f"'{k}'" for k in missing))
+            if extra:
+                parts.append("has " + ", ".join(f"'{k}'" for k in extra) +
+                             f", which layer '{first_label}' lacks")
+            raise ImportError_(f"layer '{label}' " + "; ".join(parts) + " (paths are matched "
+                               "by label, then id, then order)")
+        return [[p for _, p in paths] for _, paths, _ in described], [k for k, _ in first]
+    by_key = [dict(paths) for _, paths, _ in described]
+    return [[layer[k] for k in first_keys] for layer in by_key], first_keys
+
+
+def _check_structure(labels, layers):
+    for li in range(1, len(layers)):
+        for a, b in zip(layers[0], layers[li]):
+            here = f"layer '{labels[li]}', path '{b['key']}'"
+            there = f"layer '{labels[0]}'" + (f" ('{a['key']}')" if a["key"] != b["key"] else "")
             for k, (oa, ob) in enumerate(zip(a["ops"], b["ops"])):
                 if oa != ob:
-                    raise ImportError_(f"layer '{label}', path {i} ({b['id']}): segment {k} is "
-                                       f"{ob}, layer '{first_label}' has {oa}")
+                    raise ImportError_(f"{here}: segment {k} is {ob}, {there} has {oa}")
             if len(a["ops"]) != len(b["ops"]):
-                raise ImportError_(f"layer '{label}', path {i} ({b['id']}): "
-                                   f"{len(b['ops'])} segments, layer '{first_label}' has "
+                raise ImportError_(f"{here}: {len(b['ops'])} segments, {there} has "
                                    f"{len(a['ops'])}")
-    return described
+            if len(a["dashes"]) != len(b["dashes"]):
+                raise ImportError_(f"{here}: {len(b['dashes'])} dashes, {there} has "
+                                   f"{len(a['dashes'])}")
 
+
+# ---- the state space ------------------------------------------------------
 
 def _space(labels, mapping):
     """Factors and, per vertex in row-major order, the layer drawn there."""
@@ -129,14 +326,20 @@ def _space(labels, mapping):
             raise ImportError_("two layers have the same label")
         if len(symbols) > 64:
             raise ImportError_("more than 64 layers in one simplex; give a mapping file")
-        factors = [{"name": "pose", "symbols": symbols, "simplices": [symbols]}]
-        return factors, list(range(len(labels)))
+        return [{"name": "pose", "symbols": symbols, "simplices": [symbols]}], \
+            list(range(len(labels)))
+    if not isinstance(mapping, dict) or "factors" not in mapping or "layers" not in mapping:
+        raise ImportError_("the mapping file needs \"factors\" and \"layers\" (see --help)")
     factors = mapping["factors"]
     where = {}
     for label, place in mapping["layers"].items():
         if label not in labels:
             raise ImportError_(f"the mapping names layer '{label}', which no drawing has")
-        key = tuple(place[f["name"]] for f in factors)
+        try:
+            key = tuple(place[f["name"]] for f in factors)
+        except (KeyError, TypeError):
+            raise ImportError_(f"the mapping's layer '{label}' does not give a symbol for "
+                               "every factor") from None
         if key in where:
             raise ImportError_(f"layers '{labels[where[key]]}' and '{label}' map to the same "
                                f"vertex {key}")
@@ -156,66 +359,174 @@ def _space(labels, mapping):
     return factors, order
 
 
-def build_scene(paths, mapping=None):
-    """The scene (a dict, the JSON document) for the drawings at paths."""
-    described = _describe(_layers(paths))
-    labels = [label for label, _ in described]
+# ---- the scene -------------------------------------------------------------
+
+class _Params:
+    """Parameters with a value per layer; a number the same in every layer
+    stays a constant of the graphic."""
+
+    def __init__(self, n_layers):
+        self.names, self.values = [], [[] for _ in range(n_layers)]
+
+    def add(self, name, per_layer):
+        if max(per_layer) - min(per_layer) < 1e-12:
+            return round(per_layer[0], 9)
+        self.names.append(name)
+        for row, v in zip(self.values, per_layer):
+            row.append(v)
+        return name
+
+
+def build_scene(paths, mapping=None, skip_unsupported=False):
+    """The scene (a dict, the JSON document) for the drawings at paths, and
+    what was skipped: [(layer, element description, why)]."""
+    raw, skipped = _layers(paths, skip_unsupported)
+    described = [(label,) + _describe(label, shapes) for label, shapes in raw]
+    labels = [d[0] for d in described]
+    layers, keys = _match([(label, paths, tugs) for label, paths, tugs in described])
+    _check_structure(labels, layers)
     factors, order = _space(labels, mapping)
-    params, items, tugs, scene_tugs = [], [], [], []
-    per_layer = [[] for _ in described]
-    template = described[0][1]
-    for i, p in enumerate(template):
-        names = []
-        for k in range(len(p["points"])):
-            names.append([f"path{i}.p{k}.x", f"path{i}.p{k}.y"])
-        params.extend(n for xy in names for n in xy)
-        fill = [f"path{i}.fill.{c}" for c in "rgba"]
-        stroke = [f"path{i}.stroke.{c}" for c in "rgba"]
-        width = f"path{i}.width"
-        params.extend(fill + stroke + [width])
-        item = {"ops": " ".join(p["ops"]), "points": names}
-        if any(layer[1][i]["fill"][3] > 0 for layer in described):
-            item["fill"] = fill
-        if any(layer[1][i]["stroke"][3] > 0 for layer in described):
-            item.update(stroke=stroke, width=width)
+    params = _Params(len(layers))
+    items, tugs = [], []
+    for i, key in enumerate(keys):
+        name = _name(key)
+        per = [layer[i] for layer in layers]
+        points = [[params.add(f"{name}.p{k}.{c}", [p["points"][k][j] for p in per])
+                   for j, c in enumerate("xy")] for k in range(len(per[0]["points"]))]
+        item = {"ops": " ".join(per[0]["ops"]), "points": points,
+                "join": per[0]["join"], "cap": per[0]["cap"],
+                "fill_rule": per[0]["fill_rule"]}
+        if any(p["fill"][3] > 0 for p in per):
+            item["fill"] = [params.add(f"{name}.fill.{c}", [p["fill"][k] for p in per])
+                            for k, c in enumerate("rgba")]
+        if any(p["stroke"][3] > 0 and p["width"] > 0 for p in per):
+            item["stroke"] = [params.add(f"{name}.stroke.{c}", [p["stroke"][k] for p in per])
+                              for k, c in enumerate("rgba")]
+            item["width"] = params.add(f"{name}.width", [p["width"] for p in per])
+            item["miter_limit"] = params.add(f"{name}.miter_limit",
+                                             [p["miter_limit"] for p in per])
+            if per[0]["dashes"]:
+                item["dashes"] = [params.add(f"{name}.dash{k}", [p["dashes"][k] for p in per])
+                                  for k in range(len(per[0]["dashes"]))]
+                item["dash_offset"] = params.add(f"{name}.dash_offset",
+                                                 [p["dash_offset"] for p in per])
+        opacity = params.add(f"{name}.opacity", [p["opacity"] for p in per])
+        if opacity != 1:
+            item["opacity"] = opacity
         items.append({"path": item})
-        tugs.append({"name": f"path{i}", "path": i, "point": 0})
-        scene_tugs.append({"name": f"path{i}", "model": "drawing", "point": f"path{i}"})
-        for li, (_, layer_paths) in enumerate(described):
-            q = layer_paths[i]
-            per_layer[li].extend(v for xy in q["points"] for v in xy)
-            per_layer[li].extend(q["fill"] + q["stroke"] + [q["width"]])
+    marked = sorted(set().union(*(set(t) for _, _, t in described)))
+    for tug in marked:
+        missing = [label for label, _, t in described if tug not in t]
+        if missing:
+            raise ImportError_(f"layer '{missing[0]}' lacks the tug point 'tug:{tug}' (every "
+                               "layer marks the same tug points)")
+        x = params.add(f"tug.{tug}.x", [t[tug][0] for _, _, t in described])
+        y = params.add(f"tug.{tug}.y", [t[tug][1] for _, _, t in described])
+        items.append({"path": {"ops": "M", "points": [[x, y]]}})
+        tugs.append({"name": tug, "path": len(items) - 1, "point": 0})
+    if not marked:  # a tug point at every path's first point
+        tugs = [{"name": _name(key), "path": i, "point": 0} for i, key in enumerate(keys)]
+    if not params.names:  # a model needs a parameter: the layers drew alike
+        params.names.append("still")
+        for row in params.values:
+            row.append(0.0)
+    model = mapping.get("model", "drawing") if isinstance(mapping, dict) else "drawing"
     return {
         "format": "scm-scene", "version": 1,
         "factors": factors,
-        "models": [{"name": "drawing", "factors": [f["name"] for f in factors],
-                    "parameters": params, "vertices": [per_layer[li] for li in order],
+        "models": [{"name": model, "factors": [f["name"] for f in factors],
+                    "parameters": params.names,
+                    "vertices": [params.values[li] for li in order],
                     "graphic": {"items": items, "tug_points": tugs}}],
-        "tug_points": scene_tugs,
-    }
+        "tug_points": [{"name": t["name"], "model": model, "point": t["name"]} for t in tugs],
+    }, [(layer, _what(el), why) for layer, el, why in skipped]
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(prog="scm-import-svg", description=__doc__.split("\n\n")[0])
-    parser.add_argument("drawings", nargs="+", help="SVG files (Inkscape layers)")
-    parser.add_argument("-o", "--output", required=True, help="the scene file to write")
-    parser.add_argument("--map", help="a mapping file placing layers at vertices")
-    args = parser.parse_args(argv)
+# ---- the command ----------------------------------------------------------
+
+def _write(path, scene):
+    """Atomically: a temporary file beside it, renamed over it."""
+    temp = f"{path}.tmp-{os.getpid()}"
+    try:
+        with open(temp, "w") as f:
+            json.dump(scene, f, indent=1)
+            f.write("\n")
+        os.replace(temp, path)
+    except OSError as e:
+        try:
+            os.remove(temp)
+        except OSError:
+            pass
+        raise ReadError(f"cannot write {path}: {e.strerror or e}") from None
+
+
+def _run(args):
+    """One import; returns the exit code, having said what happened."""
     try:
         mapping = None
         if args.map:
-            with open(args.map) as f:
-                mapping = json.load(f)
-        scene = build_scene(args.drawings, mapping)
-    except (ImportError_, OSError, ValueError, KeyError) as e:
+            try:
+                with open(args.map) as f:
+                    mapping = json.load(f)
+            except json.JSONDecodeError as e:
+                raise ImportError_(f"{args.map}:{e.lineno}:{e.colno}: {e.msg}") from None
+            except OSError as e:
+                raise ReadError(f"cannot read {args.map}: {e.strerror or e}") from None
+        scene, skipped = build_scene(args.drawings, mapping, args.skip_unsupported)
+        _write(args.output, scene)
+    except ImportError_ as e:
         print(f"scm-import-svg: {e}", file=sys.stderr)
-        return 1
-    with open(args.output, "w") as f:
-        json.dump(scene, f, indent=1)
-        f.write("\n")
-    print(f"{args.output}: {len(scene['models'][0]['vertices'])} configurations, "
-          f"{len(scene['models'][0]['parameters'])} parameters")
+        return EXIT_REFUSED
+    except ReadError as e:
+        print(f"scm-import-svg: {e}", file=sys.stderr)
+        return EXIT_IO
+    except Exception as e:  # noqa: BLE001 -- never a traceback for an artist
+        print(f"scm-import-svg: cannot import {', '.join(args.drawings)}: "
+              f"{type(e).__name__}: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    for layer, what, why in skipped:
+        print(f"scm-import-svg: skipped {what} in layer '{layer}' ({why})", file=sys.stderr)
+    model = scene["models"][0]
+    print(f"{args.output}: {len(model['vertices'])} configurations, "
+          f"{len(model['parameters'])} parameters, {len(model['graphic']['items'])} paths, "
+          f"tug points {', '.join(t['name'] for t in scene['tug_points'])}")
     return 0
+
+
+def _stamp(args):
+    files = list(args.drawings) + ([args.map] if args.map else [])
+    return [os.path.getmtime(f) if os.path.exists(f) else None for f in files]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="scm-import-svg",
+                                     formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     description=__doc__.split("\n\n", 2)[2],
+                                     usage=argparse.SUPPRESS)
+    parser.add_argument("drawings", nargs="+", help="SVG files (their Inkscape layers)")
+    parser.add_argument("-o", "--output", required=True, help="the scene file to write")
+    parser.add_argument("--map", help="a mapping file placing layers at vertices")
+    parser.add_argument("--skip-unsupported", action="store_true",
+                        help="leave out what cannot be drawn (listed) instead of refusing")
+    parser.add_argument("--watch", action="store_true",
+                        help="import again whenever a drawing or the mapping changes")
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return EXIT_USAGE if e.code else 0
+    status = _run(args)
+    if not args.watch:
+        return status
+    seen = _stamp(args)
+    try:
+        while True:
+            time.sleep(0.5)
+            now = _stamp(args)
+            if now != seen:
+                seen = now
+                _run(args)
+    except KeyboardInterrupt:
+        return 0
 
 
 if __name__ == "__main__":
