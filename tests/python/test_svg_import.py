@@ -126,6 +126,7 @@ def render_and_compare(tmp_path, scm_tool, svg, label, size):
     ("shapes", ["calm", "surprised"], (200, 120)),      # every shape kind, a use clone
     ("paint", ["one", "two"], (756, 454)),              # mm, opacity, joins, rule, dashes
     ("restacked", ["day", "night"], (200, 120)),        # the same labels in another order
+    ("gradients", ["early", "late"], (200, 120)),       # linear, radial, href chains, units
 ])
 def test_inkscape_files_render_like_their_layers(tmp_path, scm_tool, name, labels, size):
     for label in labels:
@@ -175,14 +176,33 @@ def test_the_command_never_shows_a_traceback(tmp_path):
     assert "Object to Path" in p.stdout and "--watch" in p.stdout
 
 
-def test_gradients_are_refused_not_blackened(tmp_path):
-    svg = tmp_path / "g.svg"
-    svg.write_text(
-        '<svg xmlns="http://www.w3.org/2000/svg" '
-        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="50" height="50">'
-        '<defs><linearGradient id="sky"><stop offset="0" stop-color="#fff"/></linearGradient>'
-        '</defs><g inkscape:groupmode="layer" inkscape:label="a">'
-        '<rect inkscape:label="panel" width="10" height="10" style="fill:url(#sky)"/></g></svg>')
-    p = importer(svg, "-o", tmp_path / "x.json")
-    assert p.returncode == 1 and "rect 'panel' (gradient)" in p.stderr
-    assert "Flat color" in p.stderr
+def test_gradients_change_between_layers(tmp_path):
+    out = tmp_path / "g.json"
+    assert importer(INKSCAPE_DATA / "gradients.svg", "-o", out).returncode == 0
+    items = json.loads(out.read_text())["models"][0]["graphic"]["items"]
+    sky, sun = items[0]["path"]["fill"], items[1]["path"]["fill"]
+    assert len(sky["linear"]) == 4 and len(sky["stops"]) == 2
+    assert len(sun["radial"]) == 6 and len(sun["stops"]) == 3
+    assert any(isinstance(v, str) for v in sky["linear"])  # its end points move
+
+
+def test_arcs_become_cubics_within_the_stated_bound(tmp_path):
+    """The help promises arcs within 3e-6 of the radius: the imported head
+    (a circle of radius 40 about (60, 60) in the first layer) stays on it."""
+    out = tmp_path / "s.json"
+    assert importer(INKSCAPE_DATA / "shapes.svg", "-o", out).returncode == 0
+    model = json.loads(out.read_text())["models"][0]
+    values = dict(zip(model["parameters"], model["vertices"][0]))  # the "calm" layer
+    path = model["graphic"]["items"][0]["path"]
+    pts = np.array([[values.get(c, c) for c in p] for p in path["points"]], dtype=float)
+    ops, k, worst = path["ops"].split(), 1, 0.0
+    for op in ops[1:]:
+        if op != "C":
+            continue
+        p0, p1, p2, p3 = pts[k - 1], pts[k], pts[k + 1], pts[k + 2]
+        for t in np.linspace(0, 1, 50):
+            q = ((1 - t) ** 3 * p0 + 3 * (1 - t) ** 2 * t * p1 + 3 * (1 - t) * t * t * p2 +
+                 t ** 3 * p3)
+            worst = max(worst, abs(np.hypot(*(q - [60, 60])) - 40))
+        k += 3
+    assert worst < 3e-6 * 40

@@ -12,18 +12,21 @@ number that the layers draw -- points, colours, widths, opacities, dashes
 What comes through
   Paths, and every shape Inkscape writes: circle, ellipse, rect (rounded
   corners too), line, polyline, polygon, and use clones (with their
-  transforms). Lines, quadratic curves and arcs become cubic curves (arcs by
-  svgelements, within 1e-3 of the arc). Transforms of layers and groups are
+  transforms). Lines, quadratic curves and arcs become cubic curves (arcs
+  cut by svgelements into pieces of at most 30 degrees: within 3e-6 of the
+  radius for a circle). Transforms of layers and groups are
   applied; coordinates are SVG user units after the viewBox (px, 96 to the
   inch: a drawing in mm comes out scaled to px). Paint: fill and stroke
   colours with their opacities, element and group opacity (multiplied into
   each path's; overlapping paths of a half-transparent group are not
   composited as one), stroke width, line join, line cap, miter limit, fill
-  rule, dash array and offset.
+  rule, dash array and offset, linear and radial gradients (their stops,
+  units, transforms and href chains; a radial gradient's radius scaled by
+  the square root of the transforms' determinant, exact for rotations and
+  uniform scales).
   Refused, naming the element and the fix, unless --skip-unsupported (which
   lists what it skipped): text ("Path > Object to Path"), images, elements
-  with a filter, mask or clip path, and gradients (not imported yet: give a
-  flat colour).
+  with a filter, mask or clip path.
 
 Which path is which across layers
   By inkscape:label (Object > Object Properties > Label), else by id, else --
@@ -76,8 +79,7 @@ CAPS = {"butt": "butt", "round": "round", "square": "square"}
 FIX = {"text": "Path > Object to Path", "image": "trace it (Path > Trace Bitmap) or delete it",
        "filter": "remove the filter (Filters > Remove Filters)",
        "mask": "release the mask (Object > Mask > Release)",
-       "clip-path": "release the clip (Object > Clip > Release)",
-       "gradient": "give it a flat colour (Fill and Stroke: Flat color)"}
+       "clip-path": "release the clip (Object > Clip > Release)"}
 
 
 class ImportError_(Exception):
@@ -124,24 +126,21 @@ def _unsupported(el):
         value = el.values.get(attr)
         if value and value != "none":
             return attr
-    for attr in ("fill", "stroke"):
-        value = str(el.values.get(attr) or "")
-        if value.startswith("url("):
-            return "gradient"
     return None
 
 
-def _walk(el, opacity, parent_opacity, parent_label, out, skipped):
-    """The drawable shapes under el in document order, with their opacity and
+def _walk(el, twin, opacity, parent_opacity, parent_label, out, skipped):
+    """The drawable shapes under el in document order, with their opacity,
     their own label (svgelements copies a group's label into its children
-    too: a child's equal to its parent's is not its own)."""
-    for child in el:
+    too: a child's equal to its parent's is not its own) and their twin in
+    the parse that keeps transforms (for gradients)."""
+    for child, child_twin in zip(el, twin):
         label = _label(child)
         label = None if label == parent_label else label
         if isinstance(child, (S.Group, S.Use)) and not isinstance(child, S.Shape):
             mine = _own_opacity(child, parent_opacity)
-            _walk(child, opacity * mine, float(child.values.get("opacity", 1.0) or 1.0),
-                  _label(child), out, skipped)
+            _walk(child, child_twin, opacity * mine,
+                  float(child.values.get("opacity", 1.0) or 1.0), _label(child), out, skipped)
             continue
         if not isinstance(child, (S.Shape, S.Text, S.Image)):
             continue
@@ -149,24 +148,27 @@ def _walk(el, opacity, parent_opacity, parent_label, out, skipped):
         if why:
             skipped.append((child, why))
             continue
-        out.append((child, opacity * _own_opacity(child, parent_opacity), label))
+        out.append((child, opacity * _own_opacity(child, parent_opacity), label, child_twin))
 
 
 def _layers(paths, skip_unsupported):
-    layers, skipped = [], []
+    layers, skipped, gradients = [], [], {}
     for path in paths:
         try:
             svg = S.SVG.parse(path, reify=True, parse_display_none=True)
+            twin = S.SVG.parse(path, reify=False, parse_display_none=True)
+            gradients[path] = _gradient_elements(ET.parse(path).getroot())
         except (ET.ParseError, ValueError) as e:
             raise ImportError_(f"{path}: not a readable SVG ({e})") from None
         except OSError as e:
             raise ReadError(f"cannot read {path}: {e.strerror or e}") from None
-        for el in svg:
+        for el, el_twin in zip(svg, twin):
             if isinstance(el, S.Group) and el.values.get(INKSCAPE + "groupmode") == "layer":
                 label = _label(el) or el.id or f"layer{len(layers)}"
                 shapes, bad = [], []
-                _walk(el, _own_opacity(el, 1.0), float(el.values.get("opacity", 1.0) or 1.0),
-                      _label(el), shapes, bad)
+                _walk(el, el_twin, _own_opacity(el, 1.0),
+                      float(el.values.get("opacity", 1.0) or 1.0), _label(el), shapes, bad)
+                shapes = [(e, o, lab, tw, gradients[path]) for e, o, lab, tw in shapes]
                 skipped += [(label, e, why) for e, why in bad]
                 layers.append((label, shapes))
     if not layers:
@@ -252,10 +254,94 @@ def _paint(el):
             "dash_offset": _number(el.values.get("stroke-dashoffset", 0), 0.0) * scale}
 
 
+# ---- gradients ---------------------------------------------------------------
+
+SVG_NS = "{http://www.w3.org/2000/svg}"
+XLINK = "{http://www.w3.org/1999/xlink}href"
+
+
+def _gradient_elements(root):
+    """The document's gradients by id."""
+    return {g.get("id"): g for g in root.iter()
+            if g.tag in (SVG_NS + "linearGradient", SVG_NS + "radialGradient") and g.get("id")}
+
+
+def _style(el):
+    out = dict(el.attrib)
+    for part in (el.get("style") or "").split(";"):
+        if ":" in part:
+            k, v = part.split(":", 1)
+            out[k.strip()] = v.strip()
+    return out
+
+
+def _fraction(value, default):
+    """A length or a percentage, as a number (percentages as fractions)."""
+    if value is None:
+        return default
+    value = str(value).strip()
+    if value.endswith("%"):
+        return float(value[:-1]) / 100
+    return float(re.sub(r"[a-z]+$", "", value))
+
+
+def _gradient(gradients, gid, twin, where):
+    """A gradient paint in px: its kind, extend, points and stops, resolved
+    through its href chain, its units and transforms and the shape's."""
+    chain, seen = [], set()
+    g = gradients.get(gid)
+    while g is not None and g.get("id") not in seen:
+        seen.add(g.get("id"))
+        chain.append(g)
+        ref = g.get(XLINK) or g.get("href")
+        g = gradients.get(ref[1:]) if ref and ref.startswith("#") else None
+    if not chain:
+        raise ImportError_(f"{where}: its paint url(#{gid}) names no gradient")
+
+    def attr(name, default=None):
+        for link in chain:
+            if link.get(name) is not None:
+                return link.get(name)
+        return default
+    kind = "linear" if chain[0].tag == SVG_NS + "linearGradient" else "radial"
+    stops = next(([s for s in link if s.tag == SVG_NS + "stop"] for link in chain
+                  if any(s.tag == SVG_NS + "stop" for s in link)), [])
+    if not 1 <= len(stops) <= 16:
+        raise ImportError_(f"{where}: gradient '{gid}' has {len(stops)} stops (1 to 16)")
+    out_stops = []
+    for stop in stops:
+        st = _style(stop)
+        c = S.Color(st.get("stop-color", "black"))
+        alpha = c.alpha / 255 * _fraction(st.get("stop-opacity"), 1.0)
+        out_stops.append([_fraction(stop.get("offset"), 0.0), c.red / 255, c.green / 255,
+                          c.blue / 255, alpha])
+    bbox_units = attr("gradientUnits", "objectBoundingBox") != "userSpaceOnUse"
+    m = S.Matrix(attr("gradientTransform", ""))
+    if bbox_units:
+        x0, y0, x1, y1 = twin.bbox(transformed=False) or (0, 0, 1, 1)
+        m = m * S.Matrix(f"matrix({x1 - x0},0,0,{y1 - y0},{x0},{y0})")
+    m = m * S.Matrix(twin.transform)
+
+    def at(x, y):
+        p = m.point_in_matrix_space((x, y))
+        return [float(p.x), float(p.y)]
+    scale = abs(m.a * m.d - m.b * m.c) ** 0.5
+    if kind == "linear":
+        points = at(_fraction(attr("x1"), 0.0), _fraction(attr("y1"), 0.0)) + \
+            at(_fraction(attr("x2"), 1.0 if bbox_units else 0.0), _fraction(attr("y2"), 0.0))
+    else:
+        cx, cy = _fraction(attr("cx"), 0.5), _fraction(attr("cy"), 0.5)
+        r = _fraction(attr("r"), 0.5)
+        fx, fy = _fraction(attr("fx"), cx), _fraction(attr("fy"), cy)
+        points = at(cx, cy) + [r * scale] + at(fx, fy) + [_fraction(attr("fr"), 0.0) * scale]
+    return {"kind": kind, "extend": attr("spreadMethod", "pad"), "points": points,
+            "stops": out_stops}
+
+
 def _describe(label, shapes):
     """A layer's paths (key -> description) and tug points (name -> xy)."""
     paths, tugs, order = {}, {}, []
-    for index, (el, opacity, name) in enumerate(shapes):
+    for index, (el, opacity, name, twin, gradients) in enumerate(shapes):
         if name and name.startswith("tug:"):
             x0, y0, x1, y1 = el.bbox() or (0, 0, 0, 0)
             tugs[_name(name[4:])] = ((x0 + x1) / 2, (y0 + y1) / 2)
@@ -268,8 +354,15 @@ def _describe(label, shapes):
         if key in paths:
             raise ImportError_(f"layer '{label}': two paths are called '{key}' (labels and "
                                "ids name paths across layers: make them unique)")
+        paint = _paint(el)
+        for which in ("fill", "stroke"):  # url(#id): a gradient of the document
+            ref = re.match(r"url\(#([^)]+)\)", str(el.values.get(which) or ""))
+            if ref:
+                paint[which + "_gradient"] = _gradient(gradients, ref.group(1), twin,
+                                                       f"layer '{label}', {_what(el)}")
+                paint[which] = [0.0, 0.0, 0.0, 1.0]
         paths[key] = dict(key=key, ops=ops, points=points, opacity=opacity,
-                          labelled=bool(name), **_paint(el))
+                          labelled=bool(name), **paint)
         order.append(key)
     return [(k, paths[k]) for k in order], tugs
 
@@ -377,6 +470,30 @@ class _Params:
         return name
 
 
+def _paint_item(params, name, per, which, key, labels):
+    """A path's fill or stroke for the scene: RGBA parameters, or a gradient
+    whose points and stops are parameters (the same kind and number of stops
+    in every layer)."""
+    grads = [p.get(which + "_gradient") for p in per]
+    if all(g is None for g in grads):
+        return [params.add(f"{name}.{c}", [p[which][k] for p in per])
+                for k, c in enumerate("rgba")]
+    first = next(g for g in grads if g is not None)
+    for label, g in zip(labels, grads):
+        if g is None or g["kind"] != first["kind"] or len(g["stops"]) != len(first["stops"]):
+            raise ImportError_(f"layer '{label}', path '{key}': its {which} is not a "
+                               f"{first['kind']} gradient of {len(first['stops'])} stops as in "
+                               "the other layers (give every layer the same kind of paint)")
+    out = {first["kind"]: [params.add(f"{name}.{k}", [g["points"][k] for g in grads])
+                           for k in range(len(first["points"]))],
+           "stops": [[params.add(f"{name}.stop{i}.{c}", [g["stops"][i][k] for g in grads])
+                      for k, c in enumerate(["offset", "r", "g", "b", "a"])]
+                     for i in range(len(first["stops"]))]}
+    if first["extend"] in ("repeat", "reflect"):
+        out["extend"] = first["extend"]
+    return out
+
+
 def build_scene(paths, mapping=None, skip_unsupported=False):
     """The scene (a dict, the JSON document) for the drawings at paths, and
     what was skipped: [(layer, element description, why)]."""
@@ -397,11 +514,9 @@ def build_scene(paths, mapping=None, skip_unsupported=False):
                 "join": per[0]["join"], "cap": per[0]["cap"],
                 "fill_rule": per[0]["fill_rule"]}
         if any(p["fill"][3] > 0 for p in per):
-            item["fill"] = [params.add(f"{name}.fill.{c}", [p["fill"][k] for p in per])
-                            for k, c in enumerate("rgba")]
+            item["fill"] = _paint_item(params, f"{name}.fill", per, "fill", key, labels)
         if any(p["stroke"][3] > 0 and p["width"] > 0 for p in per):
-            item["stroke"] = [params.add(f"{name}.stroke.{c}", [p["stroke"][k] for p in per])
-                              for k, c in enumerate("rgba")]
+            item["stroke"] = _paint_item(params, f"{name}.stroke", per, "stroke", key, labels)
             item["width"] = params.add(f"{name}.width", [p["width"] for p in per])
             item["miter_limit"] = params.add(f"{name}.miter_limit",
                                              [p["miter_limit"] for p in per])
