@@ -206,3 +206,37 @@ def test_arcs_become_cubics_within_the_stated_bound(tmp_path):
             worst = max(worst, abs(np.hypot(*(q - [60, 60])) - 40))
         k += 3
     assert worst < 3e-6 * 40
+
+
+def test_a_whole_scene_from_one_mapping(tmp_path, scm_tool):
+    """Two drawings, two models sharing the scene's factors, the head riding
+    on the body's tug:neck point (tests/python/data/inkscape/scene-map.json)."""
+    out = tmp_path / "scene.json"
+    p = importer("--map", INKSCAPE_DATA / "scene-map.json", "-o", out)
+    assert p.returncode == 0, p.stderr
+    scene = json.loads(out.read_text())
+    assert [m["name"] for m in scene["models"]] == ["body", "head"]
+    assert [f["name"] for f in scene["factors"]] == ["lean", "gaze"]
+    assert scene["models"][1]["attach"] == {"parent": "body", "point": "neck"}
+    assert {t["name"] for t in scene["tug_points"]} == {"body.neck", "head.chin"}
+    subprocess.run([scm_tool, "validate", out], check=True, capture_output=True)
+    info = json.loads(subprocess.run([scm_tool, "info", out, "--json"], check=True,
+                                     capture_output=True, text=True).stdout)
+    assert info["models"][1]["attach"]["point"] == "neck"
+    png = tmp_path / "scene.png"  # and it draws
+    subprocess.run([scm_tool, "render", out, "--state", "lean:right=1;gaze:up=1", "-o", png],
+                   check=True, capture_output=True)
+    assert png.read_bytes().startswith(b"\x89PNG")
+    bad = json.loads((INKSCAPE_DATA / "scene-map.json").read_text())
+    for m in bad["models"]:  # the mapping moves: its drawings by absolute paths
+        m["svg"] = str(INKSCAPE_DATA / m["svg"])
+    bad["models"][1]["factors"] = ["tilt"]
+    (tmp_path / "bad.json").write_text(json.dumps(bad))
+    p = importer("--map", tmp_path / "bad.json", "-o", out)
+    assert p.returncode == 1 and "model 'head'" in p.stderr and "tilt" in p.stderr
+    bad["models"][1]["factors"] = ["gaze"]
+    bad["models"][1]["svg"] = "nowhere.svg"
+    (tmp_path / "bad.json").write_text(json.dumps(bad))
+    p = importer("--map", tmp_path / "bad.json", "-o", out)
+    assert p.returncode == 3 and "nowhere.svg" in p.stderr
+    assert importer("-o", out).returncode == 2  # neither drawings nor a scene mapping

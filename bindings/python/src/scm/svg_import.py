@@ -2,6 +2,7 @@
 
 usage: scm-import-svg DRAWING.svg [MORE.svg ...] -o SCENE.json [--map MAP.json]
                       [--skip-unsupported] [--watch]
+       scm-import-svg --map SCENE-MAP.json -o SCENE.json   (a whole scene)
 
 Each Inkscape layer (a top-level group with inkscape:groupmode="layer",
 named by its inkscape:label; hidden layers count) is one example drawing:
@@ -55,6 +56,22 @@ Mapping file (--map)
                 "angry right": {"mood": "angry", "look": "right"}},
      "model": "face"}
 
+Whole scenes: a mapping file that lists "models" builds a scene of several
+models, each from its own drawings (paths relative to the mapping file),
+sharing the scene's factors, each with an optional placement and attachment
+(as in scene files: docs/format.md); tug points (default: every model's,
+named MODEL.POINT), a draw order, clips and behaviours are copied:
+    {"factors": [{"name": "lean", "symbols": ["left", "right"],
+                  "simplices": [["left", "right"]]},
+                 {"name": "gaze", "symbols": ["ahead", "up"],
+                  "simplices": [["ahead", "up"]]}],
+     "models": [{"name": "body", "svg": "body.svg", "factors": ["lean"],
+                 "layers": {"left": {"lean": "left"}, "right": {"lean": "right"}}},
+                {"name": "head", "svg": "head.svg", "factors": ["gaze"],
+                 "layers": {"ahead": {"gaze": "ahead"}, "up": {"gaze": "up"}},
+                 "attach": {"parent": "body", "point": "neck"}}]}
+  Then: scm-import-svg --map scene-map.json -o scene.json
+
 --watch imports again whenever a drawing or the mapping changes (with
 scm-view, which reloads the scene, a live authoring loop); Ctrl-C ends it.
 
@@ -88,6 +105,10 @@ class ImportError_(Exception):
 
 class ReadError(Exception):
     """A file that cannot be read."""
+
+
+class Usage(Exception):
+    """A command line that does not say what to do."""
 
 
 def _name(text):
@@ -494,9 +515,9 @@ def _paint_item(params, name, per, which, key, labels):
     return out
 
 
-def build_scene(paths, mapping=None, skip_unsupported=False):
-    """The scene (a dict, the JSON document) for the drawings at paths, and
-    what was skipped: [(layer, element description, why)]."""
+def build_model(paths, mapping=None, skip_unsupported=False, name="drawing"):
+    """One model from the drawings at paths: (its factors, the model (a dict
+    of the scene file's), what was skipped: [(layer, element, why)])."""
     raw, skipped = _layers(paths, skip_unsupported)
     described = [(label,) + _describe(label, shapes) for label, shapes in raw]
     labels = [d[0] for d in described]
@@ -506,29 +527,8 @@ def build_scene(paths, mapping=None, skip_unsupported=False):
     params = _Params(len(layers))
     items, tugs = [], []
     for i, key in enumerate(keys):
-        name = _name(key)
-        per = [layer[i] for layer in layers]
-        points = [[params.add(f"{name}.p{k}.{c}", [p["points"][k][j] for p in per])
-                   for j, c in enumerate("xy")] for k in range(len(per[0]["points"]))]
-        item = {"ops": " ".join(per[0]["ops"]), "points": points,
-                "join": per[0]["join"], "cap": per[0]["cap"],
-                "fill_rule": per[0]["fill_rule"]}
-        if any(p["fill"][3] > 0 for p in per):
-            item["fill"] = _paint_item(params, f"{name}.fill", per, "fill", key, labels)
-        if any(p["stroke"][3] > 0 and p["width"] > 0 for p in per):
-            item["stroke"] = _paint_item(params, f"{name}.stroke", per, "stroke", key, labels)
-            item["width"] = params.add(f"{name}.width", [p["width"] for p in per])
-            item["miter_limit"] = params.add(f"{name}.miter_limit",
-                                             [p["miter_limit"] for p in per])
-            if per[0]["dashes"]:
-                item["dashes"] = [params.add(f"{name}.dash{k}", [p["dashes"][k] for p in per])
-                                  for k in range(len(per[0]["dashes"]))]
-                item["dash_offset"] = params.add(f"{name}.dash_offset",
-                                                 [p["dash_offset"] for p in per])
-        opacity = params.add(f"{name}.opacity", [p["opacity"] for p in per])
-        if opacity != 1:
-            item["opacity"] = opacity
-        items.append({"path": item})
+        items.append({"path": _path_item(params, _name(key), [layer[i] for layer in layers],
+                                         key, labels)})
     marked = sorted(set().union(*(set(t) for _, _, t in described)))
     for tug in marked:
         missing = [label for label, _, t in described if tug not in t]
@@ -545,16 +545,86 @@ def build_scene(paths, mapping=None, skip_unsupported=False):
         params.names.append("still")
         for row in params.values:
             row.append(0.0)
-    model = mapping.get("model", "drawing") if isinstance(mapping, dict) else "drawing"
-    return {
-        "format": "scm-scene", "version": 1,
-        "factors": factors,
-        "models": [{"name": model, "factors": [f["name"] for f in factors],
-                    "parameters": params.names,
-                    "vertices": [params.values[li] for li in order],
-                    "graphic": {"items": items, "tug_points": tugs}}],
-        "tug_points": [{"name": t["name"], "model": model, "point": t["name"]} for t in tugs],
-    }, [(layer, _what(el), why) for layer, el, why in skipped]
+    model = {"name": name, "factors": [f["name"] for f in factors],
+             "parameters": params.names, "vertices": [params.values[li] for li in order],
+             "graphic": {"items": items, "tug_points": tugs}}
+    return factors, model, [(layer, _what(el), why) for layer, el, why in skipped]
+
+
+def _path_item(params, name, per, key, labels):
+    """One path of the graphic: every number that differs between the layers
+    (per: the path in each layer) a parameter."""
+    points = [[params.add(f"{name}.p{k}.{c}", [p["points"][k][j] for p in per])
+               for j, c in enumerate("xy")] for k in range(len(per[0]["points"]))]
+    item = {"ops": " ".join(per[0]["ops"]), "points": points, "join": per[0]["join"],
+            "cap": per[0]["cap"], "fill_rule": per[0]["fill_rule"]}
+    if any(p["fill"][3] > 0 for p in per):
+        item["fill"] = _paint_item(params, f"{name}.fill", per, "fill", key, labels)
+    if any(p["stroke"][3] > 0 and p["width"] > 0 for p in per):
+        item["stroke"] = _paint_item(params, f"{name}.stroke", per, "stroke", key, labels)
+        item["width"] = params.add(f"{name}.width", [p["width"] for p in per])
+        item["miter_limit"] = params.add(f"{name}.miter_limit", [p["miter_limit"] for p in per])
+        if per[0]["dashes"]:
+            item["dashes"] = [params.add(f"{name}.dash{k}", [p["dashes"][k] for p in per])
+                              for k in range(len(per[0]["dashes"]))]
+            item["dash_offset"] = params.add(f"{name}.dash_offset",
+                                             [p["dash_offset"] for p in per])
+    opacity = params.add(f"{name}.opacity", [p["opacity"] for p in per])
+    if opacity != 1:
+        item["opacity"] = opacity
+    return item
+
+
+def build_scene(paths, mapping=None, skip_unsupported=False, base="."):
+    """The scene (a dict, the JSON document) and what was skipped. With a
+    mapping that lists "models", each model comes from its own drawings
+    (paths relative to `base`, the mapping file's folder) over the scene
+    factors it names; else one model from the drawings at paths."""
+    if isinstance(mapping, dict) and "models" in mapping:
+        return _whole_scene(mapping, skip_unsupported, base)
+    name = mapping.get("model", "drawing") if isinstance(mapping, dict) else "drawing"
+    factors, model, skipped = build_model(paths, mapping, skip_unsupported, name)
+    return {"format": "scm-scene", "version": 1, "factors": factors, "models": [model],
+            "tug_points": [{"name": t["name"], "model": name, "point": t["name"]}
+                           for t in model["graphic"]["tug_points"]]}, skipped
+
+
+def _whole_scene(mapping, skip_unsupported, base):
+    """Several models sharing the mapping's factors: each from its drawings,
+    with its placement and attachment; the scene's tug points, draw order
+    and behaviours as the mapping gives them (by default every model's tug
+    points, named MODEL.POINT)."""
+    factors = {f.get("name"): f for f in mapping.get("factors", [])}
+    models, skipped, points = [], [], []
+    for m in mapping["models"]:
+        name = m.get("name")
+        where = f"the mapping's model '{name}'"
+        if not name or "svg" not in m or "layers" not in m:
+            raise ImportError_(f"{where}: a model needs \"name\", \"svg\" and \"layers\"")
+        unknown = [f for f in m.get("factors", []) if f not in factors]
+        if unknown or not m.get("factors"):
+            raise ImportError_(f"{where}: its \"factors\" must name the mapping's factors "
+                               f"({', '.join(unknown) or 'none given'})")
+        svgs = m["svg"] if isinstance(m["svg"], list) else [m["svg"]]
+        try:
+            _, model, bad = build_model([os.path.join(base, p) for p in svgs],
+                                        {"factors": [factors[f] for f in m["factors"]],
+                                         "layers": m["layers"]}, skip_unsupported, name)
+        except ImportError_ as e:
+            raise ImportError_(f"model '{name}': {e}") from None
+        for key in ("placement", "attach"):
+            if key in m:
+                model[key] = m[key]
+        models.append(model)
+        skipped += bad
+        points += [{"name": f"{name}.{t['name']}", "model": name, "point": t["name"]}
+                   for t in model["graphic"]["tug_points"]]
+    scene = {"format": "scm-scene", "version": 1, "factors": list(factors.values()),
+             "models": models, "tug_points": mapping.get("tug_points", points)}
+    for key in ("draw_order", "clips", "behaviors"):
+        if key in mapping:
+            scene[key] = mapping[key]
+    return scene, skipped
 
 
 # ---- the command ----------------------------------------------------------
@@ -587,8 +657,15 @@ def _run(args):
                 raise ImportError_(f"{args.map}:{e.lineno}:{e.colno}: {e.msg}") from None
             except OSError as e:
                 raise ReadError(f"cannot read {args.map}: {e.strerror or e}") from None
-        scene, skipped = build_scene(args.drawings, mapping, args.skip_unsupported)
+        if not args.drawings and not (isinstance(mapping, dict) and "models" in mapping):
+            raise Usage("give the drawings, or a mapping file that lists \"models\"")
+        scene, skipped = build_scene(args.drawings, mapping, args.skip_unsupported,
+                                     os.path.dirname(os.path.abspath(args.map)) if args.map
+                                     else ".")
         _write(args.output, scene)
+    except Usage as e:
+        print(f"scm-import-svg: {e}", file=sys.stderr)
+        return EXIT_USAGE
     except ImportError_ as e:
         print(f"scm-import-svg: {e}", file=sys.stderr)
         return EXIT_REFUSED
@@ -601,24 +678,33 @@ def _run(args):
         return EXIT_REFUSED
     for layer, what, why in skipped:
         print(f"scm-import-svg: skipped {what} in layer '{layer}' ({why})", file=sys.stderr)
-    model = scene["models"][0]
-    print(f"{args.output}: {len(model['vertices'])} configurations, "
-          f"{len(model['parameters'])} parameters, {len(model['graphic']['items'])} paths, "
-          f"tug points {', '.join(t['name'] for t in scene['tug_points'])}")
+    for model in scene["models"]:
+        print(f"{args.output}: model {model['name']}: {len(model['vertices'])} configurations, "
+              f"{len(model['parameters'])} parameters, {len(model['graphic']['items'])} paths")
+    print(f"{args.output}: tug points {', '.join(t['name'] for t in scene['tug_points'])}")
     return 0
 
 
 def _stamp(args):
     files = list(args.drawings) + ([args.map] if args.map else [])
+    try:
+        with open(args.map) as f:  # a whole scene's drawings too
+            base = os.path.dirname(os.path.abspath(args.map))
+            for m in json.load(f).get("models", []):
+                svgs = m.get("svg", [])
+                files += [os.path.join(base, p) for p in (svgs if isinstance(svgs, list)
+                                                          else [svgs])]
+    except (OSError, TypeError, ValueError, AttributeError):
+        pass
     return [os.path.getmtime(f) if os.path.exists(f) else None for f in files]
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="scm-import-svg",
                                      formatter_class=argparse.RawDescriptionHelpFormatter,
-                                     description=__doc__.split("\n\n", 2)[2],
+                                     description=__doc__,
                                      usage=argparse.SUPPRESS)
-    parser.add_argument("drawings", nargs="+", help="SVG files (their Inkscape layers)")
+    parser.add_argument("drawings", nargs="*", help="SVG files (their Inkscape layers)")
     parser.add_argument("-o", "--output", required=True, help="the scene file to write")
     parser.add_argument("--map", help="a mapping file placing layers at vertices")
     parser.add_argument("--skip-unsupported", action="store_true",
