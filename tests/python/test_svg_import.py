@@ -240,3 +240,34 @@ def test_a_whole_scene_from_one_mapping(tmp_path, scm_tool):
     p = importer("--map", tmp_path / "bad.json", "-o", out)
     assert p.returncode == 3 and "nowhere.svg" in p.stderr
     assert importer("-o", out).returncode == 2  # neither drawings nor a scene mapping
+
+
+def test_watch_imports_again_on_change(tmp_path):
+    import signal
+    import time
+    svg = tmp_path / "blob.svg"
+    svg.write_text((DATA / "blob.svg").read_text())
+    out = tmp_path / "blob.json"
+    proc = subprocess.Popen([sys.executable, str(IMPORTER), svg, "-o", out, "--watch"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(100):
+            if out.exists():
+                break
+            time.sleep(0.05)
+        first = out.read_text()
+        time.sleep(1.1)  # a new modification time
+        svg.write_text(svg.read_text().replace("#d4553a", "#00aa00"))
+        for _ in range(60):
+            time.sleep(0.1)
+            if out.read_text() != first:
+                break
+        assert out.read_text() != first  # imported again
+        svg.write_text("<svg><g")  # a broken save: said, and the watch goes on
+        time.sleep(1.2)
+        assert proc.poll() is None
+    finally:
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=10)
+    assert proc.returncode == 0
+    assert "not a readable SVG" in err and "Traceback" not in err

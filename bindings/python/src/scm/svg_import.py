@@ -20,7 +20,8 @@ What comes through
   inch: a drawing in mm comes out scaled to px). Paint: fill and stroke
   colours with their opacities, element and group opacity (multiplied into
   each path's; overlapping paths of a half-transparent group are not
-  composited as one), stroke width, line join, line cap, miter limit, fill
+  composited as one, and an element whose opacity equals its group's counts
+  it once), stroke width, line join, line cap, miter limit, fill
   rule, dash array and offset, linear and radial gradients (their stops,
   units, transforms and href chains; a radial gradient's radius scaled by
   the square root of the transforms' determinant, exact for rotations and
