@@ -14,6 +14,9 @@
 #endif
 
 #include "internal.h"
+#if defined(_MSC_VER)
+#include <intrin.h>
+#endif
 
 static const char *const status_names[] = {
 #define SCM__NAME(name, text) "SCM_" #name,
@@ -325,14 +328,17 @@ scm_status scm__check_name(const char *name, const char *what, size_t index,
 /* ---- reference counts -------------------------------------------------- */
 
 /* Shared immutable objects are referenced from many threads, so the count is
- * atomic where the compiler offers atomics; elsewhere callers must serialise
- * reference and destroy calls on one object themselves (documented). */
+ * atomic: GCC's and clang's builtins, MSVC's Interlocked functions; with any
+ * other compiler callers must serialise reference and destroy calls on one
+ * object themselves (scm_common.h says so). */
 void scm__ref_init(scm__refcount *r) { r->count = 1; }
 
 void scm__ref_inc(scm__refcount *r)
 {
 #if defined(__GNUC__) || defined(__clang__)
     __atomic_add_fetch(&r->count, 1, __ATOMIC_RELAXED);
+#elif defined(_MSC_VER)
+    _InterlockedIncrement(&r->count);
 #else
     r->count++;
 #endif
@@ -342,6 +348,8 @@ int scm__ref_dec(scm__refcount *r)
 {
 #if defined(__GNUC__) || defined(__clang__)
     return __atomic_sub_fetch(&r->count, 1, __ATOMIC_ACQ_REL) == 0;
+#elif defined(_MSC_VER)
+    return _InterlockedDecrement(&r->count) == 0;
 #else
     return --r->count == 0;
 #endif

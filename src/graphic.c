@@ -1,6 +1,7 @@
 /* graphic.c: building a graphic (frames, paths, groups, nested instances,
  * tug points) and rendering it into a display list. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "complex.h" /* SCM__NONE */
@@ -92,7 +93,7 @@ scm_status scm_graphic_create(const scm_graphic_def *def, size_t n_params,
     st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
     if (st != SCM_OK)
         return st;
-    if (n_params > ((size_t)1 << 40))
+    if (n_params > SIZE_MAX / (2 * sizeof(double))) /* what any buffer of them could hold */
         return scm__fail(err, SCM_ERR_LIMIT, "%s: %zu parameters is too many", fn, n_params);
     g = scm__calloc(&alloc, 1, sizeof *g);
     if (g == NULL || !scm__grow(&alloc, (void **)&g->frames, &g->frames_cap, 0,

@@ -9,7 +9,9 @@
 
 #include "scm_common.h"
 
-#if defined(__GNUC__) || defined(__clang__)
+#if defined(__MINGW32__) /* its printf is C99's (__USE_MINGW_ANSI_STDIO), %zu included */
+#define SCM__PRINTF(fmt, args) __attribute__((format(gnu_printf, fmt, args)))
+#elif defined(__GNUC__) || defined(__clang__)
 #define SCM__PRINTF(fmt, args) __attribute__((format(printf, fmt, args)))
 #else
 #define SCM__PRINTF(fmt, args)

@@ -106,7 +106,7 @@ static int alloc_buffers(scm_tugger *t)
         if (t->space->factors[i]->n_symbols > symbols)
             symbols = t->space->factors[i]->n_symbols;
     }
-    t->hold_stamp = scm__calloc(a, symbols, sizeof(unsigned long));
+    t->hold_stamp = scm__calloc(a, symbols, sizeof(uint64_t));
     t->hold_parent = scm__calloc(a, symbols, sizeof(size_t));
     t->hold_via = scm__calloc(a, symbols, sizeof(size_t));
     t->hold_queue = scm__calloc(a, symbols, sizeof(size_t));
@@ -136,7 +136,7 @@ static int alloc_buffers(scm_tugger *t)
     t->mask = scm__calloc(a, n, 1);
     t->fresh = scm__calloc(a, n, 1);
     t->cand_resid = scm__calloc(a, m, sizeof(double));
-    t->ban_stamp = scm__calloc(a, simplices, sizeof(unsigned long));
+    t->ban_stamp = scm__calloc(a, simplices, sizeof(uint64_t));
     return t->values && t->trial_values && t->sqrt_w && t->resid && t->trial_resid &&
            t->grad && t->jac && t->trial_jac && t->a && t->x && t->step &&
            t->trial_step && t->prev && t->free_col && t->blocked_col && t->trial_free &&

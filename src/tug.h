@@ -3,6 +3,8 @@
 #ifndef SCM_TUG_INTERNAL_H
 #define SCM_TUG_INTERNAL_H
 
+#include <stdint.h>
+
 #include "model.h"
 #include "pinv.h"
 #include "scm_tug.h"
@@ -46,13 +48,13 @@ struct scm_tugger {
     unsigned char *fresh;      /* per zone column: taken to 0 by a recent step */
     /* Simplices left during the current call: banned while their stamp
      * equals the call's generation, so no per-call clearing is needed. */
-    unsigned long *ban_stamp;
+    uint64_t *ban_stamp;
     size_t ban_offset[SCM_MAX_FACTORS];
-    unsigned long generation;
+    uint64_t generation; /* 64 bits everywhere: a stamp never wraps */
     /* The search across hold poses (tug_zone.c), per symbol of a factor:
      * visited while the stamp equals hold_generation, the symbol it was
      * reached from and through which simplex, and the queue. */
-    unsigned long *hold_stamp, hold_generation;
+    uint64_t *hold_stamp, hold_generation;
     size_t *hold_parent, *hold_via, *hold_queue;
     /* Newton's step over the support's faces (tug_step.c): the directions
      * (weight from column minus[k] to plus[k]), the Hessian, its
