@@ -7,22 +7,15 @@
  * and the program prints their ratio for growing N: the library's time per
  * call should stay flat while the reference grows with N.
  */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <scm/scm.h>
 
-#define P 16
+#include "os.h"
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#define P 16
 
 static scm_complex *chain(size_t n)
 {
@@ -101,19 +94,19 @@ int main(void)
         dense[sizes[k] + 2] = 0.3;
         scm_state_set_weights(s, dense, n, NULL);
 
-        t0 = now();
+        t0 = clock_now();
         for (r = 0; r < reps_lib; r++) {
             scm_model_eval(m, s, out, P, NULL);
             sink += out[r % P];
         }
-        t_lib = (now() - t0) / (double)reps_lib;
+        t_lib = (clock_now() - t0) / (double)reps_lib;
         reps_ref = 2000000 / V + 1;
-        t0 = now();
+        t0 = clock_now();
         for (r = 0; r < reps_ref; r++) {
             brute(sp, configs, dense, out);
             sink += out[r % P];
         }
-        t_ref = (now() - t0) / (double)reps_ref;
+        t_ref = (clock_now() - t0) / (double)reps_ref;
         printf("%8zu %14.1f %14.1f %9.1fx\n", sizes[k], t_lib * 1e9, t_ref * 1e9,
                t_ref / t_lib);
         free(configs);

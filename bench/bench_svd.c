@@ -2,27 +2,21 @@
  * the shapes tugging produces (m tugged rows x n zone weights), as a ratio
  * internal / LAPACKE measured in this run. SCM_SVD_AUTO picks the internal
  * SVD where this shows it faster (min(m, n) <= SCM__SVD_SMALL). */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <stdio.h>
-#include <time.h>
 
+#include "os.h"
 #include "pinv.h"
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
+#if SCM_HAS_LAPACKE
 static double per_call(scm__svd_work *w, int backend, size_t m, size_t n, const double *a)
 {
     size_t reps = 20000, i;
-    double t0 = now();
+    double t0 = clock_now();
     for (i = 0; i < reps; i++)
         scm__svd(w, backend, m, n, a);
-    return (now() - t0) / (double)reps;
+    return (clock_now() - t0) / (double)reps;
 }
+#endif
 
 int main(void)
 {

@@ -13,13 +13,13 @@
  *    at a local optimum, and then restarts), at the default max_restarts
  *    as a ratio to the same drags with restarts off.
  */
-#define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include <scm/scm.h>
+
+#include "os.h"
 
 #define P 16
 #define P_MAX 16384
@@ -28,13 +28,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static scm_complex *cycle_or_chain(size_t n, int closed)
 {
@@ -85,10 +78,10 @@ static double time_drags(scm_tugger *t, scm_state *s, const scm_model *m,
     double t0;
     opts.svd = svd;
     opts.max_restarts = max_restarts;
-    t0 = now();
+    t0 = clock_now();
     for (i = 0; i < calls; i++)
         scm_tugger_tug_params(t, s, m, xy, 2, (i % 2) ? a : b, NULL, &opts, NULL, NULL);
-    return (now() - t0) / (double)calls;
+    return (clock_now() - t0) / (double)calls;
 }
 
 static double ring_call_time(size_t n, size_t P_)

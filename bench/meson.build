@@ -1,10 +1,15 @@
-bench_eval = executable('bench_eval', 'bench_eval.c', dependencies: scm_dep)
+# The clock and the rest of what differs between POSIX and Windows.
+os_c = files('../src/cli/os.c')
+os_inc = include_directories('../src/cli')
+bench_eval = executable('bench_eval', 'bench_eval.c', os_c,
+  include_directories: os_inc, dependencies: scm_dep)
 benchmark('eval', bench_eval)
-bench_tug = executable('bench_tug', 'bench_tug.c', dependencies: [scm_dep, m_dep])
+bench_tug = executable('bench_tug', 'bench_tug.c', os_c,
+  include_directories: os_inc, dependencies: [scm_dep, m_dep])
 benchmark('tug', bench_tug)
 # White-box: links the static library for the internal SVD.
-bench_svd = executable('bench_svd', 'bench_svd.c',
-  include_directories: [scm_inc, include_directories('../src')],
+bench_svd = executable('bench_svd', 'bench_svd.c', os_c,
+  include_directories: [scm_inc, include_directories('../src'), os_inc],
   link_with: scm_lib.get_static_lib(),
   dependencies: scm_deps)
 benchmark('svd', bench_svd)

@@ -443,7 +443,7 @@ static scm_status get_gradient(loader *ld, const gbuild *gb, json_t *obj, scm_gr
     static const char *const extends[] = {"pad", "repeat", "reflect", NULL};
     json_t *stops = json_object_get(obj, "stops");
     size_t n, i;
-    int e;
+    int e = 0; /* copied out even after an earlier member failed (then unused) */
     scm_status st = check_object(ld, obj, allowed, required);
     if (st != SCM_OK)
         return st;
@@ -510,7 +510,7 @@ static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
     size_t *frames = scm__calloc(&ld->file->alloc, 3 * MAX_SEG, sizeof *frames);
     scm_path_def d = scm_path_def_init();
     size_t n_ops = 0, n_points = 0, i, got = 0;
-    int e;
+    int e = 0; /* copied out even after an earlier member failed (then unused) */
     json_t *points = json_object_get(obj, "points");
     scm_status st = check_object(ld, obj, allowed, required);
     if (ops == NULL || pts == NULL || frames == NULL)
@@ -2127,14 +2127,53 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     return st;
 }
 
+/* Reads all of f into a new buffer (*data, *size), at most limit bytes.
+ * Reading rather than asking for the size (ftell's long is 32 bits on
+ * Windows and on 32-bit targets) keeps the limit exact everywhere. */
+static scm_status read_whole(FILE *f, const scm_allocator *alloc, size_t limit, char **data,
+                             size_t *size, const char *fn, const char *path, scm_error *err)
+{
+    size_t cap, n = 0, got;
+    char *buf, *bigger;
+    if (limit == SIZE_MAX)
+        limit = SIZE_MAX - 1; /* so that limit + 1 is a size */
+    cap = limit < 65535 ? limit + 1 : 65536;
+    buf = scm__calloc(alloc, cap, 1);
+    while (buf != NULL && (got = fread(buf + n, 1, cap - n, f)) > 0) {
+        n += got;
+        if (n > limit) {
+            scm__free(alloc, buf);
+            return scm__fail(err, SCM_ERR_LIMIT, "%s: more than the limit %zu bytes", path,
+                             limit);
+        }
+        if (n == cap) { /* double, but never past the limit's one byte more */
+            size_t next = cap > (limit - 1) / 2 ? limit + 1 : 2 * cap;
+            bigger = scm__calloc(alloc, next, 1);
+            if (bigger != NULL)
+                memcpy(bigger, buf, n);
+            scm__free(alloc, buf);
+            buf = bigger;
+            cap = next;
+        }
+    }
+    if (buf == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
+    if (ferror(f)) {
+        scm__free(alloc, buf);
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
+    }
+    *data = buf;
+    *size = n;
+    return SCM_OK;
+}
+
 scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **out,
                          scm_error *err)
 {
     static const char fn[] = "scm_file_load";
     FILE *f;
-    char *data;
-    long size;
-    size_t limit = scm_file_default_def().max_bytes;
+    char *data = NULL;
+    size_t size = 0, limit = scm_file_default_def().max_bytes;
     scm_allocator alloc;
     scm_status st;
     SCM__CHECK_ARG(err, fn, path);
@@ -2157,27 +2196,11 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
     f = fopen(path, "rb");
     if (f == NULL)
         return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);
-    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fclose(f);
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
-    }
-    if ((size_t)size > limit) {
-        fclose(f);
-        return scm__fail(err, SCM_ERR_LIMIT, "%s: %ld bytes, more than the limit %zu", path,
-                         size, limit);
-    }
-    data = scm__calloc(&alloc, (size_t)size + 1, 1);
-    if (data == NULL) {
-        fclose(f);
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    }
-    if (fread(data, 1, (size_t)size, f) != (size_t)size) {
-        fclose(f);
-        scm__free(&alloc, data);
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
-    }
+    st = read_whole(f, &alloc, limit, &data, &size, fn, path, err);
     fclose(f);
-    st = scm_file_load_buffer(def, data, (size_t)size, path, out, err);
+    if (st != SCM_OK)
+        return st;
+    st = scm_file_load_buffer(def, data, size, path, out, err);
     scm__free(&alloc, data);
     return st;
 }

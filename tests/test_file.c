@@ -425,6 +425,36 @@ static void limits(void **unused)
     scm_file_destroy(f);
 }
 
+/* Files are read in chunks (not by asking their size, which ftell's long
+ * cannot give past 2 GiB on Windows and 32-bit targets): a file several
+ * chunks long loads whole, and the byte limit is exact. */
+static void files_read_whole_and_limited(void **unused)
+{
+    const char *path = "test_file_large.json";
+    size_t pad = 300000, size = strlen(base) + pad, k;
+    scm_file_def def = scm_file_default_def();
+    scm_file *f = NULL;
+    scm_error err;
+    char said[64];
+    FILE *out = fopen(path, "wb");
+    (void)unused;
+    assert_non_null(out);
+    fputs(base, out);
+    for (k = 0; k < pad; k++)
+        fputc(k % 80 == 79 ? '\n' : ' ', out);
+    assert_int_equal(fclose(out), 0);
+    def.max_bytes = size;
+    expect_ok(scm_file_load(&def, path, &f, NULL));
+    assert_non_null(scm_file_scene(f));
+    scm_file_destroy(f);
+    f = NULL;
+    def.max_bytes = size - 1;
+    snprintf(said, sizeof said, "more than the limit %zu bytes", size - 1);
+    expect_error(&err, scm_file_load(&def, path, &f, &err), SCM_ERR_LIMIT, said, path);
+    assert_null(f);
+    remove(path);
+}
+
 static void specs(void **unused)
 {
     scm_file *f = load("s1xs2.json");
@@ -529,6 +559,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(behaviours_by_name),
         cmocka_unit_test(refused_with_path_and_position),
         cmocka_unit_test(limits),
+        cmocka_unit_test(files_read_whole_and_limited),
         cmocka_unit_test(specs),
         cmocka_unit_test(paint_in_files),
     };

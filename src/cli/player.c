@@ -202,21 +202,3 @@ int read_script(const char *tool, const char *path, const scm_file *file, event 
     fclose(f);
     return 0;
 }
-
-double clock_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-void sleep_until(double when)
-{
-    double wait = when - clock_now();
-    if (wait > 0) {
-        struct timespec ts;
-        ts.tv_sec = (time_t)wait;
-        ts.tv_nsec = (long)((wait - (double)ts.tv_sec) * 1e9);
-        nanosleep(&ts, NULL);
-    }
-}

@@ -55,8 +55,4 @@ void fit_run(const char *path, const event *events, size_t n_events, int scripte
              double fps, double seconds, scm_render_options *ro);
 #endif
 
-/* Seconds on a monotonic clock, and sleeping until such a time. */
-double clock_now(void);
-void sleep_until(double when);
-
 #endif

@@ -11,13 +11,12 @@
  * Exit codes: 0 success, 1 the scene or an argument was refused (the
  * reason on stderr, one line), 2 bad usage, 3 a file could not be read or
  * written. */
-#define _POSIX_C_SOURCE 200809L /* popen, mkdir */
+#define _POSIX_C_SOURCE 200809L /* popen, getpid */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <jansson.h>
@@ -27,6 +26,7 @@
 #if SCM_HAS_CAIRO
 #include <scm/scm_cairo.h>
 
+#include "os.h"
 #include "view.h"
 #endif
 
@@ -474,13 +474,13 @@ static int eval_models(scm_file *f, const options *o)
     return 0;
 }
 
+#if SCM_HAS_CAIRO
 static const char *extension(const char *path)
 {
     const char *dot = strrchr(path, '.');
     return dot ? dot + 1 : "";
 }
 
-#if SCM_HAS_CAIRO
 /* A path of constants into g: n points, stroked (or filled) in rgba. */
 static scm_status add_marker(scm_graphic *g, const scm_path_op *ops, size_t n_ops,
                              const double *xy, size_t n, const double rgba[4], double width,
@@ -879,9 +879,9 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
     k->fps = fps;
     k->folder = strchr(out, '.') == NULL || strrchr(out, '/') > strrchr(out, '.');
     if (k->folder) {
-        if (mkdir(out, 0777) == 0) {
-            k->made_folder = 1;
-        } else if (errno != EEXIST) {
+        int made = make_folder(out);
+        k->made_folder = made == 1;
+        if (made < 0) {
             fprintf(stderr, "scm: cannot create folder %s\n", out);
             return EXIT_IO;
         }

@@ -10,9 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 
+#include "os.h"
 #include "player.h"
 #if SCM_HAS_CAIRO
 #include "view.h"
@@ -124,7 +124,7 @@ int main(int argc, char **argv)
     sc = scm_file_scene(f);
     if (script != NULL && (status = read_script("scm-play", script, f, &events, &n_events)) != 0)
         goto done;
-    if (frames != NULL && mkdir(frames, 0777) != 0 && errno != EEXIST) {
+    if (frames != NULL && make_folder(frames) < 0) {
         fprintf(stderr, "scm-play: cannot create %s\n", frames);
         status = 3;
         goto done;

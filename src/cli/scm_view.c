@@ -12,6 +12,7 @@
 #include <cairo.h>
 
 #include "diagram.h"
+#include "os.h"
 #include "player.h"
 #include "view.h"
 
