@@ -14,6 +14,16 @@ have_cpp = add_languages('cpp', required: false, native: false)
 
 m_dep = cc.find_library('m', required: false)
 
+# The floating-point contract (README, Platforms): every target computes the
+# same IEEE-754 double operations in the same order, so results are the same
+# bytes everywhere. No fused multiply-adds formed behind the source's back,
+# and on 32-bit x86 SSE2 arithmetic rather than the x87's 80-bit registers.
+fp_args = cc.get_supported_arguments('-ffp-contract=off')
+if host_machine.cpu_family() == 'x86'
+  fp_args += cc.get_supported_arguments('-msse2', '-mfpmath=sse')
+endif
+add_project_arguments(fp_args, language: have_cpp ? ['c', 'cpp'] : ['c'])
+
 cairo_dep = dependency('cairo', required: get_option('cairo'))
 jansson_dep = dependency('jansson', required: get_option('json'))
 lapacke_dep = dependency('lapacke', required: get_option('lapacke'))

@@ -1,5 +1,9 @@
 cmocka_dep = dependency('cmocka', required: get_option('tests'))
 if not cmocka_dep.found()
+  # Said, never silent: a cross build without the host's CMocka tests nothing.
+  warning('CMocka was not found for the host machine: the unit tests, the ' +
+    'header checks and the exports check are NOT built. Install CMocka for ' +
+    'this host (scripts/cross does), or set -Dtests=enabled to make this an error.')
   subdir_done()
 endif
 

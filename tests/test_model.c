@@ -427,7 +427,11 @@ static void vertex_io_and_errors(void **unused)
 
 static void limits(void **unused)
 {
-    /* 2^40 vertices x 2^30 parameters overflows size_t bytes. */
+    /* A space whose vertex count fits a size_t but whose corner values do
+     * not: 2^40 vertices x 2^30 parameters with a 64-bit size_t, 2^20 x
+     * 2^12 with a 32-bit one. */
+    const int wide = sizeof(size_t) >= 8;
+    const size_t factors = wide ? 40 : 20, params = (size_t)1 << (wide ? 30 : 12);
     scm_complex *edge = make_complex("a b", "a b");
     scm_complex *f[40];
     scm_space *sp;
@@ -435,11 +439,12 @@ static void limits(void **unused)
     scm_error err;
     size_t i;
     (void)unused;
-    for (i = 0; i < 40; i++)
+    for (i = 0; i < factors; i++)
         f[i] = scm_complex_reference(edge);
-    sp = make_space(40, f);
-    expect_error(&err, scm_model_create(NULL, sp, (size_t)1 << 30, xy_names, &m, &err),
-                 SCM_ERR_LIMIT, "too large");
+    sp = make_space(factors, f);
+    assert_non_null(sp);
+    expect_error(&err, scm_model_create(NULL, sp, params, xy_names, &m, &err), SCM_ERR_LIMIT,
+                 "too large");
     assert_null(m);
     scm_space_destroy(sp);
     scm_complex_destroy(edge);

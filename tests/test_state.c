@@ -58,7 +58,9 @@ static void paper_states(void **unused)
     assert_int_equal(scm_state_factor_simplex(s, 1), 0);
     w = scm_state_simplex_weights(s, 1, &n);
     assert_int_equal(n, 2);
-    assert_true(w[0] == 3.0 / 7.0 && w[1] == 4.0 / 7.0);
+    /* Against the stored doubles: a constant expression may be evaluated
+     * in long double (x87, FLT_EVAL_METHOD 2). */
+    assert_true(w[0] == inside[4] && w[1] == inside[5]);
 
     /* The vertex (0,0,1,0; 0,1,0) lies on shared faces in both factors: the
      * state keeps its current owners (closed simplices). */
