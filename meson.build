@@ -23,9 +23,18 @@ if host_machine.cpu_family() == 'x86'
   fp_args += cc.get_supported_arguments('-msse2', '-mfpmath=sse')
 endif
 add_project_arguments(fp_args, language: have_cpp ? ['c', 'cpp'] : ['c'])
+if host_machine.system() == 'windows'
+  # The messages' %zu needs C99's printf family, not the old msvcrt's.
+  add_project_arguments('-D__USE_MINGW_ANSI_STDIO=1', language: have_cpp ? ['c', 'cpp'] : ['c'])
+  # libscm-0.dll and the programs need no libgcc_s_seh-1.dll beside them.
+  add_project_link_arguments(cc.get_supported_link_arguments('-static-libgcc'),
+    language: have_cpp ? ['c', 'cpp'] : ['c'])
+endif
 
 cairo_dep = dependency('cairo', required: get_option('cairo'))
-jansson_dep = dependency('jansson', required: get_option('json'))
+# Scene files parse with libscm's own copy of jansson (src/third_party), so
+# every target has them, cross builds included, unless -Djson=disabled.
+have_json = get_option('json').allowed()
 lapacke_dep = dependency('lapacke', required: get_option('lapacke'))
 if lapacke_dep.found()
   # Debian's lapacke.pc names only -llapacke; dgesdd itself lives in liblapack.

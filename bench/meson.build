@@ -10,6 +10,7 @@ benchmark('tug', bench_tug)
 # White-box: links the static library for the internal SVD.
 bench_svd = executable('bench_svd', 'bench_svd.c', os_c,
   include_directories: [scm_inc, include_directories('../src'), os_inc],
+  c_args: '-DSCM_STATIC', # no dllimport on Windows: the static library
   link_with: scm_lib.get_static_lib(),
   dependencies: scm_deps)
 benchmark('svd', bench_svd)

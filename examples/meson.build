@@ -8,7 +8,7 @@ if get_option('tests').allowed()
   test('example-arm', arm, suite: 'examples')
 endif
 
-if jansson_dep.found() # the README's program: a scene file, one tug
+if have_json # the README's program: a scene file, one tug
   hello = executable('scm-example-hello', 'hello.c', dependencies: scm_dep)
   # A host that draws the display list itself, without cairo.
   raster = executable('scm-example-raster-host', 'raster_host.c',

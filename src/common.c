@@ -49,27 +49,68 @@ int scm_version(void) { return SCM_VERSION; }
 
 const char *scm_version_string(void) { return SCM_VERSION_STRING; }
 
+/* Messages are the same text whatever locale the host set (a GUI toolkit's
+ * setlocale(LC_ALL, "") would write 0,25): the calling thread formats in the
+ * C locale meanwhile, and no other thread sees it. POSIX has per-thread
+ * locales (uselocale); Windows has setlocale on a thread made to have its
+ * own locale (_configthreadlocale). Elsewhere the host's locale applies. */
+typedef struct c_locale_scope {
+#if defined(SCM__HAS_USELOCALE)
+    locale_t c, previous;
+#elif defined(_WIN32)
+    int previous_mode;
+    char previous_name[256];
+#else
+    int unused;
+#endif
+} c_locale_scope;
+
+static void c_locale_enter(c_locale_scope *s)
+{
+#if defined(SCM__HAS_USELOCALE)
+    s->c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
+    s->previous = s->c ? uselocale(s->c) : (locale_t)0;
+#elif defined(_WIN32)
+    const char *name;
+    s->previous_mode = _configthreadlocale(_ENABLE_PER_THREAD_LOCALE);
+    name = setlocale(LC_NUMERIC, NULL);
+    s->previous_name[0] = '\0';
+    if (name != NULL && strlen(name) < sizeof s->previous_name) {
+        strcpy(s->previous_name, name);
+        setlocale(LC_NUMERIC, "C");
+    }
+#else
+    (void)s;
+#endif
+}
+
+static void c_locale_leave(c_locale_scope *s)
+{
+#if defined(SCM__HAS_USELOCALE)
+    if (s->c) {
+        uselocale(s->previous);
+        freelocale(s->c);
+    }
+#elif defined(_WIN32)
+    if (s->previous_name[0] != '\0')
+        setlocale(LC_NUMERIC, s->previous_name);
+    _configthreadlocale(s->previous_mode);
+#else
+    (void)s;
+#endif
+}
+
 scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
 {
     if (err != NULL) {
         va_list ap;
-#ifdef SCM__HAS_USELOCALE
-        /* Messages are the same text whatever locale the host set (a GUI
-         * toolkit's setlocale(LC_ALL, "") would write 0,25): this thread
-         * formats in the C locale meanwhile. */
-        locale_t c = newlocale(LC_ALL_MASK, "C", (locale_t)0);
-        locale_t previous = c ? uselocale(c) : (locale_t)0;
-#endif
+        c_locale_scope scope;
+        c_locale_enter(&scope);
         err->status = status;
         va_start(ap, fmt);
         vsnprintf(err->message, sizeof err->message, fmt, ap);
         va_end(ap);
-#ifdef SCM__HAS_USELOCALE
-        if (c) {
-            uselocale(previous);
-            freelocale(c);
-        }
-#endif
+        c_locale_leave(&scope);
     }
     return status;
 }

@@ -27,7 +27,7 @@ if cairo_dep.found()
 endif
 scm_link_whole = []
 scm_inc_private = []
-if jansson_dep.found()
+if have_json
   # Scene files parse with a private copy of jansson (third_party/jansson):
   # its allocator hooks are libscm's alone, so they can be the caller's.
   subdir('third_party/jansson')
@@ -65,6 +65,6 @@ pkg.generate(scm_lib,
   requires_private: cairo_dep.found() ? ['cairo'] : [],
   libraries_private: ['-lm'])
 
-if jansson_dep.found()
+if have_json
   subdir('cli')
 endif

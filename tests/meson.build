@@ -1,15 +1,22 @@
-cmocka_dep = dependency('cmocka', required: get_option('tests'))
+# A cross build whose host has no CMocka package builds CMocka from source
+# (subprojects/cmocka.wrap); a native build uses the system's.
+cmocka_dep = dependency('cmocka', required: get_option('tests'),
+  allow_fallback: meson.is_cross_build())
 if not cmocka_dep.found()
   # Said, never silent: a cross build without the host's CMocka tests nothing.
   warning('CMocka was not found for the host machine: the unit tests, the ' +
     'header checks and the exports check are NOT built. Install CMocka for ' +
-    'this host (scripts/cross does), or set -Dtests=enabled to make this an error.')
+    'this host (libcmocka-dev), let a cross build fetch it (the wrap), or set ' +
+    '-Dtests=enabled to make this an error.')
   subdir_done()
 endif
 
+# On mingw GCC checks cmocka.h's printf attribute against the old msvcrt's
+# formats (%zu "unknown"), though everything prints with C99's (meson.build).
+test_args = host_machine.system() == 'windows' ? ['-Wno-format'] : []
 support_lib = static_library('scm_test_support', 'support.c',
-  dependencies: [scm_dep, cmocka_dep])
-support_dep = declare_dependency(link_with: support_lib,
+  c_args: test_args, dependencies: [scm_dep, cmocka_dep])
+support_dep = declare_dependency(link_with: support_lib, compile_args: test_args,
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
 foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
@@ -20,9 +27,15 @@ foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
 endforeach
 
 # White-box tests of internal modules link the static library, whose hidden
-# symbols the shared one does not export.
+# symbols the shared one does not export -- and only it, with their own
+# support library (on Windows a program cannot link both; SCM_STATIC drops
+# the headers' dllimport).
+static_args = test_args + ['-DSCM_STATIC']
+support_static_lib = static_library('scm_test_support_static', 'support.c',
+  c_args: static_args, include_directories: scm_inc, dependencies: cmocka_dep)
 internal_dep = declare_dependency(
-  link_with: [support_lib, scm_lib.get_static_lib()],
+  link_with: [support_static_lib, scm_lib.get_static_lib()],
+  compile_args: static_args,
   include_directories: include_directories('../src'),
   dependencies: [cmocka_dep, m_dep, scm_deps])
 foreach module : ['pinv']
@@ -75,9 +88,11 @@ if cairo_dep.found()
   endif
 endif
 
-if jansson_dep.found()
+if have_json
   file_exe = executable('test_file', 'test_file.c', dependencies: support_dep)
   test('file', file_exe, suite: 'unit', args: [meson.project_source_root() / 'examples'])
+  # What scripts/cross compares between targets, byte for byte.
+  executable('record_outputs', 'record_outputs.c', dependencies: scm_dep)
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])

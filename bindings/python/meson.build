@@ -20,7 +20,8 @@ py.extension_module('_scm_cffi', cffi_source,
   link_with: scm_lib.get_static_lib(),
   dependencies: [py.dependency(), scm_deps],
   # A declaration that disagrees with the header is a compile error.
-  c_args: ['-Werror=incompatible-pointer-types', '-Werror=int-conversion',
+  c_args: ['-DSCM_STATIC', # the static library: no dllimport on Windows
+           '-Werror=incompatible-pointer-types', '-Werror=int-conversion',
            '-Wno-unused-parameter', '-Wno-missing-field-initializers'],
   override_options: ['warning_level=1'],
   gnu_symbol_visibility: 'hidden',

@@ -1,7 +1,7 @@
 features = configuration_data()
 features.set10('SCM_HAS_CAIRO', cairo_dep.found())
 features.set10('SCM_HAS_LAPACKE', lapacke_dep.found())
-features.set10('SCM_HAS_JSON', jansson_dep.found())
+features.set10('SCM_HAS_JSON', have_json)
 features.set('SCM_VERSION_MAJOR', version_parts[0])
 features.set('SCM_VERSION_MINOR', version_parts[1])
 features.set('SCM_VERSION_MICRO', version_parts[2])
@@ -33,7 +33,7 @@ public_headers = files(
 if cairo_dep.found()
   public_headers += files('scm_cairo.h')
 endif
-if jansson_dep.found()
+if have_json
   public_headers += files('scm_file.h')
 endif
 install_headers(public_headers, subdir: 'scm')

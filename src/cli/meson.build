@@ -1,5 +1,5 @@
 scm_tool = executable('scm', 'scm.c', 'os.c',
-  dependencies: [scm_dep, jansson_dep, m_dep],
+  dependencies: [scm_dep, jansson_private_dep, m_dep],
   install: true)
 scm_play = executable('scm-play', 'scm_play.c', 'player.c', 'os.c',
   dependencies: [scm_dep, m_dep],

@@ -8,6 +8,9 @@
 
 #if defined(_WIN32)
 #include <direct.h>
+#include <fcntl.h>
+#include <io.h>
+#include <stdio.h>
 #include <windows.h>
 
 double clock_now(void)
@@ -32,7 +35,12 @@ int make_folder(const char *path)
     return errno == EEXIST ? 0 : -1;
 }
 
+void ignore_broken_pipe(void) {}
+
+void set_stdout_binary(void) { _setmode(_fileno(stdout), _O_BINARY); }
+
 #else
+#include <signal.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -60,4 +68,8 @@ int make_folder(const char *path)
         return 1;
     return errno == EEXIST ? 0 : -1;
 }
+
+void ignore_broken_pipe(void) { signal(SIGPIPE, SIG_IGN); }
+
+void set_stdout_binary(void) {} /* POSIX streams have no text mode */
 #endif

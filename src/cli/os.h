@@ -11,5 +11,11 @@ void sleep_until(double when);
 /* Creates the folder path: 1 when made, 0 when it already exists, -1 on
  * failure (errno says why). */
 int make_folder(const char *path);
+/* A write to a closed pipe fails with EPIPE instead of killing the process
+ * (POSIX's SIGPIPE; Windows has none). */
+void ignore_broken_pipe(void);
+/* Bytes written to stdout go out unchanged (Windows' text mode would turn
+ * every 10 into 13 10 in raw frames). */
+void set_stdout_binary(void);
 
 #endif

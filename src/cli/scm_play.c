@@ -118,7 +118,9 @@ int main(int argc, char **argv)
 #endif
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    signal(SIGPIPE, SIG_IGN); /* a closed stdout is a write error, said and ended */
+    ignore_broken_pipe(); /* a closed stdout is a write error, said and ended */
+    if (raw)
+        set_stdout_binary();
     if (scm_file_load(NULL, file, &f, &err) != SCM_OK)
         return fail(&err);
     sc = scm_file_scene(f);
