@@ -61,6 +61,12 @@ if host_machine.system() == 'linux'
   test('exports', find_program('check_exports.sh'),
     args: [scm_lib.get_shared_lib(), 'libscm.so.' + scm_soversion],
     suite: 'abi')
+elif host_machine.system() == 'windows'
+  # The host's objdump (the cross file's), which reads PE export tables.
+  test('exports', find_program('check_exports.sh'),
+    args: [scm_lib.get_shared_lib(), 'libscm-' + scm_soversion + '.dll',
+           find_program('objdump').full_path()],
+    suite: 'abi')
 endif
 
 # The paper's arm: the model lives in examples/ and serves the sample too.
@@ -91,8 +97,16 @@ endif
 if have_json
   file_exe = executable('test_file', 'test_file.c', dependencies: support_dep)
   test('file', file_exe, suite: 'unit', args: [meson.project_source_root() / 'examples'])
-  # What scripts/cross compares between targets, byte for byte.
-  executable('record_outputs', 'record_outputs.c', dependencies: scm_dep)
+  # What scripts/cross compares between targets, byte for byte: every
+  # sample's results, written to outputs.txt in this folder.
+  record_exe = executable('record_outputs', 'record_outputs.c', dependencies: scm_dep)
+  samples = []
+  foreach name : ['arm', 'beach', 'bounce', 'cartoon', 'fern', 's1xs2', 'trapeze',
+                  'walker', 'wheel']
+    samples += meson.project_source_root() / 'examples' / name + '.json'
+  endforeach
+  test('outputs', record_exe, suite: 'outputs', timeout: 120,
+    args: [meson.current_build_dir() / 'outputs.txt'] + samples)
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])

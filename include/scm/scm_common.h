@@ -22,7 +22,15 @@
  *    number of threads at once, including taking and dropping references.
  *    Mutable objects (states, tuggers, models while being edited) must be
  *    used by one thread at a time; concurrent read-only calls on a model
- *    that nobody is changing are safe.
+ *    that nobody is changing are safe. Reference counts are atomic with
+ *    GCC, clang and MSVC; with another compiler, callers serialise taking
+ *    and dropping references to one object themselves.
+ *  - Platforms: C99 with IEEE-754 binary64 doubles, 8-bit bytes and a
+ *    size_t of 32 or 64 bits; either byte order. Built as meson.build
+ *    builds it (no contracted multiply-adds, SSE2 on 32-bit x86), the same
+ *    calls give the same bytes on every target: x86-64, i686, aarch64,
+ *    armhf, s390x (big-endian) and Windows are tested (scripts/cross).
+ *    Text (messages, specs, files) is the same in any locale.
  */
 #ifndef SCM_COMMON_H
 #define SCM_COMMON_H
