@@ -7,6 +7,7 @@
  * Platforms) says they are the same. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <scm/scm.h>
 #include <scm/scm_clip.h>
@@ -104,6 +105,14 @@ static int step_two_seconds(scm_scene *sc, const scm_file *f)
     return print_models(sc);
 }
 
+static const char *base_name(const char *path)
+{
+    const char *slash = strrchr(path, '/'), *backslash = strrchr(path, '\\');
+    if (backslash > slash)
+        slash = backslash;
+    return slash ? slash + 1 : path;
+}
+
 static int to_out(void *closure, const unsigned char *data, size_t length)
 {
     (void)closure;
@@ -121,7 +130,7 @@ int main(int argc, char **argv)
         scm_file *f = NULL;
         scm_scene *sc;
         scm_error err;
-        fprintf(out, "== %s\n", argv[i]);
+        fprintf(out, "== %s\n", base_name(argv[i])); /* the same in any checkout */
         if (scm_file_load(NULL, argv[i], &f, &err) != SCM_OK) {
             status |= failed("load", &err);
             continue;
