@@ -1,11 +1,9 @@
 /* player.c: what drives a scene frame by frame for scm-play and scm-view
  * (player.h). */
-#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "player.h"
 #if SCM_HAS_CAIRO

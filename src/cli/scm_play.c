@@ -3,14 +3,12 @@
  * input comes from a script or, without one, a built-in attract mode;
  * frames go to PNG files or raw RGBA on stdout (for a video encoder). The
  * help text below is the reference; docs/play.md has examples. */
-#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "os.h"
 #include "player.h"
