@@ -10,6 +10,9 @@ version_parts = meson.project_version().split('.')
 scm_soversion = version_parts[0]
 
 cc = meson.get_compiler('c')
+# The WebAssembly build (cross/wasm32.ini): the core, and the module that
+# bindings/js loads; no programs (WASI has no processes, pipes or signals).
+is_wasm = host_machine.system() == 'wasi'
 have_cpp = add_languages('cpp', required: false, native: false)
 
 m_dep = cc.find_library('m', required: false)
@@ -49,7 +52,9 @@ subdir('include')
 subdir('src')
 # As a subproject libscm is a library only: no tests, examples or
 # benchmarks join the host project's build and `meson test`.
-if not meson.is_subproject()
+if is_wasm
+  subdir('bindings/js')
+elif not meson.is_subproject()
   if get_option('tests').allowed()
     subdir('tests')
   endif

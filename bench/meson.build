@@ -11,6 +11,6 @@ benchmark('tug', bench_tug)
 bench_svd = executable('bench_svd', 'bench_svd.c', os_c,
   include_directories: [scm_inc, include_directories('../src'), os_inc],
   c_args: '-DSCM_STATIC', # no dllimport on Windows: the static library
-  link_with: scm_lib.get_static_lib(),
+  link_with: scm_static_lib,
   dependencies: scm_deps)
 benchmark('svd', bench_svd)

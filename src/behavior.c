@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "detmath.h"
 #include "complex.h"
 #include "scene.h"
 
@@ -545,7 +546,7 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *
         b->dense[b->sym_stretch] = amount;
         b->dense[b->sym_neutral] = 1 - amount;
         if (speed > 1e-9) /* the model's y axis along the flight */
-            place[2] = atan2(b->sq_vel[1], b->sq_vel[0]) - M_PI / 2;
+            place[2] = scm__atan2(b->sq_vel[1], b->sq_vel[0]) - M_PI / 2;
     }
     st = scm_scene_set_placement(sc, b->model, place[0], place[1], place[2], err);
     return st == SCM_OK ? scm__scene_drive_factor(sc, b->factor, b->dense, err) : st;

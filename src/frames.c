@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "detmath.h"
 #include "graphic.h"
 #include "hysteresis.h"
 #include "tug.h"
@@ -55,7 +56,7 @@ void scm__local_transform(scm_transform_kind kind, const double *v, double *t,
             dv[0][4] = 1, dv[1][5] = 1;
         break;
     case SCM_TRANSFORM_ROTATE: /* T(p) R(angle) T(-p) */
-        c = cos(v[0]), s = sin(v[0]);
+        c = scm__cos(v[0]), s = scm__sin(v[0]);
         t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
         t[4] = v[1] - c * v[1] + s * v[2];
         t[5] = v[2] - s * v[1] - c * v[2];
@@ -85,7 +86,7 @@ void scm__local_transform(scm_transform_kind kind, const double *v, double *t,
                 dv[k][k] = 1;
         break;
     case SCM_TRANSFORM_RUBBER: /* origin in the parent; R(a) diag(s, 1) R(-a) */
-        c = cos(v[2]), s = sin(v[2]);
+        c = scm__cos(v[2]), s = scm__sin(v[2]);
         t[0] = v[3] * c * c + s * s;
         t[1] = t[2] = (v[3] - 1) * c * s;
         t[3] = v[3] * s * s + c * c;

@@ -1,5 +1,6 @@
 scm_sources = files(
   'common.c',
+  'detmath.c',
   'file_output.c',
   'complex.c',
   'space.c',
@@ -39,15 +40,27 @@ endif
 
 # SCM_BUILDING_SHARED selects dllexport on Windows; elsewhere SCM_API is
 # default visibility and everything else is hidden.
-scm_lib = both_libraries('scm', scm_sources,
-  include_directories: [scm_inc, scm_inc_private],
-  dependencies: scm_deps,
-  link_whole: scm_link_whole,
-  c_args: ['-DSCM_BUILDING_SHARED'],
-  gnu_symbol_visibility: 'hidden',
-  version: meson.project_version(),
-  soversion: scm_soversion,
-  install: true)
+if is_wasm
+  # WebAssembly has no shared libraries: the static one is linked into the
+  # module that bindings/js loads.
+  scm_lib = static_library('scm', scm_sources,
+    include_directories: [scm_inc, scm_inc_private],
+    dependencies: scm_deps,
+    link_whole: scm_link_whole,
+    gnu_symbol_visibility: 'hidden')
+  scm_static_lib = scm_lib
+else
+  scm_lib = both_libraries('scm', scm_sources,
+    include_directories: [scm_inc, scm_inc_private],
+    dependencies: scm_deps,
+    link_whole: scm_link_whole,
+    c_args: ['-DSCM_BUILDING_SHARED'],
+    gnu_symbol_visibility: 'hidden',
+    version: meson.project_version(),
+    soversion: scm_soversion,
+    install: true)
+  scm_static_lib = scm_lib.get_static_lib()
+endif
 
 scm_dep = declare_dependency(
   link_with: scm_lib,
@@ -65,6 +78,6 @@ pkg.generate(scm_lib,
   requires_private: cairo_dep.found() ? ['cairo'] : [],
   libraries_private: ['-lm'])
 
-if have_json
+if have_json and not is_wasm
   subdir('cli')
 endif

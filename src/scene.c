@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "detmath.h"
 #include "graphic.h"
 #include "scene_layout.h"
 #include "state.h"
@@ -491,7 +492,7 @@ scm_status scm_scene_get_placement(const scm_scene *sc, size_t m, double placeme
 /* The placement as an affine transform (rotate, then translate). */
 void scm__placement_transform(const double *placement, double *t)
 {
-    double c = cos(placement[2]), s = sin(placement[2]);
+    double c = scm__cos(placement[2]), s = scm__sin(placement[2]);
     t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
     t[4] = placement[0], t[5] = placement[1];
 }

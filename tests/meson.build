@@ -34,11 +34,11 @@ static_args = test_args + ['-DSCM_STATIC']
 support_static_lib = static_library('scm_test_support_static', 'support.c',
   c_args: static_args, include_directories: scm_inc, dependencies: cmocka_dep)
 internal_dep = declare_dependency(
-  link_with: [support_static_lib, scm_lib.get_static_lib()],
+  link_with: [support_static_lib, scm_static_lib],
   compile_args: static_args,
   include_directories: include_directories('../src'),
   dependencies: [cmocka_dep, m_dep, scm_deps])
-foreach module : ['pinv']
+foreach module : ['pinv', 'detmath']
   exe = executable('test_' + module, 'test_' + module + '.c',
     include_directories: scm_inc,
     dependencies: internal_dep)

@@ -142,6 +142,7 @@ int main(int argc, char **argv)
         status |= step_two_seconds(sc, f);
         if (scm_file_write(f, to_out, NULL, &err) != SCM_OK)
             status |= failed("write", &err);
+        fputc('\n', out); /* the next sample's line starts a line */
         scm_file_destroy(f);
     }
     if (fclose(out) != 0)

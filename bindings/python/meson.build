@@ -17,7 +17,7 @@ hide_static = cc.get_supported_link_arguments('-Wl,--exclude-libs,ALL')
 
 py.extension_module('_scm_cffi', cffi_source,
   include_directories: scm_inc,
-  link_with: scm_lib.get_static_lib(),
+  link_with: scm_static_lib,
   dependencies: [py.dependency(), scm_deps],
   # A declaration that disagrees with the header is a compile error.
   c_args: ['-DSCM_STATIC', # the static library: no dllimport on Windows
