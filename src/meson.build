@@ -1,5 +1,6 @@
 scm_sources = files(
   'common.c',
+  'complex_layout.c',
   'detmath.c',
   'file_output.c',
   'complex.c',

@@ -286,6 +286,96 @@ static void reference_counting(void **unused)
 }
 
 /* Random complexes: locate agrees with a brute-force scan of all simplices. */
+/* The diagram layout: chains straight and evenly spaced, rings round, the
+ * same bits every call, every refusal named, out of memory leaving xy. */
+static void diagram_layouts(void **unused)
+{
+    scm_complex *chain = make_complex("a b c d e", "a b|b c|c d|d e");
+    scm_complex *ring = make_complex("a b c d e f g h", "a b|b c|c d|d e|e f|f g|g h|h a");
+    scm_complex *one = make_complex("a", "a");
+    double xy[16], again[16], r[8], mean = 0, step;
+    scm_error err;
+    size_t i;
+    (void)unused;
+    expect_ok(scm_complex_layout(chain, xy, 10, NULL));
+    step = xy[2] - xy[0];
+    for (i = 0; i < 5; i++) {
+        assert_true(fabs(xy[2 * i + 1]) < 1e-9); /* straight */
+        if (i > 0)
+            assert_true(fabs((xy[2 * i] - xy[2 * i - 2]) - step) < 1e-9); /* even */
+    }
+    assert_true(fabs(step) > 0.1);
+    expect_ok(scm_complex_layout(ring, xy, 16, NULL));
+    for (i = 0; i < 8; i++)
+        mean += (r[i] = hypot(xy[2 * i], xy[2 * i + 1])) / 8;
+    for (i = 0; i < 8; i++)
+        assert_true(fabs(r[i] - mean) < 0.1 * mean); /* round */
+    expect_ok(scm_complex_layout(ring, again, 16, NULL));
+    assert_memory_equal(xy, again, sizeof xy);
+    expect_ok(scm_complex_layout(one, xy, 2, NULL));
+    assert_true(xy[0] == 0.5 && xy[1] == 0.5);
+    expect_error(&err, scm_complex_layout(NULL, xy, 2, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "scm_complex_layout");
+    expect_error(&err, scm_complex_layout(ring, NULL, 16, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "scm_complex_layout");
+    expect_error(&err, scm_complex_layout(ring, xy, 8, &err), SCM_ERR_SIZE, "n is 8",
+                 "8 symbols", "must be 16");
+    scm_complex_destroy(chain);
+    scm_complex_destroy(ring);
+    scm_complex_destroy(one);
+    {
+        /* A chain past the limit is refused before anything is allocated. */
+        enum { N = SCM_MAX_LAYOUT_SYMBOLS + 1 };
+        static char names_buf[N][8];
+        static const char *names[N];
+        static size_t sizes[N - 1], syms[2 * (N - 1)];
+        static double big[2 * N];
+        scm_complex *c = NULL;
+        for (i = 0; i < N; i++) {
+            snprintf(names_buf[i], sizeof names_buf[i], "s%zu", i);
+            names[i] = names_buf[i];
+        }
+        for (i = 0; i + 1 < N; i++) {
+            sizes[i] = 2;
+            syms[2 * i] = i;
+            syms[2 * i + 1] = i + 1;
+        }
+        expect_ok(scm_complex_create(NULL, N, names, N - 1, sizes, syms, &c, NULL));
+        expect_error(&err, scm_complex_layout(c, big, 2 * N, &err), SCM_ERR_LIMIT, "1025 symbols",
+                     "limit 1024");
+        scm_complex_destroy(c);
+    }
+    {
+        /* Allocation failure: each of the four buffers in turn. */
+        const char *names[] = {"o", "p", "q", "r"};
+        const size_t sizes[] = {3, 2}, syms[] = {0, 1, 2, 2, 3};
+        long fail_at;
+        for (fail_at = 0; fail_at < 40; fail_at++) {
+            test_allocator t;
+            scm_complex_def def = scm_complex_default_def();
+            scm_complex *c = NULL;
+            double out[8] = {7, 7, 7, 7, 7, 7, 7, 7};
+            scm_status st;
+            test_allocator_init(&t, -1);
+            def.allocator = &t.hooks;
+            expect_ok(scm_complex_create(&def, 4, names, 2, sizes, syms, &c, NULL));
+            t.fail_at = t.allocs + fail_at;
+            st = scm_complex_layout(c, out, 8, &err);
+            if (st == SCM_OK) {
+                scm_complex_destroy(c);
+                assert_int_equal(t.allocs, t.frees);
+                break;
+            }
+            expect_error(&err, st, SCM_ERR_NO_MEMORY, "scm_complex_layout", "out of memory");
+            for (i = 0; i < 8; i++)
+                assert_true(out[i] == 7); /* untouched */
+            scm_complex_destroy(c);
+            assert_int_equal(t.allocs, t.frees);
+        }
+        assert_true(fail_at > 0 && fail_at < 40);
+    }
+}
+
 static void random_locate_brute_force(void **unused)
 {
     test_rng rng = {12345};
@@ -339,6 +429,7 @@ int main(void)
         cmocka_unit_test(allocation_failures),
         cmocka_unit_test(reference_counting),
         cmocka_unit_test(random_locate_brute_force),
+        cmocka_unit_test(diagram_layouts),
     };
     return cmocka_run_group_tests_name("complex", tests, NULL, NULL);
 }

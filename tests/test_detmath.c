@@ -31,9 +31,17 @@ static void sine_and_cosine_near_the_c_library(void **unused)
     int i;
     (void)unused;
     for (i = 0; i < 200000; i++) {
-        /* Most where drawings turn, some far out (Cody-Waite's range). */
+        /* Most where drawings turn, some far out (Cody-Waite's range) --
+         * those only against glibc: mingw's sine (the x87's fsin) loses
+         * thousands of ulp there, so elsewhere they check sin^2 + cos^2. */
         double x = i % 10 ? uniform(-8, 8) : uniform(-4e6, 4e6);
         double s = scm__sin(x), c = scm__cos(x);
+#if !defined(__GLIBC__)
+        if (fabs(x) > 8) {
+            assert_true(fabs(s * s + c * c - 1) <= 4 * DBL_EPSILON);
+            continue;
+        }
+#endif
         /* Near a zero the result is tiny and its ulp too: measure those
          * against the argument's ulp instead, as the reduction's error is. */
         double es = fabs(sin(x)) < 1e-3 ? fabs(s - sin(x)) / DBL_EPSILON : ulps(s, sin(x));

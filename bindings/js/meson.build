@@ -1,11 +1,10 @@
 # The WebAssembly module for scm.mjs: the core (static, with its private
-# jansson), the diagram layout scm-view uses, and scm_js.c's calls, linked
-# as a WASI reactor (no main; _initialize runs the C runtime's
-# constructors). Only default-visibility symbols are exported: scm_js_* and
+# jansson) and scm_js.c's calls, linked as a WASI reactor (no main;
+# _initialize runs the C runtime's constructors). Only default-visibility symbols are exported: scm_js_* and
 # the scm_* API they reach. Linked by a custom target because Meson 1.0 gives
 # wasm-ld GNU ld's flags (--start-group, --as-needed), which it refuses.
-scm_js_lib = static_library('scm_js', 'scm_js.c', '../../src/cli/diagram_layout.c',
-  include_directories: [scm_inc, include_directories('../../src/cli')],
+scm_js_lib = static_library('scm_js', 'scm_js.c',
+  include_directories: scm_inc,
   dependencies: jansson_private_dep,
   gnu_symbol_visibility: 'hidden')
 libscm_wasm = custom_target('libscm.wasm',

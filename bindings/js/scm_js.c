@@ -16,8 +16,6 @@
 #include <scm/scm_clip.h>
 #include <scm/scm_file.h>
 
-#include "diagram_layout.h"
-
 #define SCM_JS_EXPORT __attribute__((visibility("default")))
 
 /* ---- memory and results --------------------------------------------- */
@@ -177,8 +175,9 @@ static json_t *factor_info(const scm_scene *sc, size_t f)
     json_t *symbols = json_array(), *simplices = json_array(), *layout = json_array();
     json_t *v = NULL;
     int good = pos != NULL;
+    if (good && scm_complex_layout(c, &pos[0][0], 2 * n, NULL) != SCM_OK)
+        good = 0;
     if (good) {
-        diagram_symbol_layout(c, pos);
         for (i = 0; i < n; i++)
             good &= push(symbols, json_string(scm_complex_symbol_name(c, i))) &
                     push(layout, doubles(pos[i], 2));

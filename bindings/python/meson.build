@@ -37,7 +37,10 @@ py.install_sources(
   'src/scm/_graphic.py',
   'src/scm/_scene.py',
   'src/scm/svg_import.py',
+  'src/scm/widget.py',
+  'src/scm/widget.mjs',
   'src/scm/py.typed',
+  files('../js/draw.mjs'), # the web player's painter, shared by the widget
   subdir: 'scm')
 
 # The sample scenes ship inside the package (scm.examples.path("arm")).

@@ -112,6 +112,20 @@ SCM_API scm_status scm_complex_locate(const scm_complex *complex,
                                       double tolerance, size_t *simplex,
                                       scm_error *err);
 
+/* A drawing of the complex as a state-space diagram (the paper's Figure 5):
+ * xy[2 i], xy[2 i + 1] place symbol i (n must be twice the symbol count) in
+ * about a unit square. Classical multidimensional scaling of the symbols'
+ * distances along edges: chains come out straight, rings round, a kite as
+ * a kite; parts that do not touch a little apart. Deterministic: the same
+ * bits on every target. Hosts draw simplices between these places and a
+ * state at the weighted sum of its symbols' places (scm-view, the web
+ * player and the Jupyter widget do). SCM_ERR_SIZE for a wrong n,
+ * SCM_ERR_LIMIT past SCM_MAX_LAYOUT_SYMBOLS symbols (the cost grows with
+ * their square); xy is written only on success. */
+#define SCM_MAX_LAYOUT_SYMBOLS 1024
+SCM_API scm_status scm_complex_layout(const scm_complex *complex, double *xy, size_t n,
+                                      scm_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "diagram.h"
-#include "diagram_layout.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -64,7 +63,10 @@ void diagrams_layout(diagrams *dg, const scm_scene *sc, double x, double y, doub
         d->cell[1] = y + h * (double)(i / cols) / (double)rows;
         d->cell[2] = w / (double)cols;
         d->cell[3] = h / (double)rows;
-        diagram_symbol_layout(c, d->pos);
+        if (scm_complex_layout(c, &d->pos[0][0], 2 * d->n_symbols, NULL) != SCM_OK) {
+            free(d->pos); /* past the layout's limit: no diagram for this factor */
+            continue;
+        }
         fit_cell(d->pos, d->n_symbols, d->cell);
         dg->n++;
     }

@@ -9,7 +9,7 @@ scm_play = executable('scm-play', 'scm_play.c', 'player.c', 'os.c',
 sdl2_dep = dependency('sdl2', required: get_option('viewer'))
 cairo_direct = dependency('cairo', required: get_option('viewer'))
 if sdl2_dep.found() and cairo_direct.found() and cairo_dep.found()
-  scm_view = executable('scm-view', 'scm_view.c', 'diagram.c', 'diagram_layout.c', 'player.c', 'os.c',
+  scm_view = executable('scm-view', 'scm_view.c', 'diagram.c', 'player.c', 'os.c',
     dependencies: [scm_dep, sdl2_dep, cairo_direct, m_dep],
     install: true)
 endif

@@ -28,4 +28,12 @@ __all__ = ["Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
            "InvalidArgument", "NoMemory", "SizeMismatch", "NotFinite", "UnknownName",
            "OutOfRange", "InvalidComplex", "NotInComplex", "Mismatch", "LimitExceeded",
            "Unsupported", "NumericError", "IOFailure", "live_allocations", "HAS_CAIRO",
-           "HAS_JSON", "HAS_LAPACKE", "__version__"]
+           "HAS_JSON", "HAS_LAPACKE", "Widget", "__version__"]
+
+
+def __getattr__(name):
+    # scm.Widget imports anywidget (an optional dependency) on first use only.
+    if name == "Widget":
+        from .widget import Widget
+        return Widget
+    raise AttributeError(f"module 'scm' has no attribute {name!r}")

@@ -230,6 +230,14 @@ class Complex:
         _call(lib.scm_complex_locate, self._ptr, p, w.size, tolerance, out)
         return out[0]
 
+    def layout(self) -> np.ndarray:
+        """Where a state-space diagram draws each symbol: (symbols, 2), in
+        about a unit square (scm_complex_layout; the same on every machine)."""
+        n = len(self.symbols)
+        out, p = _out(None, (n, 2), "layout")
+        _call(lib.scm_complex_layout, self._ptr, p, 2 * n)
+        return out
+
     def simplices_containing(self, face: Sequence[str]):
         """Indices of the top-level simplices that contain face (symbol names)."""
         symbols = self.symbols
