@@ -117,3 +117,28 @@ endif
 locale_exe = executable('test_locale', 'test_locale.c', dependencies: support_dep)
 test('locale', locale_exe, suite: 'unit',
   env: ['LOCPATH=' + meson.project_build_root() / 'locale'])
+
+# The fuzz targets' seed corpora and every input that once crashed a target
+# (tests/fuzz/regressions/TARGET), replayed in every build without libFuzzer.
+if have_json
+  cartoon_json_h = custom_target('cartoon_json.h',
+    input: '../examples/cartoon.json',
+    output: 'cartoon_json.h',
+    command: [find_program('python3'), files('fuzz/embed.py'), '@INPUT@', '@OUTPUT@',
+              'cartoon_json'])
+  fuzz_dir = meson.current_source_dir() / 'fuzz'
+  foreach target : ['load', 'spec', 'api']
+    replay = executable('replay_' + target, 'fuzz/fuzz_' + target + '.c', 'fuzz/replay.c',
+      target == 'spec' ? [cartoon_json_h] : [],
+      c_args: cc.get_supported_arguments('-Wno-overlength-strings'),
+      dependencies: [scm_dep, m_dep])
+    seeds = [fuzz_dir / 'corpus' / target, fuzz_dir / 'regressions' / target]
+    if target == 'load'
+      seeds += meson.project_source_root() / 'examples'
+    endif
+    test('fuzz-replay-' + target, replay, args: seeds, suite: 'fuzz', timeout: 120)
+  endforeach
+  if get_option('fuzz').enabled()
+    subdir('fuzz')
+  endif
+endif

@@ -1,0 +1,76 @@
+/* fuzz_load: the scene loader from bytes, then everything a host does with
+ * what it loaded: save and reload (the same state), evaluate every model,
+ * tug every tug point, play every clip, step, render. Any crash, hang,
+ * sanitizer report or broken invariant is a bug. */
+#include "fuzz_common.h"
+
+static void exercise(scm_file *f)
+{
+    scm_scene *sc = scm_file_scene(f);
+    scm_display_list *dl = NULL;
+    size_t m, p, c, k;
+    fuzz_check_scene_state(sc);
+    for (m = 0; m < scm_scene_model_count(sc); m++) {
+        size_t n = scm_model_param_count(scm_instance_model(scm_scene_model_instance(sc, m)));
+        double *q = calloc(n + 1, sizeof *q);
+        FUZZ_ASSERT(q != NULL);
+        if (scm_scene_model_eval(sc, m, q, n, NULL) == SCM_OK)
+            for (k = 0; k < n; k++)
+                FUZZ_ASSERT(!isnan(q[k]));
+        free(q);
+    }
+    for (p = 0; p < scm_scene_tug_point_count(sc) && p < 8; p++) {
+        double xy[2];
+        if (scm_scene_tug_point_position(sc, p, xy, NULL) == SCM_OK) {
+            xy[0] += 7.5;
+            xy[1] -= 3.25;
+            scm_scene_tug(sc, p, xy, NULL, 0, NULL, NULL, NULL);
+            fuzz_check_scene_state(sc);
+        }
+    }
+    for (c = 0; c < scm_file_clip_count(f) && c < 4; c++)
+        scm_scene_play_clip(sc, scm_file_clip(f, c), NULL, NULL, scm_scene_time(sc), 1, NULL,
+                            NULL);
+    for (k = 0; k < 10; k++) {
+        if (scm_scene_tug_point_count(sc) > 0) {
+            double goal[2] = {(double)k, -(double)k};
+            scm_scene_request_tug(sc, 0, goal, NULL);
+        }
+        if (scm_scene_step(sc, 1.0 / 30.0, NULL) != SCM_OK)
+            break;
+        fuzz_check_scene_state(sc);
+    }
+    if (scm_display_list_create(NULL, &dl, NULL) == SCM_OK) {
+        scm_scene_render(sc, dl, NULL);
+        scm_display_list_destroy(dl);
+    }
+}
+
+int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
+{
+    scm_file_def def = scm_file_default_def();
+    scm_file *f = NULL, *again = NULL;
+    fuzz_buffer saved = {NULL, 0, 0};
+    char spec_a[4096], spec_b[4096];
+    def.max_items = 4096; /* big scenes are slow, not wrong: keep runs fast */
+    if (scm_file_load_buffer(&def, (const char *)data, size, "fuzz", &f, NULL) != SCM_OK) {
+        FUZZ_ASSERT(f == NULL);
+        return 0;
+    }
+    /* Saving and loading again gives the same state. */
+    FUZZ_ASSERT(scm_file_write(f, fuzz_append, &saved, NULL) == SCM_OK);
+    FUZZ_ASSERT(scm_file_load_buffer(NULL, saved.data, saved.len, "saved", &again, NULL) ==
+                SCM_OK);
+    FUZZ_ASSERT(scm_scene_get_spec(scm_file_scene(f), spec_a, sizeof spec_a, NULL, NULL) ==
+                SCM_OK);
+    FUZZ_ASSERT(scm_scene_get_spec(scm_file_scene(again), spec_b, sizeof spec_b, NULL, NULL) ==
+                SCM_OK);
+    FUZZ_ASSERT(strcmp(spec_a, spec_b) == 0);
+    scm_file_destroy(again);
+    free(saved.data);
+    exercise(f);
+    scm_file_destroy(f);
+    return 0;
+}
