@@ -1320,7 +1320,8 @@ static scm_status load_model(loader *ld, json_t *obj)
         const char **pnames = scm__calloc(&ld->file->alloc, P ? P : 1, sizeof *pnames);
         for (i = 0; pnames && i < P; i++)
             pnames[i] = json_string_value(json_array_get(names, i));
-        st = pnames ? scm_model_create(&mdef, sp, P, pnames, &m, ld->err) : SCM_ERR_NO_MEMORY;
+        st = pnames ? scm_model_create(&mdef, sp, P, pnames, &m, ld->err)
+                    : scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
         scm__free(&ld->file->alloc, pnames);
         if (st != SCM_OK) {
             size_t old = enter_key(ld, "parameters");
@@ -2106,12 +2107,19 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
             st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s:%d:%d: %s: %s", name, jerr.line,
                            jerr.column, where, jerr.text);
         }
+    } else if (scm__json_out_of_memory()) {
+        /* jansson's lexer drops a character when its buffer cannot grow
+         * and goes on (found failing one allocation at a time): the tree
+         * may hold a mangled string, so it is not read at all. */
+        st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory while parsing", name);
     } else {
         sdef.allocator = &alloc;
         st = scm_scene_create(&sdef, &ld->file->scene, err);
         if (st == SCM_OK)
             st = load_document(ld);
-        if (st == SCM_OK && scm__json_out_of_memory()) /* an allocation jansson let pass */
+        /* An allocation jansson let pass, whatever the document's reading
+         * then made of it, is what went wrong. */
+        if (scm__json_out_of_memory() && st != SCM_ERR_NO_MEMORY)
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", name);
     }
     for (i = 0; i < ld->n_graphics; i++) /* the models hold what they use */

@@ -51,11 +51,17 @@ if is_wasm
     gnu_symbol_visibility: 'hidden')
   scm_static_lib = scm_lib
 else
+  # ELF linkers version every symbol (libscm.map); others export SCM_API.
+  version_script = meson.current_source_dir() / 'libscm.map'
+  version_args = cc.has_link_argument('-Wl,--version-script=' + version_script) and \
+    host_machine.system() != 'windows' ? ['-Wl,--version-script=' + version_script] : []
   scm_lib = both_libraries('scm', scm_sources,
     include_directories: [scm_inc, scm_inc_private],
     dependencies: scm_deps,
     link_whole: scm_link_whole,
     c_args: ['-DSCM_BUILDING_SHARED'],
+    link_args: version_args,
+    link_depends: 'libscm.map',
     gnu_symbol_visibility: 'hidden',
     version: meson.project_version(),
     soversion: scm_soversion,

@@ -78,6 +78,7 @@ void scm_scene_destroy(scm_scene *sc)
     scm__free(&a, sc->draw_order);
     scm_display_list_destroy(sc->scratch_list);
     scm__free(&a, sc->factors);
+    scm__free(&a, sc->factor_marks);
     scm__free(&a, sc->models);
     scm__free(&a, sc->points);
     scm__free(&a, sc);
@@ -207,8 +208,10 @@ scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *co
         st = scm_space_create(&sdef, 1, &complex, &name, &f.space, err);
     if (st == SCM_OK)
         st = scm_state_create(&tdef, f.space, &f.state, err);
-    if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->factors, &sc->factors_cap,
-                                   sc->n_factors, sizeof f))
+    if (st == SCM_OK && (!scm__grow(&sc->alloc, (void **)&sc->factors, &sc->factors_cap,
+                                    sc->n_factors, sizeof f) ||
+                         !scm__grow(&sc->alloc, (void **)&sc->factor_marks, &sc->marks_cap,
+                                    sc->n_factors, 1)))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm__free(&sc->alloc, f.name);
@@ -270,20 +273,9 @@ scm_status scm__scene_sync(scm_scene *sc, const unsigned char *changed,
 
 static scm_status sync_one(scm_scene *sc, size_t f, scm_error *err)
 {
-    unsigned char changed[SCM_MAX_FACTORS * 4];
-    unsigned char *mark = changed;
-    scm_status st;
-    if (sc->n_factors > sizeof changed) {
-        mark = scm__calloc(&sc->alloc, sc->n_factors, 1);
-        if (mark == NULL)
-            return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
-    }
-    memset(mark, 0, sc->n_factors);
-    mark[f] = 1;
-    st = scm__scene_sync(sc, mark, NULL, 0, err);
-    if (mark != changed)
-        scm__free(&sc->alloc, mark);
-    return st;
+    memset(sc->factor_marks, 0, sc->n_factors);
+    sc->factor_marks[f] = 1;
+    return scm__scene_sync(sc, sc->factor_marks, NULL, 0, err);
 }
 
 scm_status scm_scene_set_factor(scm_scene *sc, size_t f, size_t simplex,

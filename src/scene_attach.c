@@ -597,11 +597,9 @@ static void undo_tug(scm_scene *sc, schain *ch)
 static scm_status end_tug(scm_scene *sc, schain *ch, const scm_state *s, int hooked,
                           scm_error *err)
 {
-    unsigned char *changed = scm__calloc(&sc->alloc, sc->n_factors, 1);
+    unsigned char *changed = sc->factor_marks;
     size_t c, k;
-    scm_status st = SCM_OK;
-    if (changed == NULL)
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "scm_scene_tug: out of memory");
+    memset(changed, 0, sc->n_factors);
     for (k = 0; k < ch->n_models && ch->space != NULL && !hooked; k++)
         scm_state_copy(sc->models[ch->model[k]].inst->state, part_of(ch, k, s), NULL);
     for (c = 0; c < ch->n_factors; c++) {
@@ -611,9 +609,7 @@ static scm_status end_tug(scm_scene *sc, schain *ch, const scm_state *s, int hoo
                SCM__STATE_SIMPLEX_SIZE(s, c) * sizeof(double));
         changed[ch->factor[c]] = 1;
     }
-    st = scm__scene_sync(sc, changed, ch->model, ch->n_models, err);
-    scm__free(&sc->alloc, changed);
-    return st;
+    return scm__scene_sync(sc, changed, ch->model, ch->n_models, err);
 }
 
 /* The state a tug of pt moves: the chain's own, or its one model's. */

@@ -69,6 +69,11 @@ struct scm_scene {
     double time;
     sfactor *factors;
     size_t n_factors, factors_cap;
+    /* One mark a factor, for telling scm__scene_sync what changed: kept
+     * with the factors, so that a change, once made, never has to
+     * allocate to be passed on (a failure then would leave models behind). */
+    unsigned char *factor_marks;
+    size_t marks_cap;
     smodel *models;
     size_t n_models, models_cap;
     spoint *points;

@@ -17,8 +17,19 @@ case "$lib" in
     # A coverage build (-Db_coverage=true) links gcov's runtime, whose
     # symbols (__gcov_* and its helper mangle_path) are the
     # instrumentation's, not the library's interface.
-    symbols=$(nm -D --defined-only "$lib" | awk '{print $3}' |
-              grep -v -e '^__gcov_' -e '^mangle_path$' || true)
+    # Version nodes (SCM_0.1, type A) are not symbols; every scm_ symbol
+    # must carry one when the library has any (src/libscm.map).
+    versioned=$(nm -D --defined-only "$lib" | awk '$2 != "A" {print $3}' |
+                grep -v -e '^__gcov_' -e '^mangle_path$' || true)
+    if nm -D --defined-only "$lib" | awk '$2 == "A"' | grep -q ' SCM_'; then
+        bare=$(printf '%s\n' "$versioned" | grep '^scm_' | grep -v '@@SCM_' || true)
+        if [ -n "$bare" ]; then
+            echo "symbols without a version (src/libscm.map):" >&2
+            echo "$bare" >&2
+            exit 1
+        fi
+    fi
+    symbols=$(printf '%s\n' "$versioned" | sed 's/@.*//')
     got=$("$objdump" -p "$lib" | awk '$1 == "SONAME" {print $2}')
     ;;
 esac

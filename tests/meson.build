@@ -61,6 +61,19 @@ if host_machine.system() == 'linux'
   test('exports', find_program('check_exports.sh'),
     args: [scm_lib.get_shared_lib(), 'libscm.so.' + scm_soversion],
     suite: 'abi')
+  # The ABI against the committed baseline (abigail-tools' abidiff; a
+  # build with debug information, as buildtype debugoptimized has).
+  abidiff = find_program('abidiff', required: false)
+  if abidiff.found() and get_option('debug') and get_option('b_sanitize') == 'none' and \
+     not get_option('b_coverage')
+    test('abi-baseline', find_program('check_abi.sh'),
+      args: [abidiff.full_path(), files('abi/libscm.abi'), scm_lib.get_shared_lib(),
+             meson.project_source_root() / 'include' / 'scm',
+             meson.project_build_root() / 'include' / 'scm'],
+      suite: 'abi')
+  else
+    message('abi-baseline check skipped: ' + (abidiff.found() ? 'a sanitizer, coverage or no-debug build' : 'abidiff (abigail-tools) not found'))
+  endif
 elif host_machine.system() == 'windows'
   # The host's objdump (the cross file's), which reads PE export tables.
   test('exports', find_program('check_exports.sh'),
@@ -107,6 +120,12 @@ if have_json
   endforeach
   test('outputs', record_exe, suite: 'outputs', timeout: 120,
     args: [meson.current_build_dir() / 'outputs.txt'] + samples)
+  sweep_exe = executable('test_alloc_sweep', 'test_alloc_sweep.c', dependencies: support_dep)
+  # Every allocation site in a plain build; every 23rd under sanitizers,
+  # which make each of the ~40000 runs some ten times slower.
+  test('alloc-sweep', sweep_exe, suite: 'unit', timeout: 900,
+    args: [meson.project_source_root() / 'examples',
+           get_option('b_sanitize') == 'none' ? '1' : '23'])
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])

@@ -9,8 +9,10 @@
 static void *counting_alloc(size_t size, void *user_data)
 {
     test_allocator *t = user_data;
-    if (t->fail_at >= 0 && t->allocs >= t->fail_at)
+    if (t->fail_at >= 0 && t->allocs >= t->fail_at && !(t->transient && t->failures > 0)) {
+        t->failures++;
         return NULL;
+    }
     t->allocs++;
     return malloc(size);
 }

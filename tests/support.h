@@ -13,11 +13,15 @@
 #include <scm/scm.h>
 
 /* An allocator that counts, and fails once `fail_at` allocations have
- * succeeded (fail_at < 0: never). */
+ * succeeded (fail_at < 0: never): every allocation from then on
+ * (persistent, the default), or with `transient` set only that one, the
+ * next ones succeeding again. `failures` counts the refusals. */
 typedef struct test_allocator {
     scm_allocator hooks;
     long allocs, frees;
     long fail_at;
+    int transient;
+    long failures;
 } test_allocator;
 
 void test_allocator_init(test_allocator *t, long fail_at);
