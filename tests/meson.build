@@ -45,6 +45,15 @@ foreach module : ['pinv', 'detmath']
   test(module, exe, suite: 'unit', timeout: 120)
 endforeach
 
+# The thread rules (scm_common.h): in every build, and under TSan in
+# scripts/test (build-tsan).
+threads_dep = dependency('threads', required: false)
+if threads_dep.found() and host_machine.system() != 'windows'
+  threads_exe = executable('test_threads', 'test_threads.c',
+    dependencies: [support_dep, threads_dep])
+  test('threads', threads_exe, suite: 'threads', timeout: 300)
+endif
+
 # The public headers compile cleanly as strict C99 and as C++.
 strict_c = executable('test_headers_c', 'test_headers_c.c',
   dependencies: scm_dep,
@@ -120,6 +129,9 @@ if have_json
   endforeach
   test('outputs', record_exe, suite: 'outputs', timeout: 120,
     args: [meson.current_build_dir() / 'outputs.txt'] + samples)
+  soak_exe = executable('test_soak', 'test_soak.c', dependencies: support_dep)
+  test('soak', soak_exe, suite: 'soak', timeout: 1200,
+    args: [meson.project_source_root() / 'examples'])
   sweep_exe = executable('test_alloc_sweep', 'test_alloc_sweep.c', dependencies: support_dep)
   # Every allocation site in a plain build; every 23rd under sanitizers,
   # which make each of the ~40000 runs some ten times slower.
