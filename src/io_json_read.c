@@ -841,7 +841,7 @@ static scm_status load_discrete(loader *ld, scm_model *m, json_t *obj)
 {
     static const char *const allowed[] = {"count", "default", "zones", NULL};
     static const char *const zone_allowed[] = {"zone", "values", NULL};
-    size_t D = scm_model_discrete_count(m), n, i, j;
+    size_t D = scm_model_discrete_count(m), n, i, j, *seen;
     double values[1024];
     int32_t iv[1024];
     json_t *zones = json_object_get(obj, "zones");
@@ -859,13 +859,23 @@ static scm_status load_discrete(loader *ld, scm_model *m, json_t *obj)
     if (zones == NULL)
         return SCM_OK;
     MEMBER(ld, obj, "zones", get_array(ld, v_, &n));
+    /* The zones given so far: a second entry for one would silently
+     * replace the first. */
+    seen = scm__calloc(&ld->file->alloc, n ? n : 1, sizeof *seen);
+    if (seen == NULL)
+        return fail_at(ld, SCM_ERR_NO_MEMORY, "out of memory");
     for (i = 0; i < n && st == SCM_OK; i++) {
-        size_t old = enter_key(ld, "zones"), old2 = enter_index(ld, i), zone;
+        size_t old = enter_key(ld, "zones"), old2 = enter_index(ld, i), zone, k;
         json_t *z = json_array_get(zones, i);
         st = check_object(ld, z, zone_allowed, zone_allowed);
         if (st == SCM_OK) {
             size_t o = enter_key(ld, "zone");
             st = zone_of(ld, scm_model_space(m), json_object_get(z, "zone"), &zone);
+            for (k = 0; k < i && st == SCM_OK; k++)
+                if (seen[k] == zone)
+                    st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "zone %zu is given twice "
+                                 "(also by zones[%zu])", zone, k);
+            seen[i] = zone;
             leave(ld, o);
         }
         if (st == SCM_OK) {
@@ -880,6 +890,7 @@ static scm_status load_discrete(loader *ld, scm_model *m, json_t *obj)
         leave(ld, old2);
         leave(ld, old);
     }
+    scm__free(&ld->file->alloc, seen);
     return st;
 }
 
