@@ -71,17 +71,19 @@ if host_machine.system() == 'linux'
     args: [scm_lib.get_shared_lib(), 'libscm.so.' + scm_soversion],
     suite: 'abi')
   # The ABI against the committed baseline (abigail-tools' abidiff; a
-  # build with debug information, as buildtype debugoptimized has).
+  # build with debug information, as buildtype debugoptimized has). The
+  # baseline is the library with its cairo backend: a build without cairo
+  # exports a subset of it, which is not a change of the ABI.
   abidiff = find_program('abidiff', required: false)
   if abidiff.found() and get_option('debug') and get_option('b_sanitize') == 'none' and \
-     not get_option('b_coverage')
+     not get_option('b_coverage') and cairo_dep.found()
     test('abi-baseline', find_program('check_abi.sh'),
       args: [abidiff.full_path(), files('abi/libscm.abi'), scm_lib.get_shared_lib(),
              meson.project_source_root() / 'include' / 'scm',
              meson.project_build_root() / 'include' / 'scm'],
       suite: 'abi')
   else
-    message('abi-baseline check skipped: ' + (abidiff.found() ? 'a sanitizer, coverage or no-debug build' : 'abidiff (abigail-tools) not found'))
+    message('abi-baseline check skipped: ' + (abidiff.found() ? 'a sanitizer, coverage, no-debug or no-cairo build' : 'abidiff (abigail-tools) not found'))
   endif
 elif host_machine.system() == 'windows'
   # The host's objdump (the cross file's), which reads PE export tables.
