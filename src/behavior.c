@@ -188,7 +188,7 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
     const scm_complex *c;
     const scm_allocator *a;
     size_t i, n;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (factor >= scm_scene_factor_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor %zu is out of range", fn,
                          factor);
@@ -300,7 +300,7 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
     static const char fn[] = "scm_scene_add_mass_spring";
     sbehavior b;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (tug_point >= scm_scene_tug_point_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range", fn,
                          tug_point);
@@ -339,7 +339,7 @@ static sbehavior *mass_spring(const scm_scene *sc, size_t i, const char *fn, scm
 {
     sbehavior *b = sc ? scm__scene_driver(sc, &behavior_ops, i) : NULL;
     if (sc == NULL)
-        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: scene is NULL", fn);
+        scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: argument 'scene' is NULL", fn);
     else if (b == NULL || b->kind != BEHAVIOR_MASS_SPRING)
         scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: behaviour %zu is not a mass-spring", fn,
                   i);
@@ -442,7 +442,7 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
     const scm_complex *c;
     size_t i, pair[2];
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (model >= scm_scene_model_count(sc) || factor >= scm_scene_factor_count(sc))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu or factor %zu is out of "
                          "range", fn, model, factor);
@@ -572,7 +572,7 @@ scm_status scm_scene_enable_behavior(scm_scene *sc, size_t i, int enabled, scm_e
 {
     static const char fn[] = "scm_scene_enable_behavior";
     sbehavior *b;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     b = scm__scene_driver(sc, &behavior_ops, i);
     if (b == NULL)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: behaviour %zu is out of range (%zu "

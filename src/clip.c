@@ -90,9 +90,9 @@ scm_status scm_clip_add_track(scm_clip *c, const char *name, scm_complex *comple
     ctrack t;
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "clip");
     SCM__CHECK_ARG(err, fn, complex);
-    st = scm__check_name(name, "track", c->n_tracks, err);
+    st = scm__check_name(name, "track", c->n_tracks, fn, err);
     if (st != SCM_OK)
         return st;
     for (i = 0; i < c->n_tracks; i++)
@@ -277,7 +277,7 @@ scm_status scm_clip_add_key(scm_clip *c, size_t track, double time, size_t simpl
     size_t i, size, *sym;
     double sum = 0;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "clip");
     SCM__CHECK_ARG(err, fn, weights);
     if (track >= c->n_tracks)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: track %zu is out of range (%zu "
@@ -335,7 +335,7 @@ scm_status scm_clip_get_key(const scm_clip *c, size_t track, size_t key, double 
 {
     static const char fn[] = "scm_clip_get_key";
     const ctrack *t;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "clip");
     if (track >= c->n_tracks || key >= c->tracks[track].n_keys)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: track %zu, key %zu is out of range",
                          fn, track, key);
@@ -360,7 +360,7 @@ scm_status scm_clip_sample(const scm_clip *c, size_t track, double time, size_t 
     const ckey *a, *b;
     size_t lo, hi, i, j;
     double total = 0, at, walked = 0;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "clip");
     SCM__CHECK_ARG(err, fn, simplex);
     SCM__CHECK_ARG(err, fn, weights);
     if (track >= c->n_tracks)
@@ -683,7 +683,7 @@ scm_status scm_scene_play_clip(scm_scene *sc, scm_clip *clip, const char *const 
     splayer *p;
     size_t t, widest = 1, widest_factor = 1, f;
     scm_status st = SCM_OK;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, clip);
     if (!isfinite(start))
         return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: start %g", fn, start);
@@ -728,7 +728,7 @@ scm_status scm_scene_play_clip(scm_scene *sc, scm_clip *clip, const char *const 
 scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
 {
     splayer *p;
-    SCM__CHECK_ARG(err, "scm_scene_stop_clip", sc);
+    SCM__CHECK_PARAM(err, "scm_scene_stop_clip", sc, "scene");
     p = scm__scene_driver(sc, &player_ops, player);
     if (p == NULL)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "scm_scene_stop_clip: player %zu is out "
@@ -740,7 +740,7 @@ scm_status scm_scene_stop_clip(scm_scene *sc, size_t player, scm_error *err)
 scm_status scm_scene_pause_clip(scm_scene *sc, size_t player, int paused, scm_error *err)
 {
     splayer *p;
-    SCM__CHECK_ARG(err, "scm_scene_pause_clip", sc);
+    SCM__CHECK_PARAM(err, "scm_scene_pause_clip", sc, "scene");
     p = scm__scene_driver(sc, &player_ops, player);
     if (p == NULL)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "scm_scene_pause_clip: player %zu is out "
@@ -795,7 +795,7 @@ scm_status scm_scene_record(scm_scene *sc, scm_clip *clip, scm_error *err)
     srecorder *r;
     size_t f;
     scm_status st = SCM_OK;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, clip);
     if (clip->n_tracks != 0)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the clip must be empty", fn);
@@ -823,7 +823,7 @@ scm_status scm_scene_record(scm_scene *sc, scm_clip *clip, scm_error *err)
 scm_status scm_scene_stop_recording(scm_scene *sc, scm_error *err)
 {
     srecorder *r;
-    SCM__CHECK_ARG(err, "scm_scene_stop_recording", sc);
+    SCM__CHECK_PARAM(err, "scm_scene_stop_recording", sc, "scene");
     r = scm__scene_driver(sc, &recorder_ops, 0);
     if (r != NULL) {
         scm_clip_destroy(r->clip);

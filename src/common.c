@@ -115,6 +115,19 @@ scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
     return status;
 }
 
+scm_status scm__within(scm_error *err, scm_status status, const char *fn)
+{
+    size_t len;
+    char copy[sizeof err->message];
+    if (err == NULL || status == SCM_OK)
+        return status;
+    len = strlen(fn);
+    if (strncmp(err->message, fn, len) == 0 && err->message[len] == ':')
+        return status;
+    memcpy(copy, err->message, sizeof copy);
+    return scm__fail(err, status, "%s: %s", fn, copy);
+}
+
 /* ---- numbers in text, whatever the locale ------------------------------ */
 
 /* The locale's decimal point, when it is not "." (else NULL). */
@@ -340,28 +353,28 @@ scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *al
 /* ---- names ------------------------------------------------------------- */
 
 scm_status scm__check_name(const char *name, const char *what, size_t index,
-                           scm_error *err)
+                           const char *fn, scm_error *err)
 {
     size_t i, n;
     if (name == NULL)
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s %zu has no name (NULL)",
-                         what, index);
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: %s %zu has no name (NULL)",
+                         fn, what, index);
     n = strlen(name);
     if (n == 0)
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s %zu has an empty name",
-                         what, index);
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: %s %zu has an empty name",
+                         fn, what, index);
     if (n > SCM_NAME_MAX)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
-                         "%s %zu: name '%.20s...' is %zu bytes, more than %d",
-                         what, index, name, n, SCM_NAME_MAX);
+                         "%s: %s %zu: name '%.20s...' is %zu bytes, more than %d",
+                         fn, what, index, name, n, SCM_NAME_MAX);
     for (i = 0; i < n; i++) {
         unsigned char c = (unsigned char)name[i];
         if (c <= ' ' || c == 0x7f || strchr(",;:={}[]", c) != NULL)
             return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
-                             "%s %zu: name '%s' has a forbidden character at "
+                             "%s: %s %zu: name '%s' has a forbidden character at "
                              "byte %zu (no whitespace, control characters or "
                              ", ; : = { } [ ])",
-                             what, index, name, i);
+                             fn, what, index, name, i);
     }
     return SCM_OK;
 }

@@ -76,11 +76,12 @@ size_t scm__complex_find_simplex(const scm_complex *c, const size_t *symbols,
 
 /* ---- construction ------------------------------------------------------ */
 
-static scm_status copy_names(scm_complex *c, const char *const *names, scm_error *err)
+static scm_status copy_names(scm_complex *c, const char *const *names, const char *fn,
+                             scm_error *err)
 {
     size_t i, j;
     for (i = 0; i < c->n_symbols; i++) {
-        scm_status st = scm__check_name(names[i], "symbol", i, err);
+        scm_status st = scm__check_name(names[i], "symbol", i, fn, err);
         if (st != SCM_OK)
             return st;
         for (j = 0; j < i; j++)
@@ -208,21 +209,22 @@ scm_status scm_complex_create(const scm_complex_def *def, size_t n_symbols,
     size_t s, total = 0;
 
     SCM__CHECK_ARG(err, FN_CREATE, out);
+    SCM__CHECK_ARG(err, FN_CREATE, symbol_names);
+    SCM__CHECK_ARG(err, FN_CREATE, simplex_sizes);
+    SCM__CHECK_ARG(err, FN_CREATE, simplex_symbols);
     st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, FN_CREATE, err);
     if (st != SCM_OK)
         return st;
     if (n_symbols == 0)
-        return scm__fail(err, SCM_ERR_INVALID_COMPLEX, "complex has no symbols");
+        return scm__fail(err, SCM_ERR_INVALID_COMPLEX, FN_CREATE ": complex has no symbols");
     if (n_simplices == 0)
-        return scm__fail(err, SCM_ERR_INVALID_COMPLEX, "complex has no simplices");
-    SCM__CHECK_ARG(err, FN_CREATE, symbol_names);
-    SCM__CHECK_ARG(err, FN_CREATE, simplex_sizes);
-    SCM__CHECK_ARG(err, FN_CREATE, simplex_symbols);
+        return scm__fail(err, SCM_ERR_INVALID_COMPLEX, FN_CREATE ": complex has no simplices");
     for (s = 0; s < n_simplices; s++) {
         if (simplex_sizes[s] > SCM_MAX_SIMPLEX_SIZE)
             return scm__fail(err, SCM_ERR_LIMIT,
-                             "simplex %zu has %zu symbols, more than SCM_MAX_SIMPLEX_SIZE "
-                             "(%d)", s, simplex_sizes[s], SCM_MAX_SIMPLEX_SIZE);
+                             FN_CREATE ": simplex %zu has %zu symbols, more than "
+                             "SCM_MAX_SIMPLEX_SIZE (%d)", s, simplex_sizes[s],
+                             SCM_MAX_SIMPLEX_SIZE);
         total += simplex_sizes[s];
         if (total < simplex_sizes[s])
             return scm__fail(err, SCM_ERR_LIMIT, FN_CREATE ": too many simplices");
@@ -241,7 +243,7 @@ scm_status scm_complex_create(const scm_complex_def *def, size_t n_symbols,
     if (c->symbol_names == NULL || c->simplex_start == NULL || c->simplex_symbols == NULL)
         st = scm__fail(err, SCM_ERR_NO_MEMORY, FN_CREATE ": out of memory");
     if (st == SCM_OK)
-        st = copy_names(c, symbol_names, err);
+        st = copy_names(c, symbol_names, FN_CREATE, err);
     if (st == SCM_OK)
         st = copy_simplices(c, simplex_sizes, simplex_symbols, err);
     if (st == SCM_OK)
@@ -271,11 +273,12 @@ scm_status scm_complex_create_named(const scm_complex_def *def, size_t n_symbols
     SCM__CHECK_ARG(err, fn, symbol_names);
     SCM__CHECK_ARG(err, fn, simplex_sizes);
     SCM__CHECK_ARG(err, fn, simplex_symbol_names);
+    SCM__CHECK_ARG(err, fn, out);
     for (s = 0; s < n_simplices; s++) {
         if (simplex_sizes[s] > SCM_MAX_SIMPLEX_SIZE)
             return scm__fail(err, SCM_ERR_LIMIT,
-                             "simplex %zu has %zu symbols, more than SCM_MAX_SIMPLEX_SIZE "
-                             "(%d)", s, simplex_sizes[s], SCM_MAX_SIMPLEX_SIZE);
+                             "%s: simplex %zu has %zu symbols, more than SCM_MAX_SIMPLEX_SIZE "
+                             "(%d)", fn, s, simplex_sizes[s], SCM_MAX_SIMPLEX_SIZE);
         total += simplex_sizes[s];
     }
     st = SCM__DEF_ALLOCATOR(def, NULL, &alloc, fn, err);
@@ -293,14 +296,14 @@ scm_status scm_complex_create_named(const scm_complex_def *def, size_t n_symbols
                     break;
             if (j == n_symbols)
                 st = scm__fail(err, SCM_ERR_UNKNOWN_NAME,
-                               "simplex %zu: unknown symbol '%s'", s,
+                               "%s: simplex %zu: unknown symbol '%s'", fn, s,
                                name ? name : "(NULL)");
             indices[at] = j;
         }
     }
     if (st == SCM_OK)
-        st = scm_complex_create(def, n_symbols, symbol_names, n_simplices, simplex_sizes,
-                                indices, out, err);
+        st = scm__within(err, scm_complex_create(def, n_symbols, symbol_names, n_simplices,
+                                                 simplex_sizes, indices, out, err), fn);
     scm__free(&alloc, indices);
     return st;
 }
@@ -355,7 +358,7 @@ scm_status scm_complex_symbol_index(const scm_complex *c, const char *name,
 {
     static const char fn[] = "scm_complex_symbol_index";
     size_t i;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "complex");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, symbol);
     for (i = 0; i < c->n_symbols; i++)
@@ -373,7 +376,7 @@ scm_status scm_complex_simplices_containing(const scm_complex *c, const size_t *
 {
     static const char fn[] = "scm_complex_simplices_containing";
     size_t i, j, found = 0;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "complex");
     SCM__CHECK_ARG(err, fn, face);
     SCM__CHECK_ARG(err, fn, count);
     if (capacity > 0)
@@ -475,7 +478,7 @@ scm_status scm_complex_locate(const scm_complex *c, const double *weights,
 {
     static const char fn[] = "scm_complex_locate";
     scm_status st;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "complex");
     SCM__CHECK_ARG(err, fn, weights);
     SCM__CHECK_ARG(err, fn, simplex);
     if (n_weights != c->n_symbols)

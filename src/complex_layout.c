@@ -96,7 +96,7 @@ scm_status scm_complex_layout(const scm_complex *c, double *xy, size_t n, scm_er
     size_t k, i, j;
     double *d, *axes, *u, lambda[2];
     size_t *queue;
-    SCM__CHECK_ARG(err, fn, c);
+    SCM__CHECK_PARAM(err, fn, c, "complex");
     SCM__CHECK_ARG(err, fn, xy);
     k = c->n_symbols;
     if (n != 2 * k)

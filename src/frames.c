@@ -372,7 +372,7 @@ scm_status scm_graphic_tug_point_position(const scm_graphic *g, size_t point,
     scm__sparse_point sp;
     scm_status st;
     size_t i;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     SCM__CHECK_ARG(err, fn, xy);
     if (g->n_params > 0)
         SCM__CHECK_ARG(err, fn, config);
@@ -482,7 +482,7 @@ scm_status scm_instance_tug_points(scm_instance *inst, scm_tugger *tugger,
     gvalues none;
     size_t i, j, k;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     SCM__CHECK_ARG(err, fn, tugger);
     SCM__CHECK_ARG(err, fn, graphic);
     SCM__CHECK_ARG(err, fn, points);

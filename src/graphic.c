@@ -168,7 +168,7 @@ scm_status scm_graphic_add_frame(scm_graphic *g, size_t parent, scm_transform_ki
     gframe *f;
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     SCM__CHECK_ARG(err, fn, params);
     if ((int)kind < 0 || (int)kind > (int)SCM_TRANSFORM_RUBBER)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: unknown transform kind %d", fn,
@@ -364,7 +364,7 @@ scm_status scm_graphic_add_path(scm_graphic *g, const scm_path_def *in, size_t *
     size_t i;
     scm_status st;
     scm_path_def full = scm_path_def_init();
-    SCM__CHECK_ARG(err, FN_PATH, g);
+    SCM__CHECK_PARAM(err, FN_PATH, g, "graphic");
     SCM__CHECK_ARG(err, FN_PATH, in);
     /* A struct of 0.1's size (up to group) keeps the paint defaults. */
     st = scm__check_def(in->struct_size, offsetof(scm_path_def, fill_rule), sizeof *in,
@@ -440,7 +440,7 @@ scm_status scm_graphic_add_group(scm_graphic *g, scm_binding opacity, size_t *gr
 {
     static const char fn[] = "scm_graphic_add_group";
     scm_status st;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     st = check_binding(g, opacity, fn, "opacity", 0, err);
     if (st != SCM_OK)
         return st;
@@ -488,7 +488,7 @@ scm_status scm_graphic_add_instance(scm_graphic *g, size_t frame, scm_graphic *c
     ginstance in;
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     SCM__CHECK_ARG(err, fn, child);
     if (child->n_params > 0)
         SCM__CHECK_ARG(err, fn, bind);
@@ -534,7 +534,7 @@ static scm_status add_tug(scm_graphic *g, const char *name, int kind, size_t a, 
 {
     size_t i;
     char *copy;
-    scm_status st = scm__check_name(name, "tug point", g->n_tugs, err);
+    scm_status st = scm__check_name(name, "tug point", g->n_tugs, fn, err);
     if (st != SCM_OK)
         return st;
     for (i = 0; i < g->n_tugs; i++)
@@ -561,7 +561,7 @@ scm_status scm_graphic_add_tug_point(scm_graphic *g, const char *name, size_t pa
                                      size_t index, size_t *point, scm_error *err)
 {
     static const char fn[] = "scm_graphic_add_tug_point";
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     if (path >= g->n_paths)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: path %zu does not exist (%zu "
                          "paths)", fn, path, g->n_paths);
@@ -575,7 +575,7 @@ scm_status scm_graphic_add_tug_frame(scm_graphic *g, const char *name, size_t fr
                                      size_t *point, scm_error *err)
 {
     static const char fn[] = "scm_graphic_add_tug_frame";
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     if (frame >= g->n_frames)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: frame %zu does not exist (%zu "
                          "frames)", fn, frame, g->n_frames);
@@ -587,7 +587,7 @@ scm_status scm_graphic_add_tug_nested(scm_graphic *g, const char *name, size_t i
 {
     static const char fn[] = "scm_graphic_add_tug_nested";
     const scm_graphic *child;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     if (item >= g->n_items || g->items[item].kind != GITEM_INSTANCE)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: item %zu is not a nested "
                          "instance", fn, item);
@@ -608,7 +608,7 @@ scm_status scm_graphic_tug_point_index(const scm_graphic *g, const char *name,
 {
     static const char fn[] = "scm_graphic_tug_point_index";
     size_t i;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, point);
     for (i = 0; i < g->n_tugs; i++)
@@ -628,11 +628,11 @@ scm_status scm_graphic_name_frame(scm_graphic *g, size_t frame, const char *name
     size_t i;
     char *copy;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     if (frame == 0 || frame >= g->n_frames)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: frame %zu is not an added frame (1 "
                          "to %zu)", fn, frame, g->n_frames - 1);
-    st = scm__check_name(name, "frame", g->n_frames, err);
+    st = scm__check_name(name, "frame", g->n_frames, fn, err);
     if (st != SCM_OK)
         return st;
     for (i = 0; i < g->n_frames; i++)
@@ -660,7 +660,7 @@ scm_status scm_graphic_frame_index(const scm_graphic *g, const char *name, size_
 {
     static const char fn[] = "scm_graphic_frame_index";
     size_t i;
-    SCM__CHECK_ARG(err, fn, g);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, frame);
     for (i = 0; i < g->n_frames; i++)
@@ -973,8 +973,8 @@ scm_status scm_graphic_render(const scm_graphic *g, const double *config, size_t
     gnest top;
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, g);
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     if (g->n_params > 0)
         SCM__CHECK_ARG(err, fn, config);
     if (n != g->n_params)
@@ -1036,9 +1036,9 @@ scm_status scm_instance_render(const scm_instance *inst, const scm_graphic *g,
     size_t P, D;
     int use_order;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, inst);
-    SCM__CHECK_ARG(err, fn, g);
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
+    SCM__CHECK_PARAM(err, fn, g, "graphic");
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     m = scm_instance_model(inst);
     P = scm_model_param_count(m);
     D = scm_model_discrete_count(m);
@@ -1077,7 +1077,7 @@ scm_status scm_display_list_item(const scm_display_list *dl, size_t index,
     scm_display_item full;
     const ditem *d;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, item);
     st = scm__check_def(item->struct_size, sizeof(size_t), sizeof *item, fn, err);
     if (st != SCM_OK)
@@ -1121,7 +1121,7 @@ scm_status scm_display_list_bounds(const scm_display_list *dl, double box[4],
     static const char fn[] = "scm_display_list_bounds";
     size_t i, j;
     int any = 0;
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, box);
     for (i = 0; i < dl->n_items; i++) {
         const ditem *d = &dl->items[i];

@@ -113,7 +113,7 @@ scm_status scm_model_set_param_mode(scm_model *m, size_t param, scm_param_mode m
                                     scm_error *err)
 {
     static const char fn[] = "scm_model_set_param_mode";
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     if (param >= m->n_params)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: parameter %zu is out of range (%zu "
                          "parameters)", fn, param, m->n_params);
@@ -140,7 +140,7 @@ static scm_status check_data_target(const scm_model *m, size_t param, size_t zon
                                     scm_param_mode mode, const char *fn, size_t *corners,
                                     scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     if (param >= m->n_params)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: parameter %zu is out of range (%zu "
                          "parameters)", fn, param, m->n_params);
@@ -282,7 +282,7 @@ static scm_status get_data(const scm_model *m, size_t param, size_t zone,
     scm_status st = check_data_target(m, param, zone, mode, fn, &corners, err);
     if (st != SCM_OK)
         return st;
-    SCM__CHECK_ARG(err, fn, out);
+    SCM__CHECK_PARAM(err, fn, out, mode == SCM_PARAM_NON_CONSERVATIVE ? "dx" : "values");
     want = mode == SCM_PARAM_NON_CONSERVATIVE ? corners * corners : corners;
     if (n != want)
         return scm__fail(err, SCM_ERR_SIZE, "%s: zone %zu needs %zu values, buffer holds "
@@ -319,7 +319,7 @@ scm_status scm_model_clear_zone_data(scm_model *m, size_t param, size_t zone,
     static const char fn[] = "scm_model_clear_zone_data";
     int found;
     size_t at;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     if (param >= m->n_params || zone >= m->space->zone_count)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: parameter %zu or zone %zu is out "
                          "of range", fn, param, zone);
@@ -337,7 +337,7 @@ scm_status scm_model_data_zones(const scm_model *m, size_t param, size_t *zones,
 {
     static const char fn[] = "scm_model_data_zones";
     size_t i, n = 0;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, count);
     if (capacity > 0)
         SCM__CHECK_ARG(err, fn, zones);
@@ -604,7 +604,7 @@ scm_status scm_instance_move(scm_instance *inst, const scm_state *to, scm_error 
     scm_state *s;
     size_t i;
     int adjacent = 1;
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     SCM__CHECK_ARG(err, fn, to);
     s = inst->state;
     if (to->space != s->space)
@@ -633,7 +633,7 @@ scm_status scm_instance_move(scm_instance *inst, const scm_state *to, scm_error 
 static scm_status check_param(const scm_instance *inst, size_t param, const char *fn,
                               scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     if (param >= inst->model->n_params)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: parameter %zu is out of range (%zu "
                          "parameters)", fn, param, inst->model->n_params);
@@ -645,7 +645,7 @@ scm_status scm_instance_eval(const scm_instance *inst, double *out, size_t n,
 {
     static const char fn[] = "scm_instance_eval";
     size_t p;
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     SCM__CHECK_ARG(err, fn, out);
     if (n != inst->model->n_params)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the model has %zu parameters, buffer "
@@ -663,11 +663,11 @@ scm_status scm_instance_jacobian(const scm_instance *inst, const size_t *params,
     static const char fn[] = "scm_instance_jacobian";
     size_t cols, r;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     /* The conservative rows, and every check, as the model does them. */
     st = scm_model_jacobian(inst->model, inst->state, params, n, out, out_len, err);
     if (st != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     cols = scm_state_zone_weight_count(inst->state);
     for (r = 0; r < n; r++) {
         size_t p = params ? params[r] : r;
@@ -714,7 +714,7 @@ scm_status scm_instance_set_actual(scm_instance *inst, size_t param, double valu
 scm_status scm_instance_reset_actual(scm_instance *inst, scm_error *err)
 {
     size_t p;
-    SCM__CHECK_ARG(err, "scm_instance_reset_actual", inst);
+    SCM__CHECK_PARAM(err, "scm_instance_reset_actual", inst, "instance");
     for (p = 0; p < inst->model->n_params; p++)
         inst->actual[p] = relative_value(inst->model, p, inst->state);
     return scm__ok(err);
@@ -789,7 +789,7 @@ scm_status scm_instance_tug(scm_instance *inst, scm_tugger *tugger, const size_t
     scm_tug_target target = scm_tug_target_init();
     scm_status st;
     size_t i, j;
-    SCM__CHECK_ARG(err, fn, inst);
+    SCM__CHECK_PARAM(err, fn, inst, "instance");
     SCM__CHECK_ARG(err, fn, tugger);
     SCM__CHECK_ARG(err, fn, params);
     for (i = 0; i < n; i++) {
@@ -814,5 +814,5 @@ scm_status scm_instance_tug(scm_instance *inst, scm_tugger *tugger, const size_t
     st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK) /* the tugger restored the state; restore the values */
         memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
-    return st;
+    return scm__within(err, st, fn);
 }

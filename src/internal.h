@@ -25,12 +25,19 @@ scm_status scm__fail(scm_error *err, scm_status status, const char *fmt, ...)
 /* Resets err (if any) to success; returns SCM_OK. */
 scm_status scm__ok(scm_error *err);
 
+/* A failure a public function fn passes on from another one: the message
+ * is prefixed with "fn: " unless it starts so. Returns status. */
+scm_status scm__within(scm_error *err, scm_status status, const char *fn);
+
 /* Fails with SCM_ERR_INVALID_ARGUMENT naming the NULL argument. */
-#define SCM__CHECK_ARG(err, fn, arg)                                          \
+#define SCM__CHECK_ARG(err, fn, arg) SCM__CHECK_PARAM(err, fn, arg, #arg)
+/* The same for a parameter the source names differently from the header:
+ * the message names it as the header does. */
+#define SCM__CHECK_PARAM(err, fn, arg, name)                                  \
     do {                                                                      \
         if ((arg) == NULL)                                                    \
             return scm__fail((err), SCM_ERR_INVALID_ARGUMENT,                 \
-                             "%s: argument '%s' is NULL", (fn), #arg);        \
+                             "%s: argument '%s' is NULL", (fn), (name));      \
     } while (0)
 
 /* ---- memory ------------------------------------------------------------ */
@@ -90,9 +97,9 @@ scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *al
 /* ---- names ------------------------------------------------------------- */
 
 /* Checks a name against the rules of SCM_NAME_MAX; `what` and `index` say
- * which name it is in the message ("symbol 3"). */
+ * which name it is in the message ("fn: symbol 3 ..."). */
 scm_status scm__check_name(const char *name, const char *what, size_t index,
-                           scm_error *err);
+                           const char *fn, scm_error *err);
 
 /* ---- reference counts -------------------------------------------------- */
 

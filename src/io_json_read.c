@@ -2246,7 +2246,7 @@ scm_status scm_file_behavior_index(const scm_file *f, const char *name, size_t *
                                    scm_error *err)
 {
     size_t i;
-    SCM__CHECK_ARG(err, "scm_file_behavior_index", f);
+    SCM__CHECK_PARAM(err, "scm_file_behavior_index", f, "file");
     SCM__CHECK_ARG(err, "scm_file_behavior_index", name);
     SCM__CHECK_ARG(err, "scm_file_behavior_index", behavior);
     i = find_name(f->behavior_names, f->n_behaviors, name);
@@ -2260,7 +2260,7 @@ scm_status scm_file_clip_index(const scm_file *f, const char *name, size_t *clip
                                scm_error *err)
 {
     size_t i;
-    SCM__CHECK_ARG(err, "scm_file_clip_index", f);
+    SCM__CHECK_PARAM(err, "scm_file_clip_index", f, "file");
     SCM__CHECK_ARG(err, "scm_file_clip_index", name);
     SCM__CHECK_ARG(err, "scm_file_clip_index", clip);
     i = find_name(f->clip_names, f->n_clips, name);

@@ -76,7 +76,7 @@ scm_status scm_file_write(scm_file *f, scm_write_fn fn, void *closure, scm_error
     static const char fn_name[] = "scm_file_write";
     const scm_allocator *previous;
     scm_status st;
-    SCM__CHECK_ARG(err, fn_name, f);
+    SCM__CHECK_PARAM(err, fn_name, f, "file");
     SCM__CHECK_ARG(err, fn_name, fn);
     previous = scm__json_use_allocator(&f->alloc);
     st = update_document(f, fn_name, err);
@@ -112,7 +112,7 @@ static scm_status save_body(void *closure, FILE *out, scm_error *err)
 scm_status scm_file_save(scm_file *f, const char *path, scm_error *err)
 {
     static const char fn[] = "scm_file_save";
-    SCM__CHECK_ARG(err, fn, f);
+    SCM__CHECK_PARAM(err, fn, f, "file");
     SCM__CHECK_ARG(err, fn, path);
     return scm__write_file(&f->alloc, path, save_body, f, fn, err);
 }

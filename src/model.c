@@ -33,11 +33,12 @@ static void model_free(scm_model *m)
     scm__free(&a, m);
 }
 
-static scm_status check_param_names(size_t n, const char *const *names, scm_error *err)
+static scm_status check_param_names(size_t n, const char *const *names, const char *fn,
+                                    scm_error *err)
 {
     size_t i, j;
     for (i = 0; i < n; i++) {
-        scm_status st = scm__check_name(names[i], "parameter", i, err);
+        scm_status st = scm__check_name(names[i], "parameter", i, fn, err);
         if (st != SCM_OK)
             return st;
         for (j = 0; j < i; j++)
@@ -75,7 +76,7 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
         !scm__mul(discrete, sizeof(int32_t), &i))
         return scm__fail(err, SCM_ERR_LIMIT, "%s: %zu vertices x %zu parameters is too "
                          "large", fn, space->vertex_count, n_params);
-    st = check_param_names(n_params, param_names, err);
+    st = check_param_names(n_params, param_names, fn, err);
     if (st != SCM_OK)
         return st;
 
@@ -132,7 +133,7 @@ scm_status scm_model_param_index(const scm_model *m, const char *name, size_t *p
 {
     static const char fn[] = "scm_model_param_index";
     size_t i;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, param);
     for (i = 0; i < m->n_params; i++)
@@ -190,10 +191,12 @@ scm_status scm_model_set_vertex(scm_model *m, const size_t *symbols, size_t n_sy
     static const char fn[] = "scm_model_set_vertex";
     size_t vertex;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
+    SCM__CHECK_ARG(err, fn, symbols);
+    SCM__CHECK_ARG(err, fn, config);
     st = scm_space_vertex_index(m->space, symbols, n_symbols, &vertex, err);
     if (st != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     return set_vertex(m, vertex, config, n, fn, err);
 }
 
@@ -204,10 +207,12 @@ scm_status scm_model_set_vertex_named(scm_model *m, const char *const *symbols,
     static const char fn[] = "scm_model_set_vertex_named";
     size_t vertex;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
+    SCM__CHECK_ARG(err, fn, symbols);
+    SCM__CHECK_ARG(err, fn, config);
     st = scm_space_vertex_index_named(m->space, symbols, n_symbols, &vertex, err);
     if (st != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     return set_vertex(m, vertex, config, n, fn, err);
 }
 
@@ -217,7 +222,7 @@ scm_status scm_model_set_vertices(scm_model *m, const double *configs, size_t n,
     static const char fn[] = "scm_model_set_vertices";
     size_t total;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, configs);
     total = m->space->vertex_count * m->n_params;
     if (n != total)
@@ -236,7 +241,7 @@ scm_status scm_model_get_vertex(const scm_model *m, size_t vertex, double *confi
 {
     static const char fn[] = "scm_model_get_vertex";
     scm_status st;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, config);
     if (vertex >= m->space->vertex_count)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: vertex %zu is out of range "
@@ -252,7 +257,7 @@ scm_status scm_model_get_vertices(const scm_model *m, double *configs, size_t n,
                                   scm_error *err)
 {
     static const char fn[] = "scm_model_get_vertices";
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, configs);
     if (n != m->space->vertex_count * m->n_params)
         return scm__fail(err, SCM_ERR_SIZE, "%s: %zu values expected, buffer holds %zu",
@@ -385,8 +390,8 @@ void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
 static scm_status check_eval(const scm_model *m, const scm_state *s, const char *fn,
                              scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, m);
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, m, "model");
+    SCM__CHECK_PARAM(err, fn, s, "state");
     if (s->space != m->space)
         return scm__fail(err, SCM_ERR_MISMATCH, "%s: the state belongs to another space "
                          "than the model", fn);
@@ -470,7 +475,7 @@ size_t scm_model_discrete_count(const scm_model *m) { return m ? m->discrete_cou
 static scm_status check_discrete(const scm_model *m, const void *values, size_t n,
                                  const char *fn, scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, values);
     if (n != m->discrete_count)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the model has %zu discrete values per "
@@ -570,7 +575,7 @@ scm_status scm_model_clear_zone_discrete(scm_model *m, size_t zone, scm_error *e
     size_t at, d;
     int found;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, m);
+    SCM__CHECK_PARAM(err, fn, m, "model");
     st = check_zone(m, zone, fn, err);
     if (st != SCM_OK)
         return st;
@@ -607,8 +612,9 @@ scm_status scm_model_zone_discrete(const scm_model *m, size_t zone, int32_t *val
 scm_status scm_model_discrete(const scm_model *m, const scm_state *s, int32_t *values,
                               size_t n, scm_error *err)
 {
-    scm_status st = check_eval(m, s, "scm_model_discrete", err);
+    static const char fn[] = "scm_model_discrete";
+    scm_status st = check_eval(m, s, fn, err);
     if (st != SCM_OK)
         return st;
-    return scm_model_zone_discrete(m, scm_state_zone(s), values, n, err);
+    return scm__within(err, scm_model_zone_discrete(m, scm_state_zone(s), values, n, err), fn);
 }

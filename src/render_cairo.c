@@ -125,7 +125,7 @@ scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *er
     double group_opacity[16];
     size_t i, depth = 0, n;
     cairo_status_t cs;
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, cr);
     if ((cs = cairo_status(cr)) != CAIRO_STATUS_SUCCESS)
         return cairo_failure(cs, fn, err);
@@ -220,7 +220,7 @@ scm_status scm_cairo_write(const scm_display_list *dl, scm_image_format format,
     cairo_status_t cs;
     stream out;
     scm_status st;
-    SCM__CHECK_ARG(err, fn_name, dl);
+    SCM__CHECK_PARAM(err, fn_name, dl, "list");
     SCM__CHECK_ARG(err, fn_name, fn);
     st = read_options(opts, &o, fn_name, err);
     if (st != SCM_OK)
@@ -280,7 +280,7 @@ scm_status scm_cairo_write_file(const scm_display_list *dl, scm_image_format for
 {
     static const char fn[] = "scm_cairo_write_file";
     image_job job;
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, path);
     job.dl = dl;
     job.format = format;
@@ -298,7 +298,7 @@ scm_status scm_cairo_render_rgba(const scm_display_list *dl, const scm_render_op
     scm_status st;
     int x, y, stride;
     const unsigned char *data;
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, rgba);
     st = read_options(opts, &o, fn, err);
     if (st != SCM_OK)

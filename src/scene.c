@@ -90,19 +90,22 @@ static const size_t *current_order(const scm_scene *sc);
 
 /* ---- names ------------------------------------------------------------- */
 
-static scm_status find_name(const char *kind, const char *name, size_t count,
-                            const char *(*name_of)(const scm_scene *, size_t),
-                            const scm_scene *sc, size_t *index, scm_error *err)
+/* The index of name among the scene's list `kind`, for public function fn. */
+static scm_status find_name(const scm_scene *sc, const char *kind, const char *name,
+                            size_t count, const char *(*name_of)(const scm_scene *, size_t),
+                            size_t *index, const char *index_name, const char *fn,
+                            scm_error *err)
 {
     size_t i;
-    if (name != NULL)
-        for (i = 0; i < count; i++)
-            if (strcmp(name_of(sc, i), name) == 0) {
-                *index = i;
-                return SCM_OK;
-            }
-    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no %s named '%s'", kind,
-                     name ? name : "(NULL)");
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
+    SCM__CHECK_ARG(err, fn, name);
+    SCM__CHECK_PARAM(err, fn, index, index_name);
+    for (i = 0; i < count; i++)
+        if (strcmp(name_of(sc, i), name) == 0) {
+            *index = i;
+            return scm__ok(err);
+        }
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "%s: no %s named '%s'", fn, kind, name);
 }
 
 size_t scm_scene_factor_count(const scm_scene *sc) { return sc ? sc->n_factors : 0; }
@@ -139,51 +142,43 @@ scm_graphic *scm_scene_model_graphic(const scm_scene *sc, size_t m)
     return (sc && m < sc->n_models) ? sc->models[m].graphic : NULL;
 }
 
-scm_status scm_scene_factor_index(const scm_scene *sc, const char *name, size_t *f,
+scm_status scm_scene_factor_index(const scm_scene *sc, const char *name, size_t *factor,
                                   scm_error *err)
 {
-    SCM__CHECK_ARG(err, "scm_scene_factor_index", sc);
-    SCM__CHECK_ARG(err, "scm_scene_factor_index", f);
-    return find_name("factor", name, sc->n_factors, scm_scene_factor_name, sc, f, err) ==
-                   SCM_OK
-               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+    return find_name(sc, "factor", name, scm_scene_factor_count(sc), scm_scene_factor_name,
+                     factor, "factor", "scm_scene_factor_index", err);
 }
 
-scm_status scm_scene_model_index(const scm_scene *sc, const char *name, size_t *m,
+scm_status scm_scene_model_index(const scm_scene *sc, const char *name, size_t *model,
                                  scm_error *err)
 {
-    SCM__CHECK_ARG(err, "scm_scene_model_index", sc);
-    SCM__CHECK_ARG(err, "scm_scene_model_index", m);
-    return find_name("model", name, sc->n_models, scm_scene_model_name, sc, m, err) ==
-                   SCM_OK
-               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+    return find_name(sc, "model", name, scm_scene_model_count(sc), scm_scene_model_name,
+                     model, "model", "scm_scene_model_index", err);
 }
 
-scm_status scm_scene_tug_point_index(const scm_scene *sc, const char *name, size_t *p,
+scm_status scm_scene_tug_point_index(const scm_scene *sc, const char *name, size_t *point,
                                      scm_error *err)
 {
-    SCM__CHECK_ARG(err, "scm_scene_tug_point_index", sc);
-    SCM__CHECK_ARG(err, "scm_scene_tug_point_index", p);
-    return find_name("tug point", name, sc->n_points, scm_scene_tug_point_name, sc, p,
-                     err) == SCM_OK
-               ? scm__ok(err) : SCM_ERR_UNKNOWN_NAME;
+    return find_name(sc, "tug point", name, scm_scene_tug_point_count(sc),
+                     scm_scene_tug_point_name, point, "point", "scm_scene_tug_point_index",
+                     err);
 }
 
 /* A new distinct name for list `kind`, copied. */
 static scm_status new_name(scm_scene *sc, const char *kind, const char *name, size_t count,
                            const char *(*name_of)(const scm_scene *, size_t), char **copy,
-                           scm_error *err)
+                           const char *fn, scm_error *err)
 {
     size_t i;
-    scm_status st = scm__check_name(name, kind, count, err);
+    scm_status st = scm__check_name(name, kind, count, fn, err);
     if (st != SCM_OK)
         return st;
     for (i = 0; i < count; i++)
         if (strcmp(name_of(sc, i), name) == 0)
-            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "the scene already has a %s "
-                             "named '%s'", kind, name);
+            return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the scene already has a %s "
+                             "named '%s'", fn, kind, name);
     *copy = scm__strdup(&sc->alloc, name);
-    return *copy ? SCM_OK : scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    return *copy ? SCM_OK : scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
 }
 
 /* ---- factors ----------------------------------------------------------- */
@@ -196,12 +191,12 @@ scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *co
     scm_space_def sdef = scm_space_default_def();
     scm_state_def tdef = scm_state_default_def();
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, complex);
     if (sc->n_models > 0)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: add factors before models", fn);
     memset(&f, 0, sizeof f);
-    st = new_name(sc, "factor", name, sc->n_factors, scm_scene_factor_name, &f.name, err);
+    st = new_name(sc, "factor", name, sc->n_factors, scm_scene_factor_name, &f.name, fn, err);
     sdef.allocator = &sc->alloc;
     tdef.allocator = &sc->alloc;
     if (st == SCM_OK)
@@ -230,7 +225,7 @@ scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *co
 static scm_status check_factor(const scm_scene *sc, size_t f, const char *fn,
                                scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (f >= sc->n_factors)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor %zu is out of range (%zu "
                          "factors)", fn, f, sc->n_factors);
@@ -284,7 +279,8 @@ scm_status scm_scene_set_factor(scm_scene *sc, size_t f, size_t simplex,
     static const char fn[] = "scm_scene_set_factor";
     scm_status st = check_factor(sc, f, fn, err);
     if (st == SCM_OK)
-        st = scm_state_set_factor(sc->factors[f].state, 0, simplex, weights, n, err);
+        st = scm__within(err, scm_state_set_factor(sc->factors[f].state, 0, simplex, weights,
+                                                   n, err), fn);
     if (st == SCM_OK)
         st = sync_one(sc, f, err);
     return st == SCM_OK ? scm__ok(err) : st;
@@ -326,7 +322,8 @@ scm_status scm_scene_get_factor(const scm_scene *sc, size_t f, size_t *simplex,
     if (simplex != NULL)
         *simplex = scm_state_factor_simplex(sc->factors[f].state, 0);
     if (weights != NULL)
-        return scm_state_factor_weights(sc->factors[f].state, 0, weights, n, err);
+        return scm__within(err, scm_state_factor_weights(sc->factors[f].state, 0, weights, n,
+                                                         err), fn);
     return scm__ok(err);
 }
 
@@ -367,7 +364,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     scm_state_def sdef = scm_state_default_def();
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, model);
     SCM__CHECK_ARG(err, fn, factor_names);
     sp = scm_model_space(model);
@@ -391,7 +388,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
             return scm__fail(err, SCM_ERR_MISMATCH, "%s: model factor %zu and scene factor "
                              "'%s' differ in symbols or simplices", fn, i, factor_names[i]);
     }
-    st = new_name(sc, "model", name, sc->n_models, scm_scene_model_name, &mo.name, err);
+    st = new_name(sc, "model", name, sc->n_models, scm_scene_model_name, &mo.name, fn, err);
     idef.allocator = tdef.allocator = sdef.allocator = &sc->alloc;
     if (st == SCM_OK)
         st = scm_state_create(&sdef, sp, &mo.next, err);
@@ -432,7 +429,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
 scm_status scm__scene_check_model(const scm_scene *sc, size_t m, const char *fn,
                                  scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (m >= sc->n_models)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: model %zu is out of range (%zu "
                          "models)", fn, m, sc->n_models);
@@ -442,15 +439,21 @@ scm_status scm__scene_check_model(const scm_scene *sc, size_t m, const char *fn,
 scm_status scm_scene_model_eval(const scm_scene *sc, size_t m, double *out, size_t n,
                                 scm_error *err)
 {
-    scm_status st = scm__scene_check_model(sc, m, "scm_scene_model_eval", err);
-    return st == SCM_OK ? scm_instance_eval(sc->models[m].inst, out, n, err) : st;
+    static const char fn[] = "scm_scene_model_eval";
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
+    return st == SCM_OK ? scm__within(err, scm_instance_eval(sc->models[m].inst, out, n, err), fn)
+                        : st;
 }
 
 scm_status scm_scene_set_model_actual(scm_scene *sc, size_t m, size_t param, double value,
                                       scm_error *err)
 {
-    scm_status st = scm__scene_check_model(sc, m, "scm_scene_set_model_actual", err);
-    return st == SCM_OK ? scm_instance_set_actual(sc->models[m].inst, param, value, err) : st;
+    static const char fn[] = "scm_scene_set_model_actual";
+    scm_status st = scm__scene_check_model(sc, m, fn, err);
+    return st == SCM_OK
+               ? scm__within(err, scm_instance_set_actual(sc->models[m].inst, param, value, err),
+                             fn)
+               : st;
 }
 
 scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,
@@ -525,7 +528,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
                              locked[i] ? locked[i] : "(NULL)");
     }
     st = new_name(sc, "tug point", name, sc->n_points, scm_scene_tug_point_name, &p.name,
-                  err);
+                  fn, err);
     if (st == SCM_OK)
         st = scm__chain_build(sc, m, &p.chain, err);
     if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
@@ -546,7 +549,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
 static scm_status check_point(const scm_scene *sc, size_t p, const char *fn,
                               scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (p >= sc->n_points)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range (%zu "
                          "tug points)", fn, p, sc->n_points);
@@ -600,7 +603,7 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
         return st;
     SCM__CHECK_ARG(err, fn, goal);
     if (n_extra > 0)
-        SCM__CHECK_ARG(err, fn, extra);
+        SCM__CHECK_PARAM(err, fn, extra, "extra_locked");
     for (i = 0; i < n_extra; i++)
         if (extra[i] >= sc->n_factors)
             return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: extra_locked[%zu] = %zu, but "
@@ -698,7 +701,7 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
     static const char fn[] = "scm_scene_step";
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (!(dt > 0 && dt <= 1))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: dt %g is not in (0, 1]", fn,
                          dt);
@@ -722,11 +725,12 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
 scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
 {
     static const char fn[] = "scm_scene_render";
-    const size_t *order = current_order(sc);
+    const size_t *order;
     size_t k;
     scm_status st = SCM_OK;
-    SCM__CHECK_ARG(err, fn, sc);
-    SCM__CHECK_ARG(err, fn, dl);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
+    SCM__CHECK_PARAM(err, fn, dl, "list");
+    order = current_order(sc);
     st = scm__display_list_append(dl, NULL, NULL, SCM_NO_MODEL, err); /* empties it */
     for (k = 0; k < sc->n_models && st == SCM_OK; k++) {
         size_t m = order ? order[k] : k;
@@ -794,7 +798,7 @@ scm_status scm_scene_set_draw_order(scm_scene *sc, const size_t *models, size_t 
 {
     static const char fn[] = "scm_scene_set_draw_order";
     size_t *copy = NULL;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (n > 0) {
         scm_status st = copy_order(sc, models, n, &copy, fn, err);
         if (st != SCM_OK)
@@ -813,7 +817,7 @@ scm_status scm_scene_add_zone_draw_order(scm_scene *sc, const size_t *factors,
     szorder zo;
     size_t i;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (n_factors == 0 || n_factors > SCM_MAX_FACTORS)
         return scm__fail(err, SCM_ERR_SIZE, "%s: %zu factors (1 to %d)", fn, n_factors,
                          SCM_MAX_FACTORS);
@@ -849,7 +853,7 @@ scm_status scm_scene_draw_order(const scm_scene *sc, size_t *models, size_t n,
     static const char fn[] = "scm_scene_draw_order";
     const size_t *order;
     size_t i;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (n != sc->n_models)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the scene has %zu models, buffer holds %zu",
                          fn, sc->n_models, n);
@@ -870,7 +874,7 @@ scm_status scm_scene_set_spec(scm_scene *sc, const char *spec, scm_error *err)
     double *dense = NULL;
     size_t total = 0, f, pass;
     scm_status st = SCM_OK;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, spec);
     for (f = 0; f < sc->n_factors; f++)
         total += scm_complex_symbol_count(sc->factors[f].complex);
@@ -973,7 +977,7 @@ scm_status scm_scene_get_spec(const scm_scene *sc, char *buf, size_t cap, size_t
     static const char fn[] = "scm_scene_get_spec";
     size_t f, j, len = 0;
     char scratch[1];
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     if (buf == NULL || cap == 0) {
         buf = scratch;
         cap = 1;

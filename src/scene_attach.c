@@ -673,7 +673,7 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     double xy[2], *zone_jac;
     size_t f, total = 0, cols, c, zone_col = 0;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, sc);
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
     SCM__CHECK_ARG(err, fn, jac);
     if (p >= sc->n_points)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: tug point %zu is out of range (%zu "

@@ -12,7 +12,8 @@ scm_space_def scm_space_default_def(void)
     return def;
 }
 
-static scm_status set_names(scm_space *sp, const char *const *names, scm_error *err)
+static scm_status set_names(scm_space *sp, const char *const *names, const char *fn,
+                            scm_error *err)
 {
     size_t i, j;
     for (i = 0; i < sp->n_factors; i++) {
@@ -21,7 +22,7 @@ static scm_status set_names(scm_space *sp, const char *const *names, scm_error *
             continue;
         }
         {
-            scm_status st = scm__check_name(names[i], "factor", i, err);
+            scm_status st = scm__check_name(names[i], "factor", i, fn, err);
             if (st != SCM_OK)
                 return st;
         }
@@ -94,7 +95,7 @@ scm_status scm_space_create(const scm_space_def *def, size_t n_factors,
     sp->n_factors = n_factors;
     for (i = 0; i < n_factors; i++)
         sp->factors[i] = factors[i];
-    st = set_names(sp, factor_names, err);
+    st = set_names(sp, factor_names, fn, err);
     if (st == SCM_OK)
         st = set_layout(sp, err);
     if (st != SCM_OK) {
@@ -153,7 +154,7 @@ scm_status scm_space_factor_index(const scm_space *sp, const char *name, size_t 
 {
     static const char fn[] = "scm_space_factor_index";
     size_t i;
-    SCM__CHECK_ARG(err, fn, sp);
+    SCM__CHECK_PARAM(err, fn, sp, "space");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, factor);
     for (i = 0; i < sp->n_factors; i++)
@@ -161,14 +162,15 @@ scm_status scm_space_factor_index(const scm_space *sp, const char *name, size_t 
             *factor = i;
             return scm__ok(err);
         }
-    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no factor named '%s'", name);
+    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "%s: no factor named '%s'", fn, name);
 }
 
-static scm_status check_tuple(const scm_space *sp, const void *tuple, size_t n,
-                              const char *fn, scm_error *err)
+/* tuple_name: the parameter as the header names it. */
+static scm_status check_tuple(const scm_space *sp, const void *tuple, const char *tuple_name,
+                              size_t n, const char *fn, scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, sp);
-    SCM__CHECK_ARG(err, fn, tuple);
+    SCM__CHECK_PARAM(err, fn, sp, "space");
+    SCM__CHECK_PARAM(err, fn, tuple, tuple_name);
     if (n != sp->n_factors)
         return scm__fail(err, SCM_ERR_SIZE, "%s: %zu entries given, the space has %zu "
                          "factors", fn, n, sp->n_factors);
@@ -180,7 +182,7 @@ scm_status scm_space_vertex_index(const scm_space *sp, const size_t *symbols, si
 {
     static const char fn[] = "scm_space_vertex_index";
     size_t i, v = 0;
-    scm_status st = check_tuple(sp, symbols, n, fn, err);
+    scm_status st = check_tuple(sp, symbols, "symbols", n, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, vertex);
@@ -201,7 +203,7 @@ scm_status scm_space_vertex_symbols(const scm_space *sp, size_t vertex, size_t *
 {
     static const char fn[] = "scm_space_vertex_symbols";
     size_t i;
-    scm_status st = check_tuple(sp, symbols, n, fn, err);
+    scm_status st = check_tuple(sp, symbols, "symbols", n, fn, err);
     if (st != SCM_OK)
         return st;
     if (vertex >= sp->vertex_count)
@@ -217,9 +219,10 @@ scm_status scm_space_vertex_index_named(const scm_space *sp, const char *const *
 {
     static const char fn[] = "scm_space_vertex_index_named";
     size_t i, symbols[SCM_MAX_FACTORS];
-    scm_status st = check_tuple(sp, names, n, fn, err);
+    scm_status st = check_tuple(sp, names, "symbols", n, fn, err);
     if (st != SCM_OK)
         return st;
+    SCM__CHECK_ARG(err, fn, vertex);
     for (i = 0; i < n; i++) {
         st = scm_complex_symbol_index(sp->factors[i], names[i], &symbols[i], err);
         if (st != SCM_OK)
@@ -234,7 +237,7 @@ scm_status scm_space_zone_index(const scm_space *sp, const size_t *simplices, si
 {
     static const char fn[] = "scm_space_zone_index";
     size_t i, z = 0;
-    scm_status st = check_tuple(sp, simplices, n, fn, err);
+    scm_status st = check_tuple(sp, simplices, "simplices", n, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, zone);
@@ -255,7 +258,7 @@ scm_status scm_space_zone_simplices(const scm_space *sp, size_t zone, size_t *si
 {
     static const char fn[] = "scm_space_zone_simplices";
     size_t i;
-    scm_status st = check_tuple(sp, simplices, n, fn, err);
+    scm_status st = check_tuple(sp, simplices, "simplices", n, fn, err);
     if (st != SCM_OK)
         return st;
     if (zone >= sp->zone_count)

@@ -122,7 +122,7 @@ scm_space *scm_state_space(const scm_state *s) { return s ? s->space : NULL; }
 static scm_status check_factor(const scm_state *s, size_t factor, const char *fn,
                                scm_error *err)
 {
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     if (factor >= s->space->n_factors)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: factor %zu is out of range "
                          "(%zu factors)", fn, factor, s->space->n_factors);
@@ -239,7 +239,7 @@ scm_status scm_state_set_factor_named(scm_state *s, const char *factor_name, siz
     double *dense;
     size_t factor, i, simplex;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     SCM__CHECK_ARG(err, fn, factor_name);
     if (n > 0) {
         SCM__CHECK_ARG(err, fn, symbols);
@@ -282,7 +282,7 @@ scm_status scm_state_set_weights(scm_state *s, const double *weights, size_t n,
     static const char fn[] = "scm_state_set_weights";
     size_t i, simplices[SCM_MAX_FACTORS];
     const scm_space *sp;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     SCM__CHECK_ARG(err, fn, weights);
     sp = s->space;
     if (n != sp->symbol_count)
@@ -305,10 +305,10 @@ scm_status scm_state_set_vertex(scm_state *s, const size_t *symbols, size_t n,
     static const char fn[] = "scm_state_set_vertex";
     size_t i, vertex;
     scm_status st;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     st = scm_space_vertex_index(s->space, symbols, n, &vertex, err);
     if (st != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     for (i = 0; i < n; i++) {
         const scm_complex *c = s->space->factors[i];
         size_t simplex = scm__complex_find_simplex(c, &symbols[i], 1, s->simplex[i]);
@@ -322,7 +322,7 @@ scm_status scm_state_set_vertex_index(scm_state *s, size_t vertex, scm_error *er
     static const char fn[] = "scm_state_set_vertex_index";
     size_t symbols[SCM_MAX_FACTORS];
     scm_status st;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     st = scm_space_vertex_symbols(s->space, vertex, symbols, s->space->n_factors, err);
     if (st != SCM_OK)
         return st;
@@ -346,7 +346,7 @@ scm_status scm_state_get_weights(const scm_state *s, double *weights, size_t n,
 {
     static const char fn[] = "scm_state_get_weights";
     size_t i;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     SCM__CHECK_ARG(err, fn, weights);
     if (n != s->space->symbol_count)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the space has %zu symbols, buffer "
@@ -415,7 +415,7 @@ scm_status scm_state_check(const scm_state *s, scm_error *err)
 {
     static const char fn[] = "scm_state_check";
     size_t i;
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, s, "state");
     for (i = 0; i < s->space->n_factors; i++) {
         const scm_complex *c = s->space->factors[i];
         size_t j, n;

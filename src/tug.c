@@ -716,8 +716,8 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
     tug_call c, fresh;
     scm_status st;
     double res = 0.0;
-    SCM__CHECK_ARG(err, fn, t);
-    SCM__CHECK_ARG(err, fn, s);
+    SCM__CHECK_PARAM(err, fn, t, "tugger");
+    SCM__CHECK_PARAM(err, fn, s, "state");
     SCM__CHECK_ARG(err, fn, target);
     if (s->space != t->space)
         return scm__fail(err, SCM_ERR_MISMATCH, "%s: the state belongs to another space "
@@ -786,7 +786,7 @@ scm_status scm_tugger_tug_params(scm_tugger *t, scm_state *s, const scm_model *m
     param_target p;
     scm_tug_target target = scm_tug_target_init();
     size_t i, j;
-    SCM__CHECK_ARG(err, fn, t);
+    SCM__CHECK_PARAM(err, fn, t, "tugger");
     SCM__CHECK_ARG(err, fn, model);
     SCM__CHECK_ARG(err, fn, params);
     if (model->space != t->space)

@@ -52,6 +52,8 @@ if threads_dep.found() and host_machine.system() != 'windows'
   threads_exe = executable('test_threads', 'test_threads.c',
     dependencies: [support_dep, threads_dep])
   test('threads', threads_exe, suite: 'threads', timeout: 300)
+  thread_probe = executable('thread_probe', 'thread_probe.c', dependencies: threads_dep)
+  test('thread-probe', thread_probe, suite: 'thread-probe', timeout: 10)
 endif
 
 # The public headers compile cleanly as strict C99 and as C++.
@@ -142,6 +144,16 @@ if have_json
            get_option('b_sanitize') == 'none' ? '1' : '23'])
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
+    args: [meson.project_source_root() / 'examples'])
+  # NULL in every pointer parameter of every public function, the calls
+  # written from the headers at build time (null_args.py).
+  null_cases_h = custom_target('test_null_args_cases.h',
+    input: public_headers,
+    output: 'test_null_args_cases.h',
+    command: [find_program('python3'), files('null_args.py'), '@OUTPUT@', '@INPUT@'])
+  null_args_exe = executable('test_null_args', 'test_null_args.c', null_cases_h,
+    dependencies: [support_dep, cairo_dep])
+  test('null-args', null_args_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])
 endif
 

@@ -53,7 +53,7 @@ static void locate_reasons(void **unused)
     expect_error(&err, scm_complex_locate(s1, shared, 4, NAN, &simplex, &err),
                  SCM_ERR_INVALID_ARGUMENT, "tolerance");
     expect_error(&err, scm_complex_locate(NULL, shared, 4, 0.0, &simplex, &err),
-                 SCM_ERR_INVALID_ARGUMENT, "'c'");
+                 SCM_ERR_INVALID_ARGUMENT, "'complex'");
     assert_int_equal(simplex, 7); /* untouched by failures */
 
     /* The vertex q is shared: the lowest-numbered simplex owns it. */

@@ -417,7 +417,7 @@ static void vertex_io_and_errors(void **unused)
     expect_error(&err, scm_model_discrete(m, foreign, NULL, 0, &err), SCM_ERR_MISMATCH,
                  "another space");
     expect_error(&err, scm_model_eval(NULL, s, got, 2, &err), SCM_ERR_INVALID_ARGUMENT,
-                 "'m'");
+                 "'model'");
     scm_state_destroy(foreign);
     scm_state_destroy(s);
     scm_model_destroy(m);

@@ -19,7 +19,8 @@
  *    the model's placement to the direction of flight.
  *
  * Behaviours run in scm_scene_step, in the order they were added; the
- * factors they drive are locked during the step's tugs.
+ * factors they drive are locked during the step's tugs. Each scm_scene_add_*
+ * writes the new behaviour's index to *behavior, which may be NULL.
  */
 #ifndef SCM_BEHAVIOR_H
 #define SCM_BEHAVIOR_H
@@ -79,7 +80,7 @@ SCM_API scm_status scm_scene_add_mass_spring(scm_scene *scene, size_t tug_point,
                                              size_t *behavior, scm_error *err);
 SCM_API scm_status scm_scene_set_anchor(scm_scene *scene, size_t behavior, double x,
                                         double y, scm_error *err);
-/* The mass's position and velocity. */
+/* The mass's position and velocity (either may be NULL). */
 SCM_API scm_status scm_scene_get_mass(const scm_scene *scene, size_t behavior,
                                       double position[2], double velocity[2],
                                       scm_error *err);

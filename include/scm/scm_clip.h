@@ -47,7 +47,8 @@ SCM_API scm_status scm_clip_add_key(scm_clip *clip, size_t track, double time,
                                     size_t simplex, const double *weights, size_t n,
                                     scm_error *err);
 SCM_API size_t scm_clip_key_count(const scm_clip *clip, size_t track);
-/* Key `key`: its time, simplex, and dense weights (n = the symbol count). */
+/* Key `key`: its time, simplex, and dense weights (n = the symbol count);
+ * each of time, simplex and weights may be NULL when not wanted. */
 SCM_API scm_status scm_clip_get_key(const scm_clip *clip, size_t track, size_t key,
                                     double *time, size_t *simplex, double *weights,
                                     size_t n, scm_error *err);

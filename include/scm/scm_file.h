@@ -60,7 +60,7 @@ typedef struct scm_file_def {
 SCM_API scm_file_def scm_file_default_def(void);
 
 /* Loads and builds the scene in the file at path, or in len bytes of
- * memory (name is used in messages). path must be a regular file: a FIFO,
+ * memory (name is used in messages; NULL: "(buffer)"). path must be a regular file: a FIFO,
  * directory or device is SCM_ERR_IO at once (read a pipe yourself, within
  * your limit, and pass the bytes). SCM_ERR_IO for an unreadable file;
  * SCM_ERR_INVALID_ARGUMENT for a malformed or invalid document, the message

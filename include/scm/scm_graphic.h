@@ -205,7 +205,8 @@ SCM_API scm_path_def scm_path_def_init(void);
  * when it went into a group. A path must start with a move. */
 SCM_API scm_status scm_graphic_add_path(scm_graphic *graphic, const scm_path_def *def,
                                         size_t *item, scm_error *err);
-/* Adds a group (a top-level item) drawn with the given opacity. */
+/* Adds a group (a top-level item) drawn with the given opacity; *group
+ * receives its group index and *item its item index (either may be NULL). */
 SCM_API scm_status scm_graphic_add_group(scm_graphic *graphic, scm_binding opacity,
                                          size_t *group, size_t *item, scm_error *err);
 /* Places an instance of child (a reference is taken) in frame, binding each

@@ -82,7 +82,7 @@ SCM_API scm_status scm_model_get_zone_differences(const scm_model *model, size_t
 SCM_API scm_status scm_model_clear_zone_data(scm_model *model, size_t param,
                                              size_t zone, scm_error *err);
 /* The zones with data of their own for param, increasing: up to capacity
- * written, *count the total (capacity 0 counts). */
+ * written, *count the total (capacity 0 counts; zones may then be NULL). */
 SCM_API scm_status scm_model_data_zones(const scm_model *model, size_t param,
                                         size_t *zones, size_t capacity, size_t *count,
                                         scm_error *err);

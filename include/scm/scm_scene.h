@@ -68,7 +68,8 @@ SCM_API scm_status scm_scene_set_factor(scm_scene *scene, size_t factor, size_t 
 SCM_API scm_status scm_scene_set_factor_weights(scm_scene *scene, size_t factor,
                                                 const double *weights, size_t n,
                                                 scm_error *err);
-/* The factor's owning simplex and dense weights (n = its symbol count). */
+/* The factor's owning simplex and dense weights (n = its symbol count);
+ * simplex or weights may be NULL when not wanted. */
 SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
                                         size_t *simplex, double *weights, size_t n,
                                         scm_error *err);
@@ -82,7 +83,8 @@ SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
 SCM_API scm_status scm_scene_set_spec(scm_scene *scene, const char *spec, scm_error *err);
 /* Writes every factor's state as a spec (weights printed so that they read
  * back exactly; zero weights left out) into buf, cut to cap bytes with a
- * NUL; *length receives the full length. */
+ * NUL; *length receives the full length. buf may be NULL when cap is 0 (to
+ * learn the length), length NULL when not wanted. */
 SCM_API scm_status scm_scene_get_spec(const scm_scene *scene, char *buf, size_t cap,
                                       size_t *length, scm_error *err);
 
@@ -160,8 +162,8 @@ SCM_API scm_status scm_scene_attach(scm_scene *scene, size_t child, size_t paren
                                     const scm_attach_def *def, scm_error *err);
 /* Detaches child: its placement is in scene coordinates again. */
 SCM_API scm_status scm_scene_detach(scm_scene *scene, size_t child, scm_error *err);
-/* The model's parent (SCM_SCENE_NONE when it rides on nothing) and, when
- * def is not NULL (struct_size set), the attachment. */
+/* The model's parent (SCM_SCENE_NONE when it rides on nothing; parent may be
+ * NULL) and, when def is not NULL (struct_size set), the attachment. */
 SCM_API scm_status scm_scene_model_parent(const scm_scene *scene, size_t model,
                                           size_t *parent, scm_attach_def *def,
                                           scm_error *err);
@@ -175,7 +177,7 @@ SCM_API scm_status scm_scene_model_transform(const scm_scene *scene, size_t mode
 
 /* Models with graphics are drawn in the order they were added, or in the
  * order set here (each model index once, first drawn first); n = 0
- * restores the order of addition. */
+ * (models may then be NULL) restores the order of addition. */
 SCM_API scm_status scm_scene_set_draw_order(scm_scene *scene, const size_t *models,
                                             size_t n, scm_error *err);
 /* A scene-level discrete value (section 2.4, as a model's per-zone draw
@@ -227,7 +229,8 @@ SCM_API scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p
  * attachment lets its parent follow -- except the point's locked factors,
  * the n_extra scene factors in extra_locked and factors driven by
  * behaviours or clips in the current step -- and every model sharing a
- * moved factor follows. opts' own locked_factors are ignored. */
+ * moved factor follows. opts' own locked_factors are ignored. extra_locked
+ * may be NULL when n_extra is 0; opts and report may be NULL. */
 SCM_API scm_status scm_scene_tug(scm_scene *scene, size_t point, const double goal[2],
                                  const size_t *extra_locked, size_t n_extra,
                                  const scm_tug_options *opts, scm_tug_report *report,

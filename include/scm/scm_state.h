@@ -97,7 +97,8 @@ SCM_API size_t scm_state_factor_simplex(const scm_state *state, size_t factor);
  * bad state or factor. */
 SCM_API const double *scm_state_simplex_weights(const scm_state *state, size_t factor,
                                                 size_t *size);
-/* The zone the state is in: the tuple of owning simplices. */
+/* The zone the state is in: the tuple of owning simplices; (size_t)-1 for a
+ * NULL state. */
 SCM_API size_t scm_state_zone(const scm_state *state);
 /* Number of weights in the current zone: the sum over factors of the owning
  * simplices' sizes; the column count of scm_model_jacobian. */
