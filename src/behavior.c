@@ -233,7 +233,7 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
             }
             if (st != SCM_OK) {
                 scm__free(a, b.path);
-                return st;
+                return scm__within(err, st, fn);
             }
         }
         b.closed = b.path[0] == b.path[n - 1];
@@ -506,12 +506,15 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *
         return st;
     scm_scene_get_placement(sc, b->model, place, NULL);
     if (!d->ballistic) { /* moved by the host or by what it rides on: read the flight */
-        double vy_before = b->sq_vel[1], pos[2];
+        double vy_before = b->sq_vel[1], pos[2], lowest;
         if ((st = flight_position(sc, b, pos, err)) != SCM_OK)
             return st;
         b->sq_vel[0] = (pos[0] - b->prev[0]) / dt;
         b->sq_vel[1] = (pos[1] - b->prev[1]) / dt;
-        if (pos[1] + d->radius >= ground && vy_before > 0 && b->sq_vel[1] <= 0)
+        /* The fall turned this step: the lowest point was the last one or
+         * this one (a host's frames rarely rest on the ground line). */
+        lowest = pos[1] > b->prev[1] ? pos[1] : b->prev[1];
+        if (lowest + d->radius >= ground && vy_before > 0 && b->sq_vel[1] <= 0)
             b->impact_left = d->impact_time;
         else if (b->impact_left > 0)
             b->impact_left -= dt;

@@ -612,6 +612,199 @@ static void squash_and_stretch(void **unused)
     }
 }
 
+/* Squash and stretch on a flight the host moves (not ballistic): the ball
+ * falls (y grows down) to the ground line and rises again. It stretches
+ * while it falls fast, is squashed at the turn, and eases back to neutral
+ * over impact_time. */
+static void squash_follows_a_host_moved_flight(void **unused)
+{
+    scm_scene *sc = NULL;
+    scm_complex *c = make_complex("squash neutral stretch", "squash neutral|neutral stretch");
+    scm_squash_def d = scm_squash_default_def();
+    const char *factors[] = {"shape"};
+    size_t model, point, f, i, b;
+    double w[3], most_stretch = 0, squash_at_turn = 0, placement[3];
+    const double dt = 1.0 / 60;
+    (void)unused;
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "shape", c, &f, NULL));
+    scm_complex_destroy(c);
+    model = add_dot_model(sc, "ball", factors, 1, ball, &point);
+    d.ground = 100;
+    d.full_speed = 300;
+    d.impact_time = 0.25;
+    expect_ok(scm_scene_add_squash_stretch(sc, model, f, &d, &b, NULL));
+    /* 30 steps down at 300 units/s to y = 100, then up at 150 units/s. */
+    for (i = 1; i <= 60; i++) {
+        double y = i <= 30 ? 300 * dt * (double)i : 100 - 150 * dt * (double)(i - 30);
+        expect_ok(scm_scene_set_placement(sc, model, 10, y, 0, NULL));
+        expect_ok(scm_scene_step(sc, dt, NULL));
+        expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+        assert_near(w[0] + w[1] + w[2], 1, 1e-12);
+        if (i < 30)
+            most_stretch = w[2] > most_stretch ? w[2] : most_stretch;
+        if (i == 31) { /* the first step up: the turn at the ground */
+            squash_at_turn = w[0];
+            expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+            assert_near(placement[2], 0, 1e-12); /* flat against the ground */
+        }
+        if (i == 31 + 15) /* past impact_time: no squash left */
+            assert_near(w[0], 0, 1e-12);
+    }
+    assert_near(most_stretch, 1, 1e-9); /* falling at full speed */
+    assert_true(squash_at_turn > 0.9);
+    /* Rising at half the full speed: half stretched, the y axis up. */
+    expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+    assert_near(w[2], 0.5, 1e-9);
+    expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+    assert_near(fabs(placement[2]), M_PI, 1e-9);
+    scm_scene_destroy(sc);
+}
+
+/* A mass-spring switched off and on again starts from where its tug point
+ * is then, at rest, rather than from where the mass was left. */
+static void mass_spring_reenabled_starts_at_rest(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point, ms, i;
+    double p[2], v[2], feet[2];
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    expect_ok(scm_scene_add_mass_spring(sc, point, NULL, &ms, NULL));
+    expect_ok(scm_scene_set_anchor(sc, ms, 30, 45, NULL));
+    for (i = 0; i < 20; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+    expect_ok(scm_scene_enable_behavior(sc, ms, 0, NULL));
+    expect_ok(scm_scene_set_factor_weights(sc, 0, (const double[]){1, 0, 0, 0, 0, 0, 0, 0},
+                                           8, NULL));
+    expect_ok(scm_scene_enable_behavior(sc, ms, 1, NULL));
+    expect_ok(scm_scene_get_mass(sc, ms, p, v, NULL));
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    assert_near(p[0], feet[0], 1e-12);
+    assert_near(p[1], feet[1], 1e-12);
+    assert_near(v[0], 0, 1e-12);
+    assert_near(v[1], 0, 1e-12);
+    scm_scene_destroy(sc);
+}
+
+/* Every refusal of the behaviour constructors names what is wrong and adds
+ * nothing. */
+static void behaviour_refusals(void **unused)
+{
+    scm_scene *sc;
+    scm_error err;
+    size_t model, point, f_tri, f_chain, osc;
+    scm_complex *tri = make_complex("a b c", "a b c");
+    scm_complex *chain = make_complex("squash neutral stretch", "squash neutral|neutral stretch");
+    scm_complex *star = make_complex("hub x y z", "hub x|hub y|hub z");
+    scm_complex *gap = make_complex("squash neutral stretch", "squash neutral|squash stretch");
+    (void)unused;
+    /* A scene with factors of every shape, and one model. */
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "tri", tri, &f_tri, NULL));
+    expect_ok(scm_scene_add_factor(sc, "shape", chain, &f_chain, NULL));
+    expect_ok(scm_scene_add_factor(sc, "star", star, NULL, NULL));
+    expect_ok(scm_scene_add_factor(sc, "gap", gap, NULL, NULL));
+    {
+        const char *factors[] = {"shape"};
+        model = add_dot_model(sc, "ball", factors, 1, ball, &point);
+    }
+    {
+        scm_oscillator_def d = scm_oscillator_default_def();
+        const char *far[] = {"a", "b", "c", "a", "b"}, *same[] = {"a", "a"};
+        const char *unknown[] = {"a", "q"}, *open[] = {"squash", "neutral", "stretch"};
+        expect_error(&err, scm_scene_add_oscillator(sc, 9, NULL, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "scm_scene_add_oscillator", "factor 9");
+        d.period = 0;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_tri, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "period 0");
+        d = scm_oscillator_default_def();
+        d.phase = NAN;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_tri, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "phase");
+        d = scm_oscillator_default_def();
+        expect_error(&err, scm_scene_add_oscillator(sc, 2, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "'star' is neither a ring nor a chain");
+        d.path = far;
+        d.n_path = 5;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_tri, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "a path of 5 symbols (2 to 4)");
+        d.path = same;
+        d.n_path = 2;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_tri, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "path symbols 0 and 1 share no simplex");
+        d.path = unknown;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_tri, &d, NULL, &err),
+                     SCM_ERR_UNKNOWN_NAME, "scm_scene_add_oscillator", "'q'");
+        d.path = open; /* round a chain whose ends share no simplex */
+        d.n_path = 3;
+        d.ping_pong = 0;
+        expect_error(&err, scm_scene_add_oscillator(sc, f_chain, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "ends share no simplex");
+        assert_int_equal(scm_scene_behavior_count(sc), 0);
+        /* Round a path over the triangle: its ends share the triangle. */
+        d.path = far;
+        d.n_path = 3;
+        expect_ok(scm_scene_add_oscillator(sc, f_tri, &d, &osc, NULL));
+        assert_int_equal(osc, 0);
+    }
+    {
+        scm_mass_spring_def d = scm_mass_spring_default_def();
+        expect_error(&err, scm_scene_add_mass_spring(sc, 5, NULL, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "tug point 5");
+        d.substep = 0.5;
+        expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_scene_add_mass_spring");
+        d = scm_mass_spring_default_def();
+        d.anchor_given = 1;
+        d.anchor[1] = INFINITY;
+        expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_scene_add_mass_spring");
+        d = scm_mass_spring_default_def();
+        d.anchor_point = 7;
+        expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "7");
+        d.anchor_point = point; /* its own point cannot anchor it */
+        expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "not another scene tug point");
+        /* Mass-spring calls on a behaviour of another kind. */
+        expect_error(&err, scm_scene_set_anchor(sc, osc, 0, 0, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "behaviour 0 is not a mass-spring");
+        expect_error(&err, scm_scene_get_mass(sc, osc, NULL, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "behaviour 0 is not a mass-spring");
+        expect_error(&err, scm_scene_get_mass(sc, 4, NULL, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "behaviour 4 is not a mass-spring");
+    }
+    {
+        scm_squash_def d = scm_squash_default_def();
+        expect_error(&err, scm_scene_add_squash_stretch(sc, 3, f_chain, NULL, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "model 3");
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, 8, NULL, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "factor 8");
+        d.restitution = 1.5;
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, f_chain, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_scene_add_squash_stretch");
+        d = scm_squash_default_def();
+        d.velocity[0] = NAN;
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, f_chain, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_scene_add_squash_stretch");
+        d = scm_squash_default_def();
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, f_tri, &d, NULL, &err),
+                     SCM_ERR_UNKNOWN_NAME, "'tri' lacks the squash, neutral or stretch");
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, 3, &d, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "'gap': neutral and");
+        d.ground_point = 11;
+        expect_error(&err, scm_scene_add_squash_stretch(sc, model, f_chain, &d, NULL, &err),
+                     SCM_ERR_OUT_OF_RANGE, "ground_point 11");
+        assert_int_equal(scm_scene_behavior_count(sc), 1);
+    }
+    scm_complex_destroy(tri);
+    scm_complex_destroy(chain);
+    scm_complex_destroy(star);
+    scm_complex_destroy(gap);
+    scm_scene_destroy(sc);
+}
+
 static void hybrid_driving_and_tugging(void **unused)
 {
     /* The sun is driven by an oscillator; the user drags the shadow: the
@@ -754,6 +947,9 @@ int main(void)
         cmocka_unit_test(oscillator_goes_round_and_back),
         cmocka_unit_test(mass_spring_decays_and_follows),
         cmocka_unit_test(squash_and_stretch),
+        cmocka_unit_test(squash_follows_a_host_moved_flight),
+        cmocka_unit_test(mass_spring_reenabled_starts_at_rest),
+        cmocka_unit_test(behaviour_refusals),
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),
         cmocka_unit_test(errors),
