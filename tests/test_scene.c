@@ -220,6 +220,115 @@ static void clip_travels_along_the_complex(void **unused)
 
 /* Two keys in one simplex, for every simplex of several complexes: half
  * way in time is half way in weights (not the first key held, then a jump). */
+/* The clip's queries, and every refusal of its functions naming the
+ * culprit; keys in simplices nothing connects jump at the second key. */
+static void clip_queries_and_refusals(void **unused)
+{
+    scm_clip *clip = sweep_clip();
+    scm_complex *two = make_complex("a b c d", "a b|c d");
+    scm_complex *renamed = make_complex("x y z", "x y|y z");
+    scm_complex *bigger = make_complex("p q r s", "p q|q r|r s");
+    scm_complex *tri = make_complex("u v w", "u v w");
+    const double first[] = {1, 0}, second[] = {0, 1}, over[] = {1.5, -0.5},
+                 short_sum[] = {0.5, 0.3};
+    double w[4], t;
+    size_t simplex, jump, empty, map[3];
+    int iso;
+    scm_error err;
+    (void)unused;
+    assert_int_equal(scm_clip_track_count(clip), 1);
+    assert_string_equal(scm_clip_track_name(clip, 0), "sweep");
+    assert_null(scm_clip_track_name(clip, 1));
+    assert_null(scm_clip_track_complex(clip, 1));
+    assert_int_equal(scm_clip_key_count(clip, 0), 3);
+    assert_int_equal(scm_clip_key_count(clip, 1), 0);
+    assert_near(scm_clip_duration(NULL), 0, 0);
+    expect_ok(scm_clip_get_key(clip, 0, 1, &t, &simplex, w, 3, NULL));
+    assert_near(t, 1, 0);
+    assert_int_equal(simplex, 1);
+    assert_near(w[2], 1, 0);
+    expect_error(&err, scm_clip_get_key(clip, 0, 3, &t, NULL, NULL, 0, &err),
+                 SCM_ERR_OUT_OF_RANGE, "scm_clip_get_key", "track 0, key 3");
+    expect_error(&err, scm_clip_get_key(clip, 0, 0, NULL, NULL, w, 2, &err), SCM_ERR_SIZE,
+                 "3 symbols, buffer holds 2");
+    /* Keys that cannot be: each refused, the track unchanged. */
+    expect_error(&err, scm_clip_add_key(clip, 4, 3.0, 0, first, 2, &err),
+                 SCM_ERR_OUT_OF_RANGE, "track 4");
+    expect_error(&err, scm_clip_add_key(clip, 0, NAN, 0, first, 2, &err), SCM_ERR_NOT_FINITE,
+                 "time");
+    expect_error(&err, scm_clip_add_key(clip, 0, 3.0, 9, first, 2, &err),
+                 SCM_ERR_OUT_OF_RANGE, "track 'sweep' has no simplex 9");
+    expect_error(&err, scm_clip_add_key(clip, 0, 3.0, 0, over, 2, &err),
+                 SCM_ERR_NOT_IN_COMPLEX, "weight 0 is 1.5");
+    expect_error(&err, scm_clip_add_key(clip, 0, 3.0, 0, short_sum, 2, &err),
+                 SCM_ERR_NOT_IN_COMPLEX, "weights sum to 0.8");
+    assert_int_equal(scm_clip_key_count(clip, 0), 3);
+    /* Sampling: before the first key and after the last hold them. */
+    expect_ok(scm_clip_sample(clip, 0, -5.0, &simplex, w, 3, NULL));
+    assert_near(w[0], 1, 0);
+    expect_ok(scm_clip_sample(clip, 0, 99.0, &simplex, w, 3, NULL));
+    assert_near(w[0], 1, 0);
+    expect_error(&err, scm_clip_sample(clip, 2, 0.0, &simplex, w, 3, &err),
+                 SCM_ERR_OUT_OF_RANGE, "track 2");
+    expect_error(&err, scm_clip_sample(clip, 0, 0.0, &simplex, w, 4, &err), SCM_ERR_SIZE,
+                 "buffer holds 4");
+    expect_error(&err, scm_clip_sample(clip, 0, INFINITY, &simplex, w, 3, &err),
+                 SCM_ERR_NOT_FINITE, "time");
+    expect_ok(scm_clip_add_track(clip, "empty", tri, &empty, NULL));
+    expect_error(&err, scm_clip_sample(clip, empty, 0.0, &simplex, w, 3, &err), SCM_ERR_SIZE,
+                 "track 'empty' has no keys");
+    /* Two edges nothing connects: the state jumps at the second key. */
+    expect_ok(scm_clip_add_track(clip, "jump", two, &jump, NULL));
+    expect_ok(scm_clip_add_key(clip, jump, 0.0, 0, first, 2, NULL));
+    expect_ok(scm_clip_add_key(clip, jump, 1.0, 1, second, 2, NULL));
+    expect_ok(scm_clip_sample(clip, jump, 0.5, &simplex, w, 4, NULL));
+    assert_int_equal(simplex, 0);
+    assert_near(w[0], 1, 0);
+    expect_ok(scm_clip_sample(clip, jump, 1.0, &simplex, w, 4, NULL));
+    assert_int_equal(simplex, 1);
+    assert_near(w[3], 1, 0);
+    /* Symbol maps: an isomorphism, an embedding, none. */
+    expect_ok(scm_complex_match(scm_clip_track_complex(clip, 0), renamed, map, 3, &iso, NULL));
+    assert_int_equal(iso, 1);
+    expect_ok(scm_complex_match(scm_clip_track_complex(clip, 0), bigger, map, 3, &iso, NULL));
+    assert_int_equal(iso, 0);
+    assert_true(map[1] == 1 || map[1] == 2); /* the middle of the chain goes inside */
+    expect_error(&err, scm_complex_match(tri, renamed, map, 3, &iso, &err), SCM_ERR_MISMATCH,
+                 "scm_complex_match", "no map");
+    expect_error(&err, scm_complex_match(tri, renamed, map, 2, &iso, &err), SCM_ERR_SIZE,
+                 "3 symbols, map holds 2");
+    /* Playing: an unknown factor, a symbol map naming no symbol, a start
+     * that is not a number; stopping what plays and what does not. */
+    {
+        scm_scene *sc = NULL;
+        size_t player;
+        const char *factors[] = {"nope"}, *mapped[] = {"a", "b", "zz"};
+        const char *const *maps[] = {mapped};
+        scm_complex *c = make_complex("a b c", "a b|b c");
+        scm_clip *sweep = sweep_clip();
+        expect_ok(scm_scene_create(NULL, &sc, NULL));
+        expect_ok(scm_scene_add_factor(sc, "sweep", c, NULL, NULL));
+        expect_error(&err, scm_scene_play_clip(sc, sweep, factors, NULL, 0, 0, NULL, &err),
+                     SCM_ERR_UNKNOWN_NAME, "track 'sweep': no scene factor named 'nope'");
+        expect_error(&err, scm_scene_play_clip(sc, sweep, NULL, maps, 0, 0, NULL, &err),
+                     SCM_ERR_UNKNOWN_NAME, "symbol map entry 2: no symbol 'zz'");
+        expect_error(&err, scm_scene_play_clip(sc, sweep, NULL, NULL, NAN, 0, NULL, &err),
+                     SCM_ERR_NOT_FINITE, "start");
+        expect_ok(scm_scene_play_clip(sc, sweep, NULL, NULL, 1.0, 1, &player, NULL));
+        expect_ok(scm_scene_stop_clip(sc, player, NULL));
+        expect_error(&err, scm_scene_stop_clip(sc, player + 1, &err), SCM_ERR_OUT_OF_RANGE,
+                     "scm_scene_stop_clip", "out of range");
+        scm_complex_destroy(c);
+        scm_clip_destroy(sweep);
+        scm_scene_destroy(sc);
+    }
+    scm_complex_destroy(two);
+    scm_complex_destroy(renamed);
+    scm_complex_destroy(bigger);
+    scm_complex_destroy(tri);
+    scm_clip_destroy(clip);
+}
+
 static void clip_keys_in_one_simplex_interpolate(void **unused)
 {
     static const char *const shapes[][2] = {
@@ -941,6 +1050,7 @@ int main(void)
         cmocka_unit_test(factor_synchronisation),
         cmocka_unit_test(clip_travels_along_the_complex),
         cmocka_unit_test(clip_keys_in_one_simplex_interpolate),
+        cmocka_unit_test(clip_queries_and_refusals),
         cmocka_unit_test(one_clip_two_unrelated_models),
         cmocka_unit_test(record_and_replay),
         cmocka_unit_test(pausing_clips_and_behaviours),
