@@ -110,6 +110,17 @@ def test_animate_frames_and_svg(scm_tool, examples, tmp_path):
     (["render", "EX/arm.json", "-o", "x.gif"], 2, ".png, .svg or .pdf"),
     (["frobnicate", "EX/arm.json"], 2, "unknown command"),
     (["eval", "EX/arm.json", "--bogus"], 2, "unknown option"),
+    (["eval"], 2, "no scene file given"),
+    (["eval", "EX/arm.json", "EX/wheel.json"], 2, "unexpected argument"),
+    (["render", "EX/arm.json", "--size", "big", "-o", "x.png"], 2, "--size takes WxH"),
+    (["animate", "EX/walker.json", "--clip", "stroll", "--seconds", "0", "--fps", "4",
+      "-o", "x.svg"], 2, "--seconds takes a duration"),
+    (["animate", "EX/walker.json", "--clip", "stroll", "--seconds", "1", "--fps", "500",
+      "-o", "x.svg"], 2, "--fps takes a frame rate"),
+    (["animate", "EX/walker.json", "--seconds", "1", "--fps", "4", "-o", "x.svg"], 2,
+     "animate needs (--clip NAME | --behaviors)"),
+    (["animate", "EX/walker.json", "--clip", "amble", "--seconds", "1", "--fps", "4",
+      "-o", "x.svg"], 1, "amble"),
 ])
 def test_errors(scm_tool, examples, tmp_path, args, code, fragment):
     args = [a.replace("EX", str(examples)) for a in args]
@@ -117,6 +128,42 @@ def test_errors(scm_tool, examples, tmp_path, args, code, fragment):
     assert p.returncode == code
     assert fragment in p.stderr
     assert p.stderr.count("\n") >= 1
+
+
+def test_no_command_is_usage(scm_tool):
+    p = run(scm_tool, check=False)
+    assert p.returncode == 2 and "no command" in p.stderr
+
+
+def test_text_outputs(scm_tool, examples):
+    """Without --json: eval prints MODEL.PARAM = value, info lists clips."""
+    out = run(scm_tool, "eval", examples / "walker.json").stdout
+    assert any(line.startswith("walker.head = ") for line in out.splitlines())
+    info = run(scm_tool, "info", examples / "walker.json").stdout
+    assert "clip stroll: " in info
+
+
+def test_validate_warns_of_symmetric_differences(scm_tool, examples, tmp_path):
+    """docs/format.md: a symmetric part of a zone's differences is warned
+    of, naming the model, the parameter and the two corners; the file is
+    still valid."""
+    doc = json.loads((examples / "walker.json").read_text())
+    entry = doc["models"][0]["hysteresis"][0]
+    entry["differences"][2][0] = 15.0  # dx(v2, v0) = dx(v0, v2): symmetric
+    path = tmp_path / "symmetric.json"
+    path.write_text(json.dumps(doc))
+    p = run(scm_tool, "validate", path)
+    assert "warning: model 'walker', parameter 'X'" in p.stderr
+    assert "(p0, walk)" in p.stderr and "(p1, walk)" in p.stderr
+
+
+def test_tug_iteration_limit_is_said(scm_tool, examples):
+    p = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to", "150,200",
+            "--steps", "1", "--max-iterations", "1", "--json", check=False)
+    assert json.loads(p.stdout)["stop"] == "iteration_limit"
+    p = run(scm_tool, "tug", examples / "arm.json", "--point", "hand", "--to", "150,200",
+            "--steps", "1", "--max-iterations", "1")
+    assert "stopped short: the last move hit the iteration limit" in p.stdout
 
 
 def test_invalid_file_one_line(scm_tool, tmp_path):
