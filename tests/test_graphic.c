@@ -310,6 +310,126 @@ static void building_errors(void **unused)
     scm_graphic_destroy(g);
 }
 
+/* The rest of the building refusals, each naming the culprit and adding
+ * nothing; and what drawing clamps when bindings go out of range. */
+static void more_building_errors_and_clamps(void **unused)
+{
+    scm_graphic *g = NULL, *chain[17];
+    scm_binding pts[8], none[1];
+    scm_path_def d = scm_path_def_init();
+    const scm_path_op odd[] = {SCM_PATH_MOVE, (scm_path_op)42};
+    size_t f, item, i, items;
+    scm_error err;
+    (void)unused;
+    expect_ok(scm_graphic_create(NULL, 3, &g, NULL));
+    unit_square(pts);
+    d.n_ops = 2;
+    d.ops = odd;
+    d.n_points = 1;
+    d.points = pts;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "segment 1 has unknown operation 42");
+    d.n_ops = 5;
+    d.ops = square_ops;
+    d.n_points = 4;
+    d.points = NULL;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "points is NULL");
+    d.points = pts;
+    d.join = (scm_line_join)7;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "unknown join 7");
+    d.join = SCM_JOIN_MITER;
+    d.fill_rule = (scm_fill_rule)5;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "scm_graphic_add_path");
+    d.fill_rule = SCM_FILL_NONZERO;
+    d.n_dashes = 2;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "dashes is NULL");
+    d.n_dashes = 0;
+    d.n_ops = 0;
+    expect_error(&err, scm_graphic_add_path(g, &d, &item, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "no segments");
+    assert_int_equal(scm_graphic_item_count(g), 0);
+    /* Tug points and frame names. */
+    item = add_square(g, 0, SCM_NO_GROUP);
+    expect_error(&err, scm_graphic_add_tug_point(g, "corner", 0, 4, &f, &err),
+                 SCM_ERR_OUT_OF_RANGE, "path 0 has 4 points, not 5");
+    expect_error(&err, scm_graphic_add_tug_frame(g, "far", 3, &f, &err), SCM_ERR_OUT_OF_RANGE,
+                 "frame 3 does not exist");
+    expect_error(&err, scm_graphic_add_tug_nested(g, "eye", item, 0, &f, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "item 0 is not a nested instance");
+    expect_error(&err, scm_graphic_name_frame(g, 0, "root2", &err), SCM_ERR_OUT_OF_RANGE,
+                 "frame 0 is not an added frame");
+    {
+        scm_binding tr[2] = {{0, 0}, {1, 0}};
+        size_t a, b;
+        expect_ok(scm_graphic_add_frame(g, 0, SCM_TRANSFORM_TRANSLATE, tr, 2, &a, NULL));
+        expect_ok(scm_graphic_add_frame(g, 0, SCM_TRANSFORM_TRANSLATE, tr, 2, &b, NULL));
+        expect_ok(scm_graphic_name_frame(g, a, "arm", NULL));
+        expect_error(&err, scm_graphic_name_frame(g, b, "arm", &err), SCM_ERR_INVALID_ARGUMENT,
+                     "already named");
+        assert_string_equal(scm_graphic_frame_name(g, a), "arm");
+        assert_null(scm_graphic_frame_name(g, b));
+        assert_null(scm_graphic_frame_name(g, 99));
+    }
+    /* Instances: in a frame that exists, 16 graphics deep at most. */
+    expect_ok(scm_graphic_create(NULL, 0, &chain[0], NULL));
+    expect_error(&err, scm_graphic_add_instance(g, 9, chain[0], none, 0, &item, &err),
+                 SCM_ERR_OUT_OF_RANGE, "frame 9 does not exist");
+    for (i = 1; i < 17; i++) {
+        scm_status st;
+        expect_ok(scm_graphic_create(NULL, 0, &chain[i], NULL));
+        st = scm_graphic_add_instance(chain[i], 0, chain[i - 1], none, 0, &item, &err);
+        if (i < 16)
+            assert_int_equal(st, SCM_OK);
+        else
+            expect_error(&err, st, SCM_ERR_LIMIT, "nest more than 16 deep");
+    }
+    for (i = 0; i < 17; i++)
+        scm_graphic_destroy(chain[i]);
+    scm_graphic_destroy(g);
+
+    /* Drawn out of range: a negative width draws none, a miter limit below
+     * 1 draws as 1, gradient offsets that decrease hold at the last. */
+    {
+        scm_gradient_def gd = scm_gradient_def_init();
+        scm_display_list *dl = NULL;
+        scm_display_item it = scm_display_item_init();
+        const double config[3] = {-2.0, 0.25, 0.5};
+        expect_ok(scm_graphic_create(NULL, 3, &g, NULL));
+        d = scm_path_def_init();
+        d.n_ops = 5;
+        d.ops = square_ops;
+        d.n_points = 4;
+        d.points = pts;
+        d.stroke = 1;
+        d.stroke_width = scm_param(0);
+        d.miter_limit = scm_param(1);
+        gd.kind = SCM_GRADIENT_LINEAR;
+        gd.points[2] = scm_const(1);
+        gd.n_stops = 2;
+        gd.stops[0][0] = scm_param(2); /* 0.5, then 0.25: decreasing */
+        gd.stops[1][0] = scm_param(1);
+        for (i = 1; i < 5; i++)
+            gd.stops[0][i] = gd.stops[1][i] = scm_const(1);
+        d.fill = 1;
+        d.fill_gradient = &gd;
+        expect_ok(scm_graphic_add_path(g, &d, &items, NULL));
+        expect_ok(scm_display_list_create(NULL, &dl, NULL));
+        expect_ok(scm_graphic_render(g, config, 3, NULL, 0, dl, NULL));
+        expect_ok(scm_display_list_item(dl, 0, &it, NULL));
+        assert_near(it.stroke_width, 0, 0);
+        assert_near(it.miter_limit, 1, 0);
+        assert_non_null(it.fill_gradient);
+        assert_near(it.fill_gradient->stops[0][0], 0.5, 0);
+        assert_near(it.fill_gradient->stops[1][0], 0.5, 0);
+        scm_display_list_destroy(dl);
+        scm_graphic_destroy(g);
+    }
+}
+
 /* ---- tug points against finite differences ----------------------------- */
 
 /* A random chain of frames of random kinds, every transform number bound
@@ -574,6 +694,7 @@ int main(void)
         cmocka_unit_test(each_transform_kind),
         cmocka_unit_test(paints_groups_order_and_bounds),
         cmocka_unit_test(building_errors),
+        cmocka_unit_test(more_building_errors_and_clamps),
         cmocka_unit_test(tug_point_jacobians_match_finite_differences),
         cmocka_unit_test(nested_positions_match_the_display_list),
         cmocka_unit_test(instance_render_takes_the_zone_order),

@@ -211,7 +211,8 @@ SCM_API scm_status scm_graphic_add_group(scm_graphic *graphic, scm_binding opaci
                                          size_t *group, size_t *item, scm_error *err);
 /* Places an instance of child (a reference is taken) in frame, binding each
  * of the child's n parameters (n must be its parameter count). *item
- * receives its top-level item index. A graphic cannot contain itself. */
+ * receives its top-level item index. A graphic cannot contain itself, and
+ * graphics nest at most 16 deep, the outermost counted (SCM_ERR_LIMIT). */
 SCM_API scm_status scm_graphic_add_instance(scm_graphic *graphic, size_t frame,
                                             scm_graphic *child, const scm_binding *bind,
                                             size_t n, size_t *item, scm_error *err);
