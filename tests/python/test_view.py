@@ -205,3 +205,36 @@ def test_usage_and_bad_files(viewer, tmp_path):
     p = subprocess.run([viewer, bad], capture_output=True, text=True,
                        env=dict(os.environ, DISPLAY=""))
     assert p.returncode == 1 and "bad.json:1:" in p.stderr
+
+
+@needs_x
+def test_pause_behaviours_help_and_frame_time_keys(viewer, display, examples, tmp_path):
+    """Space pauses the scene, b switches the behaviours off and on, h shows
+    the keys and f the frame time over the picture."""
+    saved = tmp_path / "beach.saved.json"
+    w = Window(viewer, display, examples / "beach.json", tmp_path, "--save", str(saved))
+    w.key("b", 0.5)  # behaviours off: the waves stand still
+    w.key("s", 0.5)
+    first = state_of(saved)
+    time.sleep(0.4)
+    w.key("s", 0.5)
+    assert state_of(saved) == first
+    w.key("b", 0.6)  # on again: they move
+    w.key("s", 0.5)
+    moving = state_of(saved)
+    assert moving != first
+    w.key("space", 0.5)  # paused: nothing moves
+    w.key("s", 0.5)
+    paused = state_of(saved)
+    time.sleep(0.4)
+    w.key("s", 0.5)
+    assert state_of(saved) == paused
+    w.key("x")  # the picture without overlays
+    w.key("h")
+    w.key("f")
+    w.key("x")  # with the help and the frame time
+    w.key("space", 0.5)
+    assert w.quit() == 0
+    plain, overlaid = (tmp_path / "scm-view-1.png").read_bytes(), \
+        (tmp_path / "scm-view-2.png").read_bytes()
+    assert plain != overlaid
