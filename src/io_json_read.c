@@ -1647,6 +1647,19 @@ static scm_status play_targets(loader *ld, json_t *play, const scm_clip *clip,
     return st;
 }
 
+/* A clip's or behaviour's name follows the library's rules for names
+ * (scm_common.h: no whitespace, control characters or , ; : = { } [ ]), so
+ * that scripts and the tools' options can name it. */
+static scm_status check_file_name(loader *ld, const char *name, const char *what,
+                                  size_t index)
+{
+    static const char fn[] = "scm_file_load";
+    scm_error e;
+    if (scm__check_name(name, what, index, fn, &e) == SCM_OK)
+        return SCM_OK;
+    return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "%s", e.message + sizeof fn + 1);
+}
+
 static scm_status load_clip(loader *ld, json_t *obj, size_t index)
 {
     static const char *const allowed[] = {"name", "tracks", "play", NULL};
@@ -1662,6 +1675,13 @@ static scm_status load_clip(loader *ld, json_t *obj, size_t index)
     if (st != SCM_OK)
         return st;
     MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    {
+        size_t o = enter_key(ld, "name");
+        st = check_file_name(ld, name, "clip", index);
+        leave(ld, o);
+        if (st != SCM_OK)
+            return st;
+    }
     if (find_name(file->clip_names, index, name) != SCM__NONE)
         return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two clips named '%s'", name);
     st = scm_clip_create(&file->alloc, &file->clips[index], ld->err);
@@ -1891,11 +1911,12 @@ static scm_status each_behavior(loader *ld, json_t *v, size_t i)
         return st;
     {
         size_t o = enter_key(ld, "name");
-        if (!json_is_string(nv) || json_string_length(nv) == 0 ||
-            json_string_length(nv) > SCM_NAME_MAX)
-            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a name of 1 to %d "
-                         "characters", SCM_NAME_MAX);
-        else if (find_name(file->behavior_names, i, json_string_value(nv)) != SCM__NONE)
+        if (!json_is_string(nv))
+            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a name");
+        else
+            st = check_file_name(ld, json_string_value(nv), "behaviour", i);
+        if (st == SCM_OK &&
+            find_name(file->behavior_names, i, json_string_value(nv)) != SCM__NONE)
             st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "two behaviours named '%s'",
                          json_string_value(nv));
         leave(ld, o);
