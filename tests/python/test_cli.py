@@ -1,6 +1,7 @@
 """The scm command-line tool: every subcommand on the bundled examples, the
 --json shapes, exit codes and one-line errors."""
 import json
+import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 
@@ -363,3 +364,13 @@ def test_tug_animates_the_drag(scm_tool, examples, tmp_path):
     p = run(scm_tool, "tug", examples / "fern.json", "--point", "tip", "--to", "40,-170",
             "--animate", tmp_path / "no" / "such" / "drag.svg", check=False)
     assert p.returncode == 3 and "cannot write" in p.stderr
+
+
+def test_video_needs_ffmpeg_or_says_so(scm_tool, examples, tmp_path):
+    out = tmp_path / "walk.mp4"
+    p = run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds",
+            "0.5", "--fps", "4", "--size", "80x60", "-o", out, check=False)
+    if shutil.which("ffmpeg") is None:
+        assert p.returncode == 1 and "needs ffmpeg" in p.stderr and not out.exists()
+    else:
+        assert p.returncode == 0 and out.stat().st_size > 0
