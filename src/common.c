@@ -379,6 +379,41 @@ scm_status scm__check_name(const char *name, const char *what, size_t index,
     return SCM_OK;
 }
 
+static int named_order(const void *a, const void *b)
+{
+    const scm__named *x = a, *y = b;
+    int c = strcmp(x->name, y->name);
+    return c != 0 ? c : (x->index > y->index) - (x->index < y->index);
+}
+
+void scm__names_sort(scm__named *v, size_t n)
+{
+    if (n > 1)
+        qsort(v, n, sizeof *v, named_order);
+}
+
+const scm__named *scm__names_find(const scm__named *v, size_t n, const char *name)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) { /* the first entry not before name */
+        size_t mid = lo + (hi - lo) / 2;
+        if (strcmp(v[mid].name, name) < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n && strcmp(v[lo].name, name) == 0 ? &v[lo] : NULL;
+}
+
+const scm__named *scm__names_duplicate(const scm__named *v, size_t n)
+{
+    size_t i;
+    for (i = 1; i < n; i++)
+        if (strcmp(v[i - 1].name, v[i].name) == 0)
+            return &v[i - 1];
+    return NULL;
+}
+
 /* ---- reference counts -------------------------------------------------- */
 
 /* Shared immutable objects are referenced from many threads, so the count is

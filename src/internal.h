@@ -101,6 +101,20 @@ scm_status scm__def_allocator(size_t struct_size, const scm_allocator *const *al
 scm_status scm__check_name(const char *name, const char *what, size_t index,
                            const char *fn, scm_error *err);
 
+/* Names looked up by binary search: a model's parameters, a file's
+ * bindings (10^5 and more; a linear search made building them quadratic). */
+typedef struct scm__named {
+    const char *name;
+    size_t index;
+} scm__named;
+/* Sorts by name, equal names by index. */
+void scm__names_sort(scm__named *v, size_t n);
+/* The entry of sorted v named name, or NULL. */
+const scm__named *scm__names_find(const scm__named *v, size_t n, const char *name);
+/* The first of two adjacent entries of sorted v with one name (the lower
+ * index first), or NULL when every name differs. */
+const scm__named *scm__names_duplicate(const scm__named *v, size_t n);
+
 /* ---- reference counts -------------------------------------------------- */
 
 typedef struct scm__refcount {

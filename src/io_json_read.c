@@ -276,14 +276,14 @@ static scm_status load_factor(loader *ld, json_t *obj)
 
 typedef struct gbuild {
     scm_graphic *g;
-    json_t *params;  /* parameter names, for bindings */
+    scm__named *params; /* the parameter names sorted, for bindings */
+    size_t n_params;
     const char *frame_names[1024];
     size_t frame_index[1024], n_frames;
 } gbuild;
 
 static scm_status get_binding(loader *ld, const gbuild *gb, json_t *v, scm_binding *b)
 {
-    size_t i;
     if (json_is_number(v)) {
         double d;
         scm_status st = get_number(ld, v, &d);
@@ -291,14 +291,12 @@ static scm_status get_binding(loader *ld, const gbuild *gb, json_t *v, scm_bindi
         return st;
     }
     if (json_is_string(v)) {
-        for (i = 0; i < json_array_size(gb->params); i++)
-            if (strcmp(json_string_value(json_array_get(gb->params, i)), json_string_value(v)) ==
-                0) {
-                *b = scm_param(i);
-                return SCM_OK;
-            }
-        return fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'",
-                       json_string_value(v));
+        const scm__named *p = scm__names_find(gb->params, gb->n_params, json_string_value(v));
+        if (p == NULL)
+            return fail_at(ld, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'",
+                           json_string_value(v));
+        *b = scm_param(p->index);
+        return SCM_OK;
     }
     return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "expected a number or a parameter name");
 }
@@ -756,7 +754,16 @@ static scm_status load_graphic(loader *ld, json_t *obj, json_t *params, scm_grap
         if (st != SCM_OK)
             st = passed_on(ld, st);
     }
-    gb->params = params;
+    gb->n_params = json_array_size(params);
+    gb->params = scm__calloc(&ld->file->alloc, gb->n_params, sizeof *gb->params);
+    if (st == SCM_OK && gb->params == NULL && gb->n_params > 0)
+        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (i = 0; i < gb->n_params && st == SCM_OK; i++) {
+        gb->params[i].name = json_string_value(json_array_get(params, i));
+        gb->params[i].index = i;
+    }
+    if (st == SCM_OK)
+        scm__names_sort(gb->params, gb->n_params);
     for (l = 0; l < 3 && st == SCM_OK; l++) {
         json_t *list = json_object_get(obj, lists[l]);
         size_t old;
@@ -778,6 +785,7 @@ static scm_status load_graphic(loader *ld, json_t *obj, json_t *params, scm_grap
         *out = gb->g;
     else
         scm_graphic_destroy(gb->g);
+    scm__free(&ld->file->alloc, gb->params);
     scm__free(&ld->file->alloc, gb);
     return st;
 }

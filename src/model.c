@@ -21,6 +21,7 @@ static void model_free(scm_model *m)
         for (i = 0; i < m->n_params; i++)
             scm__free(&a, m->param_names[i]);
     scm__free(&a, m->param_names);
+    scm__free(&a, m->param_sorted);
     scm__free(&a, m->configs);
     scm__free(&a, m->discrete_default);
     scm__free(&a, m->zone_discrete_zone);
@@ -36,17 +37,30 @@ static void model_free(scm_model *m)
 static scm_status check_param_names(size_t n, const char *const *names, const char *fn,
                                     scm_error *err)
 {
-    size_t i, j;
+    size_t i;
     for (i = 0; i < n; i++) {
         scm_status st = scm__check_name(names[i], "parameter", i, fn, err);
         if (st != SCM_OK)
             return st;
-        for (j = 0; j < i; j++)
-            if (strcmp(names[i], names[j]) == 0)
-                return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
-                                 "parameters %zu and %zu are both named '%s'", j, i,
-                                 names[i]);
     }
+    return SCM_OK;
+}
+
+/* m->param_sorted from the model's names; refuses a name given twice
+ * (sorted, that is O(P log P): a pairwise check took minutes at 10^6). */
+static scm_status sort_param_names(scm_model *m, const char *fn, scm_error *err)
+{
+    const scm__named *dup;
+    size_t i;
+    for (i = 0; i < m->n_params; i++) {
+        m->param_sorted[i].name = m->param_names[i];
+        m->param_sorted[i].index = i;
+    }
+    scm__names_sort(m->param_sorted, m->n_params);
+    dup = scm__names_duplicate(m->param_sorted, m->n_params);
+    if (dup != NULL)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: parameters %zu and %zu are both "
+                         "named '%s'", fn, dup[0].index, dup[1].index, dup[0].name);
     return SCM_OK;
 }
 
@@ -88,10 +102,12 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
     m->n_params = n_params;
     m->discrete_count = discrete;
     m->param_names = scm__calloc(&alloc, n_params, sizeof(char *));
+    m->param_sorted = scm__calloc(&alloc, n_params, sizeof *m->param_sorted);
     m->configs = scm__calloc(&alloc, n_values, sizeof(double));
     m->discrete_default = scm__calloc(&alloc, discrete, sizeof(int32_t));
     m->param_mode = scm__calloc(&alloc, n_params, 1);
-    st = (m->param_names && m->configs && m->discrete_default && m->param_mode)
+    st = (m->param_names && m->param_sorted && m->configs && m->discrete_default &&
+          m->param_mode)
              ? SCM_OK : SCM_ERR_NO_MEMORY;
     for (i = 0; i < n_params && st == SCM_OK; i++) {
         m->param_names[i] = scm__strdup(&alloc, param_names[i]);
@@ -101,6 +117,11 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
     if (st != SCM_OK) {
         model_free(m);
         return scm__fail(err, st, "%s: out of memory", fn);
+    }
+    st = sort_param_names(m, fn, err);
+    if (st != SCM_OK) {
+        model_free(m);
+        return st;
     }
     scm__ref_init(&m->refs);
     *out = m;
@@ -132,16 +153,15 @@ scm_status scm_model_param_index(const scm_model *m, const char *name, size_t *p
                                  scm_error *err)
 {
     static const char fn[] = "scm_model_param_index";
-    size_t i;
+    const scm__named *found;
     SCM__CHECK_PARAM(err, fn, m, "model");
     SCM__CHECK_ARG(err, fn, name);
     SCM__CHECK_ARG(err, fn, param);
-    for (i = 0; i < m->n_params; i++)
-        if (strcmp(m->param_names[i], name) == 0) {
-            *param = i;
-            return scm__ok(err);
-        }
-    return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "no parameter named '%s'", name);
+    found = scm__names_find(m->param_sorted, m->n_params, name);
+    if (found == NULL)
+        return scm__fail(err, SCM_ERR_UNKNOWN_NAME, "%s: no parameter named '%s'", fn, name);
+    *param = found->index;
+    return scm__ok(err);
 }
 
 /* ---- vertex configurations --------------------------------------------- */

@@ -11,6 +11,7 @@ struct scm_model {
     scm_space *space;
     size_t n_params;
     char **param_names;
+    struct scm__named *param_sorted; /* the names sorted, for look-ups */
     double *configs; /* vertex-major: configs[v * n_params + p] */
     size_t discrete_count;
     int32_t *discrete_default;

@@ -2,6 +2,7 @@
 #include "support.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static scm_space *make_space(size_t k, scm_complex **f)
@@ -500,10 +501,50 @@ static void allocation_failures_and_no_allocation_on_eval(void **unused)
     scm_space_destroy(sp);
 }
 
+/* Parameter names by the tens of thousands: every one found where it is,
+ * names given twice refused naming both positions, in O(P log P). */
+static void many_parameter_names(void **unused)
+{
+    enum { P = 20000 };
+    scm_complex *c = make_complex("a b", "a b");
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    char (*names)[16] = malloc(P * sizeof *names);
+    const char **ptrs = malloc(P * sizeof *ptrs);
+    size_t i, found;
+    scm_error err;
+    (void)unused;
+    expect_ok(scm_space_create(NULL, 1, &c, NULL, &sp, NULL));
+    for (i = 0; i < P; i++) { /* not in sorted order */
+        snprintf(names[i], sizeof names[i], "q%zu", (i * 7919) % P);
+        ptrs[i] = names[i];
+    }
+    expect_ok(scm_model_create(NULL, sp, P, ptrs, &m, NULL));
+    for (i = 0; i < P; i++) {
+        expect_ok(scm_model_param_index(m, ptrs[i], &found, NULL));
+        assert_int_equal(found, i);
+    }
+    expect_error(&err, scm_model_param_index(m, "q20000", &found, &err), SCM_ERR_UNKNOWN_NAME,
+                 "scm_model_param_index", "'q20000'");
+    scm_model_destroy(m);
+    ptrs[15000] = ptrs[137];
+    ptrs[19999] = ptrs[3];
+    expect_error(&err, scm_model_create(NULL, sp, P, ptrs, &m, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "both named");
+    /* Which pair is named: both positions of one of the two names. */
+    assert_true(strstr(err.message, "parameters 137 and 15000") != NULL ||
+                strstr(err.message, "parameters 3 and 19999") != NULL);
+    free(names);
+    free(ptrs);
+    scm_space_destroy(sp);
+    scm_complex_destroy(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(paper_formula),
+        cmocka_unit_test(many_parameter_names),
         cmocka_unit_test(random_models_match_brute_force),
         cmocka_unit_test(jacobian_matches_finite_differences),
         cmocka_unit_test(subset_and_jacobian_of_all),
