@@ -25,6 +25,10 @@ fp_args = cc.get_supported_arguments('-ffp-contract=off')
 if host_machine.cpu_family() == 'x86'
   fp_args += cc.get_supported_arguments('-msse2', '-mfpmath=sse')
 endif
+# Vectorised loops (GCC's -O2 vectorises only loops that need no run-time
+# checks): the kernels' loops over parameters are independent per
+# parameter, so vectors change no operation's order and no result's bits.
+fp_args += cc.get_supported_arguments('-fvect-cost-model=dynamic')
 add_project_arguments(fp_args, language: have_cpp ? ['c', 'cpp'] : ['c'])
 if host_machine.system() == 'windows'
   # The messages' %zu needs C99's printf family, not the old msvcrt's.

@@ -338,23 +338,97 @@ static void corner_data_gradient(const scm_state *s, const double *data, double 
 
 /* ---- zone kernels ------------------------------------------------------ */
 
+/* Corners gathered before a sweep over out[], and how much of out[] a
+ * sweep keeps in the first-level cache while every gathered corner adds
+ * to it: out[] is read and written once per EVAL_GATHER corners rather
+ * than once per corner, and the configurations are read once. */
+#define EVAL_GATHER 32
+#define EVAL_CHUNK 512
+
+/* One pass of a group of g (1 to 4) corners over out[lo, hi), each sum
+ * starting from `start` (out[r], or 0.0 for the first corners). */
+#define ADD_GROUP(start)                                                          \
+    do {                                                                          \
+        if (g == 4)                                                               \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = ((((start) + w0 * x0[r]) + w1 * x1[r]) + w2 * x2[r]) +   \
+                         w3 * x3[r];                                              \
+        else if (g == 3)                                                          \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (((start) + w0 * x0[r]) + w1 * x1[r]) + w2 * x2[r];      \
+        else if (g == 2)                                                          \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = ((start) + w0 * x0[r]) + w1 * x1[r];                     \
+        else                                                                      \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (start) + w0 * x0[r];                                    \
+    } while (0)
+
+/* out[r] += w[c] x[c][r] (x[c][params[r]] with params) for the nc corners,
+ * or, when fresh, out[r] = the sum from 0: in corner order for each r, so
+ * the sums are those of one corner at a time to the last bit. Up to four
+ * corners a pass over a chunk of out[], their pointers and weights in
+ * locals (restrict: out[] is none of them) so that the pass vectorises. */
+static void add_corners(double *restrict out, size_t n, const size_t *params,
+                        const double *w, const double *const *x, size_t nc, int fresh)
+{
+    size_t lo, r, c, g;
+    for (lo = 0; lo < n; lo += EVAL_CHUNK) {
+        size_t hi = n - lo < EVAL_CHUNK ? n : lo + EVAL_CHUNK;
+        for (c = 0; c < nc; c += g) {
+            const double *restrict x0 = x[c], *restrict x1 = x0, *restrict x2 = x0;
+            const double *restrict x3 = x0;
+            double w0 = w[c], w1 = 0, w2 = 0, w3 = 0;
+            g = nc - c < 4 ? nc - c : 4;
+            if (g > 1)
+                x1 = x[c + 1], w1 = w[c + 1];
+            if (g > 2)
+                x2 = x[c + 2], w2 = w[c + 2];
+            if (g > 3)
+                x3 = x[c + 3], w3 = w[c + 3];
+            if (params != NULL) {
+                for (r = lo; r < hi; r++) {
+                    size_t p = params[r];
+                    double t = (fresh && c == 0 ? 0.0 : out[r]) + w0 * x0[p];
+                    t = g > 1 ? t + w1 * x1[p] : t;
+                    t = g > 2 ? t + w2 * x2[p] : t;
+                    out[r] = g > 3 ? t + w3 * x3[p] : t;
+                }
+            } else if (fresh && c == 0) {
+                ADD_GROUP(0.0);
+            } else {
+                ADD_GROUP(out[r]);
+            }
+        }
+    }
+}
+
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
                           size_t n, double *out)
 {
     scm__zone_walk z;
-    size_t r, zone = SCM__NONE;
-    memset(out, 0, n * sizeof(double));
+    size_t r, zone = SCM__NONE, nc = 0;
+    double w[EVAL_GATHER];
+    const double *x[EVAL_GATHER];
+    int fresh = 1; /* out[] holds nothing yet */
     scm__walk_start(&z, s);
     do {
-        double w = scm__walk_weight(&z);
-        const double *x;
-        if (w == 0.0)
+        double wc = scm__walk_weight(&z);
+        if (wc == 0.0)
             continue; /* most corners, at a vertex or on a face */
-        x = m->configs + scm__walk_vertex(&z) * m->n_params;
-        for (r = 0; r < n; r++)
-            out[r] += w * x[params ? params[r] : r];
+        w[nc] = wc;
+        x[nc++] = m->configs + scm__walk_vertex(&z) * m->n_params;
+        if (nc == EVAL_GATHER) {
+            add_corners(out, n, params, w, x, nc, fresh);
+            nc = 0;
+            fresh = 0;
+        }
     } while (scm__walk_next(&z));
-    for (r = 0; r < n; r++) { /* relative values of the zone's own */
+    if (nc > 0)
+        add_corners(out, n, params, w, x, nc, fresh);
+    else if (fresh) /* not reached: a zone has a corner of positive weight */
+        memset(out, 0, n * sizeof(double));
+    for (r = 0; r < n && m->n_hyst > 0; r++) { /* relative values of the zone's own */
         const double *data = relative_data(m, s, params, r, &zone);
         size_t c = 0;
         if (data == NULL)
