@@ -1,8 +1,9 @@
-/* bench_load: loading a scene file of many parameters -- the path-heavy
- * character of issue 19: one model of P parameters (P = 10^4 to 10^5, a
- * paths of P / 2 points, each bound to two of them) on a chain of two
- * vertices. Prints P, the file's size and the seconds scm_file_load_buffer
- * takes (best of 3); the goal is under 1 s at 10^5.
+/* bench_load: models of many parameters -- a path-heavy character.
+ * Creating a model of P = 10^4 to 10^6 named parameters (their names
+ * checked for duplicates), and loading a scene file of one model of P =
+ * 10^4 and 10^5 parameters (paths of P / 2 points, each bound to two of
+ * them) on a chain of two vertices: the seconds each takes, best of 3. The
+ * goals: under 1 s for either at its largest.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,10 +65,48 @@ static text scene(size_t P)
     return t;
 }
 
+/* Seconds to create a model of P parameters named out of order. */
+static double create(size_t P)
+{
+    char (*names)[24] = malloc(P * sizeof *names);
+    const char **ptrs = malloc(P * sizeof *ptrs), *syms[] = {"a", "b"};
+    const size_t size[] = {2}, simplex[] = {0, 1};
+    scm_complex *c = NULL;
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    size_t i;
+    double t0, t;
+    for (i = 0; i < P; i++) {
+        snprintf(names[i], sizeof names[i], "p%zu", (i * 7919) % P);
+        ptrs[i] = names[i];
+    }
+    scm_complex_create(NULL, 2, syms, 1, size, simplex, &c, NULL);
+    scm_space_create(NULL, 1, &c, NULL, &sp, NULL);
+    t0 = clock_now();
+    if (scm_model_create(NULL, sp, P, ptrs, &m, NULL) != SCM_OK)
+        t0 = -1e300; /* said below */
+    t = clock_now() - t0;
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_complex_destroy(c);
+    free(names);
+    free(ptrs);
+    return t;
+}
+
 int main(void)
 {
-    static const size_t sizes[] = {10000, 100000};
+    static const size_t sizes[] = {10000, 100000}, many[] = {10000, 100000, 1000000};
     size_t k, rep;
+    printf("%8s %10s\n", "P", "create s");
+    for (k = 0; k < sizeof many / sizeof many[0]; k++) {
+        double t = create(many[k]);
+        if (t > 1e299) {
+            fprintf(stderr, "bench_load: creating a model of %zu parameters failed\n", many[k]);
+            return 1;
+        }
+        printf("%8zu %10.3f\n", many[k], t);
+    }
     printf("%8s %10s %10s\n", "P", "file KiB", "load s");
     for (k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
         text t = scene(sizes[k]);

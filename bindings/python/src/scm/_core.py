@@ -2,6 +2,8 @@
 the Python layer over libscm's core. Arrays cross into C without copies
 (numpy buffers through ffi.from_buffer); every object keeps alive what it
 depends on, so objects can be dropped in any order."""
+import math
+import threading
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
@@ -92,6 +94,12 @@ def _err():
     return ffi.new("scm_error *")
 
 
+# A spare error struct per thread for _call: allocating one per call cost as
+# much as a small evaluation. Taken while a call runs, so a call made from
+# a callback inside it gets a new one.
+_spare = threading.local()
+
+
 def _check(status, err):
     if status != lib.SCM_OK:
         name = ffi.string(lib.scm_status_name(status)).decode()
@@ -100,8 +108,11 @@ def _check(status, err):
 
 def _call(fn, *args):
     """fn(*args, err), raising on failure."""
-    err = _err()
-    _check(fn(*args, err), err)
+    err = _spare.__dict__.pop("err", None) or _err()
+    try:
+        _check(fn(*args, err), err)
+    finally:
+        _spare.err = err
 
 
 def live_allocations() -> int:
@@ -150,11 +161,12 @@ def _out(out, shape, name: str):
     else:
         if not isinstance(out, np.ndarray) or out.dtype != np.float64:
             raise TypeError(f"{name}: expected a float64 numpy array")
-        if not out.flags.c_contiguous or not out.flags.writeable:
+        flags = out.flags  # each .flags makes a new object
+        if not flags.c_contiguous or not flags.writeable:
             raise ValueError(f"{name}: the array must be C-contiguous and writeable")
-        if out.size != int(np.prod(shape)):
-            raise ValueError(f"{name}: expected {int(np.prod(shape))} numbers, got {out.size}")
-    return out, ffi.cast("double *", ffi.from_buffer(out, require_writable=True))
+        if out.size != math.prod(shape):  # np.prod costs microseconds
+            raise ValueError(f"{name}: expected {math.prod(shape)} numbers, got {out.size}")
+    return out, ffi.from_buffer("double[]", out, require_writable=True)
 
 
 def _def(ctype):
