@@ -12,6 +12,7 @@
  * 4. Restarts: drags on the grid to goals out of reach (every call stops
  *    at a local optimum, and then restarts), at the default max_restarts
  *    as a ratio to the same drags with restarts off.
+ * 5. Many factors: a 12-factor model, every corner of its zone weighted.
  */
 #include <math.h>
 #include <stdio.h>
@@ -167,6 +168,57 @@ static void backends(void)
         scm_complex_destroy(f[i]);
 }
 
+/* 5. Many factors: 12 edges {a, b}, P = 16; factor i moves the point by
+ * (cos, sin) of 30 i degrees, so the 4096 corners of the one zone all
+ * matter. Drags between two goals near the centre state's image. */
+static double many_factors_call_time(void)
+{
+    enum { K = 12 };
+    scm_complex *edge = cycle_or_chain(2, 0), *f[K];
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    scm_state *s = NULL;
+    scm_tugger *t = NULL;
+    size_t i, v, V, p;
+    double *configs, a[2], b[2], per_call;
+    for (i = 0; i < K; i++)
+        f[i] = edge;
+    scm_space_create(NULL, K, f, NULL, &sp, NULL);
+    scm_model_create(NULL, sp, P, param_names(), &m, NULL);
+    V = scm_space_vertex_count(sp);
+    configs = calloc(V * P, sizeof(double));
+    for (v = 0; v < V; v++) {
+        for (i = 0; i < K; i++)
+            if ((v >> (K - 1 - i)) & 1) {
+                configs[v * P] += cos(M_PI * (double)i / 6);
+                configs[v * P + 1] += sin(M_PI * (double)i / 6);
+            }
+        for (p = 2; p < P; p++)
+            configs[v * P + p] = (double)((v * p) % 7);
+    }
+    scm_model_set_vertices(m, configs, V * P, NULL);
+    scm_state_create(NULL, sp, &s, NULL);
+    for (i = 0; i < K; i++) {
+        const double half[] = {0.5, 0.5};
+        scm_state_set_factor_weights(s, i, half, 2, NULL);
+    }
+    scm_tugger_create(NULL, sp, 2, &t, NULL);
+    {
+        double at[P];
+        scm_model_eval(m, s, at, P, NULL);
+        a[0] = at[0] + 0.3, a[1] = at[1] + 0.1;
+        b[0] = at[0] - 0.2, b[1] = at[1] - 0.3;
+    }
+    per_call = time_drags(t, s, m, a, b, 2000, SCM_SVD_AUTO, DEFAULT_RESTARTS);
+    scm_tugger_destroy(t);
+    scm_state_destroy(s);
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_complex_destroy(edge);
+    free(configs);
+    return per_call;
+}
+
 int main(void)
 {
     static const size_t sizes[] = {8, 80, 800, 8000};
@@ -189,5 +241,7 @@ int main(void)
         printf("%8zu %12.0f %14.2f\n", params[k], per_call * 1e9, per_call / base);
     }
     backends();
+    printf("12 factors (4096 corners), 2 tugged of P = 16: %.0f ns/call\n",
+           many_factors_call_time() * 1e9);
     return 0;
 }
