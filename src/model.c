@@ -441,37 +441,97 @@ void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *
     }
 }
 
-void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
-                              const size_t *params, size_t n, double *out)
-{
+/* Rows the depth-first Jacobian takes (a tug's few tugged quantities); more
+ * rows (a whole model's Jacobian) walk the corners instead. */
+#define JAC_TREE_ROWS 16
+
+/* The zone's corners as a tree, factor 0 at the root: for the subtree at
+ * depth i reached with prefix = prod_{j<i} w_j and vertex offset `base`,
+ * val[r] = sum over its corners of x_r(corner) prod_{j>=i} w_j, and every
+ * column (i, a) gains prefix x (the value below a): the sum over corners
+ * with c_i = a of x_r prod_{j!=i} w_j, which is d lambda . x / d w_i(a).
+ * Each subtree's value is computed once, so a row costs a few operations a
+ * corner rather than the 2K products of a corner's prefix and suffix. */
+typedef struct jac_tree {
+    const scm_model *m;
     scm__zone_walk z;
-    size_t i, r, cols = 0, col_start[SCM_MAX_FACTORS], zone = SCM__NONE;
-    double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
-    scm__walk_start(&z, s);
-    for (i = 0; i < z.k; i++) {
-        col_start[i] = cols;
-        cols += z.size[i];
+    const size_t *params;
+    size_t n, cols, col_start[SCM_MAX_FACTORS];
+    double *out;
+    double scratch[(SCM_MAX_FACTORS + 1) * JAC_TREE_ROWS]; /* a value per depth */
+} jac_tree;
+
+static void jac_subtree(jac_tree *t, size_t i, size_t base, double prefix, double *val)
+{
+    const scm__zone_walk *z = &t->z;
+    double *child = t->scratch + (i + 1) * t->n;
+    size_t a, r;
+    if (i == z->k) { /* a corner */
+        const double *x = t->m->configs + base * t->m->n_params;
+        for (r = 0; r < t->n; r++)
+            val[r] = x[t->params ? t->params[r] : r];
+        return;
     }
-    memset(out, 0, n * cols * sizeof(double));
+    for (r = 0; r < t->n; r++)
+        val[r] = 0.0;
+    for (a = 0; a < z->size[i]; a++) {
+        double w = z->weights[i][a], *col = t->out + t->col_start[i] + a;
+        jac_subtree(t, i + 1, base + z->symbols[i][a] * z->stride[i], prefix * w, child);
+        for (r = 0; r < t->n; r++) {
+            if (prefix != 0.0)
+                col[r * t->cols] += prefix * child[r];
+            val[r] += w * child[r];
+        }
+    }
+}
+
+/* The same, corner by corner: each corner's coefficients from its prefix
+ * and suffix products (no division by a weight that may be 0). */
+static void jacobian_by_corners(const scm_model *m, scm__zone_walk *z, const size_t *params,
+                                size_t n, size_t cols, const size_t *col_start, double *out)
+{
+    double prefix[SCM_MAX_FACTORS + 1], suffix[SCM_MAX_FACTORS + 1];
+    size_t i, r;
     do {
-        const double *x = m->configs + scm__walk_vertex(&z) * m->n_params;
-        /* d lambda(v) / d w_i = product of the other factors' weights; prefix
-         * and suffix products avoid dividing by a weight that may be 0. */
+        const double *x = m->configs + scm__walk_vertex(z) * m->n_params;
         prefix[0] = 1.0;
-        for (i = 0; i < z.k; i++)
-            prefix[i + 1] = prefix[i] * z.weights[i][z.corner[i]];
-        suffix[z.k] = 1.0;
-        for (i = z.k; i-- > 0;)
-            suffix[i] = suffix[i + 1] * z.weights[i][z.corner[i]];
-        for (i = 0; i < z.k; i++) {
+        for (i = 0; i < z->k; i++)
+            prefix[i + 1] = prefix[i] * z->weights[i][z->corner[i]];
+        suffix[z->k] = 1.0;
+        for (i = z->k; i-- > 0;)
+            suffix[i] = suffix[i + 1] * z->weights[i][z->corner[i]];
+        for (i = 0; i < z->k; i++) {
             double coeff = prefix[i] * suffix[i + 1];
-            double *col = out + col_start[i] + z.corner[i];
+            double *col = out + col_start[i] + z->corner[i];
             if (coeff == 0.0)
                 continue;
             for (r = 0; r < n; r++)
                 col[r * cols] += coeff * x[params ? params[r] : r];
         }
-    } while (scm__walk_next(&z));
+    } while (scm__walk_next(z));
+}
+
+void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
+                              const size_t *params, size_t n, double *out)
+{
+    jac_tree t;
+    size_t i, r, cols = 0, zone = SCM__NONE;
+    scm__walk_start(&t.z, s);
+    for (i = 0; i < t.z.k; i++) {
+        t.col_start[i] = cols;
+        cols += t.z.size[i];
+    }
+    memset(out, 0, n * cols * sizeof(double));
+    if (n <= JAC_TREE_ROWS) {
+        t.m = m;
+        t.params = params;
+        t.n = n;
+        t.cols = cols;
+        t.out = out;
+        jac_subtree(&t, 0, 0, 1.0, t.scratch);
+    } else {
+        jacobian_by_corners(m, &t.z, params, n, cols, t.col_start, out);
+    }
     for (r = 0; r < n; r++) { /* relative values of the zone's own */
         const double *data = relative_data(m, s, params, r, &zone);
         if (data != NULL)

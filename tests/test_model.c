@@ -138,6 +138,57 @@ static void random_models_match_brute_force(void **unused)
 /* The Jacobian against central differences of the brute-force map (exact
  * for a multilinear map, up to rounding), and against differences of the
  * library's own map along directions that stay in the simplex. */
+/* The Jacobian's two ways, against each other: a few rows go depth first
+ * through the zone's corners (each subtree's value once), many rows corner
+ * by corner (prefix and suffix products); a row alone and the same row
+ * among 24 agree to rounding, on random complexes and states that visit
+ * faces and vertices (zero weights). */
+static void jacobian_tree_matches_corner_walk(void **unused)
+{
+    test_rng rng = {7};
+    int round;
+    (void)unused;
+    for (round = 0; round < 100; round++) {
+        enum { P = 24 };
+        scm_complex *f[4];
+        size_t k = 1 + rng_below(&rng, 4), i, r, V, W;
+        scm_space *sp;
+        scm_model *m = NULL;
+        scm_state *s = NULL;
+        char pn[P][8];
+        const char *pnames[P];
+        double *configs, all[P * 64], one[64];
+        for (i = 0; i < P; i++) {
+            snprintf(pn[i], sizeof pn[i], "p%zu", i);
+            pnames[i] = pn[i];
+        }
+        for (i = 0; i < k; i++)
+            f[i] = random_complex(&rng, 5, 3);
+        sp = make_space(k, f);
+        expect_ok(scm_model_create(NULL, sp, P, pnames, &m, NULL));
+        V = scm_space_vertex_count(sp);
+        configs = test_malloc(V * P * sizeof(double));
+        for (i = 0; i < V * P; i++)
+            configs[i] = rng_uniform(&rng) * 10.0 - 5.0;
+        expect_ok(scm_model_set_vertices(m, configs, V * P, NULL));
+        expect_ok(scm_state_create(NULL, sp, &s, NULL));
+        random_state(&rng, s);
+        W = scm_state_zone_weight_count(s);
+        if (P * W <= sizeof all / sizeof all[0]) {
+            expect_ok(scm_model_jacobian(m, s, NULL, P, all, P * W, NULL));
+            for (r = 0; r < P; r++) {
+                expect_ok(scm_model_jacobian(m, s, &r, 1, one, W, NULL));
+                for (i = 0; i < W; i++)
+                    assert_near(one[i], all[r * W + i], 1e-12);
+            }
+        }
+        test_free(configs);
+        scm_state_destroy(s);
+        scm_model_destroy(m);
+        scm_space_destroy(sp); /* make_space dropped the complexes */
+    }
+}
+
 static void jacobian_matches_finite_differences(void **unused)
 {
     test_rng rng = {99};
@@ -547,6 +598,7 @@ int main(void)
         cmocka_unit_test(many_parameter_names),
         cmocka_unit_test(random_models_match_brute_force),
         cmocka_unit_test(jacobian_matches_finite_differences),
+        cmocka_unit_test(jacobian_tree_matches_corner_walk),
         cmocka_unit_test(subset_and_jacobian_of_all),
         cmocka_unit_test(discrete_zone_values),
         cmocka_unit_test(many_zone_values),
