@@ -406,24 +406,25 @@ static void add_corners(double *restrict out, size_t n, const size_t *params,
 void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *params,
                           size_t n, double *out)
 {
+    scm__corner_walk cw;
     scm__zone_walk z;
     size_t r, zone = SCM__NONE, nc = 0;
     double w[EVAL_GATHER];
     const double *x[EVAL_GATHER];
     int fresh = 1; /* out[] holds nothing yet */
-    scm__walk_start(&z, s);
+    scm__corner_start(&cw, s);
     do {
-        double wc = scm__walk_weight(&z);
+        double wc = cw.prod[cw.z.k];
         if (wc == 0.0)
             continue; /* most corners, at a vertex or on a face */
         w[nc] = wc;
-        x[nc++] = m->configs + scm__walk_vertex(&z) * m->n_params;
+        x[nc++] = m->configs + cw.off[cw.z.k] * m->n_params;
         if (nc == EVAL_GATHER) {
             add_corners(out, n, params, w, x, nc, fresh);
             nc = 0;
             fresh = 0;
         }
-    } while (scm__walk_next(&z));
+    } while (scm__corner_next(&cw));
     if (nc > 0)
         add_corners(out, n, params, w, x, nc, fresh);
     else if (fresh) /* not reached: a zone has a corner of positive weight */

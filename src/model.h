@@ -90,6 +90,47 @@ static inline double scm__walk_weight(const scm__zone_walk *z)
     return w;
 }
 
+/* The same walk keeping each corner's weight and vertex up to date digit by
+ * digit as the odometer turns (on average two factors a corner rather than
+ * K): prod[K] is lambda(corner), multiplied in scm__walk_weight's order, so
+ * the same bits; off[K] its vertex. */
+typedef struct scm__corner_walk {
+    scm__zone_walk z;
+    double prod[SCM_MAX_FACTORS + 1];
+    size_t off[SCM_MAX_FACTORS + 1];
+} scm__corner_walk;
+
+static inline void scm__corner_fill(scm__corner_walk *c, size_t from)
+{
+    size_t i;
+    for (i = from; i < c->z.k; i++) {
+        c->prod[i + 1] = c->prod[i] * c->z.weights[i][c->z.corner[i]];
+        c->off[i + 1] = c->off[i] + c->z.symbols[i][c->z.corner[i]] * c->z.stride[i];
+    }
+}
+
+static inline void scm__corner_start(scm__corner_walk *c, const scm_state *s)
+{
+    scm__walk_start(&c->z, s);
+    c->prod[0] = 1.0;
+    c->off[0] = 0;
+    scm__corner_fill(c, 0);
+}
+
+/* Advances to the next corner; 0 after the last. */
+static inline int scm__corner_next(scm__corner_walk *c)
+{
+    size_t i = c->z.k;
+    while (i-- > 0) {
+        if (++c->z.corner[i] < c->z.size[i]) {
+            scm__corner_fill(c, i);
+            return 1;
+        }
+        c->z.corner[i] = 0;
+    }
+    return 0;
+}
+
 /* grad += y * d lambda(corner) / d weights for the walk's current corner
  * (columns laid out as scm_model_jacobian's); prefix and suffix products
  * avoid dividing by a weight that may be 0. */
