@@ -23,3 +23,9 @@ if have_json
     include_directories: os_inc, dependencies: scm_dep)
   benchmark('load', bench_load)
 endif
+if have_json
+  # The cartoon's frame (drag, step, render) and crowds of trapeze guys.
+  bench_frame = executable('bench_frame', 'bench_frame.c', os_c,
+    include_directories: os_inc, dependencies: [scm_dep, m_dep])
+  benchmark('frame', bench_frame, args: [meson.project_source_root() / 'examples'])
+endif

@@ -1,0 +1,159 @@
+/* bench_frame: the interactive budget and crowds, from the samples' files.
+ *
+ * 1. The cartoon character (examples/cartoon.json, 14 models): a frame is a
+ *    drag of a tug point toward a moving hand (scm_scene_request_tug), a
+ *    step of 1/60 s and the display list rendered -- the time a frame, the
+ *    goal under 1 ms; and, separately, drawing that list with cairo at
+ *    1024 x 1024.
+ * 2. Crowds: N trapeze guys (examples/trapeze.json, mass-spring), each its
+ *    own loaded scene: the bytes each takes (live allocations after its
+ *    load, counted by the file's allocator), and the time to step every
+ *    one by 1/60 s and evaluate its models -- how many fit a 16.7 ms frame.
+ *
+ *    bench_frame EXAMPLES_DIR
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <scm/scm.h>
+#if SCM_HAS_CAIRO
+#include <scm/scm_cairo.h>
+#endif
+
+#include "os.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* An allocator that counts live bytes (a size header before each block). */
+typedef struct counter {
+    size_t live;
+} counter;
+
+static void *counted_alloc(size_t size, void *user)
+{
+    counter *c = user;
+    size_t *p = malloc(size + sizeof(size_t) * 2);
+    if (p == NULL)
+        return NULL;
+    p[0] = size;
+    c->live += size;
+    return p + 2; /* 16 bytes: keeps malloc's alignment */
+}
+
+static void counted_free(void *ptr, void *user)
+{
+    counter *c = user;
+    size_t *p = ptr;
+    if (p == NULL)
+        return;
+    c->live -= p[-2];
+    free(p - 2);
+}
+
+static int load(const char *dir, const char *name, scm_file_def *def, scm_file **out)
+{
+    char path[4096];
+    scm_error err;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (scm_file_load(def, path, out, &err) != SCM_OK) {
+        fprintf(stderr, "bench_frame: %s\n", err.message);
+        return 1;
+    }
+    return 0;
+}
+
+static int cartoon(const char *dir)
+{
+    scm_file *f = NULL;
+    scm_scene *sc;
+    scm_display_list *dl = NULL;
+    size_t point, frames = 600, i;
+    double start[2], t0, per_frame;
+    if (load(dir, "cartoon.json", NULL, &f) != 0)
+        return 1;
+    sc = scm_file_scene(f);
+    scm_display_list_create(NULL, &dl, NULL);
+    point = 0; /* the first tug point the file names */
+    scm_scene_tug_point_position(sc, point, start, NULL);
+    t0 = clock_now();
+    for (i = 0; i < frames; i++) {
+        double a = 2 * M_PI * (double)i / 120, goal[2];
+        goal[0] = start[0] + 40 * cos(a) - 40;
+        goal[1] = start[1] + 30 * sin(a);
+        if (scm_scene_request_tug(sc, point, goal, NULL) != SCM_OK ||
+            scm_scene_step(sc, 1.0 / 60, NULL) != SCM_OK ||
+            scm_scene_render(sc, dl, NULL) != SCM_OK) {
+            fprintf(stderr, "bench_frame: the cartoon's frame %zu failed\n", i);
+            return 1;
+        }
+    }
+    per_frame = (clock_now() - t0) / (double)frames;
+    printf("cartoon (%zu models, %zu display items): drag + step + render %.3f ms a frame "
+           "(goal < 1 ms)\n",
+           scm_scene_model_count(sc), scm_display_list_count(dl), per_frame * 1e3);
+#if SCM_HAS_CAIRO
+    {
+        scm_render_options ro = scm_render_default_options();
+        size_t bytes = 1024 * 1024 * 4, reps = 20;
+        unsigned char *rgba = malloc(bytes);
+        ro.width = ro.height = 1024;
+        t0 = clock_now();
+        for (i = 0; i < reps; i++)
+            scm_cairo_render_rgba(dl, &ro, rgba, bytes, NULL);
+        printf("cartoon drawn by cairo at 1024 x 1024: %.2f ms a frame\n",
+               (clock_now() - t0) / (double)reps * 1e3);
+        free(rgba);
+    }
+#endif
+    scm_display_list_destroy(dl);
+    scm_file_destroy(f);
+    return 0;
+}
+
+static int crowd(const char *dir, size_t n)
+{
+    counter count = {0};
+    scm_allocator hooks = {counted_alloc, counted_free, &count};
+    scm_file_def def = scm_file_default_def();
+    scm_file **files = calloc(n, sizeof *files);
+    double out[4096], t0, per_frame;
+    size_t i, m, frames = 60, fr;
+    def.allocator = &hooks;
+    for (i = 0; i < n; i++)
+        if (load(dir, "trapeze.json", &def, &files[i]) != 0)
+            return 1;
+    t0 = clock_now();
+    for (fr = 0; fr < frames; fr++)
+        for (i = 0; i < n; i++) {
+            scm_scene *sc = scm_file_scene(files[i]);
+            scm_scene_step(sc, 1.0 / 60, NULL);
+            for (m = 0; m < scm_scene_model_count(sc); m++) {
+                size_t P = scm_model_param_count(
+                    scm_instance_model(scm_scene_model_instance(sc, m)));
+                if (P <= sizeof out / sizeof out[0])
+                    scm_scene_model_eval(sc, m, out, P, NULL);
+            }
+        }
+    per_frame = (clock_now() - t0) / (double)frames;
+    printf("crowd of %zu trapeze guys: %.1f KB each (live bytes after loading), step + eval "
+           "%.2f us each: %.0f fit a 16.7 ms frame (goals: 5000, 8 KB)\n",
+           n, (double)count.live / (double)n / 1024, per_frame / (double)n * 1e6,
+           (1.0 / 60) / (per_frame / (double)n));
+    for (i = 0; i < n; i++)
+        scm_file_destroy(files[i]);
+    free(files);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: bench_frame EXAMPLES_DIR\n");
+        return 2;
+    }
+    return cartoon(argv[1]) || crowd(argv[1], 1000);
+}
