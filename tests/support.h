@@ -41,6 +41,15 @@ void expect_error_(const scm_error *err, scm_status got, scm_status status,
             fail_msg("%s returned %s", #call, scm_status_name(ok_st_));      \
     } while (0)
 
+/* A growing, NUL-terminated byte buffer for scm_write_fn callbacks (pass
+ * test_buffer_write and a zeroed test_buffer; free data after). A failed
+ * realloc makes the write fail, as a host's would. */
+typedef struct test_buffer {
+    char *data;
+    size_t len, cap;
+} test_buffer;
+int test_buffer_write(void *closure, const unsigned char *data, size_t len);
+
 /* |got - want| <= tol * max(1, |want|), in double precision (cmocka 1.1's
  * float comparison is single precision). */
 void assert_near_(double got, double want, double tol, const char *file, int line);

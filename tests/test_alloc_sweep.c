@@ -26,27 +26,6 @@ static const char *examples;
 /* Every stride-th allocation site (1: all; sanitizer builds sample). */
 static long stride = 1;
 
-typedef struct buffer {
-    char *data;
-    size_t len, cap;
-} buffer;
-
-static int to_buffer(void *closure, const unsigned char *data, size_t len)
-{
-    buffer *b = closure;
-    if (b->len + len + 1 > b->cap) {
-        size_t cap = 2 * (b->len + len + 1);
-        char *grown = realloc(b->data, cap);
-        if (grown == NULL)
-            return 1;
-        b->data = grown;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, data, len);
-    b->len += len;
-    return 0;
-}
-
 static char *read_example(const char *name, size_t *len)
 {
     char path[1024];
@@ -139,9 +118,9 @@ static scm_status load(run *r, const char *text, size_t len)
 
 static scm_status save(run *r)
 {
-    buffer b = {NULL, 0, 0};
+    test_buffer b = {NULL, 0, 0};
     scm_error err;
-    scm_status st = scm_file_write(r->file, to_buffer, &b, &err);
+    scm_status st = scm_file_write(r->file, test_buffer_write, &b, &err);
     free(b.data);
     return message_says_out_of_memory(st, &err);
 }
