@@ -85,8 +85,32 @@ static void free_behavior(void *self, const scm_allocator *a)
 static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
                                scm_error *err);
 
+static scm_status clone_behavior(const void *self, scm_scene *to, void **out,
+                                 scm_error *err);
+
 static const scm__driver_ops behavior_ops = {SCM__PHASE_BEHAVIORS, run_behavior,
-                                             free_behavior};
+                                             free_behavior, clone_behavior};
+
+/* The behaviour with its motion state, for a clone of its scene. */
+static scm_status clone_behavior(const void *self, scm_scene *to, void **out,
+                                 scm_error *err)
+{
+    const sbehavior *b = self;
+    const scm_allocator *a = scm__scene_allocator(to);
+    sbehavior *copy = scm__memdup(a, b, 1, sizeof *b);
+    if (copy != NULL) {
+        copy->path = scm__memdup(a, b->path, b->n_path, sizeof *b->path);
+        copy->dense = b->dense == NULL ? NULL
+                      : scm__memdup(a, b->dense, scm_complex_symbol_count(
+                                    scm_scene_factor_complex(to, b->factor)), sizeof(double));
+        if ((b->n_path > 0 && copy->path == NULL) || (b->dense != NULL && copy->dense == NULL)) {
+            free_behavior(copy, a);
+            copy = NULL;
+        }
+    }
+    *out = copy;
+    return copy ? SCM_OK : scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+}
 
 size_t scm_scene_behavior_count(const scm_scene *sc)
 {

@@ -625,7 +625,45 @@ static scm_status play_one(void *self, scm_scene *sc, double now, double dt, scm
     return SCM_OK;
 }
 
-static const scm__driver_ops player_ops = {SCM__PHASE_CLIPS, play_one, free_player};
+/* The player where it is in its clip (the clip shared), for a clone of
+ * its scene: the same factors, so the same maps. */
+static scm_status clone_player(const void *self, scm_scene *to, void **out, scm_error *err)
+{
+    const splayer *p = self;
+    const scm_allocator *a = scm__scene_allocator(to);
+    size_t n = p->clip->n_tracks, t, widest = 1, widest_factor = 1, f;
+    splayer *copy = scm__memdup(a, p, 1, sizeof *p);
+    int ok = copy != NULL;
+    *out = NULL;
+    if (!ok)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (t = 0; t < n; t++)
+        if (p->clip->tracks[t].complex->n_symbols > widest)
+            widest = p->clip->tracks[t].complex->n_symbols;
+    for (f = 0; f < scm_scene_factor_count(to); f++)
+        if (scm_complex_symbol_count(scm_scene_factor_complex(to, f)) > widest_factor)
+            widest_factor = scm_complex_symbol_count(scm_scene_factor_complex(to, f));
+    scm__ref_inc(&p->clip->refs);
+    copy->factor = scm__memdup(a, p->factor, n + 1, sizeof(size_t));
+    copy->map = scm__calloc(a, n + 1, sizeof(size_t *));
+    copy->dense = scm__calloc(a, widest, sizeof(double));
+    copy->scene_dense = scm__calloc(a, widest_factor, sizeof(double));
+    ok = copy->factor && copy->map && copy->dense && copy->scene_dense;
+    for (t = 0; t < n && ok; t++) {
+        copy->map[t] = scm__memdup(a, p->map[t], p->clip->tracks[t].complex->n_symbols,
+                                   sizeof(size_t));
+        ok = copy->map[t] != NULL;
+    }
+    if (!ok) {
+        free_player(copy, a);
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    }
+    *out = copy;
+    return SCM_OK;
+}
+
+static const scm__driver_ops player_ops = {SCM__PHASE_CLIPS, play_one, free_player,
+                                           clone_player};
 
 static scm_status bind_track(scm_scene *sc, const scm_allocator *a, splayer *p, size_t t,
                              const char *factor, const char *const *names, const char *fn,
@@ -787,7 +825,9 @@ static scm_status record_key(void *self, scm_scene *sc, double now, double dt,
     return SCM_OK;
 }
 
-static const scm__driver_ops recorder_ops = {SCM__PHASE_RECORD, record_key, free_recorder};
+/* A recording is not copied into a clone (two scenes would key one clip). */
+static const scm__driver_ops recorder_ops = {SCM__PHASE_RECORD, record_key, free_recorder,
+                                             NULL};
 
 scm_status scm_scene_record(scm_scene *sc, scm_clip *clip, scm_error *err)
 {

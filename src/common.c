@@ -290,6 +290,14 @@ char *scm__strdup(const scm_allocator *a, const char *s)
     return copy;
 }
 
+void *scm__memdup(const scm_allocator *a, const void *src, size_t count, size_t size)
+{
+    void *copy = count ? scm__calloc(a, count, size) : NULL;
+    if (copy != NULL)
+        memcpy(copy, src, count * size);
+    return copy;
+}
+
 /* ---- creation options -------------------------------------------------- */
 
 scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,

@@ -520,9 +520,10 @@ scm_status scm_instance_tug_points(scm_instance *inst, scm_tugger *tugger,
     target.eval = eval_points;
     target.user_data = &pt;
     target.moved = scm__instance_accumulates(inst) ? points_moved : NULL;
-    memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
-    st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
+    st = scm__instance_save(inst, err);
+    if (st == SCM_OK)
+        st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK)
-        memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
+        scm__instance_restore(inst);
     return st;
 }

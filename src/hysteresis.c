@@ -508,12 +508,11 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
     inst->leg_a = states[1];
     inst->leg_b = states[2];
     inst->actual = scm__calloc(&alloc, model->n_params, sizeof(double));
-    inst->saved = scm__calloc(&alloc, model->n_params, sizeof(double));
     inst->scratch = scm__calloc(&alloc, model->space->slot_offset[model->space->n_factors],
                                 sizeof(double));
     inst->row = scm__calloc(&alloc, model->space->slot_offset[model->space->n_factors],
                             sizeof(double));
-    if (st == SCM_OK && (!inst->actual || !inst->saved || !inst->scratch || !inst->row))
+    if (st == SCM_OK && (!inst->actual || !inst->scratch || !inst->row))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm_instance_destroy(inst);
@@ -540,6 +539,24 @@ int scm__instance_accumulates(const scm_instance *inst)
         if (is_hysteretic(inst->model, p))
             return 1;
     return 0;
+}
+
+scm_status scm__instance_save(scm_instance *inst, scm_error *err)
+{
+    size_t n = inst->model->n_params;
+    if (!scm__instance_accumulates(inst))
+        return SCM_OK;
+    if (inst->saved == NULL && (inst->saved = scm__calloc(&inst->alloc, n, sizeof(double))) ==
+                                   NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    memcpy(inst->saved, inst->actual, n * sizeof(double));
+    return SCM_OK;
+}
+
+void scm__instance_restore(scm_instance *inst)
+{
+    if (scm__instance_accumulates(inst))
+        memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
 }
 
 void scm__instance_accumulate(scm_instance *inst, const scm_state *from,
@@ -740,6 +757,30 @@ double scm__instance_trial_value(scm_instance *inst, const scm_state *trial, siz
                                            with_jac ? inst->row : NULL);
 }
 
+void scm__instance_trial_values(scm_instance *inst, const scm_state *trial,
+                                const size_t *params, size_t n, double *out, double *rows)
+{
+    const scm_model *m = inst->model;
+    size_t cols = scm_state_zone_weight_count(trial), i;
+    int conservative = 1;
+    for (i = 0; i < n; i++)
+        conservative &= !is_hysteretic(m, params[i]);
+    if (conservative) {
+        if (out != NULL)
+            scm__model_eval_zone(m, trial, params, n, out);
+        if (rows != NULL)
+            scm__model_jacobian_zone(m, trial, params, n, rows);
+        return;
+    }
+    for (i = 0; i < n; i++) {
+        double v = scm__instance_trial_value(inst, trial, params[i], rows != NULL);
+        if (out != NULL)
+            out[i] = v;
+        if (rows != NULL)
+            memcpy(rows + i * cols, inst->row, cols * sizeof(double));
+    }
+}
+
 typedef struct instance_target {
     scm_instance *inst;
     const size_t *params;
@@ -810,9 +851,10 @@ scm_status scm_instance_tug(scm_instance *inst, scm_tugger *tugger, const size_t
     target.eval = eval_instance;
     target.user_data = &it;
     target.moved = scm__instance_accumulates(inst) ? instance_moved : NULL;
-    memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
-    st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
+    st = scm__instance_save(inst, err);
+    if (st == SCM_OK)
+        st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK) /* the tugger restored the state; restore the values */
-        memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
+        scm__instance_restore(inst);
     return scm__within(err, st, fn);
 }

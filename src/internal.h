@@ -51,6 +51,9 @@ void *scm__calloc(const scm_allocator *a, size_t count, size_t size);
 void scm__free(const scm_allocator *a, void *ptr);
 /* Copy of a NUL-terminated string, or NULL. */
 char *scm__strdup(const scm_allocator *a, const char *s);
+/* A copy of count elements of size bytes (NULL when out of memory or when
+ * count is 0). */
+void *scm__memdup(const scm_allocator *a, const void *src, size_t count, size_t size);
 
 /* Makes room for one more element in a growable array (doubling it), so
  * that (*array)[count] may be written; the array is unchanged on failure.

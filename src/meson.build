@@ -14,7 +14,7 @@ scm_sources = files(
   'hysteresis.c',
   'graphic.c',
   'frames.c',
-  'scene.c', 'scene_attach.c',
+  'scene.c', 'scene_attach.c', 'scene_clone.c',
   'clip.c',
   'behavior.c',
 )

@@ -71,6 +71,7 @@ void scm_scene_destroy(scm_scene *sc)
     for (i = 0; i < sc->n_points; i++) {
         scm__free(&a, sc->points[i].name);
         scm__chain_free(sc, sc->points[i].chain);
+        scm_space_destroy(sc->points[i].reuse);
     }
     for (i = 0; i < sc->n_zorders; i++)
         scm__free(&a, sc->zorders[i].models);
@@ -183,23 +184,20 @@ static scm_status new_name(scm_scene *sc, const char *kind, const char *name, si
 
 /* ---- factors ----------------------------------------------------------- */
 
-scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *complex,
-                                size_t *factor, scm_error *err)
+scm_status scm__scene_push_factor(scm_scene *sc, const char *name, scm_complex *complex,
+                                  scm_space *space, const char *fn, scm_error *err)
 {
-    static const char fn[] = "scm_scene_add_factor";
     sfactor f;
     scm_space_def sdef = scm_space_default_def();
     scm_state_def tdef = scm_state_default_def();
     scm_status st;
-    SCM__CHECK_PARAM(err, fn, sc, "scene");
-    SCM__CHECK_ARG(err, fn, complex);
-    if (sc->n_models > 0)
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: add factors before models", fn);
     memset(&f, 0, sizeof f);
     st = new_name(sc, "factor", name, sc->n_factors, scm_scene_factor_name, &f.name, fn, err);
     sdef.allocator = &sc->alloc;
     tdef.allocator = &sc->alloc;
-    if (st == SCM_OK)
+    if (st == SCM_OK && space != NULL)
+        f.space = scm_space_reference(space);
+    else if (st == SCM_OK)
         st = scm_space_create(&sdef, 1, &complex, &name, &f.space, err);
     if (st == SCM_OK)
         st = scm_state_create(&tdef, f.space, &f.state, err);
@@ -215,10 +213,24 @@ scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *co
         return st;
     }
     f.complex = scm_complex_reference(complex);
-    sc->factors[sc->n_factors] = f;
+    sc->factors[sc->n_factors++] = f;
+    return SCM_OK;
+}
+
+scm_status scm_scene_add_factor(scm_scene *sc, const char *name, scm_complex *complex,
+                                size_t *factor, scm_error *err)
+{
+    static const char fn[] = "scm_scene_add_factor";
+    scm_status st;
+    SCM__CHECK_PARAM(err, fn, sc, "scene");
+    SCM__CHECK_ARG(err, fn, complex);
+    if (sc->n_models > 0)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: add factors before models", fn);
+    st = scm__scene_push_factor(sc, name, complex, NULL, fn, err);
+    if (st != SCM_OK)
+        return st;
     if (factor != NULL)
-        *factor = sc->n_factors;
-    sc->n_factors++;
+        *factor = sc->n_factors - 1;
     return scm__ok(err);
 }
 
@@ -360,7 +372,6 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     smodel mo;
     scm_space *sp;
     scm_instance_def idef = scm_instance_default_def();
-    scm_tugger_def tdef = scm_tugger_default_def();
     scm_state_def sdef = scm_state_default_def();
     size_t i;
     scm_status st;
@@ -389,7 +400,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
                              "'%s' differ in symbols or simplices", fn, i, factor_names[i]);
     }
     st = new_name(sc, "model", name, sc->n_models, scm_scene_model_name, &mo.name, fn, err);
-    idef.allocator = tdef.allocator = sdef.allocator = &sc->alloc;
+    idef.allocator = sdef.allocator = &sc->alloc;
     if (st == SCM_OK)
         st = scm_state_create(&sdef, sp, &mo.next, err);
     for (i = 0; i < n && st == SCM_OK; i++) { /* the scene's factor states */
@@ -401,8 +412,6 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     idef.state = mo.next; /* starts there, actual values from there */
     if (st == SCM_OK)
         st = scm_instance_create(&idef, model, &mo.inst, err);
-    if (st == SCM_OK)
-        st = scm_tugger_create(&tdef, sp, 2, &mo.tugger, err);
     if (st == SCM_OK) {
         mo.config = scm__calloc(&sc->alloc, scm_model_param_count(model), sizeof(double));
         if (mo.config == NULL ||
@@ -414,7 +423,6 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         scm__free(&sc->alloc, mo.name);
         scm__free(&sc->alloc, mo.config);
         scm_state_destroy(mo.next);
-        scm_tugger_destroy(mo.tugger);
         scm_instance_destroy(mo.inst);
         return st;
     }
@@ -530,13 +538,12 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
     st = new_name(sc, "tug point", name, sc->n_points, scm_scene_tug_point_name, &p.name,
                   fn, err);
     if (st == SCM_OK)
-        st = scm__chain_build(sc, m, &p.chain, err);
+        st = scm__within(err, scm__chain_check(sc, m, err), fn);
     if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
                                    sc->n_points, sizeof p))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm__free(&sc->alloc, p.name);
-        scm__chain_free(sc, p.chain);
         return st;
     }
     sc->points[sc->n_points] = p;

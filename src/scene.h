@@ -26,6 +26,10 @@ typedef struct scm__driver_ops {
      * the recorder after a tug outside a step). */
     scm_status (*run)(void *self, scm_scene *scene, double now, double dt, scm_error *err);
     void (*destroy)(void *self, const scm_allocator *alloc);
+    /* A copy of self for scene `to`, a clone of the driver's scene
+     * (scm_scene_clone: same factors, models and tug points), from to's
+     * allocator; NULL: the driver is not copied (the recorder). */
+    scm_status (*clone)(const void *self, scm_scene *to, void **out, scm_error *err);
 } scm__driver_ops;
 
 /* ---- the port drivers use ---------------------------------------------- */

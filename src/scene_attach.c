@@ -72,6 +72,9 @@ scm_status scm_scene_model_transform(const scm_scene *sc, size_t m, double trans
 
 /* ---- chains ------------------------------------------------------------ */
 
+/* A chain's columns are bytes. */
+typedef char scm__chain_columns_fit[SCM_MAX_FACTORS < 255 ? 1 : -1];
+
 void scm__chain_free(scm_scene *sc, schain *ch)
 {
     size_t k;
@@ -81,6 +84,7 @@ void scm__chain_free(scm_scene *sc, schain *ch)
         scm_state_destroy(ch->part[k]);
         scm_state_destroy(ch->before[k]);
     }
+    scm__free(&sc->alloc, ch->rows);
     scm_tugger_destroy(ch->tugger);
     scm_state_destroy(ch->state);
     scm_space_destroy(ch->space);
@@ -103,7 +107,7 @@ static size_t chain_factor(schain *ch, size_t f)
 
 /* The chain's own space, state and tugger, and per model its scratch
  * states (only for chains of more than one model). */
-static scm_status chain_space(scm_scene *sc, schain *ch, scm_error *err)
+static scm_status chain_space(scm_scene *sc, schain *ch, scm_space *reuse, scm_error *err)
 {
     scm_complex *complexes[SCM_MAX_FACTORS];
     const char *names[SCM_MAX_FACTORS];
@@ -117,7 +121,11 @@ static scm_status chain_space(scm_scene *sc, schain *ch, scm_error *err)
         names[c] = sc->factors[ch->factor[c]].name;
     }
     sdef.allocator = tdef.allocator = gdef.allocator = &sc->alloc;
-    st = scm_space_create(&sdef, ch->n_factors, complexes, names, &ch->space, err);
+    if (reuse != NULL) {
+        ch->space = scm_space_reference(reuse);
+        st = SCM_OK;
+    } else
+        st = scm_space_create(&sdef, ch->n_factors, complexes, names, &ch->space, err);
     if (st == SCM_OK)
         st = scm_state_create(&tdef, ch->space, &ch->state, err);
     if (st == SCM_OK)
@@ -131,67 +139,81 @@ static scm_status chain_space(scm_scene *sc, schain *ch, scm_error *err)
     return st;
 }
 
-scm_status scm__chain_build(scm_scene *sc, size_t m, schain **out, scm_error *err)
+/* The models and factors of the chain a point on model m tugs, into ch
+ * (zeroed); SCM_ERR_LIMIT when they exceed the chain's arrays. */
+static scm_status chain_layout(const scm_scene *sc, size_t m, schain *ch, scm_error *err)
 {
-    schain *ch = scm__calloc(&sc->alloc, 1, sizeof *ch);
     int following = 1;
     size_t k, i;
-    scm_status st = SCM_OK;
-    *out = NULL;
-    if (ch == NULL)
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
     for (; m != SCM_SCENE_NONE; m = sc->models[m].parent) {
         const smodel *mo = &sc->models[m];
-        if (ch->n_models == SCM_MAX_ATTACH_DEPTH) {
-            scm__free(&sc->alloc, ch);
+        if (ch->n_models == SCM_MAX_ATTACH_DEPTH)
             return scm__fail(err, SCM_ERR_LIMIT, "model '%s' rides on more than %d models",
                              sc->models[ch->model[0]].name, SCM_MAX_ATTACH_DEPTH - 1);
-        }
         k = ch->n_models++;
         ch->model[k] = m;
         if (following)
             ch->n_followers = k + 1;
         following = following && mo->attach.parent_follows;
         for (i = 0; i < mo->n_factors; i++) {
-            ch->column[k][i] = chain_factor(ch, mo->factor[i]);
-            if (ch->column[k][i] == SCM_SCENE_NONE) {
-                scm__free(&sc->alloc, ch);
+            size_t c = chain_factor(ch, mo->factor[i]);
+            ch->column[k][i] = (unsigned char)c;
+            if (c == SCM_SCENE_NONE)
                 return scm__fail(err, SCM_ERR_LIMIT, "model '%s' and the models it rides on "
                                  "use more than %d factors", sc->models[ch->model[0]].name,
                                  SCM_MAX_FACTORS);
-            }
         }
     }
-    if (ch->n_models > 1)
-        st = chain_space(sc, ch, err);
+    return SCM_OK;
+}
+
+scm_status scm__chain_check(const scm_scene *sc, size_t m, scm_error *err)
+{
+    schain ch;
+    memset(&ch, 0, sizeof ch);
+    return chain_layout(sc, m, &ch, err);
+}
+
+/* The chain of point pt, built at its first use: a scene's points cost
+ * nothing until tugged (crowds of clones, scm_scene_clone). */
+static scm_status point_chain(scm_scene *sc, spoint *pt, scm_error *err)
+{
+    schain *ch;
+    scm_status st;
+    if (pt->chain != NULL)
+        return SCM_OK;
+    ch = scm__calloc(&sc->alloc, 1, sizeof *ch);
+    if (ch == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    st = chain_layout(sc, pt->model, ch, err);
+    if (st == SCM_OK && ch->n_models > 1)
+        st = chain_space(sc, ch, pt->reuse, err);
     if (st != SCM_OK) {
         scm__chain_free(sc, ch);
         return st;
     }
-    *out = ch;
+    pt->chain = ch;
     return SCM_OK;
 }
 
-/* The chains of every tug point, built again after model m's attachment
- * changed: all built first, then swapped in, so a failure changes
- * nothing. */
-static scm_status rebuild_chains(scm_scene *sc, scm_error *err)
+/* After an attachment changed: every tug point's chain still fits
+ * (SCM_ERR_LIMIT otherwise), and the old chains are dropped, to be built
+ * again at their next use. */
+static scm_status reset_chains(scm_scene *sc, scm_error *err)
 {
-    schain **fresh = scm__calloc(&sc->alloc, sc->n_points + 1, sizeof *fresh);
     size_t p;
-    scm_status st = SCM_OK;
-    if (fresh == NULL)
-        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
-    for (p = 0; p < sc->n_points && st == SCM_OK; p++)
-        st = scm__chain_build(sc, sc->points[p].model, &fresh[p], err);
     for (p = 0; p < sc->n_points; p++) {
-        schain *old = st == SCM_OK ? sc->points[p].chain : fresh[p];
-        if (st == SCM_OK)
-            sc->points[p].chain = fresh[p];
-        scm__chain_free(sc, old);
+        scm_status st = scm__chain_check(sc, sc->points[p].model, err);
+        if (st != SCM_OK)
+            return st;
     }
-    scm__free(&sc->alloc, fresh);
-    return st;
+    for (p = 0; p < sc->n_points; p++) {
+        scm__chain_free(sc, sc->points[p].chain);
+        scm_space_destroy(sc->points[p].reuse);
+        sc->points[p].chain = NULL;
+        sc->points[p].reuse = NULL;
+    }
+    return SCM_OK;
 }
 
 /* ---- attaching --------------------------------------------------------- */
@@ -265,7 +287,7 @@ static scm_status check_attach(const scm_scene *sc, size_t child, size_t parent,
     return SCM_OK;
 }
 
-/* Sets child's attachment (parent SCM_SCENE_NONE: none) and rebuilds the
+/* Sets child's attachment (parent SCM_SCENE_NONE: none) and resets the
  * tug points' chains; on failure everything is as it was. */
 static scm_status set_attachment(scm_scene *sc, size_t child, size_t parent,
                                  const scm_attach_def *d, scm_error *err)
@@ -276,7 +298,7 @@ static scm_status set_attachment(scm_scene *sc, size_t child, size_t parent,
     scm_status st;
     mo->parent = parent;
     mo->attach = *d;
-    st = rebuild_chains(sc, err);
+    st = reset_chains(sc, err);
     if (st != SCM_OK) {
         mo->parent = old_parent;
         mo->attach = old;
@@ -300,7 +322,7 @@ scm_status scm_scene_attach(scm_scene *sc, size_t child, size_t parent,
     d.parent_follows = d.parent_follows != 0;
     st = check_attach(sc, child, parent, &d, fn, err);
     if (st == SCM_OK)
-        st = set_attachment(sc, child, parent, &d, err);
+        st = scm__within(err, set_attachment(sc, child, parent, &d, err), fn);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
@@ -310,7 +332,7 @@ scm_status scm_scene_detach(scm_scene *sc, size_t child, scm_error *err)
     scm_attach_def d = scm_attach_default_def();
     scm_status st = scm__scene_check_model(sc, child, fn, err);
     if (st == SCM_OK)
-        st = set_attachment(sc, child, SCM_SCENE_NONE, &d, err);
+        st = scm__within(err, set_attachment(sc, child, SCM_SCENE_NONE, &d, err), fn);
     return st == SCM_OK ? scm__ok(err) : st;
 }
 
@@ -340,6 +362,7 @@ typedef struct chain_target {
     schain *ch;
     /* The parameters the image depends on, per model a range of keys. */
     size_t key[SCM_MAX_POINT_PARAMS];
+    size_t key_of[SCM_MAX_POINT_PARAMS]; /* sp.key[i] is key[key_of[i]] */
     double val[SCM_MAX_POINT_PARAMS];
     size_t key_start[SCM_MAX_ATTACH_DEPTH + 1];
     size_t base[SCM_MAX_ATTACH_DEPTH]; /* model k's keys are base[k] + parameter */
@@ -435,8 +458,10 @@ static scm_status collect_keys(chain_target *ct, scm_error *err)
     for (k = 0; k < ch->n_models; k++) { /* by model, in model order */
         ct->key_start[k] = n;
         for (i = 0; i < ct->sp.n; i++)
-            if (model_of_key(ct, ct->sp.key[i]) == k)
+            if (model_of_key(ct, ct->sp.key[i]) == k) {
+                ct->key_of[i] = n;
                 ct->key[n++] = ct->sp.key[i] - ct->base[k];
+            }
         ct->values[k].keys = ct->key + ct->key_start[k];
         ct->values[k].vals = ct->val + ct->key_start[k];
         ct->values[k].n_keys = n - ct->key_start[k];
@@ -455,20 +480,36 @@ static void zone_offsets(const scm_state *s, size_t *off)
     }
 }
 
+/* Room for count doubles in the chain's scratch (NULL: out of memory). */
+static double *chain_rows(scm_scene *sc, schain *ch, size_t count)
+{
+    if (count > ch->rows_cap) {
+        double *grown = scm__calloc(&sc->alloc, count, sizeof(double));
+        if (grown == NULL)
+            return NULL;
+        scm__free(&sc->alloc, ch->rows);
+        ch->rows = grown;
+        ch->rows_cap = count;
+    }
+    return ch->rows;
+}
+
 static scm_status eval_chain(void *user_data, const scm_state *trial, double *values,
                              double *jac, size_t rows, size_t cols, scm_error *err)
 {
     chain_target *ct = user_data;
-    const schain *ch = ct->ch;
+    schain *ch = ct->ch;
     const scm_state *part[SCM_MAX_ATTACH_DEPTH];
-    size_t k, j, chain_off[SCM_MAX_FACTORS];
+    size_t k, j, chain_off[SCM_MAX_FACTORS], row_at[SCM_MAX_ATTACH_DEPTH];
+    size_t m_cols[SCM_MAX_ATTACH_DEPTH], total;
     scm_status st;
     (void)rows;
-    for (k = 0; k < ch->n_models; k++) {
-        scm_instance *inst = ct->sc->models[ch->model[k]].inst;
+    for (k = 0; k < ch->n_models; k++) { /* each model's keys in one walk */
         part[k] = part_of(ch, k, trial);
-        for (j = ct->key_start[k]; j < ct->key_start[k + 1]; j++)
-            ct->val[j] = scm__instance_trial_value(inst, part[k], ct->key[j], 0);
+        scm__instance_trial_values(ct->sc->models[ch->model[k]].inst, part[k],
+                                   ct->key + ct->key_start[k],
+                                   ct->key_start[k + 1] - ct->key_start[k],
+                                   ct->val + ct->key_start[k], NULL);
     }
     st = image(ct, err);
     if (st != SCM_OK)
@@ -478,25 +519,38 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
     if (jac == NULL)
         return SCM_OK;
     /* d(image)/d(weights): per parameter its d(image) times its row of the
-     * model's Jacobian, each model's columns put in the chain's. */
+     * model's Jacobian (each model's rows in one walk), each model's
+     * columns put in the chain's, the parameters in the image's order. */
+    for (k = 0, total = 0; k < ch->n_models; k++) {
+        row_at[k] = total;
+        m_cols[k] = scm_state_zone_weight_count(part[k]);
+        total += (ct->key_start[k + 1] - ct->key_start[k]) * m_cols[k];
+    }
+    if (total > 0 && chain_rows(ct->sc, ch, total) == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    for (k = 0; k < ch->n_models; k++)
+        if (ct->key_start[k + 1] > ct->key_start[k])
+            scm__instance_trial_values(ct->sc->models[ch->model[k]].inst, part[k],
+                                       ct->key + ct->key_start[k],
+                                       ct->key_start[k + 1] - ct->key_start[k], NULL,
+                                       ch->rows + row_at[k]);
     memset(jac, 0, 2 * cols * sizeof(double));
     zone_offsets(trial, chain_off);
     for (j = 0; j < ct->sp.n; j++) {
-        size_t key = ct->sp.key[j], m_off[SCM_MAX_FACTORS], i, c, n;
+        size_t m_off[SCM_MAX_FACTORS], i, c, n;
         double dx = ct->sp.dxy[j][0], dy = ct->sp.dxy[j][1];
-        scm_instance *inst;
-        k = model_of_key(ct, key);
-        inst = ct->sc->models[ch->model[k]].inst;
-        scm__instance_trial_value(inst, part[k], key - ct->base[k], 1);
+        const double *row;
+        k = model_of_key(ct, ct->sp.key[j]);
+        row = ch->rows + row_at[k] + (ct->key_of[j] - ct->key_start[k]) * m_cols[k];
         zone_offsets(part[k], m_off);
         n = scm_space_factor_count(part[k]->space);
         for (i = 0; i < n; i++) {
             size_t size = SCM__STATE_SIMPLEX_SIZE(part[k], i);
-            const double *row = inst->row + m_off[i];
+            const double *r = row + m_off[i];
             double *jx = jac + chain_off[ch->column[k][i]], *jy = jx + cols;
             for (c = 0; c < size; c++) {
-                jx[c] += dx * row[c];
-                jy[c] += dy * row[c];
+                jx[c] += dx * r[c];
+                jy[c] += dy * r[c];
             }
         }
     }
@@ -569,16 +623,19 @@ static void load_chain_state(const scm_scene *sc, schain *ch)
 
 /* The chain's state from the scene, and each model's state and actual
  * values kept to restore after a failure. */
-static void begin_tug(scm_scene *sc, schain *ch)
+static scm_status begin_tug(scm_scene *sc, schain *ch, scm_error *err)
 {
     size_t k;
     load_chain_state(sc, ch);
     for (k = 0; k < ch->n_models; k++) {
         scm_instance *inst = sc->models[ch->model[k]].inst;
-        memcpy(inst->saved, inst->actual, inst->model->n_params * sizeof(double));
+        scm_status st = scm__instance_save(inst, err);
+        if (st != SCM_OK)
+            return st;
         if (ch->space != NULL)
             scm_state_copy(ch->before[k], inst->state, NULL);
     }
+    return SCM_OK;
 }
 
 static void undo_tug(scm_scene *sc, schain *ch)
@@ -586,7 +643,7 @@ static void undo_tug(scm_scene *sc, schain *ch)
     size_t k;
     for (k = 0; k < ch->n_models; k++) {
         scm_instance *inst = sc->models[ch->model[k]].inst;
-        memcpy(inst->actual, inst->saved, inst->model->n_params * sizeof(double));
+        scm__instance_restore(inst);
         if (ch->space != NULL)
             scm_state_copy(inst->state, ch->before[k], NULL);
     }
@@ -612,6 +669,25 @@ static scm_status end_tug(scm_scene *sc, schain *ch, const scm_state *s, int hoo
     return scm__scene_sync(sc, changed, ch->model, ch->n_models, err);
 }
 
+/* The tugger of pt's chain: the chain's own, or its one model's, made at
+ * the model's first tug. */
+static scm_status chain_tugger(scm_scene *sc, const spoint *pt, scm_tugger **out,
+                               scm_error *err)
+{
+    smodel *mo = &sc->models[pt->model];
+    scm_tugger_def def = scm_tugger_default_def();
+    scm_status st = SCM_OK;
+    if (pt->chain->space != NULL) {
+        *out = pt->chain->tugger;
+        return SCM_OK;
+    }
+    def.allocator = &sc->alloc;
+    if (mo->tugger == NULL)
+        st = scm_tugger_create(&def, scm_model_space(mo->model), 2, &mo->tugger, err);
+    *out = mo->tugger;
+    return st;
+}
+
 /* The state a tug of pt moves: the chain's own, or its one model's. */
 static scm_state *tugged_state(const scm_scene *sc, const spoint *pt)
 {
@@ -623,13 +699,19 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
                           scm_tug_report *report, scm_error *err)
 {
     spoint *pt = &sc->points[p];
-    schain *ch = pt->chain;
+    schain *ch;
     scm_tug_options o = opts ? *opts : scm_tug_default_options();
     scm_tug_target target = scm_tug_target_init();
     size_t locked[SCM_MAX_FACTORS], n_locked = 0, c;
     chain_target ct;
+    scm_tugger *tugger;
     scm_state *s;
-    scm_status st;
+    scm_status st = point_chain(sc, pt, err);
+    if (st == SCM_OK)
+        st = chain_tugger(sc, pt, &tugger, err);
+    if (st != SCM_OK)
+        return st;
+    ch = pt->chain;
     if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
         o = scm_tug_default_options();
         memcpy(&o, opts, opts->struct_size);
@@ -651,10 +733,11 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
     target.eval = eval_chain;
     target.user_data = &ct;
     target.moved = chain_accumulates(sc, ch) ? chain_moved : NULL;
-    begin_tug(sc, ch);
+    st = begin_tug(sc, ch, err); /* changes nothing when it fails */
+    if (st != SCM_OK)
+        return st;
     s = tugged_state(sc, pt);
-    st = scm_tugger_tug(ch->space ? ch->tugger : sc->models[pt->model].tugger, s, &target,
-                        &o, report, err);
+    st = scm_tugger_tug(tugger, s, &target, &o, report, err);
     if (st != SCM_OK) {
         undo_tug(sc, ch);
         return st;
@@ -683,6 +766,9 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     if (jac_len != 2 * total)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the Jacobian is 2 x %zu = %zu values, "
                          "buffer holds %zu", fn, total, 2 * total, jac_len);
+    st = point_chain(sc, &sc->points[p], err);
+    if (st != SCM_OK)
+        return scm__within(err, st, fn);
     ch = sc->points[p].chain;
     load_chain_state(sc, sc->points[p].chain);
     s = tugged_state(sc, &sc->points[p]);

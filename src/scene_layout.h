@@ -34,7 +34,8 @@ typedef struct schain {
     size_t n_models, model[SCM_MAX_ATTACH_DEPTH]; /* the point's model, then up */
     size_t n_followers;              /* model[0 .. n_followers-1] may move */
     size_t n_factors, factor[SCM_MAX_FACTORS]; /* scene factors of the space */
-    size_t column[SCM_MAX_ATTACH_DEPTH][SCM_MAX_FACTORS]; /* model factor -> chain factor */
+    /* model factor -> chain factor (bytes: SCM_MAX_FACTORS is 64) */
+    unsigned char column[SCM_MAX_ATTACH_DEPTH][SCM_MAX_FACTORS];
     /* A chain of one model tugs that model's own state with its tugger
      * (these are NULL); a longer one, a state of its own space. */
     scm_space *space;
@@ -42,6 +43,8 @@ typedef struct schain {
     scm_tugger *tugger;
     scm_state *part[SCM_MAX_ATTACH_DEPTH];   /* per model: its part of a state */
     scm_state *before[SCM_MAX_ATTACH_DEPTH]; /* per model: its state before a tug */
+    double *rows;      /* scratch: a model's Jacobian rows for its keys */
+    size_t rows_cap;
 } schain;
 
 typedef struct spoint {
@@ -50,7 +53,9 @@ typedef struct spoint {
     size_t locked[SCM_MAX_FACTORS];
     int pending;
     double goal[2];
-    schain *chain;
+    schain *chain;       /* NULL until the point's first tug */
+    scm_space *reuse;    /* a clone's: its source's chain space, to share
+                            when the chain is built (NULL: made then) */
 } spoint;
 
 /* A scene-level draw order for a zone of some factors. */
@@ -92,16 +97,22 @@ struct scm_scene {
  * is a model of the scene; the affine transform of a placement; and
  * moving every model that uses a factor marked in changed (except the
  * n_skip models in skip) to the scene factors' states. */
+/* scene.c: adds factor `name` over complex (scm_scene_add_factor's checks
+ * done), with its one-factor space shared from another scene (space) or
+ * made (NULL), at the first symbol of simplex 0; for public function fn. */
+scm_status scm__scene_push_factor(scm_scene *scene, const char *name, scm_complex *complex,
+                                  scm_space *space, const char *fn, scm_error *err);
 scm_status scm__scene_check_model(const scm_scene *scene, size_t m, const char *fn,
                                  scm_error *err);
 void scm__placement_transform(const double *placement, double *t);
 scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
                            const size_t *skip, size_t n_skip, scm_error *err);
 
-/* scene_attach.c, for scene.c: the chain a point on model m tugs (built
- * anew; NULL on error) and freeing one; model m's world transform, and the
+/* scene_attach.c, for scene.c: whether the chain a point on model m tugs
+ * fits a chain's limits (chains are built at a point's first tug) and
+ * freeing one; model m's world transform, and the
  * configuration it renders with in m's scratch. */
-scm_status scm__chain_build(scm_scene *scene, size_t model, schain **out, scm_error *err);
+scm_status scm__chain_check(const scm_scene *scene, size_t model, scm_error *err);
 void scm__chain_free(scm_scene *scene, schain *chain);
 scm_status scm__scene_world(const scm_scene *scene, size_t model, double *t, scm_error *err);
 

@@ -24,6 +24,15 @@ static void put_vertex(scm_state *s, size_t i, size_t simplex, size_t pos)
         w[j] = (j == pos) ? 1.0 : 0.0;
 }
 
+/* One allocation of a state of space: the struct, the weights, the
+ * simplices. The space's sizes were counted without overflow when it was
+ * made, and a state's arrays are no larger than its own. */
+static size_t state_bytes(const scm_space *space)
+{
+    return sizeof(scm_state) + space->slot_offset[space->n_factors] * sizeof(double) +
+           space->n_factors * sizeof(size_t);
+}
+
 scm_status scm__state_alloc(const scm_allocator *requested, scm_space *space,
                             scm_state **out, const char *fn, scm_error *err)
 {
@@ -35,14 +44,14 @@ scm_status scm__state_alloc(const scm_allocator *requested, scm_space *space,
     st = scm__allocator_init(&alloc, requested, fn, err);
     if (st != SCM_OK)
         return st;
-    s = scm__calloc(&alloc, 1, sizeof *s);
-    if (s != NULL)
-        s->weights = scm__calloc(&alloc, space->slot_offset[space->n_factors],
-                                 sizeof(double));
-    if (s == NULL || s->weights == NULL) {
-        scm__free(&alloc, s);
+    /* The struct, then the weights (doubles stay aligned: the struct's size
+     * is a multiple of a pointer's, and so of a double's alignment on every
+     * target we build for), then the simplices. */
+    s = scm__calloc(&alloc, 1, state_bytes(space));
+    if (s == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    }
+    s->weights = (double *)(void *)(s + 1);
+    s->simplex = (size_t *)(void *)(s->weights + space->slot_offset[space->n_factors]);
     s->alloc = alloc;
     s->space = scm_space_reference(space);
     *out = s;
@@ -96,7 +105,6 @@ void scm_state_destroy(scm_state *s)
         return;
     a = s->alloc;
     scm_space_destroy(s->space);
-    scm__free(&a, s->weights);
     scm__free(&a, s);
 }
 

@@ -8,9 +8,10 @@
 struct scm_state {
     scm_allocator alloc;
     scm_space *space;
-    size_t simplex[SCM_MAX_FACTORS];
+    size_t *simplex; /* per factor: its owning simplex */
     /* Local weights: factor i's are weights[space->slot_offset[i] + j] for the
-     * j-th symbol of its owning simplex. */
+     * j-th symbol of its owning simplex. Both arrays follow the struct in
+     * its one allocation (crowds of scenes hold many states). */
     double *weights;
 };
 

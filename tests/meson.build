@@ -145,6 +145,9 @@ if have_json
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])
+  clone_exe = executable('test_clone', 'test_clone.c', dependencies: support_dep)
+  test('clone', clone_exe, suite: 'unit', timeout: 120,
+    args: [meson.project_source_root() / 'examples'])
   # NULL in every pointer parameter of every public function, the calls
   # written from the headers at build time (null_args.py).
   null_cases_h = custom_target('test_null_args_cases.h',

@@ -225,3 +225,16 @@ int test_buffer_write(void *closure, const unsigned char *data, size_t len)
     b->data[b->len] = '\0';
     return 0;
 }
+
+#if SCM_HAS_JSON
+scm_file *load_example_file(const char *examples_dir, const char *name)
+{
+    char path[1024];
+    scm_file *f = NULL;
+    scm_error err;
+    snprintf(path, sizeof path, "%s/%s", examples_dir, name);
+    if (scm_file_load(NULL, path, &f, &err) != SCM_OK)
+        fail_msg("%s", err.message);
+    return f;
+}
+#endif

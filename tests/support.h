@@ -50,6 +50,12 @@ typedef struct test_buffer {
 } test_buffer;
 int test_buffer_write(void *closure, const unsigned char *data, size_t len);
 
+#if SCM_HAS_JSON
+/* Loads examples_dir/name (a sample scene file), failing the test with the
+ * loader's message on error. */
+scm_file *load_example_file(const char *examples_dir, const char *name);
+#endif
+
 /* |got - want| <= tol * max(1, |want|), in double precision (cmocka 1.1's
  * float comparison is single precision). */
 void assert_near_(double got, double want, double tol, const char *file, int line);

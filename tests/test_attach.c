@@ -82,16 +82,7 @@ static scm_file *rig(const char *attach)
     return load_text(text);
 }
 
-static scm_file *load_example(const char *name)
-{
-    char path[1024];
-    scm_file *f = NULL;
-    scm_error err;
-    snprintf(path, sizeof path, "%s/%s", examples, name);
-    if (scm_file_load(NULL, path, &f, &err) != SCM_OK)
-        fail_msg("%s", err.message);
-    return f;
-}
+static scm_file *load_example(const char *name) { return load_example_file(examples, name); }
 
 static size_t index_of(const scm_scene *sc, const char *kind, const char *name)
 {

@@ -15,16 +15,7 @@ static const char *const names[] = {"s1xs2.json", "arm.json", "wheel.json", "wal
                                     "beach.json", "bounce.json"};
 #define N_NAMES (sizeof names / sizeof names[0])
 
-static scm_file *load(const char *name)
-{
-    char path[1024];
-    scm_file *f = NULL;
-    scm_error err;
-    snprintf(path, sizeof path, "%s/%s", examples, name);
-    if (scm_file_load(NULL, path, &f, &err) != SCM_OK)
-        fail_msg("%s", err.message);
-    return f;
-}
+static scm_file *load(const char *name) { return load_example_file(examples, name); }
 
 static void examples_load(void **unused)
 {

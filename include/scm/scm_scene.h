@@ -47,6 +47,20 @@ SCM_API scm_scene_def scm_scene_default_def(void);
 SCM_API scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out,
                                     scm_error *err);
 SCM_API void scm_scene_destroy(scm_scene *scene);
+/* A new scene that shares scene's complexes, models and graphics (they are
+ * only read: reference counted, never copied) and copies everything that
+ * moves: the factors' states, each model's instance (hysteretic values
+ * included), placements, attachments, draw orders, tug points with their
+ * locks and pending requests, clip players where they are, behaviours
+ * with their motion (masses, velocities, anchors), enabled or not, and the
+ * scene time. A recording in progress is not copied. The copy is
+ * independent of scene from then on (either may be destroyed first, and
+ * each may run on its own thread): a crowd is one loaded file's scene
+ * cloned per character, each clone a few kilobytes (docs/performance.md).
+ * def NULL: scene's allocator; else def's (its NULL: malloc and free).
+ * On error *out is unchanged and scene untouched. */
+SCM_API scm_status scm_scene_clone(const scm_scene *scene, const scm_scene_def *def,
+                                   scm_scene **out, scm_error *err);
 
 /* ---- factors ----------------------------------------------------------- */
 

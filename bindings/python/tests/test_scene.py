@@ -322,3 +322,51 @@ def test_zone_relative_values_keyed_by_corner():
     hyst["relative"]["L,A"] = 1
     with pytest.raises(scm.InvalidArgument, match="'L,A' is not a corner of this zone"):
         scm.File.loads(json.dumps(doc))
+
+
+def _fingerprint(scene):
+    """What moves, comparable: the state, every model's configuration and
+    placement, the mass, the picture's points."""
+    dl = scene.render()
+    return (scene.spec, scene.time,
+            [scene.eval(m).tobytes() for m in scene.models],
+            [tuple(scene.placement(m)) for m in scene.models],
+            scene.mass(0)[0].tobytes(), scene.mass(0)[1].tobytes(),
+            [dl[i].points.tobytes() for i in range(len(dl))])
+
+
+def test_clone_swings_like_its_source_and_apart_from_it():
+    f = scm.File(EXAMPLES / "trapeze.json")
+    source = f.scene
+    bar = source.tug_points.index("bar")
+    x, y = source.tug_point_position(bar)
+    source.request_tug(bar, (x + 30, y))
+    for _ in range(20):
+        source.step(1 / 60)
+    copy = source.clone()
+    assert _fingerprint(copy) == _fingerprint(source)
+    for _ in range(60):
+        source.step(1 / 60)
+        copy.step(1 / 60)
+    assert _fingerprint(copy) == _fingerprint(source)
+    x, y = copy.tug_point_position(bar)
+    copy.tug(bar, (x - 50, y))
+    before = _fingerprint(source)
+    assert _fingerprint(copy) != before
+    del f, source  # the clone outlives its source and the file
+    for _ in range(10):
+        copy.step(1 / 60)
+    assert np.isfinite(copy.eval("guy")).all()
+
+
+def test_clone_frees_everything():
+    import gc
+    gc.collect()
+    base = scm.live_allocations()
+    scene = scm.File(EXAMPLES / "trapeze.json").scene.clone()
+    scene.step(1 / 60)
+    gc.collect()  # the file is gone: the clone holds the models it shares
+    assert scm.live_allocations() > base
+    del scene
+    gc.collect()
+    assert scm.live_allocations() == base

@@ -60,3 +60,4 @@ def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
     assert before != after  # the pictures show the square move
     assert "'parent': 'head'" in printed and "drawn first: ['l_upper_arm'" in printed
     assert (tmp_path / "tutorial-cartoon.png").read_bytes().startswith(b"\x89PNG")
+    assert "masses apart: 7" in printed  # seven different pushes, seven swings

@@ -120,6 +120,20 @@ class Scene:
         self._ptr, self._owner = ptr, owner
         return self
 
+    def clone(self) -> "Scene":
+        """A new scene sharing this one's complexes, models and graphics (only
+        read, never copied) with a copy of everything that moves: factor
+        states, hysteretic values, placements, attachments, draw orders, tug
+        points, clip players and behaviours in mid-motion, the time (not a
+        recording in progress). Independent from then on: a crowd is one
+        loaded file's scene cloned per character, a few kilobytes each."""
+        out = ffi.new("scm_scene **")
+        _call(lib.scm_scene_clone, self._ptr, _def("scm_scene_def"), out)
+        copy = Scene.__new__(Scene)
+        copy._ptr = ffi.gc(out[0], lib.scm_scene_destroy)
+        copy._owner = None
+        return copy
+
     # ---- factors
     def add_factor(self, name: str, complex: Complex) -> int:
         """Adds a named factor over a complex; returns its index."""
