@@ -5,10 +5,11 @@
  *    step of 1/60 s and the display list rendered -- the time a frame, the
  *    goal under 1 ms; and, separately, drawing that list with cairo at
  *    1024 x 1024.
- * 2. Crowds: N trapeze guys (examples/trapeze.json, mass-spring), each its
- *    own loaded scene: the bytes each takes (live allocations after its
- *    load, counted by the file's allocator), and the time to step every
- *    one by 1/60 s and evaluate its models -- how many fit a 16.7 ms frame.
+ * 2. Crowds: N trapeze guys (examples/trapeze.json, mass-spring), each a
+ *    clone of one loaded scene (scm_scene_clone), and for comparison each
+ *    its own loaded file: the bytes each takes (live allocations, counted
+ *    by the allocator), and the time to step every one by 1/60 s and
+ *    evaluate its models -- how many fit a 16.7 ms frame.
  *
  *    bench_frame EXAMPLES_DIR
  */
@@ -114,38 +115,96 @@ static int cartoon(const char *dir)
     return 0;
 }
 
-static int crowd(const char *dir, size_t n)
+/* Steps every scene by 1/60 s and evaluates its models, `frames` times:
+ * the time a frame. */
+static double step_all(scm_scene **scenes, size_t n, size_t frames)
+{
+    static double out[4096];
+    double t0 = clock_now();
+    size_t i, m, fr;
+    for (fr = 0; fr < frames; fr++)
+        for (i = 0; i < n; i++) {
+            scm_scene_step(scenes[i], 1.0 / 60, NULL);
+            for (m = 0; m < scm_scene_model_count(scenes[i]); m++) {
+                size_t P = scm_model_param_count(
+                    scm_instance_model(scm_scene_model_instance(scenes[i], m)));
+                if (P <= sizeof out / sizeof out[0])
+                    scm_scene_model_eval(scenes[i], m, out, P, NULL);
+            }
+        }
+    return (clock_now() - t0) / (double)frames;
+}
+
+static void crowd_line(const char *how, size_t n, double bytes, double per_frame)
+{
+    printf("crowd of %zu trapeze guys %s: %.1f KB each, step + eval %.2f us each: %.0f fit a "
+           "16.7 ms frame (goals: 5000, 8 KB)\n",
+           n, how, bytes / (double)n / 1024, per_frame / (double)n * 1e6,
+           (1.0 / 60) / (per_frame / (double)n));
+}
+
+/* The crowd as n loaded files (each keeps its JSON tree, for saving), the
+ * way before scm_scene_clone. */
+static int crowd_of_files(const char *dir, size_t n)
 {
     counter count = {0};
     scm_allocator hooks = {counted_alloc, counted_free, &count};
     scm_file_def def = scm_file_default_def();
     scm_file **files = calloc(n, sizeof *files);
-    double out[4096], t0, per_frame;
-    size_t i, m, frames = 60, fr;
+    scm_scene **scenes = calloc(n, sizeof *scenes);
+    size_t i;
     def.allocator = &hooks;
-    for (i = 0; i < n; i++)
+    for (i = 0; i < n; i++) {
         if (load(dir, "trapeze.json", &def, &files[i]) != 0)
             return 1;
-    t0 = clock_now();
-    for (fr = 0; fr < frames; fr++)
-        for (i = 0; i < n; i++) {
-            scm_scene *sc = scm_file_scene(files[i]);
-            scm_scene_step(sc, 1.0 / 60, NULL);
-            for (m = 0; m < scm_scene_model_count(sc); m++) {
-                size_t P = scm_model_param_count(
-                    scm_instance_model(scm_scene_model_instance(sc, m)));
-                if (P <= sizeof out / sizeof out[0])
-                    scm_scene_model_eval(sc, m, out, P, NULL);
-            }
-        }
-    per_frame = (clock_now() - t0) / (double)frames;
-    printf("crowd of %zu trapeze guys: %.1f KB each (live bytes after loading), step + eval "
-           "%.2f us each: %.0f fit a 16.7 ms frame (goals: 5000, 8 KB)\n",
-           n, (double)count.live / (double)n / 1024, per_frame / (double)n * 1e6,
-           (1.0 / 60) / (per_frame / (double)n));
+        scenes[i] = scm_file_scene(files[i]);
+    }
+    crowd_line("each loaded from its file", n, (double)count.live, step_all(scenes, n, 60));
     for (i = 0; i < n; i++)
         scm_file_destroy(files[i]);
     free(files);
+    free(scenes);
+    return 0;
+}
+
+/* The crowd as n clones of one loaded scene, each bar pushed a little
+ * differently so that they swing apart: bytes after cloning (models,
+ * graphics and complexes shared) and after their first steps (which make
+ * each clone's tugger and chains). */
+static int crowd_of_clones(const char *dir, size_t n)
+{
+    counter count = {0};
+    scm_allocator hooks = {counted_alloc, counted_free, &count};
+    scm_scene_def def = scm_scene_default_def();
+    scm_scene **scenes = calloc(n, sizeof *scenes);
+    scm_file *f = NULL;
+    size_t i, bar = 0;
+    double cloned, xy[2];
+    if (load(dir, "trapeze.json", NULL, &f) != 0)
+        return 1;
+    /* One step of the source first: its tug points' chains then exist,
+     * and every clone shares their spaces. */
+    scm_scene_step(scm_file_scene(f), 1.0 / 60, NULL);
+    def.allocator = &hooks;
+    for (i = 0; i < n; i++)
+        if (scm_scene_clone(scm_file_scene(f), &def, &scenes[i], NULL) != SCM_OK) {
+            fprintf(stderr, "bench_frame: clone %zu failed\n", i);
+            return 1;
+        }
+    cloned = (double)count.live;
+    scm_scene_tug_point_index(scenes[0], "bar", &bar, NULL);
+    for (i = 0; i < n; i++) {
+        scm_scene_tug_point_position(scenes[i], bar, xy, NULL);
+        xy[0] += (double)(i % 17) * 3;
+        scm_scene_request_tug(scenes[i], bar, xy, NULL);
+    }
+    step_all(scenes, n, 2);
+    printf("crowd of %zu clones: %.1f KB each when cloned\n", n, cloned / (double)n / 1024);
+    crowd_line("cloned from one file", n, (double)count.live, step_all(scenes, n, 60));
+    for (i = 0; i < n; i++)
+        scm_scene_destroy(scenes[i]);
+    free(scenes);
+    scm_file_destroy(f);
     return 0;
 }
 
@@ -155,5 +214,5 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: bench_frame EXAMPLES_DIR\n");
         return 2;
     }
-    return cartoon(argv[1]) || crowd(argv[1], 1000);
+    return cartoon(argv[1]) || crowd_of_files(argv[1], 200) || crowd_of_clones(argv[1], 5000);
 }

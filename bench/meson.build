@@ -7,6 +7,10 @@ benchmark('eval', bench_eval)
 bench_tug = executable('bench_tug', 'bench_tug.c', os_c,
   include_directories: os_inc, dependencies: [scm_dep, m_dep])
 benchmark('tug', bench_tug)
+# The tug cases set against numpy's A.1 (bench/reference.py tug).
+bench_tug_cases = executable('bench_tug_cases', 'bench_tug_cases.c', os_c,
+  include_directories: os_inc, dependencies: [scm_dep, m_dep])
+benchmark('tug-cases', bench_tug_cases)
 # White-box: links the static library for the internal SVD.
 bench_svd = executable('bench_svd', 'bench_svd.c', os_c,
   include_directories: [scm_inc, include_directories('../src'), os_inc],
