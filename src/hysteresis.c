@@ -123,6 +123,8 @@ scm_status scm_model_set_param_mode(scm_model *m, size_t param, scm_param_mode m
                          "'%s'", fn, (int)mode, m->param_names[param]);
     if (m->param_mode[param] != (unsigned char)mode)
         remove_entries(m, param);
+    m->n_hysteretic -= m->param_mode[param] != SCM_PARAM_CONSERVATIVE;
+    m->n_hysteretic += mode != SCM_PARAM_CONSERVATIVE;
     m->param_mode[param] = (unsigned char)mode;
     return scm__ok(err);
 }
@@ -534,11 +536,7 @@ const scm_state *scm_instance_state(const scm_instance *inst)
 
 int scm__instance_accumulates(const scm_instance *inst)
 {
-    size_t p;
-    for (p = 0; p < inst->model->n_params; p++)
-        if (is_hysteretic(inst->model, p))
-            return 1;
-    return 0;
+    return inst->model->n_hysteretic > 0;
 }
 
 scm_status scm__instance_save(scm_instance *inst, scm_error *err)

@@ -24,6 +24,7 @@ struct scm_model {
      * semi-conservative parameter, corners x corners differences for a
      * non-conservative one. */
     unsigned char *param_mode;
+    size_t n_hysteretic; /* parameters whose mode is not conservative */
     size_t n_hyst, hyst_capacity;
     struct scm__hyst_entry *hyst;
 };

@@ -581,10 +581,14 @@ scm_status scm_scene_tug_point_position(const scm_scene *sc, size_t p, double xy
     const smodel *mo;
     double local[2], t[6];
     size_t P;
+    int sparse;
     scm_status st = check_point(sc, p, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, xy);
+    st = scm__scene_point_image(sc, p, xy, &sparse, err);
+    if (st != SCM_OK || sparse)
+        return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
     mo = &sc->models[sc->points[p].model];
     P = scm_model_param_count(mo->model);
     st = scm_instance_eval(mo->inst, mo->config, P, err);

@@ -745,6 +745,36 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
     return end_tug(sc, ch, s, target.moved != NULL, err);
 }
 
+scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2], int *done,
+                                  scm_error *err)
+{
+    scm_scene *sc = (scm_scene *)scene; /* evaluation writes scratch only */
+    chain_target ct;
+    size_t k;
+    scm_status st;
+    *done = 0;
+    if (sc->points[p].chain == NULL)
+        return SCM_OK;
+    ct.sc = sc;
+    ct.pt = &sc->points[p];
+    ct.ch = sc->points[p].chain;
+    st = collect_keys(&ct, err);
+    for (k = 0; k < ct.ch->n_models && st == SCM_OK; k++) {
+        scm_instance *inst = sc->models[ct.ch->model[k]].inst;
+        scm__instance_trial_values(inst, inst->state, ct.key + ct.key_start[k],
+                                   ct.key_start[k + 1] - ct.key_start[k],
+                                   ct.val + ct.key_start[k], NULL);
+    }
+    if (st == SCM_OK)
+        st = image(&ct, err);
+    if (st != SCM_OK)
+        return st;
+    xy[0] = ct.sp.xy[0];
+    xy[1] = ct.sp.xy[1];
+    *done = 1;
+    return SCM_OK;
+}
+
 scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double *jac,
                                         size_t jac_len, scm_error *err)
 {

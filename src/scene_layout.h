@@ -115,5 +115,10 @@ scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
 scm_status scm__chain_check(const scm_scene *scene, size_t model, scm_error *err);
 void scm__chain_free(scm_scene *scene, schain *chain);
 scm_status scm__scene_world(const scm_scene *scene, size_t model, double *t, scm_error *err);
+/* Point p's position from only the parameters it depends on, through its
+ * chain (*done = 1); *done = 0 when the point has no chain yet (it was
+ * never tugged), for the dense path. */
+scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2], int *done,
+                                  scm_error *err);
 
 #endif

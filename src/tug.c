@@ -431,6 +431,14 @@ static scm_status iterate(tug_call *c, scm_state *s, double *res, scm_tug_report
          * Zone changes alone cannot cycle, as they never change the residual. */
         t->generation++;
         *done = on_face ? MOVE_FACE : MOVE_INTERIOR;
+        if (new_res <= c->tolerance && c->moved == NULL) {
+            /* Converged: the trial's values are the state's (no hook moved
+             * hysteretic values since), and no step needs its Jacobian. */
+            memcpy(t->values, t->trial_values, c->m * sizeof(double));
+            memcpy(t->resid, t->trial_resid, c->m * sizeof(double));
+            *res = new_res;
+            return SCM_OK;
+        }
         return refresh(c, s, res);
     }
     /* No move in the zone lowers the residual: every way out. */

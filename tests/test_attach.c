@@ -956,6 +956,44 @@ static void allocation_failures(void **unused)
     }
 }
 
+/* A point's position comes from its chain once it has one (only the
+ * parameters it depends on) and from the whole configuration before: the
+ * two agree, at the samples' states and after drags that move them (the
+ * samples without hysteresis, whose state alone fixes the picture). */
+static void positions_agree_before_and_after_chains(void **state)
+{
+    static const char *files[] = {"cartoon.json", "trapeze.json", "beach.json", "arm.json"};
+    size_t fi, p, round;
+    (void)state;
+    for (fi = 0; fi < sizeof files / sizeof files[0]; fi++)
+        for (round = 0; round < 2; round++) {
+            scm_file *f = load_example(files[fi]), *g = load_example(files[fi]);
+            scm_scene *fresh = scm_file_scene(f), *used = scm_file_scene(g);
+            size_t n = scm_scene_tug_point_count(used);
+            for (p = 0; p < n; p++) { /* every chain built, the state moved */
+                double xy[2], goal[2];
+                expect_ok(scm_scene_tug_point_position(used, p, xy, NULL));
+                goal[0] = xy[0] + (round ? 7.0 : 0.0);
+                goal[1] = xy[1] - (round ? 5.0 : 0.0);
+                expect_ok(scm_scene_tug(used, p, goal, NULL, 0, NULL, NULL, NULL));
+            }
+            {
+                char spec[4096];
+                expect_ok(scm_scene_get_spec(used, spec, sizeof spec, NULL, NULL));
+                expect_ok(scm_scene_set_spec(fresh, spec, NULL));
+            }
+            for (p = 0; p < n; p++) {
+                double a[2], b[2];
+                expect_ok(scm_scene_tug_point_position(fresh, p, a, NULL)); /* dense */
+                expect_ok(scm_scene_tug_point_position(used, p, b, NULL));  /* chain */
+                assert_near(b[0], a[0], 1e-12);
+                assert_near(b[1], a[1], 1e-12);
+            }
+            scm_file_destroy(f);
+            scm_file_destroy(g);
+        }
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -976,6 +1014,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(files_round_trip),
         cmocka_unit_test(file_errors_are_located),
         cmocka_unit_test(allocation_failures),
+        cmocka_unit_test(positions_agree_before_and_after_chains),
     };
     examples = argc > 1 ? argv[1] : "examples";
     return cmocka_run_group_tests(tests, NULL, NULL);
