@@ -205,3 +205,31 @@ def test_the_map_gives_a_zones_relative_values():
     assert jac[theta, 1] - jac[theta, 0] == pytest.approx(10.0)
     state.set_factor("height", 1, [0.5, 0.5])
     assert model.eval(state)[theta] == 0.0
+
+
+def test_tugged_parameters_are_read_at_every_call():
+    """Model._params keeps index arrays per tuple of names or indices: the
+    same parameters by name or index tug alike, and a list changed between
+    calls tugs what it holds now."""
+    c = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
+    sp = scm.Space([c])
+    m = scm.Model(sp, ["x", "y", "z"])
+    m.vertices = [[1.0, 0.0, 5.0], [-0.5, 0.866, 6.0], [-0.5, -0.866, 7.0]]
+    tg = scm.Tugger(sp)
+    results = []
+    for params in (["x", "y"], [0, 1], (0, 1), np.array([0, 1])):
+        s = scm.State(sp)
+        s.weights = [1 / 3, 1 / 3, 1 / 3]
+        tg.tug(s, m, params, [0.1, 0.05])
+        results.append(s.weights)
+    for w in results[1:]:
+        assert np.array_equal(w, results[0])
+    params = [0, 1]
+    s = scm.State(sp)
+    s.weights = [1 / 3, 1 / 3, 1 / 3]
+    tg.tug(s, m, params, [0.1, 0.05])
+    params[1] = 2  # now x and z
+    tg.tug(s, m, params, [0.25, 5.7])  # reached at weights 0.5, 0.3, 0.2
+    assert np.allclose(m.eval(s)[[0, 2]], [0.25, 5.7], atol=1e-9)
+    with pytest.raises(scm.OutOfRange):
+        tg.tug(s, m, [0, 7], [0.0, 0.0])

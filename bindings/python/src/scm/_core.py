@@ -107,12 +107,15 @@ def _check(status, err):
 
 
 def _call(fn, *args):
-    """fn(*args, err), raising on failure."""
-    err = _spare.__dict__.pop("err", None) or _err()
-    try:
-        _check(fn(*args, err), err)
-    finally:
-        _spare.err = err
+    """fn(*args, err), raising on failure. The error struct is the thread's
+    spare, taken while in use (a tug's Python callback calls in again); a
+    call that fails keeps its struct for the exception's message."""
+    spare = _spare.__dict__
+    err = spare.pop("err", None) or _err()
+    status = fn(*args, err)
+    if status != 0:  # SCM_OK
+        _check(status, err)
+    spare["err"] = err
 
 
 def live_allocations() -> int:
@@ -154,12 +157,16 @@ def _in(array, name: str, length: Optional[int] = None):
     return array, ffi.cast("double *", ffi.from_buffer(array)) if array.size else ffi.NULL
 
 
+_F64 = np.dtype(np.float64)  # numpy's own, so `is` tells most arrays apart fast
+
+
 def _out(out, shape, name: str):
     """A writable float64 buffer: `out` if given (checked), else new."""
     if out is None:
         out = np.empty(shape, dtype=np.float64)
     else:
-        if not isinstance(out, np.ndarray) or out.dtype != np.float64:
+        if not (type(out) is np.ndarray and out.dtype is _F64) and (
+                not isinstance(out, np.ndarray) or out.dtype != np.float64):
             raise TypeError(f"{name}: expected a float64 numpy array")
         flags = out.flags  # each .flags makes a new object
         if not flags.c_contiguous or not flags.writeable:
@@ -167,6 +174,16 @@ def _out(out, shape, name: str):
         if out.size != math.prod(shape):  # np.prod costs microseconds
             raise ValueError(f"{name}: expected {math.prod(shape)} numbers, got {out.size}")
     return out, ffi.from_buffer("double[]", out, require_writable=True)
+
+
+def _out_flat(out, n: int, name: str):
+    """_out for n values: the per-frame calls' path, checks in the order
+    that lets a well-made array through at the least cost."""
+    if type(out) is np.ndarray and out.dtype is _F64 and out.size == n:
+        flags = out.flags
+        if flags.c_contiguous and flags.writeable:
+            return out, ffi.from_buffer("double[]", out, require_writable=True)
+    return _out(out, (n,), name)
 
 
 def _def(ctype):
@@ -465,15 +482,20 @@ class Model:
         out = ffi.new("scm_model **")
         _call(lib.scm_model_create, d, space._ptr, len(params), nm, out)
         self._ptr = ffi.gc(out[0], lib.scm_model_destroy)
+        self._n_params = lib.scm_model_param_count(self._ptr)
+        self._index_arrays = {}
 
     @classmethod
     def _borrow(cls, ptr):
         self = cls.__new__(cls)
         self._ptr = ffi.gc(lib.scm_model_reference(ptr), lib.scm_model_destroy)
         self.space = Space._borrow(lib.scm_model_space(ptr))
+        self._n_params = lib.scm_model_param_count(ptr)
+        self._index_arrays = {}
         return self
 
-    param_count = property(lambda self: lib.scm_model_param_count(self._ptr))
+    # Fixed when the model is made: read once, not through C at every call.
+    param_count = property(lambda self: self._n_params)
 
     @property
     def param_names(self):
@@ -489,9 +511,21 @@ class Model:
         return out[0]
 
     def _params(self, params):
+        """size_t[] of parameter indices (None: all), and their count; kept
+        per tuple of indices, since a host tugs the same ones every frame."""
+        try:
+            key = None if params is None else tuple(params)
+            hit = self._index_arrays.get(key)
+        except TypeError:  # unhashable entries: looked up, not kept
+            key = hit = None
+        if hit is not None:
+            return hit
         idx = [self.param_index(p) for p in (range(self.param_count) if params is None
                                              else params)]
-        return ffi.new("size_t[]", idx or [0]), len(idx)
+        made = ffi.new("size_t[]", idx or [0]), len(idx)
+        if len(self._index_arrays) < 64 and (key is not None or params is None):
+            self._index_arrays[key] = made  # names and indices alike: both fixed
+        return made
 
     @property
     def vertices(self) -> np.ndarray:
@@ -520,8 +554,8 @@ class Model:
 
     def eval(self, state: State, out: Optional[np.ndarray] = None) -> np.ndarray:
         """The configuration at state (into out when given)."""
-        out, p = _out(out, (self.param_count,), "out")
-        _call(lib.scm_model_eval, self._ptr, state._ptr, p, out.size)
+        out, p = _out_flat(out, self._n_params, "out")
+        _call(lib.scm_model_eval, self._ptr, state._ptr, p, self._n_params)
         return out
 
     def eval_subset(self, state: State, params, out=None) -> np.ndarray:
@@ -678,14 +712,18 @@ def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=
     return o, keep
 
 
+_REPORT_INIT = lib.scm_tug_report_init()
+
+
 def _tug(fn, head, goal, weights, n, space, options) -> Report:
-    """fn(*head, goal, row weights, options, report): the tugging calls."""
+    """fn(*head, goal, row weights, options, report): the tugging calls
+    (no options: NULL, the library's defaults)."""
     g, gp = _in(goal, "goal", n)
     wp = ffi.NULL
     if weights is not None:
         w, wp = _in(weights, "weights", n)
-    o, keep = _options(space, **options)
-    rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+    o, keep = _options(space, **options) if options else (ffi.NULL, None)
+    rep = ffi.new("scm_tug_report *", _REPORT_INIT)
     _call(fn, *head, gp, wp, o, rep)
     return _report(rep)
 
@@ -826,8 +864,9 @@ class Instance:
 
     def eval(self, out=None) -> np.ndarray:
         """The configuration with the actual values of hysteretic parameters."""
-        out, p = _out(out, (self.model.param_count,), "out")
-        _call(lib.scm_instance_eval, self._ptr, p, out.size)
+        n = self.model._n_params
+        out, p = _out_flat(out, n, "out")
+        _call(lib.scm_instance_eval, self._ptr, p, n)
         return out
 
     def actual(self, param) -> float:

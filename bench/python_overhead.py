@@ -1,0 +1,54 @@
+"""What the Python bindings add to a call: Model.eval(state, out=) at
+P = 100 and Tugger.tug on a triangle, each against the same C function
+called straight through cffi's lib (the floor of any cffi binding) in the
+same run. Prints ns a call (best of 5) and the difference.
+
+    python_overhead.py
+"""
+import timeit
+
+import numpy as np
+
+import scm
+from scm._core import ffi, lib, _err
+
+
+def best(call, number):
+    return min(timeit.repeat(call, number=number, repeat=5)) / number * 1e9
+
+
+def row(what, api, raw):
+    print(f"{what:<34} {api:9.0f} {raw:9.0f} {api - raw:9.0f}")
+
+
+def main():
+    edge = scm.Complex(["a", "b"], [["a", "b"]])
+    space = scm.Space([edge])
+    model = scm.Model(space, [f"p{i}" for i in range(100)])
+    model.vertices = np.arange(200.0).reshape(2, 100)
+    state = scm.State(space)
+    out = np.empty(100)
+    p, err = ffi.from_buffer("double[]", out), _err()
+    print(f"{'call':<34} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
+    row("Model.eval(state, out=), P = 100", best(lambda: model.eval(state, out=out), 200000),
+        best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000))
+
+    tri = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
+    space = scm.Space([tri])
+    model = scm.Model(space, ["x", "y"])
+    model.vertices = [[1.0, 0.0], [-0.5, 0.866], [-0.5, -0.866]]
+    state, tugger = scm.State(space), scm.Tugger(space)
+    state.weights = [0.4, 0.3, 0.3]
+    at = model.eval(state)
+    goal = at + [0.02, 0.01]
+    tugger.tug(state, model, [0, 1], goal)  # there: each call below converges at once
+    idx, gp = ffi.new("size_t[]", [0, 1]), ffi.from_buffer("double[]", goal)
+    rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+    row("Tugger.tug, triangle, at the goal", best(
+        lambda: tugger.tug(state, model, [0, 1], goal), 50000), best(
+        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
+                                          ffi.NULL, ffi.NULL, rep, err), 50000))
+
+
+if __name__ == "__main__":
+    main()
