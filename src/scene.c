@@ -62,6 +62,7 @@ void scm_scene_destroy(scm_scene *sc)
         smodel *m = &sc->models[i];
         scm__free(&a, m->name);
         scm__free(&a, m->config);
+        scm__free(&a, m->factor);
         scm_state_destroy(m->next);
         scm_tugger_destroy(m->tugger);
         scm_instance_destroy(m->inst);
@@ -70,6 +71,7 @@ void scm_scene_destroy(scm_scene *sc)
     }
     for (i = 0; i < sc->n_points; i++) {
         scm__free(&a, sc->points[i].name);
+        scm__free(&a, sc->points[i].locked);
         scm__chain_free(sc, sc->points[i].chain);
         scm_space_destroy(sc->points[i].reuse);
     }
@@ -370,6 +372,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
 {
     static const char fn[] = "scm_scene_add_model";
     smodel mo;
+    size_t factor[SCM_MAX_FACTORS];
     scm_space *sp;
     scm_instance_def idef = scm_instance_default_def();
     scm_state_def sdef = scm_state_default_def();
@@ -391,11 +394,11 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     mo.parent = SCM_SCENE_NONE;
     mo.attach = scm_attach_default_def();
     for (i = 0; i < n; i++) {
-        st = scm_scene_factor_index(sc, factor_names[i], &mo.factor[i], err);
+        st = scm_scene_factor_index(sc, factor_names[i], &factor[i], err);
         if (st != SCM_OK)
             return scm__fail(err, st, "%s: model factor %zu: no scene factor named '%s'",
                              fn, i, factor_names[i] ? factor_names[i] : "(NULL)");
-        if (!same_structure(scm_space_factor(sp, i), sc->factors[mo.factor[i]].complex))
+        if (!same_structure(scm_space_factor(sp, i), sc->factors[factor[i]].complex))
             return scm__fail(err, SCM_ERR_MISMATCH, "%s: model factor %zu and scene factor "
                              "'%s' differ in symbols or simplices", fn, i, factor_names[i]);
     }
@@ -405,7 +408,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         st = scm_state_create(&sdef, sp, &mo.next, err);
     for (i = 0; i < n && st == SCM_OK; i++) { /* the scene's factor states */
         size_t size;
-        const scm_state *fs = sc->factors[mo.factor[i]].state;
+        const scm_state *fs = sc->factors[factor[i]].state;
         const double *w = scm_state_simplex_weights(fs, 0, &size);
         st = scm_state_set_factor(mo.next, i, scm_state_factor_simplex(fs, 0), w, size, err);
     }
@@ -414,7 +417,8 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         st = scm_instance_create(&idef, model, &mo.inst, err);
     if (st == SCM_OK) {
         mo.config = scm__calloc(&sc->alloc, scm_model_param_count(model), sizeof(double));
-        if (mo.config == NULL ||
+        mo.factor = scm__memdup(&sc->alloc, factor, n, sizeof(size_t));
+        if (mo.config == NULL || (n > 0 && mo.factor == NULL) ||
             !scm__grow(&sc->alloc, (void **)&sc->models, &sc->models_cap, sc->n_models,
                        sizeof mo))
             st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
@@ -422,6 +426,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
     if (st != SCM_OK) {
         scm__free(&sc->alloc, mo.name);
         scm__free(&sc->alloc, mo.config);
+        scm__free(&sc->alloc, mo.factor);
         scm_state_destroy(mo.next);
         scm_instance_destroy(mo.inst);
         return st;
@@ -508,6 +513,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
 {
     static const char fn[] = "scm_scene_add_tug_point";
     spoint p;
+    size_t lk[SCM_MAX_FACTORS];
     size_t i;
     scm_status st = scm__scene_check_model(sc, m, fn, err);
     if (st != SCM_OK)
@@ -530,7 +536,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
     p.graphic_point = graphic_point;
     p.n_locked = n_locked;
     for (i = 0; i < n_locked; i++) {
-        st = scm_scene_factor_index(sc, locked[i], &p.locked[i], err);
+        st = scm_scene_factor_index(sc, locked[i], &lk[i], err);
         if (st != SCM_OK)
             return scm__fail(err, st, "%s: locked factor '%s' is not a scene factor", fn,
                              locked[i] ? locked[i] : "(NULL)");
@@ -539,11 +545,14 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
                   fn, err);
     if (st == SCM_OK)
         st = scm__within(err, scm__chain_check(sc, m, err), fn);
-    if (st == SCM_OK && !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
-                                   sc->n_points, sizeof p))
+    if (st == SCM_OK && ((n_locked > 0 && (p.locked = scm__memdup(&sc->alloc, lk, n_locked,
+                                                                  sizeof(size_t))) == NULL) ||
+                         !scm__grow(&sc->alloc, (void **)&sc->points, &sc->points_cap,
+                                    sc->n_points, sizeof p)))
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm__free(&sc->alloc, p.name);
+        scm__free(&sc->alloc, p.locked);
         return st;
     }
     sc->points[sc->n_points] = p;

@@ -22,7 +22,7 @@ typedef struct smodel {
     scm_state *next;  /* scratch: the state the instance moves to */
     double *config;   /* scratch: the configuration */
     size_t n_factors;
-    size_t factor[SCM_MAX_FACTORS]; /* scene factor of each model factor */
+    size_t *factor;                 /* scene factor of each model factor */
     double placement[3];            /* x, y, angle */
     size_t parent;                  /* SCM_SCENE_NONE: rides on nothing */
     scm_attach_def attach;          /* how, when parent is a model */
@@ -50,7 +50,7 @@ typedef struct schain {
 typedef struct spoint {
     char *name;
     size_t model, graphic_point, n_locked;
-    size_t locked[SCM_MAX_FACTORS];
+    size_t *locked;      /* n_locked scene factors (NULL: none) */
     int pending;
     double goal[2];
     schain *chain;       /* NULL until the point's first tug */
