@@ -6,8 +6,9 @@
  *    goal under 1 ms; and, separately, drawing that list with cairo at
  *    1024 x 1024.
  * 2. Crowds: N trapeze guys (examples/trapeze.json, mass-spring), each a
- *    clone of one loaded scene (scm_scene_clone), and for comparison each
- *    its own loaded file: the bytes each takes (live allocations, counted
+ *    clone of one loaded scene (scm_scene_clone) with scratch of its own
+ *    or shared in one family (share_scratch), and for comparison each its
+ *    own loaded file: the bytes each takes (live allocations, counted
  *    by the allocator), and the time to step every one by 1/60 s and
  *    evaluate its models -- how many fit a 16.7 ms frame.
  *
@@ -171,7 +172,7 @@ static int crowd_of_files(const char *dir, size_t n)
  * differently so that they swing apart: bytes after cloning (models,
  * graphics and complexes shared) and after their first steps (which make
  * each clone's tugger and chains). */
-static int crowd_of_clones(const char *dir, size_t n)
+static int crowd_of_clones(const char *dir, size_t n, int family)
 {
     counter count = {0};
     scm_allocator hooks = {counted_alloc, counted_free, &count};
@@ -186,8 +187,10 @@ static int crowd_of_clones(const char *dir, size_t n)
      * and every clone shares their spaces. */
     scm_scene_step(scm_file_scene(f), 1.0 / 60, NULL);
     def.allocator = &hooks;
+    def.share_scratch = family; /* the first clone begins the family */
     for (i = 0; i < n; i++)
-        if (scm_scene_clone(scm_file_scene(f), &def, &scenes[i], NULL) != SCM_OK) {
+        if (scm_scene_clone(family && i > 0 ? scenes[0] : scm_file_scene(f), &def,
+                            &scenes[i], NULL) != SCM_OK) {
             fprintf(stderr, "bench_frame: clone %zu failed\n", i);
             return 1;
         }
@@ -199,8 +202,10 @@ static int crowd_of_clones(const char *dir, size_t n)
         scm_scene_request_tug(scenes[i], bar, xy, NULL);
     }
     step_all(scenes, n, 2);
-    printf("crowd of %zu clones: %.1f KB each when cloned\n", n, cloned / (double)n / 1024);
-    crowd_line("cloned from one file", n, (double)count.live, step_all(scenes, n, 60));
+    printf("crowd of %zu clones%s: %.1f KB each when cloned\n", n,
+           family ? " in one family" : "", cloned / (double)n / 1024);
+    crowd_line(family ? "cloned, sharing their scratch" : "cloned, scratch their own", n,
+               (double)count.live, step_all(scenes, n, 60));
     for (i = 0; i < n; i++)
         scm_scene_destroy(scenes[i]);
     free(scenes);
@@ -214,5 +219,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: bench_frame EXAMPLES_DIR\n");
         return 2;
     }
-    return cartoon(argv[1]) || crowd_of_files(argv[1], 200) || crowd_of_clones(argv[1], 5000);
+    return cartoon(argv[1]) || crowd_of_files(argv[1], 200) ||
+           crowd_of_clones(argv[1], 5000, 0) || crowd_of_clones(argv[1], 5000, 1);
 }

@@ -49,6 +49,7 @@ void scm_scene_destroy(scm_scene *sc)
     if (sc == NULL)
         return;
     a = sc->alloc;
+    scm__family_leave(sc);
     for (i = 0; i < sc->n_drivers; i++)
         sc->drivers[i].ops->destroy(sc->drivers[i].self, &a);
     scm__free(&a, sc->drivers);
@@ -72,7 +73,7 @@ void scm_scene_destroy(scm_scene *sc)
     for (i = 0; i < sc->n_points; i++) {
         scm__free(&a, sc->points[i].name);
         scm__free(&a, sc->points[i].locked);
-        scm__chain_free(sc, sc->points[i].chain);
+        scm__chain_free(sc->points[i].chain);
         scm_space_destroy(sc->points[i].reuse);
     }
     for (i = 0; i < sc->n_zorders; i++)
@@ -431,6 +432,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         scm_instance_destroy(mo.inst);
         return st;
     }
+    scm__family_leave(sc); /* a new structure: the family's scratch no longer fits */
     mo.model = scm_model_reference(model);
     mo.graphic = scm_graphic_reference(graphic);
     sc->models[sc->n_models++] = mo;
@@ -555,6 +557,7 @@ scm_status scm_scene_add_tug_point(scm_scene *sc, const char *name, size_t m,
         scm__free(&sc->alloc, p.locked);
         return st;
     }
+    scm__family_leave(sc); /* a new structure: the family's scratch no longer fits */
     sc->points[sc->n_points] = p;
     if (point != NULL)
         *point = sc->n_points;

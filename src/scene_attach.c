@@ -75,20 +75,22 @@ scm_status scm_scene_model_transform(const scm_scene *sc, size_t m, double trans
 /* A chain's columns are bytes. */
 typedef char scm__chain_columns_fit[SCM_MAX_FACTORS < 255 ? 1 : -1];
 
-void scm__chain_free(scm_scene *sc, schain *ch)
+void scm__chain_free(schain *ch)
 {
+    scm_allocator a;
     size_t k;
     if (ch == NULL)
         return;
+    a = ch->alloc;
     for (k = 0; k < ch->n_models; k++) {
         scm_state_destroy(ch->part[k]);
         scm_state_destroy(ch->before[k]);
     }
-    scm__free(&sc->alloc, ch->rows);
+    scm__free(&a, ch->rows);
     scm_tugger_destroy(ch->tugger);
     scm_state_destroy(ch->state);
     scm_space_destroy(ch->space);
-    scm__free(&sc->alloc, ch);
+    scm__free(&a, ch);
 }
 
 /* The chain factor of scene factor f, added when new; SCM_SCENE_NONE when
@@ -120,7 +122,7 @@ static scm_status chain_space(scm_scene *sc, schain *ch, scm_space *reuse, scm_e
         complexes[c] = sc->factors[ch->factor[c]].complex;
         names[c] = sc->factors[ch->factor[c]].name;
     }
-    sdef.allocator = tdef.allocator = gdef.allocator = &sc->alloc;
+    sdef.allocator = tdef.allocator = gdef.allocator = &ch->alloc;
     if (reuse != NULL) {
         ch->space = scm_space_reference(reuse);
         st = SCM_OK;
@@ -174,26 +176,86 @@ scm_status scm__chain_check(const scm_scene *sc, size_t m, scm_error *err)
     return chain_layout(sc, m, &ch, err);
 }
 
+/* Where point pt's chain is kept: the point's, or its scene's family's. */
+static schain **chain_slot(scm_scene *sc, const spoint *pt)
+{
+    return sc->family ? &sc->family->chain[pt - sc->points] : (schain **)&pt->chain;
+}
+
+schain *scm__point_chain(const scm_scene *sc, size_t p)
+{
+    return *chain_slot((scm_scene *)sc, &sc->points[p]);
+}
+
 /* The chain of point pt, built at its first use: a scene's points cost
  * nothing until tugged (crowds of clones, scm_scene_clone). */
-static scm_status point_chain(scm_scene *sc, spoint *pt, scm_error *err)
+static scm_status point_chain(scm_scene *sc, spoint *pt, schain **out, scm_error *err)
 {
-    schain *ch;
+    schain **slot = chain_slot(sc, pt), *ch;
+    const scm_allocator *a = sc->family ? &sc->family->alloc : &sc->alloc;
     scm_status st;
-    if (pt->chain != NULL)
+    *out = *slot;
+    if (*slot != NULL)
         return SCM_OK;
-    ch = scm__calloc(&sc->alloc, 1, sizeof *ch);
+    ch = scm__calloc(a, 1, sizeof *ch);
     if (ch == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    ch->alloc = *a;
     st = chain_layout(sc, pt->model, ch, err);
     if (st == SCM_OK && ch->n_models > 1)
         st = chain_space(sc, ch, pt->reuse, err);
     if (st != SCM_OK) {
-        scm__chain_free(sc, ch);
+        scm__chain_free(ch);
         return st;
     }
-    pt->chain = ch;
+    *out = *slot = ch;
     return SCM_OK;
+}
+
+/* ---- families of clones ------------------------------------------------ */
+
+static void family_free(sfamily *f)
+{
+    scm_allocator a = f->alloc;
+    size_t i;
+    for (i = 0; i < f->n_points && f->chain != NULL; i++)
+        scm__chain_free(f->chain[i]);
+    for (i = 0; i < f->n_models && f->tugger != NULL; i++)
+        scm_tugger_destroy(f->tugger[i]);
+    scm__free(&a, f->chain);
+    scm__free(&a, f->tugger);
+    scm__free(&a, f);
+}
+
+scm_status scm__family_join(scm_scene *sc, const scm_scene *src, scm_error *err)
+{
+    sfamily *f = src->family;
+    if (f == NULL) {
+        f = scm__calloc(&sc->alloc, 1, sizeof *f);
+        if (f == NULL)
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+        f->alloc = sc->alloc;
+        f->n_points = sc->n_points;
+        f->n_models = sc->n_models;
+        f->chain = scm__calloc(&sc->alloc, sc->n_points + 1, sizeof *f->chain);
+        f->tugger = scm__calloc(&sc->alloc, sc->n_models + 1, sizeof *f->tugger);
+        scm__ref_init(&f->refs);
+        if (f->chain == NULL || f->tugger == NULL) {
+            family_free(f);
+            return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+        }
+    } else {
+        scm__ref_inc(&f->refs);
+    }
+    sc->family = f;
+    return SCM_OK;
+}
+
+void scm__family_leave(scm_scene *sc)
+{
+    if (sc->family != NULL && scm__ref_dec(&sc->family->refs))
+        family_free(sc->family);
+    sc->family = NULL;
 }
 
 /* After an attachment changed: every tug point's chain still fits
@@ -207,8 +269,9 @@ static scm_status reset_chains(scm_scene *sc, scm_error *err)
         if (st != SCM_OK)
             return st;
     }
+    scm__family_leave(sc);
     for (p = 0; p < sc->n_points; p++) {
-        scm__chain_free(sc, sc->points[p].chain);
+        scm__chain_free(sc->points[p].chain);
         scm_space_destroy(sc->points[p].reuse);
         sc->points[p].chain = NULL;
         sc->points[p].reuse = NULL;
@@ -481,13 +544,13 @@ static void zone_offsets(const scm_state *s, size_t *off)
 }
 
 /* Room for count doubles in the chain's scratch (NULL: out of memory). */
-static double *chain_rows(scm_scene *sc, schain *ch, size_t count)
+static double *chain_rows(schain *ch, size_t count)
 {
     if (count > ch->rows_cap) {
-        double *grown = scm__calloc(&sc->alloc, count, sizeof(double));
+        double *grown = scm__calloc(&ch->alloc, count, sizeof(double));
         if (grown == NULL)
             return NULL;
-        scm__free(&sc->alloc, ch->rows);
+        scm__free(&ch->alloc, ch->rows);
         ch->rows = grown;
         ch->rows_cap = count;
     }
@@ -526,7 +589,7 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
         m_cols[k] = scm_state_zone_weight_count(part[k]);
         total += (ct->key_start[k + 1] - ct->key_start[k]) * m_cols[k];
     }
-    if (total > 0 && chain_rows(ct->sc, ch, total) == NULL)
+    if (total > 0 && chain_rows(ch, total) == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
     for (k = 0; k < ch->n_models; k++)
         if (ct->key_start[k + 1] > ct->key_start[k])
@@ -587,10 +650,9 @@ static int chain_accumulates(const scm_scene *sc, const schain *ch)
 
 /* Whether scene factor f may move in a tug of pt: a factor of a follower
  * and not locked by the point, the caller or a driver. */
-static int is_free(const scm_scene *sc, const spoint *pt, size_t f, const size_t *extra,
-                   size_t n_extra)
+static int is_free(const scm_scene *sc, const spoint *pt, const schain *ch, size_t f,
+                   const size_t *extra, size_t n_extra)
 {
-    const schain *ch = pt->chain;
     size_t k, i;
     int follower = 0;
     if (sc->factors[f].driven)
@@ -671,27 +733,28 @@ static scm_status end_tug(scm_scene *sc, schain *ch, const scm_state *s, int hoo
 
 /* The tugger of pt's chain: the chain's own, or its one model's, made at
  * the model's first tug. */
-static scm_status chain_tugger(scm_scene *sc, const spoint *pt, scm_tugger **out,
-                               scm_error *err)
+static scm_status chain_tugger(scm_scene *sc, const spoint *pt, const schain *ch,
+                               scm_tugger **out, scm_error *err)
 {
     smodel *mo = &sc->models[pt->model];
+    scm_tugger **slot = sc->family ? &sc->family->tugger[pt->model] : &mo->tugger;
     scm_tugger_def def = scm_tugger_default_def();
     scm_status st = SCM_OK;
-    if (pt->chain->space != NULL) {
-        *out = pt->chain->tugger;
+    if (ch->space != NULL) {
+        *out = ch->tugger;
         return SCM_OK;
     }
-    def.allocator = &sc->alloc;
-    if (mo->tugger == NULL)
-        st = scm_tugger_create(&def, scm_model_space(mo->model), 2, &mo->tugger, err);
-    *out = mo->tugger;
+    def.allocator = sc->family ? &sc->family->alloc : &sc->alloc;
+    if (*slot == NULL)
+        st = scm_tugger_create(&def, scm_model_space(mo->model), 2, slot, err);
+    *out = *slot;
     return st;
 }
 
 /* The state a tug of pt moves: the chain's own, or its one model's. */
-static scm_state *tugged_state(const scm_scene *sc, const spoint *pt)
+static scm_state *tugged_state(const scm_scene *sc, const spoint *pt, const schain *ch)
 {
-    return pt->chain->space ? pt->chain->state : sc->models[pt->model].inst->state;
+    return ch->space ? ch->state : sc->models[pt->model].inst->state;
 }
 
 scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const size_t *extra,
@@ -706,19 +769,18 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
     chain_target ct;
     scm_tugger *tugger;
     scm_state *s;
-    scm_status st = point_chain(sc, pt, err);
+    scm_status st = point_chain(sc, pt, &ch, err);
     if (st == SCM_OK)
-        st = chain_tugger(sc, pt, &tugger, err);
+        st = chain_tugger(sc, pt, ch, &tugger, err);
     if (st != SCM_OK)
         return st;
-    ch = pt->chain;
     if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
         o = scm_tug_default_options();
         memcpy(&o, opts, opts->struct_size);
         o.struct_size = sizeof o;
     }
     for (c = 0; c < ch->n_factors; c++)
-        if (!is_free(sc, pt, ch->factor[c], extra, n_extra))
+        if (!is_free(sc, pt, ch, ch->factor[c], extra, n_extra))
             locked[n_locked++] = c;
     o.locked_factors = locked;
     o.n_locked_factors = n_locked;
@@ -736,7 +798,7 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
     st = begin_tug(sc, ch, err); /* changes nothing when it fails */
     if (st != SCM_OK)
         return st;
-    s = tugged_state(sc, pt);
+    s = tugged_state(sc, pt, ch);
     st = scm_tugger_tug(tugger, s, &target, &o, report, err);
     if (st != SCM_OK) {
         undo_tug(sc, ch);
@@ -753,11 +815,11 @@ scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2]
     size_t k;
     scm_status st;
     *done = 0;
-    if (sc->points[p].chain == NULL)
+    ct.ch = scm__point_chain(sc, p);
+    if (ct.ch == NULL)
         return SCM_OK;
     ct.sc = sc;
     ct.pt = &sc->points[p];
-    ct.ch = sc->points[p].chain;
     st = collect_keys(&ct, err);
     for (k = 0; k < ct.ch->n_models && st == SCM_OK; k++) {
         scm_instance *inst = sc->models[ct.ch->model[k]].inst;
@@ -782,6 +844,7 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     scm_scene *sc = (scm_scene *)scene; /* evaluation writes scratch only */
     chain_target ct;
     const schain *ch;
+    schain *chain;
     const scm_state *s;
     double xy[2], *zone_jac;
     size_t f, total = 0, cols, c, zone_col = 0;
@@ -796,19 +859,19 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     if (jac_len != 2 * total)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the Jacobian is 2 x %zu = %zu values, "
                          "buffer holds %zu", fn, total, 2 * total, jac_len);
-    st = point_chain(sc, &sc->points[p], err);
+    st = point_chain(sc, &sc->points[p], &chain, err);
     if (st != SCM_OK)
         return scm__within(err, st, fn);
-    ch = sc->points[p].chain;
-    load_chain_state(sc, sc->points[p].chain);
-    s = tugged_state(sc, &sc->points[p]);
+    ch = chain;
+    load_chain_state(sc, chain);
+    s = tugged_state(sc, &sc->points[p], chain);
     cols = scm_state_zone_weight_count(s);
     zone_jac = scm__calloc(&sc->alloc, 2 * cols, sizeof(double));
     if (zone_jac == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     ct.sc = sc;
     ct.pt = &sc->points[p];
-    ct.ch = sc->points[p].chain;
+    ct.ch = chain;
     st = collect_keys(&ct, err);
     if (st == SCM_OK)
         st = eval_chain(&ct, s, xy, zone_jac, 2, cols, err);

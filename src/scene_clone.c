@@ -67,8 +67,8 @@ static scm_status clone_points(scm_scene *sc, const scm_scene *src, scm_error *e
         if (st != SCM_OK)
             return st;
         sc->points[p].pending = from->pending;
-        if (from->chain != NULL && from->chain->space != NULL)
-            sc->points[p].reuse = scm_space_reference(from->chain->space);
+        if (scm__point_chain(src, p) != NULL && scm__point_chain(src, p)->space != NULL)
+            sc->points[p].reuse = scm_space_reference(scm__point_chain(src, p)->space);
         else if (from->reuse != NULL)
             sc->points[p].reuse = scm_space_reference(from->reuse);
         memcpy(sc->points[p].goal, from->goal, sizeof from->goal);
@@ -175,6 +175,8 @@ scm_status scm_scene_clone(const scm_scene *src, const scm_scene_def *def, scm_s
         st = clone_orders(sc, src, err);
     if (st == SCM_OK)
         st = clone_drivers(sc, src, err);
+    if (st == SCM_OK && d.share_scratch)
+        st = scm__family_join(sc, src, err);
     if (st != SCM_OK) {
         scm_scene_destroy(sc);
         return scm__within(err, st, fn);

@@ -31,6 +31,7 @@ typedef struct smodel {
 /* What tugging a point moves: its model and every model it rides on, and
  * the state space of their factors (scene_attach.c). */
 typedef struct schain {
+    scm_allocator alloc; /* its scene's, or its family's (sfamily) */
     size_t n_models, model[SCM_MAX_ATTACH_DEPTH]; /* the point's model, then up */
     size_t n_followers;              /* model[0 .. n_followers-1] may move */
     size_t n_factors, factor[SCM_MAX_FACTORS]; /* scene factors of the space */
@@ -64,6 +65,17 @@ typedef struct szorder {
     size_t *models;
 } szorder;
 
+/* Tugging scratch a family of clones shares (scm_scene_def.share_scratch):
+ * per tug point its chain, per model its tugger, each built at its first
+ * use by any member; reference counted by the members. */
+typedef struct sfamily {
+    scm__refcount refs;
+    scm_allocator alloc;
+    size_t n_points, n_models;
+    schain **chain;
+    scm_tugger **tugger;
+} sfamily;
+
 typedef struct sdriver {
     const scm__driver_ops *ops;
     void *self;
@@ -89,6 +101,7 @@ struct scm_scene {
     szorder *zorders;
     size_t n_zorders, zorders_cap;
     scm_display_list *scratch_list;
+    sfamily *family; /* NULL: the scene's own chains and tuggers */
 };
 
 #define SCM__NONE_MODEL ((size_t)-1)
@@ -113,7 +126,14 @@ scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
  * freeing one; model m's world transform, and the
  * configuration it renders with in m's scratch. */
 scm_status scm__chain_check(const scm_scene *scene, size_t model, scm_error *err);
-void scm__chain_free(scm_scene *scene, schain *chain);
+void scm__chain_free(schain *chain);
+/* The chain point p tugs now: its own, its family's, or NULL (not built). */
+schain *scm__point_chain(const scm_scene *scene, size_t p);
+/* Puts scene (a clone, structure as src's) in src's family, or a new one
+ * when src has none; and takes a scene out of its family (its chains and
+ * tuggers are its own again, built at their next use). */
+scm_status scm__family_join(scm_scene *scene, const scm_scene *src, scm_error *err);
+void scm__family_leave(scm_scene *scene);
 scm_status scm__scene_world(const scm_scene *scene, size_t model, double *t, scm_error *err);
 /* Point p's position from only the parameters it depends on, through its
  * chain (*done = 1); *done = 0 when the point has no chain yet (it was

@@ -334,16 +334,12 @@ static void clone_errors(void **state)
     scm_file_destroy(f);
 }
 
-/* Every allocation of a clone failing in turn: each is SCM_ERR_NO_MEMORY,
- * frees what it took, leaves *out and the source; then the clone works,
- * its first tug (building its chain and tugger) failing cleanly too. */
-static void clone_allocation_failures(void **state)
+/* Every allocation of a clone (share: in a family) failing in turn: each
+ * is SCM_ERR_NO_MEMORY, frees what it took and leaves *out; then the clone
+ * works. Returns how many allocations a clone made. */
+static long sweep_clones(const scm_scene *src, int share)
 {
-    scm_file *f = load_example("cartoon.json");
-    scm_scene *src = scm_file_scene(f);
-    print before = fingerprint(src);
     long at;
-    (void)state;
     for (at = 0;; at++) {
         test_allocator t;
         scm_scene_def def = scm_scene_default_def();
@@ -352,19 +348,31 @@ static void clone_allocation_failures(void **state)
         scm_status st;
         test_allocator_init(&t, at);
         def.allocator = &t.hooks;
+        def.share_scratch = share;
         st = scm_scene_clone(src, &def, &copy, &err);
         if (st == SCM_OK) {
-            double xy[2];
             assert_int_equal(t.failures, 0);
-            expect_ok(scm_scene_tug_point_position(copy, 0, xy, NULL));
+            t.fail_at = -1;
+            expect_ok(scm_scene_step(copy, 1.0 / 60, NULL));
             scm_scene_destroy(copy);
             assert_int_equal(t.allocs, t.frees);
-            break;
+            return at;
         }
         expect_error(&err, st, SCM_ERR_NO_MEMORY, "scm_scene_clone", "out of memory");
         assert_null(copy);
         assert_int_equal(t.allocs, t.frees);
     }
+}
+
+/* The sweep above, then a clone's first tug (building its chain and
+ * tugger) failing cleanly at each allocation too; the source unchanged. */
+static void clone_allocation_failures(void **state)
+{
+    scm_file *f = load_example("cartoon.json");
+    scm_scene *src = scm_file_scene(f);
+    print before = fingerprint(src);
+    long at = sweep_clones(src, 0);
+    (void)state;
     assert_true(at > 20);
     for (at = 0;; at++) { /* a clone's first tug */
         test_allocator t;
@@ -398,6 +406,81 @@ static void clone_allocation_failures(void **state)
     scm_file_destroy(f);
 }
 
+static scm_scene *family_clone(const scm_scene *src, const scm_allocator *a)
+{
+    scm_scene_def def = scm_scene_default_def();
+    scm_scene *copy = NULL;
+    scm_error err;
+    def.allocator = a;
+    def.share_scratch = 1;
+    if (scm_scene_clone(src, &def, &copy, &err) != SCM_OK)
+        fail_msg("%s", err.message);
+    return copy;
+}
+
+/* Clones in one family (share_scratch) move exactly as clones with scratch
+ * of their own; once one member has tugged, another's steps allocate
+ * nothing; the member that began the family may go first; a member that
+ * changes its structure leaves the family and still tugs right. */
+static void families_share_scratch(void **state)
+{
+    scm_file *f = load_example("trapeze.json");
+    scm_scene *src = scm_file_scene(f), *own[4], *kin[4];
+    test_allocator t;
+    size_t bar = point_named(src, "bar"), i, k;
+    long before;
+    (void)state;
+    test_allocator_init(&t, -1);
+    for (i = 0; i < 4; i++) {
+        own[i] = clone_of(src);
+        kin[i] = i == 0 ? family_clone(src, &t.hooks) : family_clone(kin[0], &t.hooks);
+    }
+    for (k = 0; k < 40; k++)
+        for (i = 0; i < 4; i++) {
+            if (k % 4 == 0) {
+                double xy[2];
+                expect_ok(scm_scene_tug_point_position(own[i], bar, xy, NULL));
+                xy[0] += (double)(i + 1) * 2;
+                expect_ok(scm_scene_request_tug(own[i], bar, xy, NULL));
+                expect_ok(scm_scene_request_tug(kin[i], bar, xy, NULL));
+            }
+            expect_ok(scm_scene_step(own[i], 1.0 / 60, NULL));
+            if (i > 0 && k == 0)
+                before = t.allocs;
+            expect_ok(scm_scene_step(kin[i], 1.0 / 60, NULL));
+            if (i > 0 && k == 0) /* the family's chains and tuggers exist */
+                assert_int_equal(t.allocs, before);
+        }
+    for (i = 0; i < 4; i++)
+        assert_same(own[i], kin[i]);
+    scm_scene_destroy(kin[0]); /* the family's first member goes first */
+    expect_ok(scm_scene_attach(kin[1], 1, 0, NULL, NULL)); /* kin[1] leaves */
+    for (k = 0; k < 20; k++)
+        for (i = 1; i < 4; i++) {
+            expect_ok(scm_scene_step(kin[i], 1.0 / 60, NULL));
+            if (i != 1)
+                expect_ok(scm_scene_step(own[i], 1.0 / 60, NULL));
+        }
+    for (i = 2; i < 4; i++)
+        assert_same(own[i], kin[i]);
+    for (i = 0; i < 4; i++) {
+        scm_scene_destroy(own[i]);
+        if (i > 0)
+            scm_scene_destroy(kin[i]);
+    }
+    assert_int_equal(t.allocs, t.frees);
+    scm_file_destroy(f);
+}
+
+/* Joining a family fails cleanly when memory runs out, as any clone. */
+static void family_allocation_failures(void **state)
+{
+    scm_file *f = load_example("trapeze.json");
+    (void)state;
+    assert_true(sweep_clones(scm_file_scene(f), 1) > 20);
+    scm_file_destroy(f);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -409,6 +492,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(clone_leaves_the_recording),
         cmocka_unit_test(clone_errors),
         cmocka_unit_test(clone_allocation_failures),
+        cmocka_unit_test(families_share_scratch),
+        cmocka_unit_test(family_allocation_failures),
     };
     examples = argc > 1 ? argv[1] : "examples";
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -41,6 +41,17 @@ typedef struct scm_scene scm_scene;
 typedef struct scm_scene_def {
     size_t struct_size;              /* sizeof(scm_scene_def) */
     const scm_allocator *allocator;  /* NULL: malloc and free */
+    /* Added after 0.1 (appended; older callers keep the defaults). */
+    int share_scratch;  /* scm_scene_clone only: 1 puts the clone in a
+                           family of scenes that share their tugging
+                           scratch (tuggers and tug points' chains, which
+                           hold nothing between calls): the source's family
+                           if it was itself cloned so, else a new one. A
+                           crowd's clones then cost only their state; the
+                           scenes of a family must be used from one thread
+                           at a time. A member that changes its structure
+                           (adds a model or tug point, attaches, detaches)
+                           leaves its family. Default 0: the clone's own. */
 } scm_scene_def;
 
 SCM_API scm_scene_def scm_scene_default_def(void);
@@ -55,9 +66,12 @@ SCM_API void scm_scene_destroy(scm_scene *scene);
  * with their motion (masses, velocities, anchors), enabled or not, and the
  * scene time. A recording in progress is not copied. The copy is
  * independent of scene from then on (either may be destroyed first, and
- * each may run on its own thread): a crowd is one loaded file's scene
- * cloned per character, each clone a few kilobytes (docs/performance.md).
- * def NULL: scene's allocator; else def's (its NULL: malloc and free).
+ * each may run on its own thread, unless def->share_scratch puts them in
+ * one family): a crowd is one loaded file's scene cloned per character,
+ * each clone a few kilobytes (docs/performance.md). def NULL: scene's
+ * allocator and scratch of its own; else def's allocator (its NULL: malloc
+ * and free; a family's shared scratch comes from the allocator of the
+ * scene that began it).
  * On error *out is unchanged and scene untouched. */
 SCM_API scm_status scm_scene_clone(const scm_scene *scene, const scm_scene_def *def,
                                    scm_scene **out, scm_error *err);

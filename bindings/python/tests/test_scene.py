@@ -370,3 +370,21 @@ def test_clone_frees_everything():
     del scene
     gc.collect()
     assert scm.live_allocations() == base
+
+
+def test_a_family_of_clones_moves_as_clones_of_their_own():
+    source = scm.File(EXAMPLES / "trapeze.json").scene
+    head = source.clone(share_scratch=True)
+    family = [head] + [head.clone(share_scratch=True) for _ in range(3)]
+    alone = [source.clone() for _ in range(4)]
+    bar = source.tug_points.index("bar")
+    for i, (a, b) in enumerate(zip(family, alone)):
+        x, y = a.tug_point_position(bar)
+        a.request_tug(bar, (x + 5 * i, y))
+        b.request_tug(bar, (x + 5 * i, y))
+    for _ in range(30):
+        for a, b in zip(family, alone):
+            a.step(1 / 60)
+            b.step(1 / 60)
+    for a, b in zip(family, alone):
+        assert _fingerprint(a) == _fingerprint(b)

@@ -120,15 +120,20 @@ class Scene:
         self._ptr, self._owner = ptr, owner
         return self
 
-    def clone(self) -> "Scene":
+    def clone(self, share_scratch: bool = False) -> "Scene":
         """A new scene sharing this one's complexes, models and graphics (only
         read, never copied) with a copy of everything that moves: factor
         states, hysteretic values, placements, attachments, draw orders, tug
         points, clip players and behaviours in mid-motion, the time (not a
         recording in progress). Independent from then on: a crowd is one
-        loaded file's scene cloned per character, a few kilobytes each."""
+        loaded file's scene cloned per character, a few kilobytes each.
+        share_scratch puts the clone in this scene's family (or begins one):
+        the family's scenes share their tugging scratch, so each costs only
+        its state, and must be used from one thread at a time."""
+        d = _def("scm_scene_def")
+        d.share_scratch = int(share_scratch)
         out = ffi.new("scm_scene **")
-        _call(lib.scm_scene_clone, self._ptr, _def("scm_scene_def"), out)
+        _call(lib.scm_scene_clone, self._ptr, d, out)
         copy = Scene.__new__(Scene)
         copy._ptr = ffi.gc(out[0], lib.scm_scene_destroy)
         copy._owner = None
