@@ -483,7 +483,7 @@ class Model:
         _call(lib.scm_model_create, d, space._ptr, len(params), nm, out)
         self._ptr = ffi.gc(out[0], lib.scm_model_destroy)
         self._n_params = lib.scm_model_param_count(self._ptr)
-        self._index_arrays = {}
+        self._index_arrays: Dict[Optional[tuple], tuple] = {}
 
     @classmethod
     def _borrow(cls, ptr):
@@ -491,7 +491,7 @@ class Model:
         self._ptr = ffi.gc(lib.scm_model_reference(ptr), lib.scm_model_destroy)
         self.space = Space._borrow(lib.scm_model_space(ptr))
         self._n_params = lib.scm_model_param_count(ptr)
-        self._index_arrays = {}
+        self._index_arrays: Dict[Optional[tuple], tuple] = {}
         return self
 
     # Fixed when the model is made: read once, not through C at every call.
