@@ -426,10 +426,9 @@ static scm_status eval_points(void *user_data, const scm_state *trial, double *v
 {
     point_target *pt = user_data;
     gvalues gv;
-    size_t i, j, k;
+    size_t i, j;
     (void)rows;
-    for (k = 0; k < pt->n_keys; k++)
-        pt->vals[k] = scm__instance_trial_value(pt->inst, trial, pt->keys[k], 0);
+    scm__instance_trial_values(pt->inst, trial, pt->keys, pt->n_keys, pt->vals, NULL);
     gv.dense = NULL;
     gv.keys = pt->keys;
     gv.vals = pt->vals;

@@ -843,8 +843,7 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     static const char fn[] = "scm_scene_tug_point_jacobian";
     scm_scene *sc = (scm_scene *)scene; /* evaluation writes scratch only */
     chain_target ct;
-    const schain *ch;
-    schain *chain;
+    schain *ch;
     const scm_state *s;
     double xy[2], *zone_jac;
     size_t f, total = 0, cols, c, zone_col = 0;
@@ -859,19 +858,18 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     if (jac_len != 2 * total)
         return scm__fail(err, SCM_ERR_SIZE, "%s: the Jacobian is 2 x %zu = %zu values, "
                          "buffer holds %zu", fn, total, 2 * total, jac_len);
-    st = point_chain(sc, &sc->points[p], &chain, err);
+    st = point_chain(sc, &sc->points[p], &ch, err);
     if (st != SCM_OK)
         return scm__within(err, st, fn);
-    ch = chain;
-    load_chain_state(sc, chain);
-    s = tugged_state(sc, &sc->points[p], chain);
+    load_chain_state(sc, ch);
+    s = tugged_state(sc, &sc->points[p], ch);
     cols = scm_state_zone_weight_count(s);
     zone_jac = scm__calloc(&sc->alloc, 2 * cols, sizeof(double));
     if (zone_jac == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     ct.sc = sc;
     ct.pt = &sc->points[p];
-    ct.ch = chain;
+    ct.ch = ch;
     st = collect_keys(&ct, err);
     if (st == SCM_OK)
         st = eval_chain(&ct, s, xy, zone_jac, 2, cols, err);

@@ -58,6 +58,7 @@ static scm_status clone_points(scm_scene *sc, const scm_scene *src, scm_error *e
     size_t p, i;
     for (p = 0; p < src->n_points; p++) {
         const spoint *from = &src->points[p];
+        const schain *chain = scm__point_chain(src, p);
         const char *locked[SCM_MAX_FACTORS];
         scm_status st;
         for (i = 0; i < from->n_locked; i++)
@@ -67,8 +68,8 @@ static scm_status clone_points(scm_scene *sc, const scm_scene *src, scm_error *e
         if (st != SCM_OK)
             return st;
         sc->points[p].pending = from->pending;
-        if (scm__point_chain(src, p) != NULL && scm__point_chain(src, p)->space != NULL)
-            sc->points[p].reuse = scm_space_reference(scm__point_chain(src, p)->space);
+        if (chain != NULL && chain->space != NULL)
+            sc->points[p].reuse = scm_space_reference(chain->space);
         else if (from->reuse != NULL)
             sc->points[p].reuse = scm_space_reference(from->reuse);
         memcpy(sc->points[p].goal, from->goal, sizeof from->goal);
