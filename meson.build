@@ -39,6 +39,8 @@ if host_machine.system() == 'windows'
 endif
 
 cairo_dep = dependency('cairo', required: get_option('cairo'))
+# Meshes' fills: the GLU tessellator (Debian's libglu1-mesa-dev).
+glu_dep = dependency('glu', required: get_option('glu'))
 # Scene files parse with libscm's own copy of jansson (src/third_party), so
 # every target has them, cross builds included, unless -Djson=disabled.
 have_json = get_option('json').allowed()

@@ -1144,6 +1144,32 @@ scm_status scm_display_list_bounds(const scm_display_list *dl, double box[4],
     return scm__ok(err);
 }
 
+scm_status scm_display_list_fit(const scm_display_list *dl, double width, double height,
+                                double margin, double view[6], scm_error *err)
+{
+    static const char fn[] = "scm_display_list_fit";
+    double box[4], bw, bh, s;
+    scm_status st;
+    SCM__CHECK_PARAM(err, fn, dl, "list");
+    SCM__CHECK_ARG(err, fn, view);
+    if (!(width > 0 && height > 0 && width < 1e9 && height < 1e9))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: size %g x %g is not positive "
+                         "and finite", fn, width, height);
+    if (!(margin >= 0) || 2 * margin >= width || 2 * margin >= height)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: margin %g does not fit %g x %g",
+                         fn, margin, width, height);
+    if ((st = scm_display_list_bounds(dl, box, err)) != SCM_OK)
+        return scm__within(err, st, fn);
+    bw = box[2] - box[0] > 0 ? box[2] - box[0] : 1;
+    bh = box[3] - box[1] > 0 ? box[3] - box[1] : 1;
+    s = fmin((width - 2 * margin) / bw, (height - 2 * margin) / bh);
+    view[0] = view[3] = s;
+    view[1] = view[2] = 0;
+    view[4] = width / 2 - s * (box[0] + box[2]) / 2;
+    view[5] = height / 2 - s * (box[1] + box[3]) / 2;
+    return scm__ok(err);
+}
+
 scm_status scm_display_list_append(scm_display_list *dst, const scm_display_list *src,
                                    const double *transform, scm_error *err)
 {

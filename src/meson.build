@@ -13,6 +13,7 @@ scm_sources = files(
   'tug_zone.c',
   'hysteresis.c',
   'graphic.c',
+  'mesh.c', 'mesh_buffer.c', 'mesh_flatten.c', 'mesh_stroke.c',
   'frames.c',
   'scene.c', 'scene_attach.c', 'scene_clone.c',
   'clip.c',
@@ -26,6 +27,10 @@ endif
 if cairo_dep.found()
   scm_sources += files('render_cairo.c')
   scm_deps += cairo_dep
+endif
+if glu_dep.found()
+  scm_sources += files('mesh_fill.c')
+  scm_deps += glu_dep
 endif
 scm_link_whole = []
 scm_inc_private = []
@@ -82,7 +87,7 @@ pkg.generate(scm_lib,
   description: 'Simplicial configuration modeling: state spaces, multilinear maps, tugging',
   # scm_cairo.h includes cairo.h: pkg-config --cflags takes cairo's flags
   # from Requires.private too, and only static links need its libraries.
-  requires_private: cairo_dep.found() ? ['cairo'] : [],
+  requires_private: (cairo_dep.found() ? ['cairo'] : []) + (glu_dep.found() ? ['glu'] : []),
   libraries_private: ['-lm'])
 
 if have_json and not is_wasm

@@ -170,30 +170,22 @@ static scm_status read_options(const scm_render_options *in, scm_render_options 
 static scm_status draw_view(const scm_display_list *dl, cairo_t *cr,
                             const scm_render_options *o, scm_error *err)
 {
-    double box[4];
+    double fit[6];
+    /* an empty list has no bounds to fit and draws nothing anyway */
+    const double *v =
+        o->fit && scm_display_list_fit(dl, o->width, o->height, o->margin, fit, NULL) == SCM_OK
+            ? fit
+            : o->view;
+    cairo_matrix_t m;
     cairo_set_source_rgba(cr, o->background[0], o->background[1], o->background[2],
                           o->background[3]);
     cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
     cairo_paint(cr);
     cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
-    if (o->fit) {
-        if (scm_display_list_bounds(dl, box, NULL) == SCM_OK) {
-            double bw = box[2] - box[0], bh = box[3] - box[1], sx, sy, s;
-            bw = bw > 0 ? bw : 1;
-            bh = bh > 0 ? bh : 1;
-            sx = (o->width - 2 * o->margin) / bw;
-            sy = (o->height - 2 * o->margin) / bh;
-            s = sx < sy ? sx : sy;
-            cairo_translate(cr, o->width / 2.0, o->height / 2.0);
-            cairo_scale(cr, s, s);
-            cairo_translate(cr, -(box[0] + box[2]) / 2, -(box[1] + box[3]) / 2);
-        }
-    } else {
-        cairo_matrix_t m;
-        cairo_matrix_init(&m, o->view[0], o->view[1], o->view[2], o->view[3], o->view[4],
-                          o->view[5]);
-        cairo_transform(cr, &m);
-    }
+    if (o->fit && v == o->view)
+        return scm_cairo_draw(dl, cr, err);
+    cairo_matrix_init(&m, v[0], v[1], v[2], v[3], v[4], v[5]);
+    cairo_transform(cr, &m);
     return scm_cairo_draw(dl, cr, err);
 }
 

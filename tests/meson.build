@@ -158,6 +158,11 @@ if have_json
     dependencies: [support_dep, cairo_dep])
   test('null-args', null_args_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])
+  # Meshes, against the cairo backend's pixels where there is cairo.
+  mesh_exe = executable('test_mesh', 'test_mesh.c', include_directories: scm_inc,
+    dependencies: internal_dep)
+  test('mesh', mesh_exe, suite: 'unit', timeout: 120,
+    args: [meson.project_source_root() / 'examples'])
 endif
 
 # Text is the same in any locale: run in a German one (scripts/test makes

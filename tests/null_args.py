@@ -67,6 +67,7 @@ VALUES = {
     "const scm_allocator *": "NULL",
     "const scm_binding *": "w->bindings",
     "scm_binding": "w->bindings[0]",
+    "scm_mesh_report *": "&w->mesh_report",
 }
 # Queries whose answer for a NULL object is not 0 but the documented "none".
 NONE_ON_NULL = {"scm_state_factor_simplex": "(size_t)-1", "scm_state_zone": "(size_t)-1"}
@@ -74,7 +75,7 @@ ENUMS = {"scm_status", "scm_image_format", "scm_transform_kind", "scm_param_mode
 # Objects of the fixture, by type name.
 OBJECTS = {"scm_complex", "scm_space", "scm_model", "scm_state", "scm_instance",
            "scm_graphic", "scm_display_list", "scm_tugger", "scm_scene", "scm_clip",
-           "scm_file"}
+           "scm_file", "scm_mesh"}
 
 
 def prototypes(headers):

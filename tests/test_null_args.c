@@ -29,6 +29,8 @@ typedef struct world {
     scm_instance *instance;
     scm_display_list *display_list;
     scm_tugger *tugger;
+    scm_mesh *mesh;
+    scm_mesh_report mesh_report;
 #if SCM_HAS_CAIRO
     cairo_surface_t *surface;
     cairo_t *cr;
@@ -84,6 +86,8 @@ static world *world_open(void)
     expect_ok(scm_instance_create(NULL, w->model, &w->instance, &ok_err_));
     expect_ok(scm_display_list_create(NULL, &w->display_list, &ok_err_));
     expect_ok(scm_tugger_create(NULL, w->space, 16, &w->tugger, &ok_err_));
+    expect_ok(scm_mesh_create(NULL, &w->mesh, &ok_err_));
+    w->mesh_report.struct_size = sizeof w->mesh_report;
     assert_non_null(w->clip);
     assert_non_null(w->graphic);
     for (size_t i = 0; i < 64; i++)
@@ -104,6 +108,7 @@ static void world_close(world *w)
     cairo_surface_destroy(w->surface);
 #endif
     scm_tugger_destroy(w->tugger);
+    scm_mesh_destroy(w->mesh);
     scm_display_list_destroy(w->display_list);
     scm_instance_destroy(w->instance);
     scm_state_destroy(w->state);

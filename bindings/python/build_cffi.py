@@ -66,14 +66,15 @@ def declarations(cc, include, build_include, headers):
 
 def main(cc, include, build_include, out):
     features = open(os.path.join(build_include, "scm", "scm_features.h")).read()
-    has = {k: f"#define SCM_HAS_{k} 1" in features for k in ("CAIRO", "JSON", "LAPACKE")}
+    has = {k: f"#define SCM_HAS_{k} 1" in features for k in ("CAIRO", "JSON", "LAPACKE", "GLU")}
     headers = ["scm.h"] + (["scm_cairo.h"] if has["CAIRO"] else []) + \
               (["scm_file.h"] if has["JSON"] else [])
     ffi = cffi.FFI()
     ffi.cdef(declarations(cc, include, build_include, headers) + EXTRA_CDEF)
     ffi.cdef(f"#define SCM_HAS_CAIRO {int(has['CAIRO'])}\n"
              f"#define SCM_HAS_JSON {int(has['JSON'])}\n"
-             f"#define SCM_HAS_LAPACKE {int(has['LAPACKE'])}\n")
+             f"#define SCM_HAS_LAPACKE {int(has['LAPACKE'])}\n"
+             f"#define SCM_HAS_GLU {int(has['GLU'])}\n")
     ffi.set_source("scm._scm_cffi",
                    "".join(f"#include <scm/{h}>\n" for h in headers) + EXTRA_C)
     ffi.emit_c_code(out)

@@ -35,6 +35,7 @@ py.install_sources(
   'src/scm/__main__.py',
   'src/scm/_core.py',
   'src/scm/_graphic.py',
+  'src/scm/_mesh.py',
   'src/scm/_scene.py',
   'src/scm/svg_import.py',
   'src/scm/widget.py',

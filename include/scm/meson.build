@@ -2,6 +2,7 @@ features = configuration_data()
 features.set10('SCM_HAS_CAIRO', cairo_dep.found())
 features.set10('SCM_HAS_LAPACKE', lapacke_dep.found())
 features.set10('SCM_HAS_JSON', have_json)
+features.set10('SCM_HAS_GLU', glu_dep.found())
 features.set('SCM_VERSION_MAJOR', version_parts[0])
 features.set('SCM_VERSION_MINOR', version_parts[1])
 features.set('SCM_VERSION_MICRO', version_parts[2])
@@ -26,6 +27,7 @@ public_headers = files(
   'scm_tug.h',
   'scm_hysteresis.h',
   'scm_graphic.h',
+  'scm_mesh.h',
   'scm_scene.h',
   'scm_clip.h',
   'scm_behavior.h',

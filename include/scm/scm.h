@@ -10,13 +10,14 @@
  *   scm_tug.h      tugging: the inverse map, configuration change -> state
  *   scm_hysteresis.h  relative vs actual values; model instances
  *   scm_graphic.h  the rendering map: frames, paths, display lists, tug points
+ *   scm_mesh.h     display lists as triangle meshes, for GPU hosts
  *   scm_scene.h    scenes: shared factors, model instances, tugging, stepping
  *   scm_clip.h     clip motions: keyed factor states, playback, recording
  *   scm_behavior.h behaviours: oscillator, mass-spring, squash and stretch
  *
  * scm_common.h holds what they share: status codes, errors, allocators,
  * limits, and the version. scm_features.h says which optional parts
- * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE, SCM_HAS_JSON) this build has; with
+ * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE, SCM_HAS_JSON, SCM_HAS_GLU) this build has; with
  * SCM_HAS_JSON, scm_file.h (scene files) is included too. scm_cairo.h (the
  * cairo backend) is included on its own, as it needs cairo's headers.
  */
@@ -32,6 +33,7 @@
 #include "scm_tug.h"
 #include "scm_hysteresis.h"
 #include "scm_graphic.h"
+#include "scm_mesh.h"
 #include "scm_scene.h"
 #include "scm_clip.h"
 #include "scm_behavior.h"

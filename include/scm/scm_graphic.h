@@ -401,6 +401,13 @@ SCM_API scm_status scm_display_list_item(const scm_display_list *list, size_t in
  * SCM_ERR_SIZE. */
 SCM_API scm_status scm_display_list_bounds(const scm_display_list *list, double box[4],
                                            scm_error *err);
+/* The view that scales the list's bounds uniformly into width x height
+ * less margin all round, centred (an affine a, b, c, d, e, f; what
+ * scm_render_options' fit draws with, and what a mesh host passes as
+ * scm_mesh_options.transform). An empty list gives SCM_ERR_SIZE. */
+SCM_API scm_status scm_display_list_fit(const scm_display_list *list, double width,
+                                        double height, double margin, double view[6],
+                                        scm_error *err);
 
 #ifdef __cplusplus
 }

@@ -17,6 +17,7 @@ from ._core import (Complex, Error, InvalidArgument, InvalidComplex, IOFailure, 
                     OutOfRange, Report, SizeMismatch, Space, State, Tugger, UnknownName,
                     Unsupported, live_allocations)
 from ._graphic import HAS_CAIRO, DisplayItem, DisplayList, Graphic, param
+from ._mesh import HAS_GLU, Mesh, MeshBatch
 from ._scene import HAS_JSON, Clip, File, Scene
 from ._scm_cffi import ffi as _ffi, lib as _lib
 
@@ -28,7 +29,7 @@ __all__ = ["Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
            "InvalidArgument", "NoMemory", "SizeMismatch", "NotFinite", "UnknownName",
            "OutOfRange", "InvalidComplex", "NotInComplex", "Mismatch", "LimitExceeded",
            "Unsupported", "NumericError", "IOFailure", "live_allocations", "HAS_CAIRO",
-           "HAS_JSON", "HAS_LAPACKE", "Widget", "__version__"]
+           "HAS_JSON", "HAS_LAPACKE", "HAS_GLU", "Mesh", "MeshBatch", "Widget", "__version__"]
 
 
 def __getattr__(name):

@@ -421,6 +421,21 @@ class DisplayList:
               ffi.cast("double *", ffi.from_buffer(box, require_writable=True)))
         return box
 
+    def fit(self, width: float, height: float, margin: float = 8.0) -> np.ndarray:
+        """The view (a, b, c, d, e, f) that scales the bounds into width x
+        height less margin, centred: what to_png(fit=True) draws with, and
+        a Mesh's transform."""
+        view = np.empty(6)
+        _call(lib.scm_display_list_fit, self._ptr, float(width), float(height), float(margin),
+              ffi.cast("double *", ffi.from_buffer(view, require_writable=True)))
+        return view
+
+    def to_mesh(self, tolerance: float = 0.25, transform=None):
+        """This list as triangles (scm.Mesh) through transform (None:
+        identity), within tolerance pixels of its curves."""
+        from ._mesh import Mesh
+        return Mesh(self, tolerance, transform)
+
     def _write(self, format, width, height, fit, margin, view, background) -> bytes:
         _need_cairo()
         chunks: List[bytes] = []

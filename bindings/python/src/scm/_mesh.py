@@ -1,0 +1,119 @@
+"""Display lists as triangle meshes for GPU hosts (scm_mesh.h): numpy
+arrays a renderer uploads as they are, and the batches that say how to
+draw them."""
+from typing import List, NamedTuple, Optional
+
+import numpy as np
+
+from ._core import _call, _in, ffi, lib
+from ._graphic import DisplayList, _drawn_gradient
+
+__all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
+
+HAS_GLU = bool(lib.SCM_HAS_GLU)
+_KINDS = {lib.SCM_MESH_TRIANGLES: "triangles", lib.SCM_MESH_LAYER_BEGIN: "layer_begin",
+          lib.SCM_MESH_LAYER_END: "layer_end"}
+
+
+class MeshBatch(NamedTuple):
+    """One draw step, in order. kind "triangles": draw
+    indices[first_index // 3 : (first_index + n_indices) // 3] with
+    source-over blending; "layer_begin": when `offscreen`, start a
+    transparent offscreen layer (else drawing on directly is the same);
+    "layer_end": composite the innermost layer with `opacity`."""
+    kind: str
+    item: int                 # the display-list item it comes from
+    stroke: bool              # triangles: a stroke (else a fill)
+    first_vertex: int
+    n_vertices: int
+    first_index: int
+    n_indices: int
+    opacity: float            # layers: the layer's opacity
+    offscreen: bool           # layers: must be drawn offscreen
+    rgba: tuple               # triangles: the paint's colour, alpha folded in
+    gradient: Optional[dict]  # triangles: the gradient painted, or None
+
+
+class Mesh:
+    """Triangles of a display list in device pixels: `xy` (n, 2) float32,
+    `rgba` (n, 4) uint8 straight colours, `triangles` (m, 3) uint32 indices
+    into them, and `batches`, built through `transform` (picture -> pixels,
+    an affine a, b, c, d, e, f; DisplayList.fit makes one) within
+    `tolerance` pixels of the curves. The arrays are copies: they stay
+    valid after the next build. Fills need GLU (HAS_GLU)."""
+
+    def __init__(self, display_list: Optional[DisplayList] = None, tolerance: float = 0.25,
+                 transform=None):
+        out = ffi.new("scm_mesh **")
+        _call(lib.scm_mesh_create, lib.scm_py_allocator(), out)
+        self._ptr = ffi.gc(out[0], lib.scm_mesh_destroy)
+        self._report = ffi.new("scm_mesh_report *", {"struct_size": ffi.sizeof("scm_mesh_report")})
+        if display_list is not None:
+            self.build(display_list, tolerance, transform)
+
+    def build(self, display_list: DisplayList, tolerance: float = 0.25,
+              transform=None) -> "Mesh":
+        """Rebuilds from display_list (the mesh keeps its C memory: steady
+        frames allocate nothing there). Returns self."""
+        if not isinstance(display_list, DisplayList):
+            raise TypeError("display_list: expected a scm.DisplayList")
+        opts = ffi.new("scm_mesh_options *", lib.scm_mesh_default_options())
+        opts.tolerance = float(tolerance)
+        if transform is not None:
+            arr, _ = _in(transform, "transform", 6)
+            for i in range(6):
+                opts.transform[i] = arr[i]
+        _call(lib.scm_mesh_build, self._ptr, display_list._ptr, opts, self._report)
+        return self
+
+    @property
+    def xy(self) -> np.ndarray:
+        n = lib.scm_mesh_vertex_count(self._ptr)
+        if n == 0:
+            return np.zeros((0, 2), dtype=np.float32)
+        return np.frombuffer(ffi.buffer(lib.scm_mesh_xy(self._ptr), 8 * n),
+                             dtype=np.float32).reshape(n, 2).copy()
+
+    @property
+    def rgba(self) -> np.ndarray:
+        n = lib.scm_mesh_vertex_count(self._ptr)
+        if n == 0:
+            return np.zeros((0, 4), dtype=np.uint8)
+        return np.frombuffer(ffi.buffer(lib.scm_mesh_rgba(self._ptr), 4 * n),
+                             dtype=np.uint8).reshape(n, 4).copy()
+
+    @property
+    def triangles(self) -> np.ndarray:
+        n = lib.scm_mesh_index_count(self._ptr)
+        if n == 0:
+            return np.zeros((0, 3), dtype=np.uint32)
+        return np.frombuffer(ffi.buffer(lib.scm_mesh_indices(self._ptr), 4 * n),
+                             dtype=np.uint32).reshape(n // 3, 3).copy()
+
+    @property
+    def batches(self) -> List[MeshBatch]:
+        out = []
+        b = ffi.new("scm_mesh_batch *", lib.scm_mesh_batch_init())
+        for i in range(lib.scm_mesh_batch_count(self._ptr)):
+            _call(lib.scm_mesh_batch_get, self._ptr, i, b)
+            out.append(MeshBatch(_KINDS[b.kind], b.item, bool(b.stroke), b.first_vertex,
+                                 b.n_vertices, b.first_index, b.n_indices, b.opacity,
+                                 bool(b.offscreen), tuple(b.rgba), _drawn_gradient(b.gradient)))
+        return out
+
+    @property
+    def report(self) -> dict:
+        """What the last build did: vertices, triangles, batches, layers,
+        offscreen layers, curves flattened, and `limited`: curves, round
+        joins and caps cut at the segment limit (the tolerance not met)."""
+        r = self._report
+        return {"vertices": r.n_vertices, "triangles": r.n_triangles, "batches": r.n_batches,
+                "layers": r.n_layers, "offscreen_layers": r.n_offscreen_layers,
+                "curves": r.n_curves, "limited": r.n_limited}
+
+    def __len__(self):
+        return lib.scm_mesh_index_count(self._ptr) // 3
+
+    def __repr__(self):
+        return (f"Mesh({len(self)} triangles, {lib.scm_mesh_vertex_count(self._ptr)} vertices, "
+                f"{lib.scm_mesh_batch_count(self._ptr)} batches)")

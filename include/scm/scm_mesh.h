@@ -1,0 +1,155 @@
+/* scm_mesh.h: display lists as triangle meshes, for hosts that draw with
+ * the GPU (SDL_RenderGeometry, OpenGL ES, Vulkan, a game engine's own
+ * batcher) instead of cairo.
+ *
+ * A mesh is built from a display list (scm_graphic.h) through a transform
+ * into device pixels: every cubic segment is flattened within a tolerance
+ * in pixels, fills are tessellated by their fill rule (nonzero or even-odd:
+ * holes and self-intersections included; through the GLU tessellator, so
+ * only when SCM_HAS_GLU is 1), strokes by their width, join, miter limit,
+ * cap and dashes, as the cairo backend strokes them. What comes out is
+ * three arrays a host uploads as they are, and a list of batches that say
+ * how to draw them:
+ *
+ *   vertices  n_vertices (x, y) float pairs in device pixels, and as many
+ *             straight (not premultiplied) RGBA8 colours: the paint at the
+ *             vertex, with the item's opacity folded in where that is exact
+ *   indices   uint32 triples, one per triangle, into the whole vertex array
+ *             (a host with 16-bit indices draws batch by batch: a batch's
+ *             indices lie in first_vertex .. first_vertex + n_vertices - 1)
+ *   batches   in draw order:
+ *     TRIANGLES     draw n_indices / 3 triangles from first_index with
+ *                   source-over blending of the straight colours; triangles
+ *                   of one batch never overlap one another unless the batch
+ *                   lies in a layer (below), so a translucent batch outside
+ *                   a layer may be drawn directly; winding varies (do not
+ *                   cull); no anti-aliasing (multisample if wanted)
+ *     LAYER_BEGIN   when `offscreen`, start drawing into a transparent
+ *                   offscreen layer; when not (opacity 1), drawing on
+ *                   directly gives the same picture
+ *     LAYER_END     ends the innermost layer: composite it over what is
+ *                   below with `opacity` (source over)
+ *
+ * Layers come from the display list's groups (GROUP_BEGIN .. GROUP_END,
+ * offscreen when their opacity is below 1) and from paths whose look needs
+ * one, as in scm_cairo_draw: a path with fill and stroke and opacity below
+ * 1 (so the stroke's inner half does not darken the fill), and a
+ * translucent stroke (its segments, joins and caps overlap: inside its
+ * layer the stroke is opaque, the layer carries its alpha). Their `item`
+ * is the path's.
+ *
+ * Gradients: each vertex carries the gradient's colour at that point, which
+ * is exact for a two-stop linear gradient inside its pad range and an
+ * approximation otherwise (the triangles interpolate linearly between
+ * outline vertices); a host with shaders paints the batch's `gradient`
+ * (picture coordinates: apply the options' transform) for exact results.
+ *
+ * Memory: the mesh keeps its arrays from one build to the next, so steady
+ * frames allocate nothing once the largest frame has been built. The GLU
+ * tessellator allocates with malloc (it has no hooks); its running out of
+ * memory is SCM_ERR_NO_MEMORY. A mesh may be used by one thread at a time;
+ * meshes on different threads are independent. */
+#ifndef SCM_MESH_H
+#define SCM_MESH_H
+
+#include <stdint.h>
+
+#include "scm_graphic.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct scm_mesh scm_mesh;
+
+SCM_API scm_status scm_mesh_create(const scm_allocator *allocator, scm_mesh **out,
+                                   scm_error *err);
+SCM_API void scm_mesh_destroy(scm_mesh *mesh);
+
+/* The most segments a cubic, a round join or a round cap is cut into: one
+ * that would need more at the tolerance (huge coordinates or widths for a
+ * tiny tolerance) is cut into this many, and scm_mesh_report.n_limited
+ * says so. */
+#define SCM_MESH_MAX_SEGMENTS 4096
+
+typedef struct scm_mesh_options {
+    size_t struct_size;     /* sizeof(scm_mesh_options) */
+    double tolerance;       /* device pixels: no point of a flattened curve or
+                               round join/cap lies farther from the exact one;
+                               default 0.25, in [1e-4, 1e4] */
+    double transform[6];    /* picture -> device affine (a, b, c, d, e, f as
+                               scm_graphic.h's frames; scm_display_list_fit
+                               makes one); default identity; invertible */
+} scm_mesh_options;
+
+SCM_API scm_mesh_options scm_mesh_default_options(void);
+
+/* What a build did (struct_size set by the caller; fields are only
+ * appended). */
+typedef struct scm_mesh_report {
+    size_t struct_size;
+    size_t n_vertices, n_triangles, n_batches;
+    size_t n_layers;           /* LAYER_BEGIN batches, offscreen or not */
+    size_t n_offscreen_layers; /* of them, those a host must draw offscreen */
+    size_t n_curves;           /* cubic segments flattened */
+    size_t n_limited;          /* curves, round joins and caps cut at
+                                  SCM_MESH_MAX_SEGMENTS: the tolerance was not
+                                  met there */
+} scm_mesh_report;
+
+/* Builds the mesh of list through opts (NULL: defaults), replacing what the
+ * mesh held. report may be NULL. SCM_ERR_INVALID_ARGUMENT names a bad
+ * option (a tolerance out of range, a transform that is not finite or not
+ * invertible); SCM_ERR_UNSUPPORTED names the first filled path when this
+ * build has no GLU (SCM_HAS_GLU 0; strokes need no GLU); SCM_ERR_LIMIT a
+ * mesh past 2^32 - 1 vertices; SCM_ERR_NUMERIC the tessellator's refusal
+ * (coordinates past 1e150); SCM_ERR_LIMIT also a dash pattern that
+ * would cut a path into more than 2^22 dashes. A refused option or report
+ * leaves the mesh as it was; a failure while building leaves it empty. */
+SCM_API scm_status scm_mesh_build(scm_mesh *mesh, const scm_display_list *list,
+                                  const scm_mesh_options *opts, scm_mesh_report *report,
+                                  scm_error *err);
+
+SCM_API size_t scm_mesh_vertex_count(const scm_mesh *mesh);
+/* 2 floats a vertex; NULL when there are none. Valid until the next build
+ * or the mesh's destruction. */
+SCM_API const float *scm_mesh_xy(const scm_mesh *mesh);
+/* 4 bytes a vertex, straight RGBA; NULL when there are none. */
+SCM_API const uint8_t *scm_mesh_rgba(const scm_mesh *mesh);
+SCM_API size_t scm_mesh_index_count(const scm_mesh *mesh);
+/* 3 a triangle; NULL when there are none. */
+SCM_API const uint32_t *scm_mesh_indices(const scm_mesh *mesh);
+
+typedef enum scm_mesh_batch_kind {
+    SCM_MESH_TRIANGLES = 0,
+    SCM_MESH_LAYER_BEGIN = 1,
+    SCM_MESH_LAYER_END = 2
+} scm_mesh_batch_kind;
+
+/* One batch, read with scm_mesh_batch_get (struct_size set by
+ * scm_mesh_batch_init; fields are only appended). */
+typedef struct scm_mesh_batch {
+    size_t struct_size;
+    scm_mesh_batch_kind kind;
+    size_t item;              /* the display-list item it comes from */
+    int stroke;               /* TRIANGLES: 1 a stroke, 0 a fill */
+    size_t first_vertex, n_vertices;
+    size_t first_index, n_indices;
+    double opacity;           /* LAYERs: the layer's opacity; TRIANGLES: 1 */
+    int offscreen;            /* LAYERs: 1 when the layer must be drawn offscreen */
+    double rgba[4];           /* TRIANGLES: the paint's colour as the vertices
+                                 carry it (a gradient's first stop) */
+    const scm_display_gradient *gradient; /* TRIANGLES: the gradient painted (a
+                                             copy the mesh keeps), or NULL */
+} scm_mesh_batch;
+
+SCM_API scm_mesh_batch scm_mesh_batch_init(void);
+SCM_API size_t scm_mesh_batch_count(const scm_mesh *mesh);
+SCM_API scm_status scm_mesh_batch_get(const scm_mesh *mesh, size_t index,
+                                      scm_mesh_batch *batch, scm_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
