@@ -23,3 +23,13 @@ if have_json # the README's program: a scene file, one tug
       args: [meson.project_source_root() / 'examples' / 'arm.json'])
   endif
 endif
+
+# The GPU host (SDL2's renderer or OpenGL ES 2, from meshes; no cairo):
+# built when SDL2 and GLES2 are there; run under Xvfb by
+# bindings/python/tests/test_gpu_host.py.
+sdl2_dep = dependency('sdl2', version: '>=2.0.18', required: false)
+glesv2_dep = dependency('glesv2', required: false)
+if have_json and sdl2_dep.found() and glesv2_dep.found()
+  gpu_host = executable('scm-example-gpu-host', 'gpu_host.c',
+    dependencies: [scm_dep, sdl2_dep, glesv2_dep, m_dep])
+endif
