@@ -32,4 +32,8 @@ if have_json
   bench_frame = executable('bench_frame', 'bench_frame.c', os_c,
     include_directories: os_inc, dependencies: [scm_dep, m_dep])
   benchmark('frame', bench_frame, args: [meson.project_source_root() / 'examples'])
+  # Meshes of the samples for GPU hosts, against cairo drawing the same list.
+  bench_mesh = executable('bench_mesh', 'bench_mesh.c', os_c,
+    include_directories: os_inc, dependencies: scm_dep)
+  benchmark('mesh', bench_mesh, args: [meson.project_source_root() / 'examples'])
 endif
