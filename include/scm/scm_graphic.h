@@ -357,6 +357,10 @@ typedef struct scm_display_gradient {
  *    a transparent layer, which is composited with the group's opacity
  *    (groups nest; the items' own opacities apply inside the layer).
  *
+ * A host that draws triangles (a GPU) gets all of this done by
+ * scm_mesh_build (scm_mesh.h): flattened, tessellated by these rules, with
+ * the offscreen layers they need marked.
+ *
  * Where an item came from: `model` (the scene's model index, SCM_NO_MODEL
  * outside a scene), `nesting` (the top-level item indices of the nested
  * instances it lies in, from the model's graphic inward: n_nesting = 0 for
