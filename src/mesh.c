@@ -39,6 +39,7 @@ scm_mesh_options scm_mesh_default_options(void)
     o.struct_size = sizeof o;
     o.tolerance = 0.25;
     o.transform[0] = o.transform[3] = 1;
+    o.max_vertices = SCM_MESH_DEFAULT_MAX_VERTICES;
     return o;
 }
 
@@ -275,7 +276,7 @@ static scm_status draw_stroke(scm_mesh *m, const scm_display_item *it, double to
         scm_status st = scm__dash(&m->dashed, &m->outline, it->dashes, it->n_dashes,
                                   it->dash_offset);
         if (st == SCM_ERR_LIMIT)
-            return scm__fail(err, st, "its dash pattern cuts it into more than 2^22 dashes");
+            return scm__fail(err, st, "its dash pattern cuts it into more than 2^16 dashes");
         if (st != SCM_OK)
             return scm__fail(err, st, "out of memory for its dashes");
         p = &m->dashed;
@@ -379,6 +380,9 @@ static scm_status check_options(const scm_mesh_options *in, scm_mesh_options *o,
     if (!(o->tolerance >= 1e-4 && o->tolerance <= 1e4))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: tolerance %g is not in [1e-4, "
                          "1e4] pixels", fn, o->tolerance);
+    if (o->max_vertices < 3 || o->max_vertices > UINT32_MAX)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: max_vertices %zu is not in 3 to "
+                         "2^32 - 1", fn, o->max_vertices);
     t = o->transform;
     for (i = 0; i < 6; i++)
         if (!isfinite(t[i]))
@@ -418,8 +422,8 @@ static scm_status build(scm_mesh *m, const scm_display_list *list, double tolera
         if (st == SCM_OK)
             st = m->buf.failure;
         if (st == SCM_ERR_LIMIT && m->buf.failure == SCM_ERR_LIMIT)
-            return scm__fail(err, st, "%s: item %zu: the mesh has 2^32 - 1 vertices, the "
-                             "most 32-bit indices reach", fn, i);
+            return scm__fail(err, st, "%s: item %zu: the mesh reached max_vertices (%zu)", fn,
+                             i, m->buf.max_vertices);
         if (st == SCM_ERR_NO_MEMORY && m->buf.failure == SCM_ERR_NO_MEMORY)
             return scm__fail(err, st, "%s: item %zu: out of memory", fn, i);
         if (st != SCM_OK) {
@@ -451,6 +455,7 @@ scm_status scm_mesh_build(scm_mesh *m, const scm_display_list *list,
         return st;
     clear(m);
     memcpy(m->buf.transform, o.transform, sizeof o.transform);
+    m->buf.max_vertices = o.max_vertices;
     if ((st = build(m, list, o.tolerance / scale, fn, err)) != SCM_OK) {
         clear(m);
         return st;

@@ -46,7 +46,7 @@ int scm__flatten(scm__polyline *p, const scm_display_item *item, double toleranc
 /* The dashes of src into dst (cleared first), as open subpaths: n_dashes
  * lengths (repeated twice when odd, as cairo does), starting offset into
  * the pattern. A closed subpath whose pattern is on at both ends gets its
- * last and first dashes joined. SCM_ERR_LIMIT past 2^22 dashes. */
+ * last and first dashes joined. SCM_ERR_LIMIT past 2^16 dashes. */
 scm_status scm__dash(scm__polyline *dst, const scm__polyline *src, const double *dashes,
                      size_t n_dashes, double offset);
 
@@ -60,6 +60,7 @@ typedef struct scm__mesh_buffer {
     uint32_t *indices;
     size_t n_indices, cap_indices;
     double transform[6];        /* picture -> device */
+    size_t max_vertices;
     /* The current paint: a gradient (NULL: the solid colour) whose colours'
      * alpha is multiplied by alpha. */
     const scm_display_gradient *gradient;
@@ -72,7 +73,7 @@ void scm__mesh_buffer_clear(scm__mesh_buffer *b);
 void scm__mesh_buffer_free(scm__mesh_buffer *b);
 /* A new vertex at picture point (x, y), coloured by the paint; its index,
  * or UINT32_MAX after a failure (recorded in b->failure: out of memory, or
- * SCM_ERR_LIMIT past 2^32 - 1 vertices). */
+ * SCM_ERR_LIMIT at max_vertices). */
 uint32_t scm__mesh_vertex(scm__mesh_buffer *b, double x, double y);
 /* A triangle of three vertices (ignored after a failure). */
 void scm__mesh_triangle(scm__mesh_buffer *b, uint32_t v0, uint32_t v1, uint32_t v2);

@@ -140,7 +140,7 @@ uint32_t scm__mesh_vertex(scm__mesh_buffer *b, double x, double y)
     size_t n = b->n_vertices, k;
     if (b->failure != SCM_OK)
         return UINT32_MAX;
-    if (n >= UINT32_MAX) {
+    if (n >= b->max_vertices) {
         b->failure = SCM_ERR_LIMIT;
         return UINT32_MAX;
     }

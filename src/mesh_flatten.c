@@ -143,7 +143,7 @@ int scm__flatten(scm__polyline *p, const scm_display_item *item, double toleranc
 
 /* ---- dashes -------------------------------------------------------------- */
 
-#define MAX_DASHES ((size_t)1 << 22)
+#define MAX_DASHES ((size_t)1 << 16)
 
 typedef struct dasher {
     const double *dashes;

@@ -603,9 +603,9 @@ static void limits_are_reported(void **state)
     scm_display_list_destroy(list);
 
     list = list_of("{\"path\": {\"ops\": \"M L\", \"points\": [[0, 0], [1e6, 0]], "
-                   "\"stroke\": [0, 0, 0, 1], \"width\": 1, \"dashes\": [0.01, 0.01]}}");
+                   "\"stroke\": [0, 0, 0, 1], \"width\": 1, \"dashes\": [1, 1]}}");
     expect_error(&err, scm_mesh_build(m, list, NULL, NULL, &err), SCM_ERR_LIMIT,
-                 "scm_mesh_build", "item 0", "2^22 dashes");
+                 "scm_mesh_build", "item 0", "2^16 dashes");
     assert_int_equal(scm_mesh_batch_count(m), 0);
     scm_display_list_destroy(list);
 
@@ -614,6 +614,18 @@ static void limits_are_reported(void **state)
     expect_error(&err, scm_mesh_build(m, list, NULL, NULL, &err), SCM_ERR_NUMERIC,
                  "scm_mesh_build", "item 0", "GLU");
     assert_int_equal(scm_mesh_vertex_count(m), 0);
+    scm_display_list_destroy(list);
+
+    /* a bound on the memory a file can ask for */
+    list = list_of(busy_items);
+    o = scm_mesh_default_options();
+    o.max_vertices = 50;
+    expect_error(&err, scm_mesh_build(m, list, &o, NULL, &err), SCM_ERR_LIMIT,
+                 "scm_mesh_build", "item 0", "max_vertices (50)");
+    assert_int_equal(scm_mesh_vertex_count(m), 0);
+    o.max_vertices = (size_t)UINT32_MAX + 1;
+    expect_error(&err, scm_mesh_build(m, list, &o, NULL, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "max_vertices");
     scm_display_list_destroy(list);
     scm_mesh_destroy(m);
 }

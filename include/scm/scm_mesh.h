@@ -80,7 +80,12 @@ typedef struct scm_mesh_options {
     double transform[6];    /* picture -> device affine (a, b, c, d, e, f as
                                scm_graphic.h's frames; scm_display_list_fit
                                makes one); default identity; invertible */
+    size_t max_vertices;    /* the most vertices a mesh may reach (a bound on
+                               the memory a hostile file can ask for): default
+                               SCM_MESH_DEFAULT_MAX_VERTICES, at most 2^32 - 1 */
 } scm_mesh_options;
+
+#define SCM_MESH_DEFAULT_MAX_VERTICES ((size_t)1 << 24)
 
 SCM_API scm_mesh_options scm_mesh_default_options(void);
 
@@ -102,9 +107,9 @@ typedef struct scm_mesh_report {
  * option (a tolerance out of range, a transform that is not finite or not
  * invertible); SCM_ERR_UNSUPPORTED names the first filled path when this
  * build has no GLU (SCM_HAS_GLU 0; strokes need no GLU); SCM_ERR_LIMIT a
- * mesh past 2^32 - 1 vertices; SCM_ERR_NUMERIC the tessellator's refusal
- * (coordinates past 1e150); SCM_ERR_LIMIT also a dash pattern that
- * would cut a path into more than 2^22 dashes. A refused option or report
+ * mesh past max_vertices, or a dash pattern that would cut a path into
+ * more than 2^16 dashes; SCM_ERR_NUMERIC the tessellator's refusal
+ * (coordinates past 1e150). A refused option or report
  * leaves the mesh as it was; a failure while building leaves it empty. */
 SCM_API scm_status scm_mesh_build(scm_mesh *mesh, const scm_display_list *list,
                                   const scm_mesh_options *opts, scm_mesh_report *report,

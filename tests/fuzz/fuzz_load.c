@@ -4,6 +4,41 @@
  * sanitizer report or broken invariant is a bug. */
 #include "fuzz_common.h"
 
+/* The list as a GPU host meshes it: indices within the vertices, every
+ * vertex finite, layers balanced, or a refusal. */
+static void check_mesh(const scm_display_list *dl)
+{
+    scm_mesh *mesh = NULL;
+    scm_mesh_options o = scm_mesh_default_options();
+    size_t i, depth = 0;
+    o.max_vertices = 1 << 18; /* keep runs fast */
+    if (scm_display_list_fit(dl, 256, 256, 8, o.transform, NULL) != SCM_OK ||
+        scm_mesh_create(NULL, &mesh, NULL) != SCM_OK)
+        return;
+    if (scm_mesh_build(mesh, dl, &o, NULL, NULL) == SCM_OK) {
+        const float *xy = scm_mesh_xy(mesh);
+        const uint32_t *idx = scm_mesh_indices(mesh);
+        size_t nv = scm_mesh_vertex_count(mesh);
+        FUZZ_ASSERT(scm_mesh_index_count(mesh) % 3 == 0);
+        for (i = 0; i < scm_mesh_index_count(mesh); i++)
+            FUZZ_ASSERT(idx[i] < nv);
+        for (i = 0; i < 2 * nv; i++)
+            FUZZ_ASSERT(!isnan(xy[i]));
+        for (i = 0; i < scm_mesh_batch_count(mesh); i++) {
+            scm_mesh_batch b = scm_mesh_batch_init();
+            FUZZ_ASSERT(scm_mesh_batch_get(mesh, i, &b, NULL) == SCM_OK);
+            if (b.kind == SCM_MESH_LAYER_BEGIN)
+                depth++;
+            else if (b.kind == SCM_MESH_LAYER_END)
+                FUZZ_ASSERT(depth-- > 0);
+        }
+        FUZZ_ASSERT(depth == 0);
+    } else {
+        FUZZ_ASSERT(scm_mesh_vertex_count(mesh) == 0 && scm_mesh_batch_count(mesh) == 0);
+    }
+    scm_mesh_destroy(mesh);
+}
+
 static void exercise(scm_file *f)
 {
     scm_scene *sc = scm_file_scene(f);
@@ -41,7 +76,8 @@ static void exercise(scm_file *f)
         fuzz_check_scene_state(sc);
     }
     if (scm_display_list_create(NULL, &dl, NULL) == SCM_OK) {
-        scm_scene_render(sc, dl, NULL);
+        if (scm_scene_render(sc, dl, NULL) == SCM_OK)
+            check_mesh(dl);
         scm_display_list_destroy(dl);
     }
 }
