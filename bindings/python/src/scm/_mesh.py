@@ -66,29 +66,27 @@ class Mesh:
         _call(lib.scm_mesh_build, self._ptr, display_list._ptr, opts, self._report)
         return self
 
+    def _array(self, pointer, rows: int, width: int, dtype) -> np.ndarray:
+        """A copy of `rows` rows of `width` C values at pointer."""
+        if rows == 0:
+            return np.zeros((0, width), dtype=dtype)
+        size = rows * width * np.dtype(dtype).itemsize
+        return np.frombuffer(ffi.buffer(pointer, size), dtype=dtype).reshape(rows, width).copy()
+
     @property
     def xy(self) -> np.ndarray:
-        n = lib.scm_mesh_vertex_count(self._ptr)
-        if n == 0:
-            return np.zeros((0, 2), dtype=np.float32)
-        return np.frombuffer(ffi.buffer(lib.scm_mesh_xy(self._ptr), 8 * n),
-                             dtype=np.float32).reshape(n, 2).copy()
+        return self._array(lib.scm_mesh_xy(self._ptr), lib.scm_mesh_vertex_count(self._ptr), 2,
+                           np.float32)
 
     @property
     def rgba(self) -> np.ndarray:
-        n = lib.scm_mesh_vertex_count(self._ptr)
-        if n == 0:
-            return np.zeros((0, 4), dtype=np.uint8)
-        return np.frombuffer(ffi.buffer(lib.scm_mesh_rgba(self._ptr), 4 * n),
-                             dtype=np.uint8).reshape(n, 4).copy()
+        return self._array(lib.scm_mesh_rgba(self._ptr), lib.scm_mesh_vertex_count(self._ptr),
+                           4, np.uint8)
 
     @property
     def triangles(self) -> np.ndarray:
-        n = lib.scm_mesh_index_count(self._ptr)
-        if n == 0:
-            return np.zeros((0, 3), dtype=np.uint32)
-        return np.frombuffer(ffi.buffer(lib.scm_mesh_indices(self._ptr), 4 * n),
-                             dtype=np.uint32).reshape(n // 3, 3).copy()
+        return self._array(lib.scm_mesh_indices(self._ptr),
+                           lib.scm_mesh_index_count(self._ptr) // 3, 3, np.uint32)
 
     @property
     def batches(self) -> List[MeshBatch]:
