@@ -399,6 +399,61 @@ static scm_status check_options(const scm_mesh_options *in, scm_mesh_options *o,
     return SCM_OK;
 }
 
+scm_status scm_display_list_flatten(const scm_display_list *list, size_t index,
+                                    const scm_mesh_options *opts, scm_polyline *out,
+                                    scm_error *err)
+{
+    static const char fn[] = "scm_display_list_flatten";
+    scm_display_item it = scm_display_item_init();
+    scm_mesh_options o;
+    scm__polyline p;
+    scm_polyline full;
+    double scale = 1;
+    size_t i, stored;
+    scm_status st;
+    SCM__CHECK_ARG(err, fn, list);
+    SCM__CHECK_ARG(err, fn, out);
+    if ((st = scm__check_def(out->struct_size, sizeof(size_t), sizeof *out, fn, err)) != SCM_OK)
+        return st;
+    memset(&full, 0, sizeof full);
+    memcpy(&full, out, out->struct_size < sizeof full ? out->struct_size : sizeof full);
+    if ((full.xy == NULL && full.cap_points > 0) || (full.ends == NULL && full.cap_subpaths > 0))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: out's %s is NULL with a capacity "
+                         "above 0", fn, full.xy == NULL && full.cap_points > 0 ? "xy" : "ends");
+    if ((st = check_options(opts, &o, &scale, fn, err)) != SCM_OK)
+        return st;
+    if ((st = scm_display_list_item(list, index, &it, err)) != SCM_OK)
+        return scm__within(err, st, fn);
+    if (it.kind != SCM_ITEM_PATH)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: item %zu is a group %s, not a "
+                         "path", fn, index, it.kind == SCM_ITEM_GROUP_BEGIN ? "begin" : "end");
+    memset(&p, 0, sizeof p);
+    p.fixed = 1;
+    p.xy = full.xy;
+    p.cap_points = full.cap_points;
+    p.ends = full.ends;
+    p.closed = full.closed;
+    p.cap_ends = p.cap_closed = full.cap_subpaths;
+    full.n_curves = full.n_limited = 0;
+    scm__flatten(&p, &it, o.tolerance / scale, &full.n_curves, &full.n_limited);
+    /* to device pixels, as far as the points were stored */
+    stored = p.n_points < p.cap_points ? p.n_points : p.cap_points;
+    for (i = 0; i < stored; i++) {
+        const double *t = o.transform;
+        double x = p.xy[2 * i], y = p.xy[2 * i + 1];
+        p.xy[2 * i] = t[0] * x + t[2] * y + t[4];
+        p.xy[2 * i + 1] = t[1] * x + t[3] * y + t[5];
+    }
+    full.n_points = p.n_points;
+    full.n_subpaths = p.n_sub;
+    scm__def_write(out, &full, sizeof full, fn, err);
+    if (p.n_points > p.cap_points || p.n_sub > p.cap_ends)
+        return scm__fail(err, SCM_ERR_SIZE, "%s: item %zu needs %zu points and %zu subpaths "
+                         "(room for %zu and %zu)", fn, index, p.n_points, p.n_sub,
+                         p.cap_points, p.cap_ends);
+    return scm__ok(err);
+}
+
 static void clear(scm_mesh *m)
 {
     scm__mesh_buffer_clear(&m->buf);

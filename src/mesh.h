@@ -20,14 +20,20 @@
 /* ---- polylines (mesh_flatten.c) ----------------------------------------- */
 
 /* Subpaths as point runs: subpath i is points ends[i-1] .. ends[i] - 1
- * (ends[-1] = 0), closed[i] says whether it closes. */
+ * (ends[-1] = 0), closed[i] says whether it closes. Growable (alloc), or
+ * `fixed`: caller memory of cap_points and cap_ends (= cap_closed;
+ * closed may be NULL), written as far as it goes while the counts go on
+ * (scm_display_list_flatten). */
 typedef struct scm__polyline {
     const scm_allocator *alloc;
+    int fixed;
     double *xy;
     size_t n_points, cap_points;
     size_t *ends;
     unsigned char *closed;
     size_t n_sub, cap_ends, cap_closed;
+    double last[2];   /* the last point pushed */
+    size_t sub_begin; /* where the last subpath began */
 } scm__polyline;
 
 void scm__polyline_clear(scm__polyline *p);

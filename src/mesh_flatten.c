@@ -18,6 +18,7 @@ void scm__polyline_clear(scm__polyline *p)
 {
     p->n_points = 0;
     p->n_sub = 0;
+    p->sub_begin = 0;
 }
 
 void scm__polyline_free(scm__polyline *p)
@@ -41,28 +42,44 @@ static size_t sub_start(const scm__polyline *p, size_t i)
  * dot). */
 static int push_point(scm__polyline *p, double x, double y)
 {
-    if (p->n_points > sub_start(p, p->n_sub - 1) && p->xy[2 * p->n_points - 2] == x &&
-        p->xy[2 * p->n_points - 1] == y)
+    size_t n = p->n_points;
+    if (n > p->sub_begin && p->last[0] == x && p->last[1] == y)
         return 1;
-    if (!scm__grow(p->alloc, (void **)&p->xy, &p->cap_points, p->n_points, 2 * sizeof(double)))
+    if (!p->fixed && !scm__grow(p->alloc, (void **)&p->xy, &p->cap_points, n, 2 * sizeof(double)))
         return 0;
-    p->xy[2 * p->n_points] = x;
-    p->xy[2 * p->n_points + 1] = y;
-    p->n_points++;
-    p->ends[p->n_sub - 1] = p->n_points;
+    if (n < p->cap_points) {
+        p->xy[2 * n] = x;
+        p->xy[2 * n + 1] = y;
+    }
+    p->last[0] = x;
+    p->last[1] = y;
+    p->n_points = n + 1;
+    if (p->n_sub - 1 < p->cap_ends)
+        p->ends[p->n_sub - 1] = p->n_points;
     return 1;
 }
 
 /* Starts a subpath at (x, y). */
 static int begin_subpath(scm__polyline *p, double x, double y)
 {
-    if (!scm__grow(p->alloc, (void **)&p->ends, &p->cap_ends, p->n_sub, sizeof(size_t)) ||
-        !scm__grow(p->alloc, (void **)&p->closed, &p->cap_closed, p->n_sub, 1))
+    if (!p->fixed &&
+        (!scm__grow(p->alloc, (void **)&p->ends, &p->cap_ends, p->n_sub, sizeof(size_t)) ||
+         !scm__grow(p->alloc, (void **)&p->closed, &p->cap_closed, p->n_sub, 1)))
         return 0;
-    p->ends[p->n_sub] = p->n_points;
-    p->closed[p->n_sub] = 0;
+    if (p->n_sub < p->cap_ends) {
+        p->ends[p->n_sub] = p->n_points;
+        if (p->closed != NULL)
+            p->closed[p->n_sub] = 0;
+    }
     p->n_sub++;
+    p->sub_begin = p->n_points;
     return push_point(p, x, y);
+}
+
+static void close_subpath(scm__polyline *p)
+{
+    if (p->n_sub - 1 < p->cap_ends && p->closed != NULL)
+        p->closed[p->n_sub - 1] = 1;
 }
 
 /* Segments for the cubic from (x0, y0) through c[0..5] (Wang's bound). */
@@ -82,7 +99,7 @@ static size_t curve_segments(double x0, double y0, const double *c, double toler
 
 static int push_curve(scm__polyline *p, const double *c, double tolerance, size_t *n_limited)
 {
-    double x0 = p->xy[2 * p->n_points - 2], y0 = p->xy[2 * p->n_points - 1];
+    double x0 = p->last[0], y0 = p->last[1];
     size_t i, n = curve_segments(x0, y0, c, tolerance, n_limited);
     for (i = 1; i < n; i++) {
         double t = (double)i / (double)n, s = 1 - t;
@@ -133,7 +150,7 @@ int scm__flatten(scm__polyline *p, const scm_display_item *item, double toleranc
             break;
         case SCM_PATH_CLOSE:
             if (open)
-                p->closed[p->n_sub - 1] = 1;
+                close_subpath(p);
             open = 0;
             break;
         }

@@ -68,6 +68,7 @@ VALUES = {
     "const scm_binding *": "w->bindings",
     "scm_binding": "w->bindings[0]",
     "scm_mesh_report *": "&w->mesh_report",
+    "scm_polyline *": "&w->polyline",
 }
 # Queries whose answer for a NULL object is not 0 but the documented "none".
 NONE_ON_NULL = {"scm_state_factor_simplex": "(size_t)-1", "scm_state_zone": "(size_t)-1"}

@@ -484,6 +484,65 @@ static void flattening_meets_its_bound(void **state)
     scm__polyline_free(&p);
 }
 
+/* Polylines into caller memory: first asked how much room, then filled,
+ * in device pixels, every curve point within the tolerance. */
+static void polylines_into_caller_memory(void **state)
+{
+    scm_display_list *list = list_of(
+        "{\"path\": {\"ops\": \"M C Z M L\", \"points\": [[0, 0], [10, 20], [30, -20], [40, 0], "
+        "[50, 50], [60, 50]], \"stroke\": [0, 0, 0, 1]}},"
+        "{\"group\": {\"opacity\": 0.5, \"paths\": [{\"ops\": \"M L\", \"points\": [[0, 0], [1, 1]], "
+        "\"stroke\": [0, 0, 0, 1]}]}}");
+    scm_mesh_options o = scm_mesh_default_options();
+    scm_polyline pl;
+    scm_error err;
+    double *xy;
+    size_t ends[2], k;
+    unsigned char closed[2];
+    double worst = 0;
+    (void)state;
+    o.transform[0] = o.transform[3] = 4; /* 4 pixels a unit */
+    o.transform[4] = 100;
+    o.tolerance = 0.05;
+    memset(&pl, 0, sizeof pl);
+    pl.struct_size = sizeof pl;
+    expect_error(&err, scm_display_list_flatten(list, 0, &o, &pl, &err), SCM_ERR_SIZE,
+                 "scm_display_list_flatten", "item 0 needs");
+    assert_int_equal(pl.n_subpaths, 2);
+    assert_int_equal(pl.n_curves, 1);
+    assert_int_equal(pl.n_limited, 0);
+    assert_true(pl.n_points > 10);
+    xy = calloc(2 * pl.n_points, sizeof *xy);
+    pl.xy = xy;
+    pl.cap_points = pl.n_points;
+    pl.ends = ends;
+    pl.closed = closed;
+    pl.cap_subpaths = 2;
+    expect_ok(scm_display_list_flatten(list, 0, &o, &pl, NULL));
+    assert_int_equal(ends[1], pl.n_points);
+    assert_int_equal(closed[0], 1);
+    assert_int_equal(closed[1], 0);
+    assert_near(xy[0], 100, 1e-12);
+    assert_near(xy[2 * ends[0] - 2], 100 + 4 * 40, 1e-12);
+    assert_near(xy[2 * ends[0]], 100 + 4 * 50, 1e-12);
+    for (k = 0; k <= 1000; k++) { /* the curve in device pixels, against its polyline */
+        double t = k / 1000.0, s = 1 - t;
+        double x = 100 + 4 * (3 * s * s * t * 10 + 3 * s * t * t * 30 + t * t * t * 40);
+        double y = 4 * (3 * s * s * t * 20 + 3 * s * t * t * -20);
+        worst = fmax(worst, distance_to_polyline(xy, ends[0], x, y));
+    }
+    assert_true(worst <= o.tolerance);
+    expect_error(&err, scm_display_list_flatten(list, 1, &o, &pl, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "item 1 is a group begin");
+    expect_error(&err, scm_display_list_flatten(list, 9, &o, &pl, &err), SCM_ERR_OUT_OF_RANGE,
+                 "scm_display_list_flatten");
+    pl.xy = NULL;
+    expect_error(&err, scm_display_list_flatten(list, 0, &o, &pl, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "xy is NULL");
+    free(xy);
+    scm_display_list_destroy(list);
+}
+
 #if SCM_HAS_GLU
 /* ---- memory, transforms, limits, errors --------------------------------- */
 
@@ -722,6 +781,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(gradients),
 #endif
         cmocka_unit_test(flattening_meets_its_bound),
+        cmocka_unit_test(polylines_into_caller_memory),
 #if SCM_HAS_GLU
         cmocka_unit_test(allocation_failures_and_steady_frames),
         cmocka_unit_test(transform_moves_vertices),

@@ -31,6 +31,7 @@ typedef struct world {
     scm_tugger *tugger;
     scm_mesh *mesh;
     scm_mesh_report mesh_report;
+    scm_polyline polyline;
 #if SCM_HAS_CAIRO
     cairo_surface_t *surface;
     cairo_t *cr;
@@ -88,6 +89,7 @@ static world *world_open(void)
     expect_ok(scm_tugger_create(NULL, w->space, 16, &w->tugger, &ok_err_));
     expect_ok(scm_mesh_create(NULL, &w->mesh, &ok_err_));
     w->mesh_report.struct_size = sizeof w->mesh_report;
+    w->polyline.struct_size = sizeof w->polyline;
     assert_non_null(w->clip);
     assert_non_null(w->graphic);
     for (size_t i = 0; i < 64; i++)

@@ -115,6 +115,38 @@ SCM_API scm_status scm_mesh_build(scm_mesh *mesh, const scm_display_list *list,
                                   const scm_mesh_options *opts, scm_mesh_report *report,
                                   scm_error *err);
 
+/* ---- polylines, for hosts that draw lines themselves -------------------- */
+
+/* Caller memory that scm_display_list_flatten fills (struct_size set by
+ * the caller; fields are only appended). */
+typedef struct scm_polyline {
+    size_t struct_size;     /* sizeof(scm_polyline) */
+    double *xy;             /* room for cap_points (x, y) pairs, or NULL with 0 */
+    size_t cap_points;
+    size_t *ends;           /* room for cap_subpaths ends, or NULL with 0:
+                               subpath i is points ends[i-1] .. ends[i] - 1 */
+    unsigned char *closed;  /* cap_subpaths flags (1: the subpath closes), or NULL */
+    size_t cap_subpaths;
+    /* written: */
+    size_t n_points, n_subpaths; /* what the path needs, even past the caps */
+    size_t n_curves, n_limited;  /* cubics flattened; of them, cut at
+                                    SCM_MESH_MAX_SEGMENTS (tolerance not met) */
+} scm_polyline;
+
+/* The path of display item `index` of list as polylines in device pixels
+ * (opts' transform and tolerance, as scm_mesh_build flattens it: no
+ * point of a curve farther than the tolerance from its polyline; a point
+ * equal to the one before it dropped). Allocates nothing: when the path
+ * needs more than the caps, SCM_ERR_SIZE, the arrays hold what fitted and
+ * n_points, n_subpaths say how much room to give the next call.
+ * SCM_ERR_INVALID_ARGUMENT for a group item (it has no path) or bad
+ * options; SCM_ERR_OUT_OF_RANGE for index. */
+SCM_API scm_status scm_display_list_flatten(const scm_display_list *list, size_t index,
+                                            const scm_mesh_options *opts, scm_polyline *out,
+                                            scm_error *err);
+
+/* ---- the mesh's arrays ---------------------------------------------------- */
+
 SCM_API size_t scm_mesh_vertex_count(const scm_mesh *mesh);
 /* 2 floats a vertex; NULL when there are none. Valid until the next build
  * or the mesh's destruction. */

@@ -145,6 +145,28 @@ def test_a_stroke_covers_its_length_times_its_width():
     assert mesh.batches[0].stroke and mesh.batches[0].rgba == (0, 0, 0, 1)
 
 
+def test_flatten_gives_polylines_within_the_tolerance():
+    g = scm.Graphic(0)
+    g.add_path([("M", 0, 0), ("C", 10, 20, 30, -20, 40, 0), ("Z",), ("M", 50, 50), ("L", 60, 50)],
+               stroke=(0, 0, 0, 1))
+    (curve, closed), (line, open_) = g.render().flatten(0, tolerance=0.01, transform=[2, 0, 0, 2, 5, 0])
+    assert closed and not open_
+    assert line.tolist() == [[105, 100], [125, 100]]
+    t = np.linspace(0, 1, 500)[:, None]
+    exact = 2 * (3 * (1 - t) ** 2 * t * np.array([10, 20]) + 3 * (1 - t) * t ** 2 *
+                 np.array([30, -20]) + t ** 3 * np.array([40, 0])) + np.array([5, 0])
+    a, b = curve[:-1], curve[1:]
+    d = b - a
+    u = np.clip(((exact[:, None] - a) * d).sum(-1) / (d * d).sum(-1), 0, 1)
+    dist = np.linalg.norm(exact[:, None] - (a + u[..., None] * d), axis=-1).min(axis=1)
+    assert dist.max() <= 0.01
+    with pytest.raises(scm.InvalidArgument, match="group"):
+        g2 = scm.Graphic(0)
+        grp = g2.add_group(0.5)[0]
+        g2.add_path([("M", 0, 0), ("L", 1, 1)], stroke=(0, 0, 0, 1), group=grp)
+        g2.render().flatten(0)
+
+
 def test_errors_name_what_is_wrong():
     g = scm.Graphic(0)
     g.add_path([("M", 0, 0), ("L", 100, 0)], stroke=(0, 0, 0, 1))

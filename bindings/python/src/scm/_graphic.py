@@ -436,6 +436,15 @@ class DisplayList:
         from ._mesh import Mesh
         return Mesh(self, tolerance, transform)
 
+    def flatten(self, index: int, tolerance: float = 0.25, transform=None):
+        """Item index's path as polylines through transform (None:
+        identity), within tolerance of its curves: a list of ((n, 2)
+        points, closed), one a subpath."""
+        from ._mesh import flatten
+        if index < 0:
+            index += len(self)
+        return flatten(self, index, tolerance, transform)
+
     def _write(self, format, width, height, fit, margin, view, background) -> bytes:
         _need_cairo()
         chunks: List[bytes] = []

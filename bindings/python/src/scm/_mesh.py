@@ -1,7 +1,7 @@
 """Display lists as triangle meshes for GPU hosts (scm_mesh.h): numpy
 arrays a renderer uploads as they are, and the batches that say how to
 draw them."""
-from typing import List, NamedTuple, Optional
+from typing import List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
@@ -13,6 +13,39 @@ __all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
 HAS_GLU = bool(lib.SCM_HAS_GLU)
 _KINDS = {lib.SCM_MESH_TRIANGLES: "triangles", lib.SCM_MESH_LAYER_BEGIN: "layer_begin",
           lib.SCM_MESH_LAYER_END: "layer_end"}
+
+
+def _options(tolerance, transform):
+    opts = ffi.new("scm_mesh_options *", lib.scm_mesh_default_options())
+    opts.tolerance = float(tolerance)
+    if transform is not None:
+        arr, _ = _in(transform, "transform", 6)
+        for i in range(6):
+            opts.transform[i] = arr[i]
+    return opts
+
+
+def flatten(display_list: DisplayList, index: int, tolerance: float = 0.25,
+            transform=None) -> List[Tuple[np.ndarray, bool]]:
+    """Item index's path as polylines in device pixels: a list of
+    ((n, 2) float64 points, closed) a subpath (scm_display_list_flatten)."""
+    opts = _options(tolerance, transform)
+    out = ffi.new("scm_polyline *", {"struct_size": ffi.sizeof("scm_polyline")})
+    err = ffi.new("scm_error *")
+    status = lib.scm_display_list_flatten(display_list._ptr, index, opts, out, err)
+    if status == lib.SCM_ERR_SIZE:  # asked how much room: now give it
+        xy = np.empty((out.n_points, 2))
+        ends = ffi.new("size_t[]", max(out.n_subpaths, 1))
+        closed = ffi.new("unsigned char[]", max(out.n_subpaths, 1))
+        out.xy = ffi.cast("double *", ffi.from_buffer(xy, require_writable=True))
+        out.cap_points, out.ends, out.closed = out.n_points, ends, closed
+        out.cap_subpaths = out.n_subpaths
+        _call(lib.scm_display_list_flatten, display_list._ptr, index, opts, out)
+    else:
+        _call(lib.scm_display_list_flatten, display_list._ptr, index, opts, out)
+        xy, ends, closed = np.empty((0, 2)), [], []
+    begins = [0] + [ends[i] for i in range(out.n_subpaths - 1)]
+    return [(xy[begins[i]:ends[i]].copy(), bool(closed[i])) for i in range(out.n_subpaths)]
 
 
 class MeshBatch(NamedTuple):
@@ -57,13 +90,8 @@ class Mesh:
         frames allocate nothing there). Returns self."""
         if not isinstance(display_list, DisplayList):
             raise TypeError("display_list: expected a scm.DisplayList")
-        opts = ffi.new("scm_mesh_options *", lib.scm_mesh_default_options())
-        opts.tolerance = float(tolerance)
-        if transform is not None:
-            arr, _ = _in(transform, "transform", 6)
-            for i in range(6):
-                opts.transform[i] = arr[i]
-        _call(lib.scm_mesh_build, self._ptr, display_list._ptr, opts, self._report)
+        _call(lib.scm_mesh_build, self._ptr, display_list._ptr, _options(tolerance, transform),
+              self._report)
         return self
 
     def _array(self, pointer, rows: int, width: int, dtype) -> np.ndarray:
