@@ -380,7 +380,7 @@ static scm_status check_options(const scm_mesh_options *in, scm_mesh_options *o,
     if (!(o->tolerance >= 1e-4 && o->tolerance <= 1e4))
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: tolerance %g is not in [1e-4, "
                          "1e4] pixels", fn, o->tolerance);
-    if (o->max_vertices < 3 || o->max_vertices > UINT32_MAX)
+    if (o->max_vertices < 3 || (uint64_t)o->max_vertices > UINT32_MAX)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: max_vertices %zu is not in 3 to "
                          "2^32 - 1", fn, o->max_vertices);
     t = o->transform;
