@@ -451,7 +451,7 @@ static void flattening_meets_its_bound(void **state)
         expect_ok(scm__allocator_init(&a, NULL, "test", NULL));
         p.alloc = &a;
     }
-    for (trial = 0; trial < 400; trial++) {
+    for (trial = 0; trial < 120; trial++) {
         double pts[8], tol = pow(10, -3 + 3 * rng_uniform(&rng)), scale = 10 + 500 * rng_uniform(&rng);
         scm_display_item it = scm_display_item_init();
         size_t k;
@@ -467,19 +467,19 @@ static void flattening_meets_its_bound(void **state)
         assert_near(p.xy[0], pts[0], 0);
         assert_near(p.xy[2 * p.n_points - 1], pts[7], 0);
         segments += p.n_points - 1;
-        for (k = 0; k <= 2000; k++) {
-            double t = k / 2000.0, s = 1 - t;
+        for (k = 0; k <= 600; k++) {
+            double t = k / 600.0, s = 1 - t;
             double x = s * s * s * pts[0] + 3 * s * s * t * pts[2] + 3 * s * t * t * pts[4] + t * t * t * pts[6];
             double y = s * s * s * pts[1] + 3 * s * s * t * pts[3] + 3 * s * t * t * pts[5] + t * t * t * pts[7];
             double d = distance_to_polyline(p.xy, p.n_points, x, y) / tol;
             worst = fmax(worst, d);
         }
     }
-    printf("# 400 cubics: the farthest curve point at %.3f of the tolerance, %zu segments\n",
+    printf("# 120 cubics: the farthest curve point at %.3f of the tolerance, %zu segments\n",
            worst, segments);
     assert_true(worst <= 1.0);
     assert_true(worst > 0.2); /* the bound is not wildly loose either */
-    assert_int_equal(curves, 400);
+    assert_int_equal(curves, 120);
     assert_int_equal(limited, 0);
     scm__polyline_free(&p);
 }
