@@ -230,8 +230,16 @@ static scm_status dash_subpath(scm__polyline *dst, const double *xy, size_t n, i
             at += d->left;
             t = at / len;
             if (dash_on(d)) {
-                if (!dash_point(dst, &drawing, a[0] + t * dx, a[1] + t * dy, d))
+                double x = a[0] + t * dx, y = a[1] + t * dy;
+                if (!dash_point(dst, &drawing, x, y, d))
                     return SCM_ERR_NO_MEMORY;
+                /* A dash of length 0 keeps its direction, as cairo's do
+                 * (square caps turn with the path): a hair's length on. */
+                if (dst->n_points - dst->sub_begin == 1) {
+                    double hair = 1e-9 * (1 + fabs(x) + fabs(y)) / len;
+                    if (!push_point(dst, x + hair * dx, y + hair * dy))
+                        return SCM_ERR_NO_MEMORY;
+                }
                 drawing = 0;
             } else if (!dash_point(dst, &drawing, a[0] + t * dx, a[1] + t * dy, d)) {
                 return SCM_ERR_NO_MEMORY;

@@ -321,7 +321,9 @@ static void dashes(void **state)
                         "\"stroke\": [0.5, 0, 0, 1], \"width\": 8, \"cap\": \"round\", \"dashes\": [0, 16, 30]}},"
                         "{\"path\": {\"ops\": \"M C C Z\", \"points\": [[20, 200], [20, 150], [120, 150], "
                         "[120, 200], [120, 250], [20, 250], [20, 200]], \"stroke\": [0, 0, 0.6, 1], "
-                        "\"width\": 7, \"join\": \"round\", \"dashes\": [25, 12], \"dash_offset\": -8}}",
+                        "\"width\": 7, \"join\": \"round\", \"dashes\": [25, 12], \"dash_offset\": -8}},"
+                        "{\"path\": {\"ops\": \"M L\", \"points\": [[130, 160], [240, 240]], "
+                        "\"stroke\": [0, 0.4, 0, 1], \"width\": 8, \"cap\": \"square\", \"dashes\": [0, 20]}}",
                         1.0);
 }
 
