@@ -6,13 +6,15 @@
  * behaviours run every frame.
  *
  *   gpu_host SCENE.json [--renderer sdl|gles2] [--size WxH] [--still]
- *            [--frames N] [--screenshot OUT.bmp]
+ *            [--short-indices] [--frames N] [--screenshot OUT.bmp]
  *
  * It prints "point NAME X Y" (window pixels) for every tug point at the
  * start and at the end, and after --frames N frames it writes the last one
  * to OUT.bmp and quits. --still: no stepping (the picture the file holds).
  * Layers (scm_mesh_batch LAYER_BEGIN/END) are offscreen render targets:
- * SDL target textures, or GL framebuffers. Exit status: 0, 1 for a bad
+ * SDL target textures, or GL framebuffers. A GL ES 2 without 32-bit
+ * indices (GL_OES_element_index_uint), or --short-indices, draws batch by
+ * batch with 16-bit indices relative to the batch's first vertex. Exit status: 0, 1 for a bad
  * scene or mesh, 2 for bad arguments, 3 when no window can be opened. */
 #include <math.h>
 #include <stdio.h>
@@ -42,6 +44,9 @@ typedef struct host {
     SDL_GLContext gl;
     GLuint mesh_program, layer_program, buffers[3], fbos[MAX_LAYERS], textures[MAX_LAYERS];
     GLint size_uniform, opacity_uniform;
+    int short_indices;        /* 16-bit indices, batch by batch */
+    uint16_t *shorts;
+    size_t cap_shorts;
 } host;
 
 static int fail(const char *what, const scm_error *err)
@@ -255,11 +260,8 @@ static int gl_open(host *h, SDL_Window *win)
     if (h->gl == NULL)
         return 0;
     ext = (const char *)glGetString(GL_EXTENSIONS);
-    if (ext == NULL || strstr(ext, "GL_OES_element_index_uint") == NULL) {
-        fprintf(stderr, "gpu_host: this GL ES 2 has no 32-bit indices "
-                        "(GL_OES_element_index_uint)\n");
-        return 0;
-    }
+    if (ext == NULL || strstr(ext, "GL_OES_element_index_uint") == NULL)
+        h->short_indices = 1;
     h->mesh_program = program(mesh_vs, mesh_fs, "xy", "rgba");
     h->layer_program = program(layer_vs, layer_fs, "xy", NULL);
     if (h->mesh_program == 0 || h->layer_program == 0)
@@ -287,16 +289,41 @@ static int gl_open(host *h, SDL_Window *win)
     return 1;
 }
 
-static void gl_use_mesh(host *h)
+/* The mesh program, its attributes from vertex `first` on. */
+static void gl_use_mesh(host *h, size_t first)
 {
     glUseProgram(h->mesh_program);
     glUniform2f(h->size_uniform, (float)h->width, (float)h->height);
     glBindBuffer(GL_ARRAY_BUFFER, h->buffers[0]);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, NULL);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, (const void *)(first * 2 * sizeof(float)));
     glBindBuffer(GL_ARRAY_BUFFER, h->buffers[1]);
-    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, NULL);
+    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, (const void *)(first * 4));
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
+}
+
+/* A batch with 16-bit indices from its first vertex on (GL ES 2's core
+ * index type); 0 when it has too many vertices for them. */
+static int gl_draw_short(host *h, const scm_mesh_batch *b)
+{
+    const uint32_t *idx = scm_mesh_indices(h->mesh) + b->first_index;
+    size_t i;
+    if (b->n_vertices > 65536)
+        return 0;
+    if (b->n_indices > h->cap_shorts) {
+        uint16_t *grown = realloc(h->shorts, b->n_indices * sizeof *grown);
+        if (grown == NULL)
+            return 0;
+        h->shorts = grown;
+        h->cap_shorts = b->n_indices;
+    }
+    for (i = 0; i < b->n_indices; i++)
+        h->shorts[i] = (uint16_t)(idx[i] - b->first_vertex);
+    gl_use_mesh(h, b->first_vertex);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(2 * b->n_indices), h->shorts,
+                 GL_STREAM_DRAW);
+    glDrawElements(GL_TRIANGLES, (GLsizei)b->n_indices, GL_UNSIGNED_SHORT, NULL);
+    return 1;
 }
 
 static void gl_draw(host *h)
@@ -310,17 +337,22 @@ static void gl_draw(host *h)
     glBindBuffer(GL_ARRAY_BUFFER, h->buffers[1]);
     glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(4 * nv), scm_mesh_rgba(h->mesh), GL_STREAM_DRAW);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, h->buffers[2]);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(4 * ni), scm_mesh_indices(h->mesh),
-                 GL_STREAM_DRAW);
+    if (!h->short_indices)
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(4 * ni), scm_mesh_indices(h->mesh),
+                     GL_STREAM_DRAW);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, h->width, h->height);
     glClearColor(1, 1, 1, 1);
     glClear(GL_COLOR_BUFFER_BIT);
-    gl_use_mesh(h);
+    gl_use_mesh(h, 0);
     for (i = 0; i < scm_mesh_batch_count(h->mesh); i++) {
         scm_mesh_batch b = scm_mesh_batch_init();
         scm_mesh_batch_get(h->mesh, i, &b, NULL);
-        if (b.kind == SCM_MESH_TRIANGLES) {
+        if (b.kind == SCM_MESH_TRIANGLES && h->short_indices) {
+            if (!gl_draw_short(h, &b))
+                fprintf(stderr, "gpu_host: batch %zu: %zu vertices is past 16-bit indices\n", i,
+                        b.n_vertices);
+        } else if (b.kind == SCM_MESH_TRIANGLES) {
             glDrawElements(GL_TRIANGLES, (GLsizei)b.n_indices, GL_UNSIGNED_INT,
                            (const void *)(b.first_index * sizeof(uint32_t)));
         } else if (b.kind == SCM_MESH_LAYER_BEGIN && b.offscreen) {
@@ -346,7 +378,7 @@ static void gl_draw(host *h)
             glDisableVertexAttribArray(1);
             glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, quad);
             glDrawArrays(GL_TRIANGLES, 0, 6);
-            gl_use_mesh(h);
+            gl_use_mesh(h, 0);
         }
     }
 }
@@ -374,7 +406,7 @@ static int gl_screenshot(host *h, const char *path)
 /* ---- the program ---------------------------------------------------------- */
 
 static int parse_args(int argc, char **argv, const char **scene, int *gles, int *w, int *h,
-                      int *still, long *frames, const char **shot)
+                      int *still, int *shorts, long *frames, const char **shot)
 {
     int i;
     for (i = 1; i < argc; i++) {
@@ -395,6 +427,8 @@ static int parse_args(int argc, char **argv, const char **scene, int *gles, int 
             *shot = argv[++i];
         } else if (strcmp(argv[i], "--still") == 0) {
             *still = 1;
+        } else if (strcmp(argv[i], "--short-indices") == 0) {
+            *shorts = 1;
         } else if (argv[i][0] != '-' && *scene == NULL) {
             *scene = argv[i];
         } else {
@@ -435,9 +469,10 @@ int main(int argc, char **argv)
     h.width = 800;
     h.height = 600;
     h.dragging = -1;
-    if (!parse_args(argc, argv, &scene, &gles, &h.width, &h.height, &still, &frames, &shot)) {
+    if (!parse_args(argc, argv, &scene, &gles, &h.width, &h.height, &still, &h.short_indices,
+                    &frames, &shot)) {
         fprintf(stderr, "usage: gpu_host SCENE.json [--renderer sdl|gles2] [--size WxH] "
-                        "[--still] [--frames N] [--screenshot OUT.bmp]\n");
+                        "[--still] [--short-indices] [--frames N] [--screenshot OUT.bmp]\n");
         return 2;
     }
     if (load(&h, scene) != 0)
@@ -501,6 +536,7 @@ int main(int argc, char **argv)
         SDL_Delay(go ? 15 : 0);
     }
     print_points(&h);
+    free(h.shorts);
     scm_mesh_destroy(h.mesh);
     scm_display_list_destroy(h.list);
     scm_file_destroy(h.file);

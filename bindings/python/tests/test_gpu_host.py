@@ -84,13 +84,15 @@ def blur(im):
     return sum(np.roll(np.roll(im, dy, 0), dx, 1) for dy in (-1, 0, 1) for dx in (-1, 0, 1)) / 9
 
 
-@pytest.mark.parametrize("renderer", ["sdl", "gles2"])
+# gles2-short: GL ES 2's core 16-bit indices, batch by batch
+@pytest.mark.parametrize("renderer", ["sdl", "gles2", "gles2-short"])
 @pytest.mark.parametrize("name", ["cartoon", "trapeze", "beach", "fern", "translucent"])
 def test_frames_from_meshes_match_cairo(display, renderer, name, tmp_path):
     from PIL import Image
     path = scene_path(name, tmp_path)
     shot = tmp_path / f"{name}-{renderer}.bmp"
-    run = subprocess.run([str(HOST), str(path), "--renderer", renderer, "--size",
+    short = ["--short-indices"] if renderer == "gles2-short" else []
+    run = subprocess.run([str(HOST), str(path), *short, "--renderer", renderer.split("-")[0], "--size",
                           f"{SIZE[0]}x{SIZE[1]}", "--still", "--frames", "3", "--screenshot",
                           str(shot)], env=display, capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
