@@ -210,10 +210,12 @@ static void set_paint(scm_mesh *m, const scm_display_gradient *g, const double *
     m->buf.gradient = g;
 }
 
-/* A batch of the triangles `draw` adds. */
+/* Adds triangles for an item to the mesh's buffer (a fill or a stroke). */
 typedef scm_status (*draw_fn)(scm_mesh *m, const scm_display_item *it, double tolerance,
                               scm_error *err);
 
+/* The triangles `draw` adds, painted by the item's fill or stroke with its
+ * alpha times `alpha`, as one batch (none when it adds none). */
 static scm_status triangles(scm_mesh *m, size_t item, const scm_display_item *it, int stroke,
                             double alpha, double tolerance, draw_fn draw, scm_error *err)
 {

@@ -8,8 +8,8 @@
  *                   coloured by the current paint, and indices
  *   mesh.c          the API: items -> batches and layers
  *
- * Each calls only the stages listed above it's own in the pipeline:
- * mesh.c calls all; stroke and fill write into the buffer. */
+ * mesh.c calls the others; stroke and fill write into the buffer; the
+ * buffer calls none of them. */
 #ifndef SCM_MESH_INTERNAL_H
 #define SCM_MESH_INTERNAL_H
 
