@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "graphic.h"
 #include "internal.h"
 #include "mesh.h"
 #include "scm_features.h"
@@ -167,27 +168,23 @@ static mbatch *push_batch(scm_mesh *m, scm_mesh_batch_kind kind, size_t item)
     return b;
 }
 
-static void layer_begin(scm_mesh *m, size_t item, double opacity)
+/* A LAYER_BEGIN or LAYER_END: offscreen when its opacity is below 1. */
+static void push_layer(scm_mesh *m, scm_mesh_batch_kind kind, size_t item, double opacity)
 {
-    mbatch *b = push_batch(m, SCM_MESH_LAYER_BEGIN, item);
+    mbatch *b = push_batch(m, kind, item);
     if (b != NULL) {
         b->opacity = opacity;
         b->offscreen = opacity < 1;
     }
 }
 
-/* Ends the layer begun by batch `begin`; an empty one is taken back. */
+/* Ends a path's layer begun by batch `begin`; an empty one is taken back. */
 static void layer_end(scm_mesh *m, size_t item, size_t begin, double opacity)
 {
-    mbatch *b;
-    if (m->n_batches == begin + 1 && m->batches[begin].kind == SCM_MESH_LAYER_BEGIN) {
+    if (m->n_batches == begin + 1 && m->batches[begin].kind == SCM_MESH_LAYER_BEGIN)
         m->n_batches--;
-        return;
-    }
-    if ((b = push_batch(m, SCM_MESH_LAYER_END, item)) != NULL) {
-        b->opacity = opacity;
-        b->offscreen = opacity < 1;
-    }
+    else
+        push_layer(m, SCM_MESH_LAYER_END, item, opacity);
 }
 
 /* Sets the buffer's paint; its gradient is copied into the mesh. */
@@ -292,19 +289,6 @@ static scm_status draw_stroke(scm_mesh *m, const scm_display_item *it, double to
     return SCM_OK;
 }
 
-/* Whether a stroke's paint is translucent somewhere (then its overlapping
- * pieces are drawn opaque in a layer). */
-static int stroke_translucent(const scm_display_item *it)
-{
-    size_t i;
-    if (it->stroke_gradient == NULL)
-        return it->stroke_rgba[3] < 1;
-    for (i = 0; i < it->stroke_gradient->n_stops; i++)
-        if (it->stroke_gradient->stops[i][4] < 1)
-            return 1;
-    return 0;
-}
-
 /* A path: its fill, its stroke, and the layers they need (see scm_mesh.h). */
 static scm_status add_path(scm_mesh *m, size_t item, const scm_display_item *it,
                            double tolerance, scm_error *err)
@@ -319,29 +303,24 @@ static scm_status add_path(scm_mesh *m, size_t item, const scm_display_item *it,
     if (!scm__flatten(&m->outline, it, tolerance, &m->report.n_curves, &m->report.n_limited))
         return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory for its outline");
     if (whole)
-        layer_begin(m, item, it->opacity);
+        push_layer(m, SCM_MESH_LAYER_BEGIN, item, it->opacity);
     if (it->fill && (st = triangles(m, item, it, 0, alpha, tolerance, draw_fill, err)) != SCM_OK)
         return st;
     if (stroke) {
-        if (it->stroke_gradient == NULL && it->stroke_rgba[3] * alpha < 1) {
-            /* opaque in a layer that carries the alpha */
-            size_t inner = m->n_batches;
-            double a = it->stroke_rgba[3] * alpha;
-            scm_display_item opaque = *it;
+        /* A translucent stroke is drawn opaque in a layer that carries its
+         * alpha (its pieces overlap); a gradient keeps its stops' alpha
+         * and the layer carries the path's. */
+        scm_display_item opaque = *it;
+        double layer = it->stroke_gradient ? alpha : it->stroke_rgba[3] * alpha;
+        size_t inner = m->n_batches;
+        if (it->stroke_gradient == NULL)
             opaque.stroke_rgba[3] = 1;
-            layer_begin(m, item, a);
-            if ((st = triangles(m, item, &opaque, 1, 1, tolerance, draw_stroke, err)) != SCM_OK)
-                return st;
-            layer_end(m, item, inner, a);
-        } else if (stroke_translucent(it) || alpha < 1) {
-            size_t inner = m->n_batches;
-            layer_begin(m, item, alpha);
-            if ((st = triangles(m, item, it, 1, 1, tolerance, draw_stroke, err)) != SCM_OK)
-                return st;
-            layer_end(m, item, inner, alpha);
-        } else if ((st = triangles(m, item, it, 1, 1, tolerance, draw_stroke, err)) != SCM_OK) {
+        if (layer < 1)
+            push_layer(m, SCM_MESH_LAYER_BEGIN, item, layer);
+        if ((st = triangles(m, item, &opaque, 1, 1, tolerance, draw_stroke, err)) != SCM_OK)
             return st;
-        }
+        if (layer < 1)
+            layer_end(m, item, inner, layer);
     }
     if (whole)
         layer_end(m, item, outer, it->opacity);
@@ -357,14 +336,9 @@ static scm_status add_group(scm_mesh *m, size_t item, const scm_display_item *it
             return SCM_OK;
         }
         m->group_opacity[m->n_groups++] = it->opacity;
-        layer_begin(m, item, it->opacity);
+        push_layer(m, SCM_MESH_LAYER_BEGIN, item, it->opacity);
     } else if (m->n_groups > 0) {
-        double opacity = m->group_opacity[--m->n_groups];
-        mbatch *b = push_batch(m, SCM_MESH_LAYER_END, item);
-        if (b != NULL) {
-            b->opacity = opacity;
-            b->offscreen = opacity < 1;
-        }
+        push_layer(m, SCM_MESH_LAYER_END, item, m->group_opacity[--m->n_groups]);
     }
     return SCM_OK;
 }
@@ -440,12 +414,8 @@ scm_status scm_display_list_flatten(const scm_display_list *list, size_t index,
     scm__flatten(&p, &it, o.tolerance / scale, &full.n_curves, &full.n_limited);
     /* to device pixels, as far as the points were stored */
     stored = p.n_points < p.cap_points ? p.n_points : p.cap_points;
-    for (i = 0; i < stored; i++) {
-        const double *t = o.transform;
-        double x = p.xy[2 * i], y = p.xy[2 * i + 1];
-        p.xy[2 * i] = t[0] * x + t[2] * y + t[4];
-        p.xy[2 * i + 1] = t[1] * x + t[3] * y + t[5];
-    }
+    for (i = 0; i < stored; i++)
+        scm__affine_apply(o.transform, p.xy[2 * i], p.xy[2 * i + 1], p.xy + 2 * i);
     full.n_points = p.n_points;
     full.n_subpaths = p.n_sub;
     scm__def_write(out, &full, sizeof full, fn, err);

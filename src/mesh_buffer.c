@@ -2,6 +2,7 @@
  * pixels and coloured by the current paint, indices in triples. */
 #include <math.h>
 
+#include "graphic.h"
 #include "internal.h"
 #include "mesh.h"
 
@@ -135,8 +136,7 @@ static uint8_t to_byte(double v)
 
 uint32_t scm__mesh_vertex(scm__mesh_buffer *b, double x, double y)
 {
-    const double *m = b->transform;
-    double rgba[4];
+    double rgba[4], at[2];
     size_t n = b->n_vertices, k;
     if (b->failure != SCM_OK)
         return UINT32_MAX;
@@ -151,8 +151,9 @@ uint32_t scm__mesh_vertex(scm__mesh_buffer *b, double x, double y)
         b->failure = SCM_ERR_NO_MEMORY;
         return UINT32_MAX;
     }
-    b->xy[2 * n] = (float)(m[0] * x + m[2] * y + m[4]);
-    b->xy[2 * n + 1] = (float)(m[1] * x + m[3] * y + m[5]);
+    scm__affine_apply(b->transform, x, y, at);
+    b->xy[2 * n] = (float)at[0];
+    b->xy[2 * n + 1] = (float)at[1];
     scm__paint_at(b, x, y, rgba);
     for (k = 0; k < 4; k++)
         b->rgba[4 * n + k] = to_byte(rgba[k]);

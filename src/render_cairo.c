@@ -182,8 +182,6 @@ static scm_status draw_view(const scm_display_list *dl, cairo_t *cr,
     cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
     cairo_paint(cr);
     cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
-    if (o->fit && v == o->view)
-        return scm_cairo_draw(dl, cr, err);
     cairo_matrix_init(&m, v[0], v[1], v[2], v[3], v[4], v[5]);
     cairo_transform(cr, &m);
     return scm_cairo_draw(dl, cr, err);

@@ -446,13 +446,10 @@ static void flattening_meets_its_bound(void **state)
     size_t trial, curves = 0, limited = 0, segments = 0;
     double worst = 0;
     (void)state;
+    scm_allocator malloc_free;
+    expect_ok(scm__allocator_init(&malloc_free, NULL, "test", NULL));
     memset(&p, 0, sizeof p);
-    p.alloc = NULL;
-    {
-        static scm_allocator a;
-        expect_ok(scm__allocator_init(&a, NULL, "test", NULL));
-        p.alloc = &a;
-    }
+    p.alloc = &malloc_free;
     for (trial = 0; trial < 120; trial++) {
         double pts[8], tol = pow(10, -3 + 3 * rng_uniform(&rng)), scale = 10 + 500 * rng_uniform(&rng);
         scm_display_item it = scm_display_item_init();

@@ -35,8 +35,9 @@
  * one, as in scm_cairo_draw: a path with fill and stroke and opacity below
  * 1 (so the stroke's inner half does not darken the fill), and a
  * translucent stroke (its segments, joins and caps overlap: inside its
- * layer the stroke is opaque, the layer carries its alpha). Their `item`
- * is the path's.
+ * layer the stroke is opaque, the layer carries its alpha; a gradient
+ * stroke keeps its stops' alpha inside, so translucent stops darken where
+ * its pieces overlap). Their `item` is the path's.
  *
  * Gradients: each vertex carries the gradient's colour at that point, which
  * is exact for a two-stop linear gradient inside its pad range and an

@@ -5,7 +5,7 @@ from typing import List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
-from ._core import _call, _in, ffi, lib
+from ._core import _call, _check, _in, ffi, lib
 from ._graphic import DisplayList, _drawn_gradient
 
 __all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
@@ -41,8 +41,8 @@ def flatten(display_list: DisplayList, index: int, tolerance: float = 0.25,
         out.cap_points, out.ends, out.closed = out.n_points, ends, closed
         out.cap_subpaths = out.n_subpaths
         _call(lib.scm_display_list_flatten, display_list._ptr, index, opts, out)
-    else:
-        _call(lib.scm_display_list_flatten, display_list._ptr, index, opts, out)
+    else:  # a path of no points, or a refusal
+        _check(status, err)
         xy, ends, closed = np.empty((0, 2)), [], []
     begins = [0] + [ends[i] for i in range(out.n_subpaths - 1)]
     return [(xy[begins[i]:ends[i]].copy(), bool(closed[i])) for i in range(out.n_subpaths)]
