@@ -12,11 +12,13 @@
  * for its symbols s_i, and parameter p >= 2 at (v p) mod 7. Each call
  * starts from the same interior state and tugs parameters 0 and 1 to a goal
  * a little way off inside the zone, alternately two goals. Prints per case
- * its name, ns a call (best of 5) and the larger final residual.
+ * its name, ns a call (best of 5) and the larger final residual; with a
+ * case's name as argument, only that case (for profiling).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <scm/scm.h>
 
@@ -144,13 +146,16 @@ static double run(const tcase *tc, double *worst)
     return best;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     size_t c;
     double worst;
     run(&cases[0], &worst); /* warm-up: caches and clock frequency */
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        double t = run(&cases[c], &worst);
+        double t;
+        if (argc > 1 && strcmp(argv[1], cases[c].name) != 0)
+            continue; /* one case, for profiling */
+        t = run(&cases[c], &worst);
         printf("%s %.1f %.1e\n", cases[c].name, t * 1e9, worst);
     }
     return 0;

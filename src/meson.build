@@ -7,6 +7,7 @@ scm_sources = files(
   'space.c',
   'state.c',
   'model.c',
+  'model_block.c',
   'pinv.c',
   'tug.c',
   'tug_step.c',

@@ -310,10 +310,8 @@ const double *scm__model_zone_data(const scm_model *m, size_t param, size_t zone
     return found ? m->hyst[at].data : NULL;
 }
 
-/* The relative values of row r's parameter in s's zone, where it is
- * semi-conservative and the zone has them; else NULL. */
-static const double *relative_data(const scm_model *m, const scm_state *s,
-                                   const size_t *params, size_t r, size_t *zone)
+const double *scm__model_relative_data(const scm_model *m, const scm_state *s,
+                                      const size_t *params, size_t r, size_t *zone)
 {
     size_t p = params ? params[r] : r;
     if (m->n_hyst == 0 || m->param_mode[p] != SCM_PARAM_SEMI_CONSERVATIVE)
@@ -430,7 +428,7 @@ void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *
     else if (fresh) /* not reached: a zone has a corner of positive weight */
         memset(out, 0, n * sizeof(double));
     for (r = 0; r < n && m->n_hyst > 0; r++) { /* relative values of the zone's own */
-        const double *data = relative_data(m, s, params, r, &zone);
+        const double *data = scm__model_relative_data(m, s, params, r, &zone);
         size_t c = 0;
         if (data == NULL)
             continue;
@@ -534,7 +532,7 @@ void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
         jacobian_by_corners(m, &t.z, params, n, cols, t.col_start, out);
     }
     for (r = 0; r < n; r++) { /* relative values of the zone's own */
-        const double *data = relative_data(m, s, params, r, &zone);
+        const double *data = scm__model_relative_data(m, s, params, r, &zone);
         if (data != NULL)
             corner_data_gradient(s, data, out + r * cols);
     }

@@ -157,6 +157,12 @@ size_t scm__model_find_zone_data(const scm_model *m, size_t param, size_t zone, 
 /* The zone's own data for param (NULL: none). */
 const double *scm__model_zone_data(const scm_model *m, size_t param, size_t zone);
 
+/* The relative values of row r's parameter (params[r], or r without params)
+ * in s's zone, in corner order, where it is semi-conservative and the zone
+ * has them; else NULL. *zone caches s's zone (SCM__NONE: not looked up). */
+const double *scm__model_relative_data(const scm_model *m, const scm_state *s,
+                                      const size_t *params, size_t r, size_t *zone);
+
 /* out[i] = value of parameter params[i] (params NULL: i) for i < n, at s:
  * the multilinear interpolation of the vertex configurations, or, for a
  * semi-conservative parameter in a zone with relative values of its own,
@@ -167,5 +173,43 @@ void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *
  * scm_model_jacobian documents; out is overwritten. */
 void scm__model_jacobian_zone(const scm_model *m, const scm_state *s,
                               const size_t *params, size_t n, double *out);
+
+/* A zone's corner values of a few parameters (a tug's), gathered once and
+ * then contracted factor by factor (model_block.c): a tug evaluates the
+ * same zone many times, and reading the corners' configurations, strided by
+ * the model's parameter count, is what walking the zone costs most. The
+ * values and the Jacobian agree with scm__model_eval_zone and
+ * scm__model_jacobian_zone to rounding (the sums are nested, not in corner
+ * order). */
+typedef struct scm__zone_block {
+    const scm_model *m;
+    const size_t *params; /* NULL: rows 0 .. n-1 */
+    size_t n;
+    double *mem; /* capacity doubles, the caller's */
+    size_t capacity;
+    /* The zone gathered, and where its arrays are. */
+    int gathered, contracted;
+    size_t k, size[SCM_MAX_FACTORS], simplex[SCM_MAX_FACTORS], cols, corners;
+    size_t run[SCM_MAX_FACTORS + 1]; /* prod_{j>=i} size_j */
+    size_t level_start[SCM_MAX_FACTORS + 1], suffix_start[SCM_MAX_FACTORS];
+    double *x;      /* n x corners: each row's corner values in corner order */
+    double *levels; /* levels 1 .. K: n x run[i] partial sums each */
+    double *suffix; /* per factor i, the run[i + 1] suffix weights */
+    double *at;     /* the zone's weights the levels were contracted at */
+} scm__zone_block;
+
+/* Doubles a block needs for n rows in the space's largest zone; 0 when that
+ * is more than a block is for (SCM__ZONE_BLOCK_MAX): callers then walk the
+ * zone with the kernels above. */
+#define SCM__ZONE_BLOCK_MAX ((size_t)1 << 17)
+size_t scm__zone_block_doubles(const scm_space *sp, size_t n);
+void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *params,
+                          size_t n, double *mem, size_t capacity);
+/* values (n) and, when jac is not NULL, the n x W Jacobian at s, as
+ * scm__model_eval_zone and scm__model_jacobian_zone write them; gathers s's
+ * zone when it is not the block's, and contracts only when s's weights
+ * differ from the last contraction's. */
+void scm__zone_block_eval(scm__zone_block *b, const scm_state *s, double *values,
+                          double *jac);
 
 #endif

@@ -89,6 +89,7 @@ void scm_tugger_destroy(scm_tugger *t)
     scm__free(&a, t->hess_s);
     scm__free(&a, t->chol);
     scm__free(&a, t->ngrad);
+    scm__free(&a, t->zone_mem);
     scm__svd_work_free(&t->svd, &a);
     scm_space_destroy(t->space);
     scm__free(&a, t);
@@ -116,6 +117,8 @@ static int alloc_buffers(scm_tugger *t)
     t->hess_s = scm__calloc(a, nn, sizeof(double));
     t->chol = scm__calloc(a, nn, sizeof(double));
     t->ngrad = scm__calloc(a, n, sizeof(double));
+    t->zone_doubles = scm__zone_block_doubles(t->space, m);
+    t->zone_mem = t->zone_doubles ? scm__calloc(a, t->zone_doubles, sizeof(double)) : NULL;
     t->values = scm__calloc(a, m, sizeof(double));
     t->trial_values = scm__calloc(a, m, sizeof(double));
     t->sqrt_w = scm__calloc(a, m, sizeof(double));
@@ -142,7 +145,8 @@ static int alloc_buffers(scm_tugger *t)
            t->trial_step && t->prev && t->free_col && t->blocked_col && t->trial_free &&
            t->trial_blocked && t->mask && t->fresh && t->cand_resid && t->ban_stamp &&
            t->hold_stamp && t->hold_parent && t->hold_via && t->hold_queue && t->plus &&
-           t->minus && t->hess && t->hess_s && t->chol && t->ngrad;
+           t->minus && t->hess && t->hess_s && t->chol && t->ngrad &&
+           (t->zone_mem || !t->zone_doubles);
 }
 
 scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
@@ -771,14 +775,19 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
 typedef struct param_target {
     const scm_model *model;
     const size_t *params;
+    scm__zone_block block; /* block.capacity 0: walk the zone each time */
 } param_target;
 
 static scm_status eval_params(void *user_data, const scm_state *s, double *values,
                               double *jacobian, size_t rows, size_t cols, scm_error *err)
 {
-    const param_target *p = user_data;
+    param_target *p = user_data;
     (void)cols;
     (void)err;
+    if (p->block.capacity > 0) {
+        scm__zone_block_eval(&p->block, s, values, jacobian);
+        return SCM_OK;
+    }
     scm__model_eval_zone(p->model, s, p->params, rows, values);
     if (jacobian != NULL)
         scm__model_jacobian_zone(p->model, s, p->params, rows, jacobian);
@@ -814,6 +823,7 @@ scm_status scm_tugger_tug_params(scm_tugger *t, scm_state *s, const scm_model *m
     }
     p.model = model;
     p.params = params;
+    scm__zone_block_init(&p.block, model, params, n, t->zone_mem, t->zone_doubles);
     target.rows = n;
     target.goal = goal;
     target.row_weights = row_weights;

@@ -62,6 +62,10 @@ struct scm_tugger {
     size_t *plus, *minus;
     double *hess, *hess_s, *chol, *ngrad;
     scm__svd_work svd;
+    /* scm_tugger_tug_params' zone block (model.h): zone_doubles, 0 where the
+     * space's zones are too large for one (the kernels walk them then). */
+    double *zone_mem;
+    size_t zone_doubles;
 };
 
 typedef struct tug_call {

@@ -38,7 +38,7 @@ internal_dep = declare_dependency(
   compile_args: static_args,
   include_directories: include_directories('../src'),
   dependencies: [cmocka_dep, m_dep, scm_deps])
-foreach module : ['pinv', 'detmath']
+foreach module : ['pinv', 'detmath', 'model_block']
   exe = executable('test_' + module, 'test_' + module + '.c',
     include_directories: scm_inc,
     dependencies: internal_dep)
