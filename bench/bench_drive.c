@@ -37,7 +37,16 @@ static volatile double sink;
         (result) = best_;                                                         \
     } while (0)
 
-static void triad(double *a, const double *b, const double *c, size_t n)
+/* The triad gets the vector width the library's kernels get (AVX2 where
+ * the processor has it, SCM__VECTOR_CLONES in src/internal.h), so that the
+ * ratio compares like with like. */
+#if defined(__x86_64__) && defined(__gnu_linux__) && \
+    ((defined(__clang__) && __clang_major__ >= 14) ||  \
+     (!defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 6))
+__attribute__((target_clones("avx2", "default")))
+#endif
+static void triad(double *restrict a, const double *restrict b, const double *restrict c,
+                  size_t n)
 {
     size_t i;
     for (i = 0; i < n; i++)

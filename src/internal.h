@@ -17,6 +17,20 @@
 #define SCM__PRINTF(fmt, args)
 #endif
 
+/* A loop kernel compiled twice, for AVX2 and for the x86-64 baseline (SSE2),
+ * the one the processor runs chosen when the library loads (an ifunc: GCC
+ * 6+ and clang 14+ on GNU/Linux). The same additions and multiplications in
+ * the same order either way (no FMA: -ffp-contract=off), only more lanes a
+ * vector, so the results are the same bits on every machine. Elsewhere one
+ * baseline build. */
+#if defined(__x86_64__) && defined(__gnu_linux__) && !defined(SCM_NO_VECTOR_CLONES) && \
+    ((defined(__clang__) && __clang_major__ >= 14) ||                                 \
+     (!defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 6))
+#define SCM__VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SCM__VECTOR_CLONES
+#endif
+
 /* ---- errors ------------------------------------------------------------ */
 
 /* Records status and a formatted message in err (if any); returns status. */

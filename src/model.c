@@ -343,54 +343,93 @@ static void corner_data_gradient(const scm_state *s, const double *data, double 
 #define EVAL_GATHER 32
 #define EVAL_CHUNK 512
 
-/* One pass of a group of g (1 to 4) corners over out[lo, hi), each sum
- * starting from `start` (out[r], or 0.0 for the first corners). */
+/* One pass of a group of g (1 to 8) corners over out[lo, hi), each sum
+ * starting from `start` (out[r], or 0.0 for the first corners); C adds
+ * left to right, so each sum is in corner order. */
 #define ADD_GROUP(start)                                                          \
     do {                                                                          \
-        if (g == 4)                                                               \
+        switch (g) {                                                              \
+        case 8:                                                                   \
             for (r = lo; r < hi; r++)                                             \
-                out[r] = ((((start) + w0 * x0[r]) + w1 * x1[r]) + w2 * x2[r]) +   \
-                         w3 * x3[r];                                              \
-        else if (g == 3)                                                          \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
+                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r] +             \
+                         w[6] * x6[r] + w[7] * x7[r];                             \
+            break;                                                                \
+        case 7:                                                                   \
             for (r = lo; r < hi; r++)                                             \
-                out[r] = (((start) + w0 * x0[r]) + w1 * x1[r]) + w2 * x2[r];      \
-        else if (g == 2)                                                          \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
+                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r] +             \
+                         w[6] * x6[r];                                            \
+            break;                                                                \
+        case 6:                                                                   \
             for (r = lo; r < hi; r++)                                             \
-                out[r] = ((start) + w0 * x0[r]) + w1 * x1[r];                     \
-        else                                                                      \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
+                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r];              \
+            break;                                                                \
+        case 5:                                                                   \
             for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w0 * x0[r];                                    \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
+                         w[3] * x3[r] + w[4] * x4[r];                             \
+            break;                                                                \
+        case 4:                                                                   \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
+                         w[3] * x3[r];                                            \
+            break;                                                                \
+        case 3:                                                                   \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r];    \
+            break;                                                                \
+        case 2:                                                                   \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r];                   \
+            break;                                                                \
+        default:                                                                  \
+            for (r = lo; r < hi; r++)                                             \
+                out[r] = (start) + w[0] * x0[r];                                  \
+        }                                                                         \
     } while (0)
+
+/* The most corners one pass over out[] adds: each pass reads and writes
+ * out[] once, so more corners a pass is fewer bytes moved a corner; eight
+ * pointers and weights still fit x86-64's and AArch64's registers. */
+#define EVAL_GROUP 8
 
 /* out[r] += w[c] x[c][r] (x[c][params[r]] with params) for the nc corners,
  * or, when fresh, out[r] = the sum from 0: in corner order for each r, so
- * the sums are those of one corner at a time to the last bit. Up to four
- * corners a pass over a chunk of out[], their pointers and weights in
- * locals (restrict: out[] is none of them) so that the pass vectorises. */
+ * the sums are those of one corner at a time to the last bit. Up to
+ * EVAL_GROUP corners a pass over a chunk of out[], their pointers and
+ * weights in locals (restrict: out[] is none of them) so that the pass
+ * vectorises, with AVX2 where the processor has it. */
+SCM__VECTOR_CLONES
 static void add_corners(double *restrict out, size_t n, const size_t *params,
-                        const double *w, const double *const *x, size_t nc, int fresh)
+                        const double *weights, const double *const *x, size_t nc, int fresh)
 {
-    size_t lo, r, c, g;
+    size_t lo, r, c, g, j;
     for (lo = 0; lo < n; lo += EVAL_CHUNK) {
         size_t hi = n - lo < EVAL_CHUNK ? n : lo + EVAL_CHUNK;
         for (c = 0; c < nc; c += g) {
-            const double *restrict x0 = x[c], *restrict x1 = x0, *restrict x2 = x0;
-            const double *restrict x3 = x0;
-            double w0 = w[c], w1 = 0, w2 = 0, w3 = 0;
-            g = nc - c < 4 ? nc - c : 4;
-            if (g > 1)
-                x1 = x[c + 1], w1 = w[c + 1];
-            if (g > 2)
-                x2 = x[c + 2], w2 = w[c + 2];
-            if (g > 3)
-                x3 = x[c + 3], w3 = w[c + 3];
+            const double *restrict x0, *restrict x1, *restrict x2, *restrict x3;
+            const double *restrict x4, *restrict x5, *restrict x6, *restrict x7;
+            double w[EVAL_GROUP];
+            g = nc - c < EVAL_GROUP ? nc - c : EVAL_GROUP;
+            for (j = 0; j < EVAL_GROUP; j++) /* unused ones: a real pointer, weight 0 */
+                w[j] = j < g ? weights[c + j] : 0.0;
+            x0 = x[c];
+            x1 = g > 1 ? x[c + 1] : x0;
+            x2 = g > 2 ? x[c + 2] : x0;
+            x3 = g > 3 ? x[c + 3] : x0;
+            x4 = g > 4 ? x[c + 4] : x0;
+            x5 = g > 5 ? x[c + 5] : x0;
+            x6 = g > 6 ? x[c + 6] : x0;
+            x7 = g > 7 ? x[c + 7] : x0;
             if (params != NULL) {
                 for (r = lo; r < hi; r++) {
                     size_t p = params[r];
-                    double t = (fresh && c == 0 ? 0.0 : out[r]) + w0 * x0[p];
-                    t = g > 1 ? t + w1 * x1[p] : t;
-                    t = g > 2 ? t + w2 * x2[p] : t;
-                    out[r] = g > 3 ? t + w3 * x3[p] : t;
+                    double t = fresh && c == 0 ? 0.0 : out[r];
+                    for (j = 0; j < g; j++)
+                        t += w[j] * x[c + j][p];
+                    out[r] = t;
                 }
             } else if (fresh && c == 0) {
                 ADD_GROUP(0.0);

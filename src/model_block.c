@@ -163,6 +163,7 @@ static int same_weights(const scm__zone_block *b, const scm_state *s)
 }
 
 /* dst[s] = sum_a w[a] src[a run + s] for s < run. */
+SCM__VECTOR_CLONES
 static void contract_level(const double *restrict src, const double *restrict w,
                            size_t size, size_t run, double *restrict dst)
 {
