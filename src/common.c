@@ -427,8 +427,20 @@ const scm__named *scm__names_duplicate(const scm__named *v, size_t n)
 /* Shared immutable objects are referenced from many threads, so the count is
  * atomic: GCC's and clang's builtins, MSVC's Interlocked functions; with any
  * other compiler callers must serialise reference and destroy calls on one
- * object themselves (scm_common.h says so). */
+ * object themselves (scm_common.h says so), and model creations. */
 void scm__ref_init(scm__refcount *r) { r->count = 1; }
+
+uint64_t scm__unique_id(void)
+{
+    static volatile uint64_t last;
+#if defined(__GNUC__) || defined(__clang__)
+    return __atomic_add_fetch(&last, 1, __ATOMIC_RELAXED);
+#elif defined(_MSC_VER)
+    return (uint64_t)_InterlockedIncrement64((volatile __int64 *)&last);
+#else
+    return ++last;
+#endif
+}
 
 void scm__ref_inc(scm__refcount *r)
 {

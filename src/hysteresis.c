@@ -126,6 +126,7 @@ scm_status scm_model_set_param_mode(scm_model *m, size_t param, scm_param_mode m
     m->n_hysteretic -= m->param_mode[param] != SCM_PARAM_CONSERVATIVE;
     m->n_hysteretic += mode != SCM_PARAM_CONSERVATIVE;
     m->param_mode[param] = (unsigned char)mode;
+    scm__model_changed(m);
     return scm__ok(err);
 }
 
@@ -169,6 +170,7 @@ static scm_status store_entry(scm_model *m, size_t param, size_t zone, const dou
     if (copy == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     memcpy(copy, v, n * sizeof(double));
+    scm__model_changed(m);
     if (found) {
         scm__free(&m->alloc, m->hyst[at].data);
         m->hyst[at].data = copy;
@@ -330,6 +332,7 @@ scm_status scm_model_clear_zone_data(scm_model *m, size_t param, size_t zone,
         scm__free(&m->alloc, m->hyst[at].data);
         memmove(m->hyst + at, m->hyst + at + 1, (m->n_hyst - at - 1) * sizeof *m->hyst);
         m->n_hyst--;
+        scm__model_changed(m);
     }
     return scm__ok(err);
 }

@@ -138,6 +138,10 @@ typedef struct scm__refcount {
     volatile long count;
 } scm__refcount;
 
+/* A number no earlier call returned in this process (atomic as the counts
+ * are). */
+uint64_t scm__unique_id(void);
+
 void scm__ref_init(scm__refcount *r);
 void scm__ref_inc(scm__refcount *r);
 /* Returns 1 when the count reached zero and the object must be freed. */

@@ -98,6 +98,7 @@ scm_status scm_model_create(const scm_model_def *def, scm_space *space, size_t n
     if (m == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     m->alloc = alloc;
+    m->id = scm__unique_id();
     m->space = scm_space_reference(space);
     m->n_params = n_params;
     m->discrete_count = discrete;
@@ -202,6 +203,7 @@ static scm_status set_vertex(scm_model *m, size_t vertex, const double *config, 
     if (st != SCM_OK)
         return st;
     memcpy(m->configs + vertex * m->n_params, config, n * sizeof(double));
+    scm__model_changed(m);
     return scm__ok(err);
 }
 
@@ -253,6 +255,7 @@ scm_status scm_model_set_vertices(scm_model *m, const double *configs, size_t n,
     if (st != SCM_OK)
         return st;
     memcpy(m->configs, configs, n * sizeof(double));
+    scm__model_changed(m);
     return scm__ok(err);
 }
 

@@ -8,6 +8,10 @@
 struct scm_model {
     scm__refcount refs;
     scm_allocator alloc;
+    /* Which model this is and how often its values changed (configurations,
+     * modes, zone data): a tugger's zone block gathered from it stays good
+     * while both are the same (tug.c). Ids are never reused. */
+    uint64_t id, version;
     scm_space *space;
     size_t n_params;
     char **param_names;
@@ -151,6 +155,9 @@ static inline void scm__walk_add_gradient(const scm__zone_walk *z, double y, dou
     }
 }
 
+/* Every change to what the model evaluates to calls this. */
+static inline void scm__model_changed(scm_model *m) { m->version++; }
+
 /* Where (param, zone)'s entry is or would go in m->hyst; *found says
  * whether it is there. */
 size_t scm__model_find_zone_data(const scm_model *m, size_t param, size_t zone, int *found);
@@ -185,8 +192,7 @@ typedef struct scm__zone_block {
     const scm_model *m;
     const size_t *params; /* NULL: rows 0 .. n-1 */
     size_t n;
-    double *mem; /* capacity doubles, the caller's */
-    size_t capacity;
+    double *mem; /* scm__zone_block_doubles of them, the caller's */
     /* The zone gathered, and where its arrays are. */
     int gathered, contracted;
     size_t k, size[SCM_MAX_FACTORS], simplex[SCM_MAX_FACTORS], cols, corners;
@@ -204,7 +210,7 @@ typedef struct scm__zone_block {
 #define SCM__ZONE_BLOCK_MAX ((size_t)1 << 17)
 size_t scm__zone_block_doubles(const scm_space *sp, size_t n);
 void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *params,
-                          size_t n, double *mem, size_t capacity);
+                          size_t n, double *mem);
 /* values (n) and, when jac is not NULL, the n x W Jacobian at s, as
  * scm__model_eval_zone and scm__model_jacobian_zone write them; gathers s's
  * zone when it is not the block's, and contracts only when s's weights

@@ -38,7 +38,7 @@ size_t scm__zone_block_doubles(const scm_space *sp, size_t n)
 }
 
 void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *params,
-                          size_t n, double *mem, size_t capacity)
+                          size_t n, double *mem)
 {
     b->gathered = 0; /* the arrays are laid out at the first gather */
     b->contracted = 0;
@@ -46,7 +46,6 @@ void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *
     b->params = params;
     b->n = n;
     b->mem = mem;
-    b->capacity = capacity;
 }
 
 static int same_zone(const scm__zone_block *b, const scm_state *s)
@@ -60,7 +59,7 @@ static int same_zone(const scm__zone_block *b, const scm_state *s)
     return 1;
 }
 
-/* Lays out the arrays for s's zone in b->mem (it fits: the capacity is for
+/* Lays out the arrays for s's zone in b->mem (it fits: the memory is for
  * the space's largest zone). */
 static void lay_out(scm__zone_block *b, const scm_state *s)
 {

@@ -90,6 +90,7 @@ void scm_tugger_destroy(scm_tugger *t)
     scm__free(&a, t->chol);
     scm__free(&a, t->ngrad);
     scm__free(&a, t->zone_mem);
+    scm__free(&a, t->block_params);
     scm__svd_work_free(&t->svd, &a);
     scm_space_destroy(t->space);
     scm__free(&a, t);
@@ -119,6 +120,7 @@ static int alloc_buffers(scm_tugger *t)
     t->ngrad = scm__calloc(a, n, sizeof(double));
     t->zone_doubles = scm__zone_block_doubles(t->space, m);
     t->zone_mem = t->zone_doubles ? scm__calloc(a, t->zone_doubles, sizeof(double)) : NULL;
+    t->block_params = scm__calloc(a, m, sizeof(size_t));
     t->values = scm__calloc(a, m, sizeof(double));
     t->trial_values = scm__calloc(a, m, sizeof(double));
     t->sqrt_w = scm__calloc(a, m, sizeof(double));
@@ -146,7 +148,7 @@ static int alloc_buffers(scm_tugger *t)
            t->trial_blocked && t->mask && t->fresh && t->cand_resid && t->ban_stamp &&
            t->hold_stamp && t->hold_parent && t->hold_via && t->hold_queue && t->plus &&
            t->minus && t->hess && t->hess_s && t->chol && t->ngrad &&
-           (t->zone_mem || !t->zone_doubles);
+           (t->zone_mem || !t->zone_doubles) && t->block_params;
 }
 
 scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
@@ -775,7 +777,7 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
 typedef struct param_target {
     const scm_model *model;
     const size_t *params;
-    scm__zone_block block; /* block.capacity 0: walk the zone each time */
+    scm__zone_block *block; /* NULL: walk the zone each time */
 } param_target;
 
 static scm_status eval_params(void *user_data, const scm_state *s, double *values,
@@ -784,14 +786,32 @@ static scm_status eval_params(void *user_data, const scm_state *s, double *value
     param_target *p = user_data;
     (void)cols;
     (void)err;
-    if (p->block.capacity > 0) {
-        scm__zone_block_eval(&p->block, s, values, jacobian);
+    if (p->block != NULL) {
+        scm__zone_block_eval(p->block, s, values, jacobian);
         return SCM_OK;
     }
     scm__model_eval_zone(p->model, s, p->params, rows, values);
     if (jacobian != NULL)
         scm__model_jacobian_zone(p->model, s, p->params, rows, jacobian);
     return SCM_OK;
+}
+
+/* The tugger's block for model's params: the last call's when it was for
+ * the same parameters of the same model unchanged since, else a new one;
+ * NULL where the space's zones are too large for a block. */
+static scm__zone_block *zone_block(scm_tugger *t, const scm_model *model,
+                                   const size_t *params, size_t n)
+{
+    if (t->zone_doubles == 0)
+        return NULL;
+    if (t->block_model != model->id || t->block_version != model->version ||
+        t->block.n != n || memcmp(t->block_params, params, n * sizeof *params) != 0) {
+        memcpy(t->block_params, params, n * sizeof *params);
+        scm__zone_block_init(&t->block, model, t->block_params, n, t->zone_mem);
+        t->block_model = model->id;
+        t->block_version = model->version;
+    }
+    return &t->block;
 }
 
 scm_status scm_tugger_tug_params(scm_tugger *t, scm_state *s, const scm_model *model,
@@ -823,7 +843,7 @@ scm_status scm_tugger_tug_params(scm_tugger *t, scm_state *s, const scm_model *m
     }
     p.model = model;
     p.params = params;
-    scm__zone_block_init(&p.block, model, params, n, t->zone_mem, t->zone_doubles);
+    p.block = zone_block(t, model, params, n);
     target.rows = n;
     target.goal = goal;
     target.row_weights = row_weights;

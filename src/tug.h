@@ -62,10 +62,15 @@ struct scm_tugger {
     size_t *plus, *minus;
     double *hess, *hess_s, *chol, *ngrad;
     scm__svd_work svd;
-    /* scm_tugger_tug_params' zone block (model.h): zone_doubles, 0 where the
-     * space's zones are too large for one (the kernels walk them then). */
+    /* scm_tugger_tug_params' zone block (model.h) in zone_doubles (0 where
+     * the space's zones are too large for one: the kernels walk them then),
+     * kept between calls for the same model (id and version) and
+     * parameters: a drag tugs them again and again in one zone. */
     double *zone_mem;
     size_t zone_doubles;
+    scm__zone_block block;
+    uint64_t block_model, block_version; /* 0: no block yet */
+    size_t *block_params;                /* max_rows */
 };
 
 typedef struct tug_call {

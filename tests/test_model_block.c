@@ -139,7 +139,7 @@ static void block_matches_zone_kernels(void **unused)
         need = scm__zone_block_doubles(sp, n);
         assert_true(need > 0); /* at most 4^6 corners */
         mem = test_malloc(need * sizeof(double));
-        scm__zone_block_init(&b, m, rows, n, mem, need);
+        scm__zone_block_init(&b, m, rows, n, mem);
         expect_ok(scm_state_create(NULL, sp, &s, NULL));
         random_state(&rng, s);
         if (round % 2 == 1) {
@@ -246,12 +246,86 @@ static void tugs_agree_with_and_without_block(void **unused)
     }
 }
 
+/* A tug of model's rows from `from` to goal, by tugger and by a fresh
+ * tugger (no block kept from earlier calls): the same weights. */
+static void expect_as_fresh(scm_tugger *tugger, const scm_model *m, const size_t *rows,
+                            const scm_state *from, const double *goal)
+{
+    scm_space *sp = scm_model_space(m);
+    scm_tugger *fresh = NULL;
+    scm_state *a = NULL, *b = NULL;
+    double wa[64], wb[64];
+    size_t i, W = scm_space_symbol_count(sp);
+    expect_ok(scm_tugger_create(NULL, sp, 2, &fresh, NULL));
+    expect_ok(scm_state_clone(from, &a, NULL));
+    expect_ok(scm_state_clone(from, &b, NULL));
+    expect_ok(scm_tugger_tug_params(tugger, a, m, rows, 2, goal, NULL, NULL, NULL, NULL));
+    expect_ok(scm_tugger_tug_params(fresh, b, m, rows, 2, goal, NULL, NULL, NULL, NULL));
+    expect_ok(scm_state_get_weights(a, wa, W, NULL));
+    expect_ok(scm_state_get_weights(b, wb, W, NULL));
+    for (i = 0; i < W; i++)
+        assert_true(wa[i] == wb[i]);
+    scm_state_destroy(a);
+    scm_state_destroy(b);
+    scm_tugger_destroy(fresh);
+}
+
+/* A tugger keeps its block between calls for the same parameters of the
+ * same model: every change that moves what they evaluate to -- vertex
+ * configurations one at a time or all, a parameter's mode, a zone's
+ * relative values set or cleared, other rows, another model where the old
+ * one was (destroyed, a new one made) -- makes the next call gather again:
+ * each tug lands where a fresh tugger's does, to the bit. */
+static void kept_block_follows_model_changes(void **unused)
+{
+    test_rng rng = {17};
+    scm_space *sp = edges(4);
+    scm_model *m = random_model(&rng, sp, 3);
+    scm_tugger *tugger = NULL;
+    scm_state *s = NULL;
+    size_t rows[2] = {0, 1}, swapped[2] = {1, 2}, symbols[4] = {0, 1, 1, 0};
+    double goal[2] = {0.3, -0.2}, config[3] = {4.0, -4.0, 2.5}, values[16];
+    double *all = test_malloc(16 * 3 * sizeof(double));
+    size_t i, zone;
+    (void)unused;
+    expect_ok(scm_tugger_create(NULL, sp, 2, &tugger, NULL));
+    expect_ok(scm_state_create(NULL, sp, &s, NULL));
+    random_state(&rng, s);
+    zone = scm_state_zone(s);
+    expect_as_fresh(tugger, m, rows, s, goal);
+    expect_as_fresh(tugger, m, rows, s, goal); /* the kept block */
+    expect_ok(scm_model_set_vertex(m, symbols, 4, config, 3, NULL));
+    expect_as_fresh(tugger, m, rows, s, goal);
+    for (i = 0; i < 16 * 3; i++)
+        all[i] = rng_uniform(&rng) * 6.0 - 3.0;
+    expect_ok(scm_model_set_vertices(m, all, 16 * 3, NULL));
+    expect_as_fresh(tugger, m, rows, s, goal);
+    expect_ok(scm_model_set_param_mode(m, 1, SCM_PARAM_SEMI_CONSERVATIVE, NULL));
+    expect_as_fresh(tugger, m, rows, s, goal);
+    for (i = 0; i < 16; i++)
+        values[i] = rng_uniform(&rng) * 2.0 - 1.0;
+    expect_ok(scm_model_set_zone_relative(m, 1, zone, values, 16, NULL));
+    expect_as_fresh(tugger, m, rows, s, goal);
+    expect_ok(scm_model_clear_zone_data(m, 1, zone, NULL));
+    expect_as_fresh(tugger, m, rows, s, goal);
+    expect_as_fresh(tugger, m, swapped, s, goal);
+    scm_model_destroy(m);
+    m = random_model(&rng, sp, 3); /* perhaps where the old one was */
+    expect_as_fresh(tugger, m, swapped, s, goal);
+    test_free(all);
+    scm_state_destroy(s);
+    scm_tugger_destroy(tugger);
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(block_matches_zone_kernels),
         cmocka_unit_test(block_size),
         cmocka_unit_test(tugs_agree_with_and_without_block),
+        cmocka_unit_test(kept_block_follows_model_changes),
     };
     return cmocka_run_group_tests_name("model_block", tests, NULL, NULL);
 }
