@@ -400,15 +400,25 @@ static void corner_data_gradient(const scm_state *s, const double *data, double 
 
 /* out[r] += w[c] x[c][r] (x[c][params[r]] with params) for the nc corners,
  * or, when fresh, out[r] = the sum from 0: in corner order for each r, so
- * the sums are those of one corner at a time to the last bit. Up to
- * EVAL_GROUP corners a pass over a chunk of out[], their pointers and
- * weights in locals (restrict: out[] is none of them) so that the pass
- * vectorises, with AVX2 where the processor has it. */
+ * the sums are those of one corner at a time to the last bit. Without
+ * params, up to EVAL_GROUP corners a pass over a chunk of out[], their
+ * pointers and weights in locals (restrict: out[] is none of them) so that
+ * the pass vectorises, with AVX2 where the processor has it. */
 SCM__VECTOR_CLONES
 static void add_corners(double *restrict out, size_t n, const size_t *params,
                         const double *weights, const double *const *x, size_t nc, int fresh)
 {
     size_t lo, r, c, g, j;
+    if (params != NULL) { /* a few rows (a tug's): each one's corners in turn */
+        for (r = 0; r < n; r++) {
+            size_t p = params[r];
+            double t = fresh ? 0.0 : out[r];
+            for (c = 0; c < nc; c++)
+                t += weights[c] * x[c][p];
+            out[r] = t;
+        }
+        return;
+    }
     for (lo = 0; lo < n; lo += EVAL_CHUNK) {
         size_t hi = n - lo < EVAL_CHUNK ? n : lo + EVAL_CHUNK;
         for (c = 0; c < nc; c += g) {
@@ -426,15 +436,7 @@ static void add_corners(double *restrict out, size_t n, const size_t *params,
             x5 = g > 5 ? x[c + 5] : x0;
             x6 = g > 6 ? x[c + 6] : x0;
             x7 = g > 7 ? x[c + 7] : x0;
-            if (params != NULL) {
-                for (r = lo; r < hi; r++) {
-                    size_t p = params[r];
-                    double t = fresh && c == 0 ? 0.0 : out[r];
-                    for (j = 0; j < g; j++)
-                        t += w[j] * x[c + j][p];
-                    out[r] = t;
-                }
-            } else if (fresh && c == 0) {
+            if (fresh && c == 0) {
                 ADD_GROUP(0.0);
             } else {
                 ADD_GROUP(out[r]);
