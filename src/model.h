@@ -193,11 +193,13 @@ typedef struct scm__zone_block {
     const size_t *params; /* NULL: rows 0 .. n-1 */
     size_t n;
     double *mem; /* scm__zone_block_doubles of them, the caller's */
-    /* The zone gathered, and where its arrays are. */
+    /* The zone gathered, and where its arrays are: per factor (k + 1 each,
+     * in the caller's SCM__ZONE_BLOCK_INDICES(k)), the owning simplex, its
+     * size, run[i] = prod_{j>=i} size_j, and where level i and factor i's
+     * suffix weights start. */
     int gathered, contracted;
-    size_t k, size[SCM_MAX_FACTORS], simplex[SCM_MAX_FACTORS], cols, corners;
-    size_t run[SCM_MAX_FACTORS + 1]; /* prod_{j>=i} size_j */
-    size_t level_start[SCM_MAX_FACTORS + 1], suffix_start[SCM_MAX_FACTORS];
+    size_t k, cols, corners;
+    size_t *simplex, *size, *run, *level_start, *suffix_start;
     double *x;      /* n x corners: each row's corner values in corner order */
     double *levels; /* levels 1 .. K: n x run[i] partial sums each */
     double *suffix; /* per factor i, the run[i + 1] suffix weights */
@@ -209,8 +211,9 @@ typedef struct scm__zone_block {
  * zone with the kernels above. */
 #define SCM__ZONE_BLOCK_MAX ((size_t)1 << 17)
 size_t scm__zone_block_doubles(const scm_space *sp, size_t n);
+#define SCM__ZONE_BLOCK_INDICES(k) (5 * ((k) + 1))
 void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *params,
-                          size_t n, double *mem);
+                          size_t n, double *mem, size_t *indices);
 /* values (n) and, when jac is not NULL, the n x W Jacobian at s, as
  * scm__model_eval_zone and scm__model_jacobian_zone write them; gathers s's
  * zone when it is not the block's, and contracts only when s's weights

@@ -38,14 +38,20 @@ size_t scm__zone_block_doubles(const scm_space *sp, size_t n)
 }
 
 void scm__zone_block_init(scm__zone_block *b, const scm_model *m, const size_t *params,
-                          size_t n, double *mem)
+                          size_t n, double *mem, size_t *indices)
 {
+    size_t k = m->space->n_factors + 1;
     b->gathered = 0; /* the arrays are laid out at the first gather */
     b->contracted = 0;
     b->m = m;
     b->params = params;
     b->n = n;
     b->mem = mem;
+    b->simplex = indices;
+    b->size = indices + k;
+    b->run = indices + 2 * k;
+    b->level_start = indices + 3 * k;
+    b->suffix_start = indices + 4 * k;
 }
 
 static int same_zone(const scm__zone_block *b, const scm_state *s)

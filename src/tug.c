@@ -91,6 +91,7 @@ void scm_tugger_destroy(scm_tugger *t)
     scm__free(&a, t->ngrad);
     scm__free(&a, t->zone_mem);
     scm__free(&a, t->block_params);
+    scm__free(&a, t->block_indices);
     scm__svd_work_free(&t->svd, &a);
     scm_space_destroy(t->space);
     scm__free(&a, t);
@@ -121,6 +122,8 @@ static int alloc_buffers(scm_tugger *t)
     t->zone_doubles = scm__zone_block_doubles(t->space, m);
     t->zone_mem = t->zone_doubles ? scm__calloc(a, t->zone_doubles, sizeof(double)) : NULL;
     t->block_params = scm__calloc(a, m, sizeof(size_t));
+    t->block_indices = scm__calloc(a, SCM__ZONE_BLOCK_INDICES(t->space->n_factors),
+                                   sizeof(size_t));
     t->values = scm__calloc(a, m, sizeof(double));
     t->trial_values = scm__calloc(a, m, sizeof(double));
     t->sqrt_w = scm__calloc(a, m, sizeof(double));
@@ -148,7 +151,7 @@ static int alloc_buffers(scm_tugger *t)
            t->trial_blocked && t->mask && t->fresh && t->cand_resid && t->ban_stamp &&
            t->hold_stamp && t->hold_parent && t->hold_via && t->hold_queue && t->plus &&
            t->minus && t->hess && t->hess_s && t->chol && t->ngrad &&
-           (t->zone_mem || !t->zone_doubles) && t->block_params;
+           (t->zone_mem || !t->zone_doubles) && t->block_params && t->block_indices;
 }
 
 scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
@@ -807,7 +810,8 @@ static scm__zone_block *zone_block(scm_tugger *t, const scm_model *model,
     if (t->block_model != model->id || t->block_version != model->version ||
         t->block.n != n || memcmp(t->block_params, params, n * sizeof *params) != 0) {
         memcpy(t->block_params, params, n * sizeof *params);
-        scm__zone_block_init(&t->block, model, t->block_params, n, t->zone_mem);
+        scm__zone_block_init(&t->block, model, t->block_params, n, t->zone_mem,
+                             t->block_indices);
         t->block_model = model->id;
         t->block_version = model->version;
     }

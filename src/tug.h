@@ -71,6 +71,7 @@ struct scm_tugger {
     scm__zone_block block;
     uint64_t block_model, block_version; /* 0: no block yet */
     size_t *block_params;                /* max_rows */
+    size_t *block_indices;               /* SCM__ZONE_BLOCK_INDICES(factors) */
 };
 
 typedef struct tug_call {

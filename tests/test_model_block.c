@@ -119,6 +119,7 @@ static void block_matches_zone_kernels(void **unused)
         scm_model *m;
         scm_state *s = NULL;
         scm__zone_block b;
+        size_t indices[SCM__ZONE_BLOCK_INDICES(6)];
         double *mem;
         for (i = 0; i < k; i++)
             f[i] = random_complex(&rng, 5, 4);
@@ -139,7 +140,7 @@ static void block_matches_zone_kernels(void **unused)
         need = scm__zone_block_doubles(sp, n);
         assert_true(need > 0); /* at most 4^6 corners */
         mem = test_malloc(need * sizeof(double));
-        scm__zone_block_init(&b, m, rows, n, mem);
+        scm__zone_block_init(&b, m, rows, n, mem, indices);
         expect_ok(scm_state_create(NULL, sp, &s, NULL));
         random_state(&rng, s);
         if (round % 2 == 1) {
