@@ -118,8 +118,10 @@ typedef struct scm_tugger_def {
 SCM_API scm_tugger_def scm_tugger_default_def(void);
 
 /* Creates a tugger for states of space, for up to max_rows tugged quantities
- * per call (at least 1). SCM_ERR_INVALID_ARGUMENT, SCM_ERR_LIMIT,
- * SCM_ERR_NO_MEMORY. */
+ * per call (at least 1). Besides its scratch it holds room for the tugged
+ * parameters' values at the corners of the space's largest zone, for
+ * scm_tugger_tug_params (at most 1 MiB; none where that would be more).
+ * SCM_ERR_INVALID_ARGUMENT, SCM_ERR_LIMIT, SCM_ERR_NO_MEMORY. */
 SCM_API scm_status scm_tugger_create(const scm_tugger_def *def, scm_space *space,
                                      size_t max_rows, scm_tugger **out,
                                      scm_error *err);
@@ -229,7 +231,11 @@ SCM_API scm_status scm_tugger_tug(scm_tugger *tugger, scm_state *state,
                                   scm_error *err);
 
 /* Tugs n of model's parameters (indices in params, each at most once) toward
- * goal, with optional per-row weights. */
+ * goal, with optional per-row weights. The parameters' values at the zone's
+ * corners are read once and kept in the tugger: the next call for the same
+ * parameters of the same model, unchanged since (any scm_model_set_* call
+ * counts as a change), reuses them while it stays in that zone -- what a
+ * drag does. Values and results agree with scm_model_eval to rounding. */
 SCM_API scm_status scm_tugger_tug_params(scm_tugger *tugger, scm_state *state,
                                          const scm_model *model, const size_t *params,
                                          size_t n, const double *goal,
