@@ -19,6 +19,15 @@ def best(call, number):
 
 def row(what, api, raw):
     print(f"{what:<34} {api:9.0f} {raw:9.0f} {api - raw:9.0f}")
+    return api - raw
+
+
+def print_goal(added):
+    """Issue 19's goal: at most 1 us added a call (over the raw cffi call
+    here, which itself adds some 0.2-0.4 us over C)."""
+    worst = max(added)
+    print(f"goal: at most 1000 ns added a call: {'met' if worst <= 1000 else 'not met'} "
+          f"(worst {worst:.0f} ns)")
 
 
 def main():
@@ -30,8 +39,8 @@ def main():
     out = np.empty(100)
     p, err = ffi.from_buffer("double[]", out), _err()
     print(f"{'call':<34} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
-    row("Model.eval(state, out=), P = 100", best(lambda: model.eval(state, out=out), 200000),
-        best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000))
+    added = [row("Model.eval(state, out=), P = 100", best(lambda: model.eval(state, out=out), 200000),
+        best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000))]
 
     tri = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
     space = scm.Space([tri])
@@ -44,10 +53,11 @@ def main():
     tugger.tug(state, model, [0, 1], goal)  # there: each call below converges at once
     idx, gp = ffi.new("size_t[]", [0, 1]), ffi.from_buffer("double[]", goal)
     rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
-    row("Tugger.tug, triangle, at the goal", best(
+    added.append(row("Tugger.tug, triangle, at the goal", best(
         lambda: tugger.tug(state, model, [0, 1], goal), 50000), best(
         lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
-                                          ffi.NULL, ffi.NULL, rep, err), 50000))
+                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
+    print_goal(added)
 
 
 if __name__ == "__main__":
