@@ -346,50 +346,34 @@ static void corner_data_gradient(const scm_state *s, const double *data, double 
 #define EVAL_GATHER 32
 #define EVAL_CHUNK 512
 
-/* One pass of a group of g (1 to 8) corners over out[lo, hi), each sum
- * starting from `start` (out[r], or 0.0 for the first corners); C adds
- * left to right, so each sum is in corner order. */
-#define ADD_GROUP(start)                                                          \
+/* The terms of a group of corners at entry i of their configurations, one
+ * expression for every path (all rows or a few, fresh or not), so that a
+ * compiler allowed to fuse multiplications and additions (the FMA build of
+ * scripts/cross) fuses them alike: the rows' values are then the same bits
+ * whichever call asked for them. C adds left to right: corner order. */
+#define TERMS1(i) w[0] * x0[i]
+#define TERMS2(i) TERMS1(i) + w[1] * x1[i]
+#define TERMS3(i) TERMS2(i) + w[2] * x2[i]
+#define TERMS4(i) TERMS3(i) + w[3] * x3[i]
+#define TERMS5(i) TERMS4(i) + w[4] * x4[i]
+#define TERMS6(i) TERMS5(i) + w[5] * x5[i]
+#define TERMS7(i) TERMS6(i) + w[6] * x6[i]
+#define TERMS8(i) TERMS7(i) + w[7] * x7[i]
+
+/* One pass of a group of g (1 to 8) corners over out[lo, hi), entry i of
+ * row r (r, or params[r]), each sum starting from `start` (out[r], or 0.0
+ * for the first corners). */
+#define ADD_GROUP(start, i)                                                       \
     do {                                                                          \
         switch (g) {                                                              \
-        case 8:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
-                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r] +             \
-                         w[6] * x6[r] + w[7] * x7[r];                             \
-            break;                                                                \
-        case 7:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
-                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r] +             \
-                         w[6] * x6[r];                                            \
-            break;                                                                \
-        case 6:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
-                         w[3] * x3[r] + w[4] * x4[r] + w[5] * x5[r];              \
-            break;                                                                \
-        case 5:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
-                         w[3] * x3[r] + w[4] * x4[r];                             \
-            break;                                                                \
-        case 4:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r] +   \
-                         w[3] * x3[r];                                            \
-            break;                                                                \
-        case 3:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r] + w[2] * x2[r];    \
-            break;                                                                \
-        case 2:                                                                   \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r] + w[1] * x1[r];                   \
-            break;                                                                \
-        default:                                                                  \
-            for (r = lo; r < hi; r++)                                             \
-                out[r] = (start) + w[0] * x0[r];                                  \
+        case 8: for (r = lo; r < hi; r++) out[r] = (start) + TERMS8(i); break;    \
+        case 7: for (r = lo; r < hi; r++) out[r] = (start) + TERMS7(i); break;    \
+        case 6: for (r = lo; r < hi; r++) out[r] = (start) + TERMS6(i); break;    \
+        case 5: for (r = lo; r < hi; r++) out[r] = (start) + TERMS5(i); break;    \
+        case 4: for (r = lo; r < hi; r++) out[r] = (start) + TERMS4(i); break;    \
+        case 3: for (r = lo; r < hi; r++) out[r] = (start) + TERMS3(i); break;    \
+        case 2: for (r = lo; r < hi; r++) out[r] = (start) + TERMS2(i); break;    \
+        default: for (r = lo; r < hi; r++) out[r] = (start) + TERMS1(i);          \
         }                                                                         \
     } while (0)
 
@@ -400,31 +384,22 @@ static void corner_data_gradient(const scm_state *s, const double *data, double 
 
 /* out[r] += w[c] x[c][r] (x[c][params[r]] with params) for the nc corners,
  * or, when fresh, out[r] = the sum from 0: in corner order for each r, so
- * the sums are those of one corner at a time to the last bit. Without
- * params, up to EVAL_GROUP corners a pass over a chunk of out[], their
- * pointers and weights in locals (restrict: out[] is none of them) so that
- * the pass vectorises, with AVX2 where the processor has it. */
+ * the sums are those of one corner at a time to the last bit. Up to
+ * EVAL_GROUP corners a pass over a chunk of out[], their pointers and
+ * weights in locals (restrict: out[] is none of them) so that the pass
+ * vectorises, with AVX2 where the processor has it. */
 SCM__VECTOR_CLONES
 static void add_corners(double *restrict out, size_t n, const size_t *params,
                         const double *weights, const double *const *x, size_t nc, int fresh)
 {
     size_t lo, r, c, g, j;
-    if (params != NULL) { /* a few rows (a tug's): each one's corners in turn */
-        for (r = 0; r < n; r++) {
-            size_t p = params[r];
-            double t = fresh ? 0.0 : out[r];
-            for (c = 0; c < nc; c++)
-                t += weights[c] * x[c][p];
-            out[r] = t;
-        }
-        return;
-    }
     for (lo = 0; lo < n; lo += EVAL_CHUNK) {
         size_t hi = n - lo < EVAL_CHUNK ? n : lo + EVAL_CHUNK;
         for (c = 0; c < nc; c += g) {
             const double *restrict x0, *restrict x1, *restrict x2, *restrict x3;
             const double *restrict x4, *restrict x5, *restrict x6, *restrict x7;
             double w[EVAL_GROUP];
+            int first = fresh && c == 0;
             g = nc - c < EVAL_GROUP ? nc - c : EVAL_GROUP;
             for (j = 0; j < EVAL_GROUP; j++) /* unused ones: a real pointer, weight 0 */
                 w[j] = j < g ? weights[c + j] : 0.0;
@@ -436,11 +411,14 @@ static void add_corners(double *restrict out, size_t n, const size_t *params,
             x5 = g > 5 ? x[c + 5] : x0;
             x6 = g > 6 ? x[c + 6] : x0;
             x7 = g > 7 ? x[c + 7] : x0;
-            if (fresh && c == 0) {
-                ADD_GROUP(0.0);
-            } else {
-                ADD_GROUP(out[r]);
-            }
+            if (params != NULL && first)
+                ADD_GROUP(0.0, params[r]);
+            else if (params != NULL)
+                ADD_GROUP(out[r], params[r]);
+            else if (first)
+                ADD_GROUP(0.0, r);
+            else
+                ADD_GROUP(out[r], r);
         }
     }
 }
