@@ -12,6 +12,8 @@ def xy_target(model):
 
 
 def test_python_target_tugs_like_the_model_target(s1xs2):
+    """The same tugs to rounding: the model target sums a zone's corners
+    nested factor by factor (its zone block), Model.eval in corner order."""
     space, model = s1xs2
     a, b = scm.State(space), scm.State(space)
     a.set_vertex(["o", "u"])
@@ -20,7 +22,11 @@ def test_python_target_tugs_like_the_model_target(s1xs2):
     for goal in ([1.5, 0.5], [2.8, 0.4], [4.0, 2.5]):
         ra = tugger.tug(a, model, None, goal)
         rb = tugger.tug_target(b, xy_target(model), goal)
-        assert np.array_equal(a.weights, b.weights) and ra == rb
+        assert np.allclose(a.weights, b.weights, rtol=0, atol=1e-12)
+        assert (ra.stop, ra.zones_entered, ra.on_boundary) == \
+            (rb.stop, rb.zones_entered, rb.on_boundary)
+        assert ra.residual_before == pytest.approx(rb.residual_before, abs=1e-12)
+        assert ra.residual_after == pytest.approx(rb.residual_after, abs=1e-12)
 
 
 def test_moved_hears_every_move_and_zone_change(s1xs2):
