@@ -23,7 +23,18 @@
  * the same order either way (no FMA: -ffp-contract=off), only more lanes a
  * vector, so the results are the same bits on every machine. Elsewhere one
  * baseline build. */
+#if defined(__has_feature) /* clang's: the sanitizers it builds with */
+#if __has_feature(thread_sanitizer)
+#define SCM__NO_IFUNC 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__) /* GCC's */
+#define SCM__NO_IFUNC 1
+#endif
+/* Not under ThreadSanitizer: an ifunc's resolver runs while the library is
+ * relocated, before the sanitizer's runtime is up, and crashes there. */
 #if defined(__x86_64__) && defined(__gnu_linux__) && !defined(SCM_NO_VECTOR_CLONES) && \
+    !defined(SCM__NO_IFUNC) &&                                                        \
     ((defined(__clang__) && __clang_major__ >= 14) ||                                 \
      (!defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 6))
 #define SCM__VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
