@@ -138,10 +138,15 @@ if have_json
     args: [meson.project_source_root() / 'examples'])
   sweep_exe = executable('test_alloc_sweep', 'test_alloc_sweep.c', dependencies: support_dep)
   # Every allocation site in a plain build; every 23rd under sanitizers,
-  # which make each of the ~40000 runs some ten times slower.
-  test('alloc-sweep', sweep_exe, suite: 'unit', timeout: 900,
-    args: [meson.project_source_root() / 'examples',
-           get_option('b_sanitize') == 'none' ? '1' : '23'])
+  # which make each of the ~40000 runs some ten times slower. The transient
+  # mode, nine tenths of the time, in two shards: the sweeps run side by
+  # side on two cores.
+  sweep_stride = get_option('b_sanitize') == 'none' ? '1' : '23'
+  foreach part : [['persistent', '0/1'], ['transient', '0/2'], ['transient', '1/2']]
+    test('alloc-sweep-' + part[0] + (part[1] == '0/1' ? '' : '-' + part[1].split('/')[0]),
+      sweep_exe, suite: 'unit', timeout: 900,
+      args: [meson.project_source_root() / 'examples', sweep_stride, part[0], part[1]])
+  endforeach
   attach_exe = executable('test_attach', 'test_attach.c', dependencies: support_dep)
   test('attach', attach_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])

@@ -12,8 +12,10 @@
  * Each sample exercises different parts: walker (clips, hysteresis),
  * trapeze (a mass-spring riding on a dragged bar), bounce (squash and
  * stretch), beach (gradients, an oscillator, attachments).
- *   test_alloc_sweep EXAMPLES_DIR [STRIDE]   (STRIDE: every STRIDE-th site;
- *   the environment's SCM_SWEEP_STRIDE overrides it) */
+ *   test_alloc_sweep EXAMPLES_DIR [STRIDE [MODE [I/N]]]   (STRIDE: every
+ *   STRIDE-th site, the environment's SCM_SWEEP_STRIDE overrides it; MODE:
+ *   persistent, transient or both, the default; I/N: shard I of N, the I-th
+ *   of every N of those sites, so that N tests cover them side by side) */
 #include "support.h"
 
 #include <stdlib.h>
@@ -23,8 +25,9 @@
 #include <scm/scm_file.h>
 
 static const char *examples;
-/* Every stride-th allocation site (1: all; sanitizer builds sample). */
-static long stride = 1;
+/* Every stride-th allocation site from `first` (1 and 0: all; sanitizer
+ * builds sample, shards take their share). */
+static long stride = 1, first = 0;
 
 static char *read_example(const char *name, size_t *len)
 {
@@ -209,7 +212,7 @@ static long sweep(const char *name, int transient)
     size_t len;
     char *text = read_example(name, &len);
     long n;
-    for (n = 0;; n += stride) {
+    for (n = first;; n += stride) {
         run r;
         memset(&r, 0, sizeof r);
         test_allocator_init(&r.t, n);
@@ -236,8 +239,8 @@ static void persistent(void **unused)
     size_t i;
     (void)unused;
     for (i = 0; i < sizeof names / sizeof names[0]; i++)
-        print_message("%s: %ld allocations, every %ld%s failed for good in turn\n",
-                      names[i], sweep(names[i], 0), stride, stride == 1 ? "" : "th");
+        print_message("%s: %ld allocations, every %ld%s from #%ld failed for good in turn\n",
+                      names[i], sweep(names[i], 0), stride, stride == 1 ? "" : "th", first);
 }
 
 static void transient(void **unused)
@@ -246,20 +249,43 @@ static void transient(void **unused)
     size_t i;
     (void)unused;
     for (i = 0; i < sizeof names / sizeof names[0]; i++)
-        print_message("%s: %ld allocations, every %ld%s failed once in turn, the run going on\n",
-                      names[i], sweep(names[i], 1), stride, stride == 1 ? "" : "th");
+        print_message("%s: %ld allocations, every %ld%s from #%ld failed once in turn, the "
+                      "run going on\n",
+                      names[i], sweep(names[i], 1), stride, stride == 1 ? "" : "th", first);
 }
 
 int main(int argc, char **argv)
 {
-    const struct CMUnitTest tests[] = {
+    const struct CMUnitTest both[] = {
         cmocka_unit_test(persistent),
         cmocka_unit_test(transient),
     };
+    const struct CMUnitTest persistent_only[] = {cmocka_unit_test(persistent)};
+    const struct CMUnitTest transient_only[] = {cmocka_unit_test(transient)};
+    const char *mode = argc > 3 ? argv[3] : "both";
+    long shard = 0, shards = 1;
     examples = argc > 1 ? argv[1] : "examples";
     if (argc > 2)
         stride = atol(argv[2]) > 0 ? atol(argv[2]) : 1;
     if (getenv("SCM_SWEEP_STRIDE") != NULL && atol(getenv("SCM_SWEEP_STRIDE")) > 0)
         stride = atol(getenv("SCM_SWEEP_STRIDE")); /* scripts/test's second builds */
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    if (argc > 4 && (sscanf(argv[4], "%ld/%ld", &shard, &shards) != 2 || shards < 1 ||
+                     shard < 0 || shard >= shards)) {
+        fprintf(stderr, "test_alloc_sweep: shard '%s': expected I/N with 0 <= I < N\n",
+                argv[4]);
+        return 2;
+    }
+    first = shard * stride; /* shard I of N: the I-th of each N sites swept */
+    stride *= shards;
+    /* One mode, or one shard of it: meson runs them side by side. */
+    if (strcmp(mode, "persistent") == 0)
+        return cmocka_run_group_tests_name("persistent", persistent_only, NULL, NULL);
+    if (strcmp(mode, "transient") == 0)
+        return cmocka_run_group_tests_name("transient", transient_only, NULL, NULL);
+    if (strcmp(mode, "both") != 0) {
+        fprintf(stderr, "test_alloc_sweep: mode '%s': expected persistent, transient or "
+                        "both\n", mode);
+        return 2;
+    }
+    return cmocka_run_group_tests(both, NULL, NULL);
 }
