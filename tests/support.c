@@ -111,6 +111,16 @@ scm_complex *make_complex(const char *symbols, const char *simplices)
 scm_complex *make_s1(void) { return make_complex("o p q r", "o p q|q r"); }
 scm_complex *make_s2(void) { return make_complex("u v w", "u v|v w"); }
 
+scm_space *make_space(size_t k, scm_complex **f)
+{
+    scm_space *sp = NULL;
+    size_t i;
+    expect_ok(scm_space_create(NULL, k, f, NULL, &sp, NULL));
+    for (i = 0; i < k; i++)
+        scm_complex_destroy(f[i]);
+    return sp;
+}
+
 uint64_t rng_next(test_rng *r)
 {
     uint64_t x = r->s ? r->s : 0x9e3779b97f4a7c15ull;

@@ -69,6 +69,9 @@ scm_complex *make_complex(const char *symbols, const char *simplices);
  * {{u,v},{v,w}}. */
 scm_complex *make_s1(void);
 scm_complex *make_s2(void);
+/* The space of k factors f, which it takes: their references are dropped
+ * (the space keeps its own). Fails the test on error. */
+scm_space *make_space(size_t k, scm_complex **f);
 
 /* Deterministic pseudo-random numbers (xorshift), so failures reproduce. */
 typedef struct test_rng {

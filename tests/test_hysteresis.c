@@ -6,16 +6,6 @@
 #include <math.h>
 #include <string.h>
 
-static scm_space *space_of(size_t k, scm_complex **f)
-{
-    scm_space *sp = NULL;
-    size_t i;
-    expect_ok(scm_space_create(NULL, k, f, NULL, &sp, NULL));
-    for (i = 0; i < k; i++)
-        scm_complex_destroy(f[i]);
-    return sp;
-}
-
 /* ---- the wheel --------------------------------------------------------- */
 
 #define RADIUS 0.5
@@ -40,7 +30,7 @@ static void wheel_open(wheel *w)
     double on_surface[4], in_air[4] = {0, 0, 0, 0};
     f[0] = make_complex("L R", "L R");
     f[1] = make_complex("G C A", "G C|C A");
-    w->sp = space_of(2, f);
+    w->sp = make_space(2, f);
     expect_ok(scm_model_create(NULL, w->sp, 3, params, &w->m, NULL));
     {
         /* vertex (pos, height): x, y, theta (the conservative fallback). */
@@ -200,7 +190,7 @@ static void instance_starts_at_the_given_state(void **unused)
     assert_near(theta, -4.5 / RADIUS, 1e-12);
     {
         scm_complex *c = make_complex("a b", "a b");
-        other = space_of(1, &c);
+        other = make_space(1, &c);
         expect_ok(scm_state_create(NULL, other, &foreign, NULL));
         def.state = foreign;
         expect_error(&err, scm_instance_create(&def, w.m, &at, &err), SCM_ERR_MISMATCH,
@@ -269,7 +259,7 @@ static void walker_open(walker *w)
     size_t zone;
     f[0] = make_complex("p0 p1 p2 p3", "p0 p1|p1 p2|p2 p3|p3 p0");
     f[1] = make_complex("walk crawl", "walk crawl");
-    w->sp = space_of(2, f);
+    w->sp = make_space(2, f);
     expect_ok(scm_model_create(NULL, w->sp, 2, params, &w->m, NULL));
     expect_ok(scm_model_set_param_mode(w->m, 0, SCM_PARAM_NON_CONSERVATIVE, NULL));
     for (zone = 0; zone < scm_space_zone_count(w->sp); zone++) {
@@ -402,7 +392,7 @@ static scm_space *s1xs2(void)
     scm_complex *f[2];
     f[0] = make_s1();
     f[1] = make_s2();
-    return space_of(2, f);
+    return make_space(2, f);
 }
 
 static void vertex_to_vertex_adds_dx(void **unused)

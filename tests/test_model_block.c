@@ -11,16 +11,6 @@
 #include "model.h"
 #include "space.h"
 
-static scm_space *make_space(size_t k, scm_complex **f)
-{
-    scm_space *sp = NULL;
-    size_t i;
-    expect_ok(scm_space_create(NULL, k, f, NULL, &sp, NULL));
-    for (i = 0; i < k; i++)
-        scm_complex_destroy(f[i]);
-    return sp;
-}
-
 static scm_space *edges(size_t k)
 {
     scm_complex *f[SCM_MAX_FACTORS];

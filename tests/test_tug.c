@@ -69,17 +69,7 @@ static scm_complex *fan(size_t n)
     return numbered("f", n + 1, n, sizes, members);
 }
 
-static scm_space *space_of(size_t k, scm_complex **f)
-{
-    scm_space *sp = NULL;
-    size_t i;
-    expect_ok(scm_space_create(NULL, k, f, NULL, &sp, NULL));
-    for (i = 0; i < k; i++)
-        scm_complex_destroy(f[i]);
-    return sp;
-}
-
-static scm_space *space1(scm_complex *c) { return space_of(1, &c); }
+static scm_space *space1(scm_complex *c) { return make_space(1, &c); }
 
 /* A P-parameter model with the given vertex-major configurations. */
 static scm_model *model_of(scm_space *sp, size_t P, const double *configs)
@@ -510,7 +500,7 @@ static void grid_of_two_chains(void **unused)
         }
     f2[0] = chain(3);
     f2[1] = chain(3);
-    fixture_open(&f, space_of(2, f2), 2, configs);
+    fixture_open(&f, make_space(2, f2), 2, configs);
     /* Corner to opposite corner: through the centre. */
     goal[0] = configs[16];
     goal[1] = configs[17];
@@ -552,7 +542,7 @@ static void locked_factors_never_move(void **unused)
         }
     f2[0] = chain(3);
     f2[1] = chain(3);
-    fixture_open(&f, space_of(2, f2), 2, configs);
+    fixture_open(&f, make_space(2, f2), 2, configs);
     opts.locked_factors = locked;
     opts.n_locked_factors = 1;
     for (round = 0; round < 100; round++) {
@@ -705,7 +695,7 @@ static void random_models_invariants_and_stationarity(void **unused)
         int call;
         for (i = 0; i < k; i++)
             fs[i] = random_complex(&rng, 6, 3);
-        f.sp = space_of(k, fs);
+        f.sp = make_space(k, fs);
         V = scm_space_vertex_count(f.sp);
         configs = test_malloc(2 * V * sizeof(double));
         for (i = 0; i < 2 * V; i++)
@@ -768,7 +758,7 @@ static void backends_agree(void **unused)
             configs[i] = rng_uniform(&rng) * 4 - 2;
         f2[0] = chain(3);
         f2[1] = chain(3);
-        fixture_open(&f, space_of(2, f2), 2, configs);
+        fixture_open(&f, make_space(2, f2), 2, configs);
         random_state(&rng, f.s);
         expect_ok(scm_state_clone(f.s, &start, NULL));
         if (round % 2) { /* reachable: the image of a random state */
@@ -811,7 +801,7 @@ static void badly_scaled_valley_is_reached(void **unused)
     fs[2] = make_complex("a b c", "a b c");
     configs[2 * 7 + 1] = -3.0;        /* vertex (b, a, b) */
     configs[2 * 13] = 0.001953125;    /* vertex (c, a, b) */
-    fixture_open(&f, space_of(3, fs), 2, configs);
+    fixture_open(&f, make_space(3, fs), 2, configs);
     expect_ok(scm_state_set_vertex_index(f.s, 13, NULL));
     rep = tug(&f, 2, goal, NULL);
     assert_int_equal(rep.stop, SCM_TUG_CONVERGED);
