@@ -17,6 +17,7 @@
 
 #include <scm/scm.h>
 
+#include "internal.h" /* SCM__VECTOR_CLONES only */
 #include "os.h"
 
 static volatile double sink;
@@ -38,13 +39,8 @@ static volatile double sink;
     } while (0)
 
 /* The triad gets the vector width the library's kernels get (AVX2 where
- * the processor has it, SCM__VECTOR_CLONES in src/internal.h), so that the
- * ratio compares like with like. */
-#if defined(__x86_64__) && defined(__gnu_linux__) && \
-    ((defined(__clang__) && __clang_major__ >= 14) ||  \
-     (!defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 6))
-__attribute__((target_clones("avx2", "default")))
-#endif
+ * the processor has it), so that the ratio compares like with like. */
+SCM__VECTOR_CLONES
 static void triad(double *restrict a, const double *restrict b, const double *restrict c,
                   size_t n)
 {

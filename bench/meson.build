@@ -20,7 +20,7 @@ bench_svd = executable('bench_svd', 'bench_svd.c', os_c,
 benchmark('svd', bench_svd)
 # Driving against a triad over the same bytes (scripts/bench adds numpy's).
 bench_drive = executable('bench_drive', 'bench_drive.c', os_c,
-  include_directories: os_inc, dependencies: scm_dep)
+  include_directories: [os_inc, include_directories('../src')], dependencies: scm_dep)
 benchmark('drive', bench_drive)
 if have_json
   bench_load = executable('bench_load', 'bench_load.c', os_c,

@@ -198,7 +198,7 @@ typedef struct scm__zone_block {
      * size, run[i] = prod_{j>=i} size_j, and where level i and factor i's
      * suffix weights start. */
     int gathered, contracted;
-    size_t k, cols, corners;
+    size_t k, cols; /* the zone's corners: run[0] */
     size_t *simplex, *size, *run, *level_start, *suffix_start;
     double *x;      /* n x corners: each row's corner values in corner order */
     double *levels; /* levels 1 .. K: n x run[i] partial sums each */

@@ -31,7 +31,7 @@ size_t scm__zone_block_doubles(const scm_space *sp, size_t n)
         if (i > 0)
             runs += run;
     }
-    if (!scm__mul(run, n, &x) || x > SCM__ZONE_BLOCK_MAX || n > SCM__ZONE_BLOCK_MAX)
+    if (!scm__mul(run, n, &x) || x > SCM__ZONE_BLOCK_MAX)
         return 0;
     need = x + runs * n + runs + sp->slot_offset[sp->n_factors];
     return need <= SCM__ZONE_BLOCK_MAX ? need : 0;
@@ -85,9 +85,8 @@ static void lay_out(scm__zone_block *b, const scm_state *s)
         levels += b->run[i + 1] * b->n;
         suffixes += b->run[i + 1];
     }
-    b->corners = b->run[0];
     b->x = b->mem;
-    b->levels = b->x + b->corners * b->n;
+    b->levels = b->x + b->run[0] * b->n;
     b->suffix = b->levels + levels;
     b->at = b->suffix + suffixes;
     b->gathered = 1;
@@ -128,7 +127,7 @@ static void gather(scm__zone_block *b, const scm_state *s)
         for (r = 0; r < b->n; r++) {
             const double *column = m->configs + base * m->n_params +
                                    (b->params ? b->params[r] : r);
-            double *dst = b->x + r * b->corners + c;
+            double *dst = b->x + r * b->run[0] + c;
             for (q = 0; q < n_tail; q++)
                 dst[q] = column[tail_off[q]];
         }
@@ -138,11 +137,11 @@ static void gather(scm__zone_block *b, const scm_state *s)
                 break;
             digit[i] = 0;
         }
-    } while (c < b->corners);
+    } while (c < b->run[0]);
     for (r = 0; r < b->n && m->n_hyst > 0; r++) { /* relative values of the zone's own */
         const double *data = scm__model_relative_data(m, s, b->params, r, &zone);
         if (data != NULL)
-            memcpy(b->x + r * b->corners, data, b->corners * sizeof(double));
+            memcpy(b->x + r * b->run[0], data, b->run[0] * sizeof(double));
     }
 }
 
@@ -150,7 +149,7 @@ static void gather(scm__zone_block *b, const scm_state *s)
 static double *level(const scm__zone_block *b, size_t i, size_t r)
 {
     if (i == 0)
-        return b->x + r * b->corners;
+        return b->x + r * b->run[0];
     return b->levels + b->level_start[i] + r * b->run[i];
 }
 

@@ -445,8 +445,8 @@ static void flattening_meets_its_bound(void **state)
     scm__polyline p;
     size_t trial, curves = 0, limited = 0, segments = 0;
     double worst = 0;
-    (void)state;
     scm_allocator malloc_free;
+    (void)state;
     expect_ok(scm__allocator_init(&malloc_free, NULL, "test", NULL));
     memset(&p, 0, sizeof p);
     p.alloc = &malloc_free;
