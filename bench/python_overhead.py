@@ -1,7 +1,9 @@
 """What the Python bindings add to a call: Model.eval(state, out=) at
-P = 100 and Tugger.tug on a triangle, each against the same C function
-called straight through cffi's lib (the floor of any cffi binding) in the
-same run. Prints ns a call (best of 5) and the difference.
+P = 100 and Tugger.tug on a triangle (with a Report to fill, report=, as a
+frame loop would, and without), each against the same C function called
+straight through cffi's lib (the floor of any cffi binding) in the same
+run. Prints ns a call (best of 100 short runs) and the difference, and, as a unit that
+travels between machines, what an empty Python function call costs here.
 
     python_overhead.py
 """
@@ -14,7 +16,10 @@ from scm._core import ffi, lib, _err
 
 
 def best(call, number):
-    return min(timeit.repeat(call, number=number, repeat=5)) / number * 1e9
+    """ns a call, the best of 100 short runs: on a shared host the quiet
+    moments are short."""
+    number = max(number // 20, 1)
+    return min(timeit.repeat(call, number=number, repeat=100)) / number * 1e9
 
 
 def row(what, api, raw):
@@ -53,11 +58,20 @@ def main():
     tugger.tug(state, model, [0, 1], goal)  # there: each call below converges at once
     idx, gp = ffi.new("size_t[]", [0, 1]), ffi.from_buffer("double[]", goal)
     rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
-    added.append(row("Tugger.tug, triangle, at the goal", best(
+    added.append(row("Tugger.tug, triangle, new Report", best(
         lambda: tugger.tug(state, model, [0, 1], goal), 50000), best(
         lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
                                           ffi.NULL, ffi.NULL, rep, err), 50000)))
-    print_goal(added)
+    kept = scm.Report()
+    added.append(row("Tugger.tug(report=), triangle", best(
+        lambda: tugger.tug(state, model, [0, 1], goal, report=kept), 50000), best(
+        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
+                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
+
+    def nothing():
+        pass
+    print(f"{'an empty Python function call':<34} {best(nothing, 200000):9.0f}")
+    print_goal([added[0], added[2]])
 
 
 if __name__ == "__main__":

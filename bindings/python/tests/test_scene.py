@@ -57,8 +57,10 @@ def test_scene_tug_points_and_placement():
     # The sea shares `waves` and followed.
     assert np.isclose(scene.eval("sea")[0], 10 * scene.factor("waves")[1][1])
     before = scene.factor("waves")
-    scene.tug("bow", [110, 2], locked=["waves"])
+    kept = scm.Report()
+    assert scene.tug("bow", [110, 2], locked=["waves"], report=kept) is kept
     assert np.array_equal(scene.factor("waves")[1], before[1])
+    assert kept.stop == "stalled" and kept.residual_after == kept.residual_before == 13  # locked
     assert scene.tug_point_model("bow") == 1
     assert scene._repr_png_().startswith(b"\x89PNG")
 

@@ -233,3 +233,47 @@ def test_tugged_parameters_are_read_at_every_call():
     assert np.allclose(m.eval(s)[[0, 2]], [0.25, 5.7], atol=1e-9)
     with pytest.raises(scm.OutOfRange):
         tg.tug(s, m, [0, 7], [0.0, 0.0])
+
+
+def test_a_report_passed_in_is_filled_in_place(s1xs2):
+    # report= is the per-frame path: the call fills the Report given (and
+    # returns it), field for field what a fresh one would say.
+    space, model = s1xs2
+    reused = scm.Report()
+    assert reused.stop == "converged" and reused.steps == 0 and reused.on_boundary is False
+    tugger = scm.Tugger(space, 2)
+    for goal in ([1.5, 0.5], [40.0, 40.0], np.array([2.0, 1.5, 9.0, 9.0])[::2]):
+        a, b = scm.State(space), scm.State(space)
+        fresh = tugger.tug(a, model, ["x", "y"], goal)
+        kept = fresh.copy()
+        assert tugger.tug(b, model, ["x", "y"], goal, report=reused) is reused
+        assert reused == fresh == kept and np.array_equal(a.weights, b.weights)
+        assert reused.as_dict() == {f: getattr(fresh, f) for f in scm.Report.FIELDS}
+    assert reused.stop == "stalled" and kept is not fresh
+    tugger.tug(scm.State(space), model, ["x", "y"], [1.5, 0.5], report=reused)
+    assert reused.stop == "converged" and kept.stop == "stalled"  # the copy kept its own
+    with pytest.raises(TypeError, match="report: expected a scm.Report, got dict"):
+        tugger.tug(scm.State(space), model, ["x", "y"], [1.5, 0.5], report={})
+    # The other tug calls take one too.
+    inst = scm.Instance(model)
+    assert inst.tug(tugger, ["x", "y"], [1.5, 0.5], report=reused) is reused
+    assert reused.stop == "converged" and reused.residual_after < 1e-9
+    target = lambda s: (model.eval(s)[:2], model.jacobian(s, ["x", "y"]))  # noqa: E731
+    assert tugger.tug_target(scm.State(space), target, [2.0, 1.5], report=reused) is reused
+    assert reused.residual_before > 0.1 and reused.residual_after < 1e-9
+
+
+def test_a_report_is_built_from_its_fields():
+    r = scm.Report(0.5, 0.25, 3, stop="stalled", restarts=2)
+    assert (r.residual_before, r.residual_after, r.steps, r.stop, r.restarts) == \
+        (0.5, 0.25, 3, "stalled", 2)
+    assert r == scm.Report(**r.as_dict()) and r != scm.Report()
+    assert repr(r).startswith("Report(residual_before=0.5, residual_after=0.25, steps=3,")
+    with pytest.raises(TypeError, match="no field 'speed'"):
+        scm.Report(speed=1)
+    with pytest.raises(TypeError, match="at most 9 fields"):
+        scm.Report(*range(10))
+    with pytest.raises(ValueError, match="stop: expected one of"):
+        scm.Report(stop="done")
+    with pytest.raises(TypeError):
+        hash(r)  # filled in place by tugs: not hashable

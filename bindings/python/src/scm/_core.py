@@ -3,8 +3,6 @@ the Python layer over libscm's core. Arrays cross into C without copies
 (numpy buffers through ffi.from_buffer); every object keeps alive what it
 depends on, so objects can be dropped in any order."""
 import math
-import threading
-from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -94,10 +92,11 @@ def _err():
     return ffi.new("scm_error *")
 
 
-# A spare error struct per thread for _call: allocating one per call cost as
-# much as a small evaluation. Taken while a call runs, so a call made from
-# a callback inside it gets a new one.
-_spare = threading.local()
+# Spare error structs for _call: allocating one per call cost as much as a
+# small evaluation. A call takes one off the list while it runs (list.pop
+# and list.append are atomic), so each thread, and each call made from a
+# callback inside another, has its own.
+_spare_errors: List[Any] = []
 
 
 def _check(status, err):
@@ -107,15 +106,13 @@ def _check(status, err):
 
 
 def _call(fn, *args):
-    """fn(*args, err), raising on failure. The error struct is the thread's
-    spare, taken while in use (a tug's Python callback calls in again); a
-    call that fails keeps its struct for the exception's message."""
-    spare = _spare.__dict__
-    err = spare.pop("err", None) or _err()
+    """fn(*args, err), raising on failure; a call that fails keeps its
+    error struct for the exception's message."""
+    err = _spare_errors.pop() if _spare_errors else _err()
     status = fn(*args, err)
     if status != 0:  # SCM_OK
         _check(status, err)
-    spare["err"] = err
+    _spare_errors.append(err)
 
 
 def live_allocations() -> int:
@@ -139,6 +136,9 @@ def _name_list(count_fn, name_fn, ptr) -> Tuple[str, ...]:
     return tuple(ffi.string(name_fn(ptr, i)).decode("utf-8") for i in range(count_fn(ptr)))
 
 
+_F64 = np.dtype(np.float64)  # numpy's own, so `is` tells most arrays apart fast
+
+
 def _in(array, name: str, length: Optional[int] = None):
     """A float64 C-contiguous buffer for C to read: a C-contiguous float64
     array is used in place; anything else numbers can be read from (integer
@@ -146,6 +146,11 @@ def _in(array, name: str, length: Optional[int] = None):
     copied into one (so the caller's array is never written). Complex
     numbers, booleans, strings and objects are refused. Returns (array,
     pointer)."""
+    if type(array) is np.ndarray and array.dtype is _F64 and array.size == length and length:
+        try:  # the per-frame path: from_buffer refuses what is not C-contiguous
+            return array, ffi.from_buffer("double[]", array)
+        except ValueError:
+            pass
     if not (isinstance(array, np.ndarray) and array.dtype == np.float64 and
             array.flags.c_contiguous):
         source = np.asarray(array)
@@ -155,9 +160,6 @@ def _in(array, name: str, length: Optional[int] = None):
     if length is not None and array.size != length:
         raise ValueError(f"{name}: expected {length} numbers, got {array.size}")
     return array, ffi.cast("double *", ffi.from_buffer(array)) if array.size else ffi.NULL
-
-
-_F64 = np.dtype(np.float64)  # numpy's own, so `is` tells most arrays apart fast
 
 
 def _out(out, shape, name: str):
@@ -180,9 +182,10 @@ def _out_flat(out, n: int, name: str):
     """_out for n values: the per-frame calls' path, checks in the order
     that lets a well-made array through at the least cost."""
     if type(out) is np.ndarray and out.dtype is _F64 and out.size == n:
-        flags = out.flags
-        if flags.c_contiguous and flags.writeable:
+        try:  # from_buffer refuses what is not C-contiguous or not writeable
             return out, ffi.from_buffer("double[]", out, require_writable=True)
+        except ValueError:
+            pass  # _out says which
     return _out(out, (n,), name)
 
 
@@ -666,28 +669,88 @@ class Model:
         return f"Model({list(self.param_names)} over {self.space!r})"
 
 
-_STOPS = {0: "converged", 1: "stalled", 2: "iteration_limit"}
+_STOPS = ("converged", "stalled", "iteration_limit")  # scm_tug_stop's values, in order
 _SVD = {"auto": 0, "lapacke": 1, "internal": 2}
+_REPORT_INIT = lib.scm_tug_report_init()
 
 
-@dataclass
 class Report:
-    """What a tug did: the C scm_tug_report, field for field. stop is
-    "converged", "stalled" (a local optimum) or "iteration_limit";
-    face_moves counts the steps that ended on a face, the zone changes and
-    the hold hops (what max_face_moves caps); stationarity is the steepest
-    first-order descent left at a stop short of the goal (a cosine);
-    restarts counts the solves begun again from other points of the space
-    after a first stop short of the goal (at most max_restarts)."""
-    residual_before: float
-    residual_after: float
-    steps: int
-    zones_entered: int
-    on_boundary: bool
-    stop: str
-    face_moves: int
-    stationarity: float
-    restarts: int
+    """What a tug did: the C scm_tug_report, field for field, read when a
+    field is read. stop is "converged", "stalled" (a local optimum) or
+    "iteration_limit"; face_moves counts the steps that ended on a face,
+    the zone changes and the hold hops (what max_face_moves caps);
+    stationarity is the steepest first-order descent left at a stop short
+    of the goal (a cosine); restarts counts the solves begun again from
+    other points of the space after a first stop short of the goal (at
+    most max_restarts).
+
+    A tug returns a new Report, or fills the one passed as report= (the
+    per-frame path: nothing allocated); copy() keeps one. Reports compare
+    equal when every field does."""
+
+    __slots__ = ("_c",)
+    FIELDS = ("residual_before", "residual_after", "steps", "zones_entered", "on_boundary",
+              "stop", "face_moves", "stationarity", "restarts")
+
+    def __init__(self, *values, **fields):
+        """Report() is the library's initial report (what a tug then fills);
+        Report(residual_before, ..., restarts), by position or name, one
+        with those fields."""
+        self._c = ffi.new("scm_tug_report *", _REPORT_INIT)
+        if values or fields:
+            self._set(values, fields)
+
+    def _set(self, values, fields):
+        if len(values) > len(self.FIELDS):
+            raise TypeError(f"Report: expected at most {len(self.FIELDS)} fields, "
+                            f"got {len(values)}")
+        for name, value in [*zip(self.FIELDS, values), *fields.items()]:
+            if name not in self.FIELDS:
+                raise TypeError(f"Report: no field {name!r}")
+            if name == "stop":
+                if value not in _STOPS:
+                    raise ValueError(f"stop: expected one of {list(_STOPS)}, got {value!r}")
+                value = _STOPS.index(value)
+            setattr(self._c, name, value)
+
+    residual_before = property(lambda self: self._c.residual_before)
+    residual_after = property(lambda self: self._c.residual_after)
+    steps = property(lambda self: self._c.steps)
+    zones_entered = property(lambda self: self._c.zones_entered)
+    on_boundary = property(lambda self: bool(self._c.on_boundary))
+    face_moves = property(lambda self: self._c.face_moves)
+    stationarity = property(lambda self: self._c.stationarity)
+    restarts = property(lambda self: self._c.restarts)
+
+    @property
+    def stop(self) -> str:
+        stop = self._c.stop
+        return _STOPS[stop] if 0 <= stop < len(_STOPS) else str(stop)
+
+    def as_dict(self) -> Dict[str, Any]:
+        return {name: getattr(self, name) for name in self.FIELDS}
+
+    def copy(self) -> "Report":
+        return Report(**self.as_dict())
+
+    def __eq__(self, other):
+        if not isinstance(other, Report):
+            return NotImplemented
+        return self.as_dict() == other.as_dict()
+
+    __hash__ = None  # type: ignore[assignment]  # filled in place: not hashable
+
+    def __repr__(self):
+        return "Report(" + ", ".join(f"{k}={v!r}" for k, v in self.as_dict().items()) + ")"
+
+
+def _report_out(report: Optional[Report]) -> Report:
+    """The Report a tug fills: report if given (checked), else a new one."""
+    if report is None:
+        return Report()
+    if type(report) is not Report:
+        raise TypeError(f"report: expected a scm.Report, got {type(report).__name__}")
+    return report
 
 
 def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=None,
@@ -712,10 +775,7 @@ def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=
     return o, keep
 
 
-_REPORT_INIT = lib.scm_tug_report_init()
-
-
-def _tug(fn, head, goal, weights, n, space, options) -> Report:
+def _tug(fn, head, goal, weights, n, space, options, report) -> Report:
     """fn(*head, goal, row weights, options, report): the tugging calls
     (no options: NULL, the library's defaults)."""
     g, gp = _in(goal, "goal", n)
@@ -723,15 +783,9 @@ def _tug(fn, head, goal, weights, n, space, options) -> Report:
     if weights is not None:
         w, wp = _in(weights, "weights", n)
     o, keep = _options(space, **options) if options else (ffi.NULL, None)
-    rep = ffi.new("scm_tug_report *", _REPORT_INIT)
-    _call(fn, *head, gp, wp, o, rep)
-    return _report(rep)
-
-
-def _report(r) -> Report:
-    return Report(r.residual_before, r.residual_after, r.steps, r.zones_entered,
-                  bool(r.on_boundary), _STOPS.get(r.stop, str(r.stop)), r.face_moves,
-                  r.stationarity, r.restarts)
+    rep = _report_out(report)
+    _call(fn, *head, gp, wp, o, rep._c)
+    return rep
 
 
 class _Target:
@@ -799,7 +853,7 @@ class Tugger:
 
     def tug_target(self, state: State, fn: Callable[[State], Tuple[Any, Any]], goal,
                    weights=None, moved: Optional[Callable[[State, State, bool], None]] = None,
-                   **options) -> Report:
+                   report: Optional[Report] = None, **options) -> Report:
         """Tugs any quantities: fn(state) returns (values, jacobian), the
         len(goal) values at state and their Jacobian with respect to the
         state's zone weights ((rows, state.zone_weight_count), columns as
@@ -817,22 +871,24 @@ class Tugger:
             w, wp = _in(weights, "weights", g.size)
             t.row_weights = wp
         o, keep = _options(self.space, **options)
-        rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+        rep = _report_out(report)
         try:
-            _call(lib.scm_tugger_tug, self._ptr, state._ptr, t, o, rep)
+            _call(lib.scm_tugger_tug, self._ptr, state._ptr, t, o, rep._c)
         except Error as e:
             if target.error is not None:
                 raise target.error from e
             raise
         if target.error is not None:
             raise target.error
-        return _report(rep)
+        return rep
 
-    def tug(self, state: State, model: Model, params, goal, weights=None, **options) -> Report:
-        """Moves state so that the model's params approach goal."""
+    def tug(self, state: State, model: Model, params, goal, weights=None,
+            report: Optional[Report] = None, **options) -> Report:
+        """Moves state so that the model's params approach goal (report:
+        a Report to fill instead of a new one)."""
         idx, n = model._params(params)
         return _tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
-                    goal, weights, n, self.space, options)
+                    goal, weights, n, self.space, options, report)
 
 
 class Instance:
@@ -891,21 +947,22 @@ class Instance:
         _call(lib.scm_instance_jacobian, self._ptr, idx, n, p, out.size)
         return out
 
-    def tug(self, tugger: Tugger, params, goal, weights=None, **options) -> Report:
+    def tug(self, tugger: Tugger, params, goal, weights=None,
+            report: Optional[Report] = None, **options) -> Report:
         """Tugs params toward goal, accumulating hysteretic values as it moves."""
         idx, n = self.model._params(params)
         return _tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights, n,
-                    self.model.space, options)
+                    self.model.space, options, report)
 
     def tug_points(self, tugger: Tugger, graphic, points, goals, weights=None,
-                   **options) -> Report:
+                   report: Optional[Report] = None, **options) -> Report:
         """Tugs tug points of graphic (names or indices) toward goals
         ((x, y) per point): image-space tugging."""
         idx = [graphic.tug_point_index(p) for p in points]
         pts = ffi.new("size_t[]", idx or [0])
         return _tug(lib.scm_instance_tug_points,
                     (self._ptr, tugger._ptr, graphic._ptr, pts, len(idx)), goals, weights,
-                    2 * len(idx), self.model.space, options)
+                    2 * len(idx), self.model.space, options, report)
 
     def render(self, graphic):
         """The display list of graphic at the instance's configuration and zone's draw order."""

@@ -6,7 +6,7 @@ from typing import Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from ._core import (Complex, Model, Report, State, UnknownName, Unsupported, _call, _def, _in,
-                    _name_list, _names, _options, _out, _report, _string, ffi, lib)
+                    _name_list, _names, _options, _out, _report_out, _string, ffi, lib)
 from ._graphic import DisplayList, Graphic, HAS_CAIRO, NO_INDEX
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
@@ -376,16 +376,18 @@ class Scene:
               out.size)
         return out
 
-    def tug(self, point, goal, locked: Sequence[str] = (), **options) -> Report:
-        """Tugs a point toward goal now; models sharing the factors follow."""
+    def tug(self, point, goal, locked: Sequence[str] = (), report: Optional[Report] = None,
+            **options) -> Report:
+        """Tugs a point toward goal now; models sharing the factors follow
+        (report: a Report to fill instead of a new one)."""
         g, gp = _in(goal, "goal", 2)
         extra = [self.factor_index(f) for f in locked]
         ep = ffi.new("size_t[]", extra or [0])
         o, keep = _options(None, **options)
-        rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
+        rep = _report_out(report)
         _call(lib.scm_scene_tug, self._ptr, self.tug_point_index(point), gp, ep, len(extra), o,
-              rep)
-        return _report(rep)
+              rep._c)
+        return rep
 
     def request_tug(self, point, goal):
         """Queues a tug for the next step (a dragged mouse)."""
