@@ -46,6 +46,9 @@ def main():
     print(f"{'call':<34} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
     added = [row("Model.eval(state, out=), P = 100", best(lambda: model.eval(state, out=out), 200000),
         best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000))]
+    plan = model.plan_eval(state, out)
+    added.append(row("Model.plan_eval's plan(), P = 100", best(plan, 200000),
+                     best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000)))
 
     tri = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
     space = scm.Space([tri])
@@ -68,10 +71,15 @@ def main():
         lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
                                           ffi.NULL, ffi.NULL, rep, err), 50000)))
 
+    tug_plan = tugger.plan_tug(state, model, [0, 1], goal)
+    added.append(row("Tugger.plan_tug's plan(), triangle", best(tug_plan, 50000), best(
+        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
+                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
+
     def nothing():
         pass
     print(f"{'an empty Python function call':<34} {best(nothing, 200000):9.0f}")
-    print_goal([added[0], added[2]])
+    print_goal([added[1], added[4]])
 
 
 if __name__ == "__main__":

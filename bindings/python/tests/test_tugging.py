@@ -1,12 +1,14 @@
 """Tugging through the bindings: the paper's drags, options and reports,
 and invariants as hypothesis properties over random complexes, models and
 targets (the state stays valid, the residual never grows)."""
+import gc
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
 import scm
-from conftest import EXAMPLES
+from conftest import EXAMPLES, make_s1xs2
 
 # Complexes the properties draw from: an edge, a triangle, a chain, a ring,
 # a triangle with a tail, two triangles sharing an edge.
@@ -277,3 +279,77 @@ def test_a_report_is_built_from_its_fields():
         scm.Report(stop="done")
     with pytest.raises(TypeError):
         hash(r)  # filled in place by tugs: not hashable
+
+
+def test_plans_repeat_a_call_with_its_arrays_in_place(s1xs2):
+    # A plan binds a call's arguments once; each plan() makes the call
+    # again on what its arrays hold then, as the plain calls would.
+    space, model = s1xs2
+    state, twin = scm.State(space), scm.State(space)
+    state.set_vertex(["o", "u"])
+    twin.set_vertex(["o", "u"])
+    tugger, plain = scm.Tugger(space, 2), scm.Tugger(space, 2)
+    drag = tugger.plan_tug(state, model, ["x", "y"])
+    assert drag.goal.tolist() == [0.0, 0.0] and isinstance(drag.report, scm.Report)
+    look = model.plan_eval(state)
+    start = model.eval(state)
+    for step in range(1, 11):
+        drag.goal[:] = start + (np.array([4.0, 2.5]) - start) * step / 10
+        assert drag() is drag.report
+        fresh = plain.tug(twin, model, ["x", "y"], drag.goal.copy())
+        assert drag.report == fresh and np.array_equal(state.weights, twin.weights)
+        assert look() is look.out and np.array_equal(look.out, model.eval(twin))
+    assert np.allclose(look.out, [4.0, 2.5], atol=1e-6) and state.zone == twin.zone
+    # The library still checks the numbers at every call: a NaN goal is
+    # refused and leaves the state as it was.
+    before = state.weights
+    drag.goal[0] = np.nan
+    with pytest.raises(scm.NotFinite):
+        drag()
+    assert np.array_equal(state.weights, before)
+
+
+def test_plans_take_options_and_keep_what_they_use_alive():
+    gc.collect()
+    live = scm.live_allocations()
+    space, model = make_s1xs2()
+    state = scm.State(space)
+    state.set_vertex(["p", "v"])
+    s2_before = state.weights[4:]
+    goal, out = np.array([1.5, 2.0]), np.empty(model.param_count)
+    drag = scm.Tugger(space, 2).plan_tug(state, model, ["x", "y"], goal, weights=[1.0, 0.5],
+                                         locked=["S2"], svd="internal", max_iterations=50)
+    look = model.plan_eval(state, out)
+    assert drag.goal is goal and look.out is out
+    del model, space  # the plans hold the tugger, the model and the state
+    gc.collect()
+    drag()
+    assert np.array_equal(state.weights[4:], s2_before) and look()[0] == pytest.approx(1.5)
+    del drag, look, state
+    gc.collect()
+    assert scm.live_allocations() == live  # and let go of them with themselves
+
+
+def test_plans_refuse_arrays_they_could_not_use_in_place(s1xs2):
+    space, model = s1xs2
+    state, tugger = scm.State(space), scm.Tugger(space, 2)
+    with pytest.raises(TypeError, match="goal: a plan reads it in place at every call: "
+                                        "expected a float64 numpy array, got list"):
+        tugger.plan_tug(state, model, ["x", "y"], [1.0, 2.0])
+    with pytest.raises(TypeError, match="of float32"):
+        tugger.plan_tug(state, model, ["x", "y"], np.zeros(2, dtype=np.float32))
+    with pytest.raises(ValueError, match="goal: expected 2 numbers, got 3"):
+        tugger.plan_tug(state, model, ["x", "y"], np.zeros(3))
+    with pytest.raises(ValueError, match="C-contiguous"):
+        tugger.plan_tug(state, model, ["x", "y"], np.zeros(4)[::2])
+    read_only = np.zeros(2)
+    read_only.setflags(write=False)
+    tugger.plan_tug(state, model, ["x", "y"], read_only)()  # a goal is only read
+    read_only_out = np.zeros(model.param_count)
+    read_only_out.setflags(write=False)
+    with pytest.raises(ValueError, match="out: the array must be C-contiguous and writeable"):
+        model.plan_eval(state, read_only_out)
+    with pytest.raises(scm.UnknownName):
+        tugger.plan_tug(state, model, ["nope"])
+    with pytest.raises(ValueError, match="svd"):
+        tugger.plan_tug(state, model, ["x"], svd="magic")

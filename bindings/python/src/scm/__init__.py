@@ -12,10 +12,10 @@ through cairo. Scene files (docs/format.md) load with scm.File.
     3
 
 See docs/tutorial.md for the paper's S1 x S2 example."""
-from ._core import (Complex, Error, InvalidArgument, InvalidComplex, IOFailure, LimitExceeded,
-                    Instance, Mismatch, Model, NoMemory, NotFinite, NotInComplex, NumericError,
-                    OutOfRange, Report, SizeMismatch, Space, State, Tugger, UnknownName,
-                    Unsupported, live_allocations)
+from ._core import (Complex, Error, EvalPlan, InvalidArgument, InvalidComplex, IOFailure,
+                    LimitExceeded, Instance, Mismatch, Model, NoMemory, NotFinite, NotInComplex,
+                    NumericError, OutOfRange, Report, SizeMismatch, Space, State, Tugger,
+                    TugPlan, UnknownName, Unsupported, live_allocations)
 from ._graphic import HAS_CAIRO, DisplayItem, DisplayList, Graphic, param
 from ._mesh import HAS_GLU, Mesh, MeshBatch
 from ._scene import HAS_JSON, Clip, File, Scene
@@ -24,7 +24,8 @@ from ._scm_cffi import ffi as _ffi, lib as _lib
 __version__ = _ffi.string(_lib.scm_version_string()).decode()
 HAS_LAPACKE = bool(_lib.SCM_HAS_LAPACKE)
 
-__all__ = ["Complex", "Space", "State", "Model", "Tugger", "Report", "Instance", "Graphic",
+__all__ = ["Complex", "Space", "State", "Model", "Tugger", "Report", "Instance", "EvalPlan",
+           "TugPlan", "Graphic",
            "param", "DisplayList", "DisplayItem", "Scene", "Clip", "File", "Error",
            "InvalidArgument", "NoMemory", "SizeMismatch", "NotFinite", "UnknownName",
            "OutOfRange", "InvalidComplex", "NotInComplex", "Mismatch", "LimitExceeded",

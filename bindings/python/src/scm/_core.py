@@ -10,7 +10,7 @@ import numpy as np
 from ._scm_cffi import ffi, lib
 
 __all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
-           "live_allocations"]
+           "EvalPlan", "TugPlan", "live_allocations"]
 
 
 class Error(Exception):
@@ -561,6 +561,15 @@ class Model:
         _call(lib.scm_model_eval, self._ptr, state._ptr, p, self._n_params)
         return out
 
+    def plan_eval(self, state: State, out: Optional[np.ndarray] = None) -> "EvalPlan":
+        """eval(state, out=out) as a plan for a frame loop: plan() evaluates
+        at the state's current point into plan.out (out, a float64
+        C-contiguous array of param_count numbers, used in place; None: a
+        new one). The checks and conversions are made here, once."""
+        out, p = _bound(out, self._n_params, "out", True)
+        return EvalPlan(lib.scm_model_eval, (self._ptr, state._ptr, p, self._n_params), out,
+                        (self, state))
+
     def eval_subset(self, state: State, params, out=None) -> np.ndarray:
         """The configuration's params (names or indices) at state."""
         idx, n = self._params(params)
@@ -775,6 +784,67 @@ def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=
     return o, keep
 
 
+def _bound(array, n: int, name: str, writable: bool):
+    """array as a plan binds it: used in place, so it must be a float64
+    C-contiguous numpy array of n numbers (writeable when C writes it);
+    None: a new array of zeros."""
+    if array is None:
+        array = np.zeros(n)
+    if type(array) is not np.ndarray or array.dtype != np.float64:
+        raise TypeError(f"{name}: a plan reads it in place at every call: expected a float64 "
+                        f"numpy array, got {type(array).__name__}"
+                        f"{' of ' + str(array.dtype) if isinstance(array, np.ndarray) else ''}")
+    if array.size != n:
+        raise ValueError(f"{name}: expected {n} numbers, got {array.size}")
+    flags = array.flags
+    if not flags.c_contiguous or (writable and not flags.writeable):
+        raise ValueError(f"{name}: the array must be C-contiguous"
+                         f"{' and writeable' if writable else ''}")
+    return array, ffi.from_buffer("double[]", array, require_writable=writable)
+
+
+class _Plan:
+    """One call with its arguments checked and converted once; calling the
+    plan makes the call again, with the same arrays in place (the library
+    still checks their contents at every call)."""
+
+    __slots__ = ("_fn", "_args", "_result", "_keep")
+
+    def __init__(self, fn, args, result, keep):
+        self._fn, self._args, self._result, self._keep = fn, args, result, keep
+
+    def __call__(self):
+        _call(self._fn, *self._args)
+        return self._result
+
+
+class EvalPlan(_Plan):
+    """Model.plan_eval's plan: plan() writes the configuration at the
+    state's current point into plan.out and returns it."""
+
+    __slots__ = ()
+
+    @property
+    def out(self) -> np.ndarray:
+        return self._result
+
+
+class TugPlan(_Plan):
+    """Tugger.plan_tug's plan: plan() tugs the state toward what plan.goal
+    holds now (write it in place: plan.goal[:] = mouse) and returns
+    plan.report, filled in place."""
+
+    __slots__ = ()
+
+    @property
+    def goal(self) -> np.ndarray:
+        return self._keep[0]
+
+    @property
+    def report(self) -> Report:
+        return self._result
+
+
 def _tug(fn, head, goal, weights, n, space, options, report) -> Report:
     """fn(*head, goal, row weights, options, report): the tugging calls
     (no options: NULL, the library's defaults)."""
@@ -889,6 +959,23 @@ class Tugger:
         idx, n = model._params(params)
         return _tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
                     goal, weights, n, self.space, options, report)
+
+    def plan_tug(self, state: State, model: Model, params, goal: Optional[np.ndarray] = None,
+                 weights=None, report: Optional[Report] = None, **options) -> "TugPlan":
+        """tug(state, model, params, goal, ...) as a plan for a frame loop:
+        plan() tugs toward what plan.goal holds at that moment and returns
+        plan.report, filled in place. goal (a float64 C-contiguous array of
+        len(params) numbers) is read in place at every call; None: a new
+        array of zeros. Parameters, weights and options are read here,
+        once; the library checks the goal's numbers at every call."""
+        idx, n = model._params(params)
+        g, gp = _bound(goal, n, "goal", False)
+        w, wp = (None, ffi.NULL) if weights is None else _in(weights, "weights", n)
+        o, keep = _options(self.space, **options) if options else (ffi.NULL, None)
+        rep = _report_out(report)
+        return TugPlan(lib.scm_tugger_tug_params,
+                       (self._ptr, state._ptr, model._ptr, idx, n, gp, wp, o, rep._c), rep,
+                       (g, w, o, keep, idx, self, state, model))
 
 
 class Instance:
