@@ -1,7 +1,9 @@
 """Tugging through the bindings: the paper's drags, options and reports,
 and invariants as hypothesis properties over random complexes, models and
 targets (the state stays valid, the residual never grows)."""
+import copy
 import gc
+import pickle
 
 import numpy as np
 import pytest
@@ -279,6 +281,8 @@ def test_a_report_is_built_from_its_fields():
         scm.Report(stop="done")
     with pytest.raises(TypeError):
         hash(r)  # filled in place by tugs: not hashable
+    for twin in (pickle.loads(pickle.dumps(r)), copy.copy(r), copy.deepcopy(r), r.copy()):
+        assert twin == r and twin is not r and twin._c != r._c
 
 
 def test_plans_repeat_a_call_with_its_arrays_in_place(s1xs2):

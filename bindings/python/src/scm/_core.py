@@ -722,25 +722,51 @@ class Report:
                 value = _STOPS.index(value)
             setattr(self._c, name, value)
 
-    residual_before = property(lambda self: self._c.residual_before)
-    residual_after = property(lambda self: self._c.residual_after)
-    steps = property(lambda self: self._c.steps)
-    zones_entered = property(lambda self: self._c.zones_entered)
-    on_boundary = property(lambda self: bool(self._c.on_boundary))
-    face_moves = property(lambda self: self._c.face_moves)
-    stationarity = property(lambda self: self._c.stationarity)
-    restarts = property(lambda self: self._c.restarts)
+    @property
+    def residual_before(self) -> float:
+        return self._c.residual_before
+
+    @property
+    def residual_after(self) -> float:
+        return self._c.residual_after
+
+    @property
+    def steps(self) -> int:
+        return self._c.steps
+
+    @property
+    def zones_entered(self) -> int:
+        return self._c.zones_entered
+
+    @property
+    def on_boundary(self) -> bool:
+        return bool(self._c.on_boundary)
 
     @property
     def stop(self) -> str:
         stop = self._c.stop
         return _STOPS[stop] if 0 <= stop < len(_STOPS) else str(stop)
 
+    @property
+    def face_moves(self) -> int:
+        return self._c.face_moves
+
+    @property
+    def stationarity(self) -> float:
+        return self._c.stationarity
+
+    @property
+    def restarts(self) -> int:
+        return self._c.restarts
+
     def as_dict(self) -> Dict[str, Any]:
         return {name: getattr(self, name) for name in self.FIELDS}
 
     def copy(self) -> "Report":
         return Report(**self.as_dict())
+
+    def __reduce__(self):  # pickle and the copy module: the fields, not the C struct
+        return Report, tuple(getattr(self, name) for name in self.FIELDS)
 
     def __eq__(self, other):
         if not isinstance(other, Report):
