@@ -279,6 +279,10 @@ def test_a_report_is_built_from_its_fields():
         scm.Report(*range(10))
     with pytest.raises(ValueError, match="stop: expected one of"):
         scm.Report(stop="done")
+    with pytest.raises(OverflowError, match="Report: steps = -1"):
+        scm.Report(steps=-1)
+    with pytest.raises(TypeError, match="Report: residual_after = 'a'"):
+        scm.Report(residual_after="a")
     with pytest.raises(TypeError):
         hash(r)  # filled in place by tugs: not hashable
     for twin in (pickle.loads(pickle.dumps(r)), copy.copy(r), copy.deepcopy(r), r.copy()):

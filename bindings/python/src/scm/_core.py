@@ -720,7 +720,10 @@ class Report:
                 if value not in _STOPS:
                     raise ValueError(f"stop: expected one of {list(_STOPS)}, got {value!r}")
                 value = _STOPS.index(value)
-            setattr(self._c, name, value)
+            try:
+                setattr(self._c, name, value)
+            except (TypeError, OverflowError) as e:  # cffi's words do not name the field
+                raise type(e)(f"Report: {name} = {value!r}: {e}") from None
 
     @property
     def residual_before(self) -> float:
