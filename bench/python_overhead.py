@@ -1,9 +1,10 @@
 """What the Python bindings add to a call: Model.eval(state, out=) at
-P = 100 and Tugger.tug on a triangle (with a Report to fill, report=, as a
-frame loop would, and without), each against the same C function called
-straight through cffi's lib (the floor of any cffi binding) in the same
-run. Prints ns a call (best of 100 short runs) and the difference, and, as a unit that
-travels between machines, what an empty Python function call costs here.
+P = 100 and Tugger.tug on a triangle -- plain, with a Report to fill
+(report=), and as plans (Model.plan_eval, Tugger.plan_tug) -- each against
+the same C function called straight through cffi's lib (the floor of any
+cffi binding) in the same run. Prints ns a call (best of 100 short runs)
+and the difference, and, as a unit that travels between machines, what an
+empty Python function call costs here.
 
     python_overhead.py
 """
@@ -44,11 +45,11 @@ def main():
     out = np.empty(100)
     p, err = ffi.from_buffer("double[]", out), _err()
     print(f"{'call':<34} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
-    added = [row("Model.eval(state, out=), P = 100", best(lambda: model.eval(state, out=out), 200000),
-        best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000))]
-    plan = model.plan_eval(state, out)
-    added.append(row("Model.plan_eval's plan(), P = 100", best(plan, 200000),
-                     best(lambda: lib.scm_model_eval(model._ptr, state._ptr, p, 100, err), 200000)))
+    def raw_eval():
+        lib.scm_model_eval(model._ptr, state._ptr, p, 100, err)
+    added = [row(what, best(call, 200000), best(raw_eval, 200000)) for what, call in (
+        ("Model.eval(state, out=), P = 100", lambda: model.eval(state, out=out)),
+        ("Model.plan_eval's plan(), P = 100", model.plan_eval(state, out)))]
 
     tri = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
     space = scm.Space([tri])
@@ -61,20 +62,18 @@ def main():
     tugger.tug(state, model, [0, 1], goal)  # there: each call below converges at once
     idx, gp = ffi.new("size_t[]", [0, 1]), ffi.from_buffer("double[]", goal)
     rep = ffi.new("scm_tug_report *", lib.scm_tug_report_init())
-    added.append(row("Tugger.tug, triangle, new Report", best(
-        lambda: tugger.tug(state, model, [0, 1], goal), 50000), best(
-        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
-                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
-    kept = scm.Report()
-    added.append(row("Tugger.tug(report=), triangle", best(
-        lambda: tugger.tug(state, model, [0, 1], goal, report=kept), 50000), best(
-        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
-                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
 
+    def raw_tug():
+        lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp, ffi.NULL,
+                                  ffi.NULL, rep, err)
+    kept = scm.Report()
     tug_plan = tugger.plan_tug(state, model, [0, 1], goal)
-    added.append(row("Tugger.plan_tug's plan(), triangle", best(tug_plan, 50000), best(
-        lambda: lib.scm_tugger_tug_params(tugger._ptr, state._ptr, model._ptr, idx, 2, gp,
-                                          ffi.NULL, ffi.NULL, rep, err), 50000)))
+    for what, call in (("Tugger.tug, triangle, new Report",
+                        lambda: tugger.tug(state, model, [0, 1], goal)),
+                       ("Tugger.tug(report=), triangle",
+                        lambda: tugger.tug(state, model, [0, 1], goal, report=kept)),
+                       ("Tugger.plan_tug's plan(), triangle", tug_plan)):
+        added.append(row(what, best(call, 50000), best(raw_tug, 50000)))
 
     def nothing():
         pass
