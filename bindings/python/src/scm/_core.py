@@ -162,8 +162,9 @@ def _in(array, name: str, length: Optional[int] = None):
     return array, ffi.cast("double *", ffi.from_buffer(array)) if array.size else ffi.NULL
 
 
-def _out(out, shape, name: str):
-    """A writable float64 buffer: `out` if given (checked), else new."""
+def _out(out, shape, name: str, writable: bool = True):
+    """A float64 buffer C uses in place: `out` if given (checked), else
+    new. C writes it unless writable is False (a plan's goal, read only)."""
     if out is None:
         out = np.empty(shape, dtype=np.float64)
     else:
@@ -171,11 +172,12 @@ def _out(out, shape, name: str):
                 not isinstance(out, np.ndarray) or out.dtype != np.float64):
             raise TypeError(f"{name}: expected a float64 numpy array")
         flags = out.flags  # each .flags makes a new object
-        if not flags.c_contiguous or not flags.writeable:
-            raise ValueError(f"{name}: the array must be C-contiguous and writeable")
+        if not flags.c_contiguous or (writable and not flags.writeable):
+            raise ValueError(f"{name}: the array must be C-contiguous"
+                             f"{' and writeable' if writable else ''}")
         if out.size != math.prod(shape):  # np.prod costs microseconds
             raise ValueError(f"{name}: expected {math.prod(shape)} numbers, got {out.size}")
-    return out, ffi.from_buffer("double[]", out, require_writable=True)
+    return out, ffi.from_buffer("double[]", out, require_writable=writable)
 
 
 def _out_flat(out, n: int, name: str):
@@ -817,19 +819,11 @@ def _bound(array, n: int, name: str, writable: bool):
     """array as a plan binds it: used in place, so it must be a float64
     C-contiguous numpy array of n numbers (writeable when C writes it);
     None: a new array of zeros."""
-    if array is None:
-        array = np.zeros(n)
-    if type(array) is not np.ndarray or array.dtype != np.float64:
+    if array is not None and (type(array) is not np.ndarray or array.dtype != np.float64):
         raise TypeError(f"{name}: a plan reads it in place at every call: expected a float64 "
                         f"numpy array, got {type(array).__name__}"
                         f"{' of ' + str(array.dtype) if isinstance(array, np.ndarray) else ''}")
-    if array.size != n:
-        raise ValueError(f"{name}: expected {n} numbers, got {array.size}")
-    flags = array.flags
-    if not flags.c_contiguous or (writable and not flags.writeable):
-        raise ValueError(f"{name}: the array must be C-contiguous"
-                         f"{' and writeable' if writable else ''}")
-    return array, ffi.from_buffer("double[]", array, require_writable=writable)
+    return _out(np.zeros(n) if array is None else array, (n,), name, writable)
 
 
 class _Plan:
