@@ -87,6 +87,7 @@ void scm__chain_free(schain *ch)
         scm_state_destroy(ch->before[k]);
     }
     scm__free(&a, ch->rows);
+    scm__free(&a, ch->key);
     scm_tugger_destroy(ch->tugger);
     scm_state_destroy(ch->state);
     scm_space_destroy(ch->space);
@@ -187,6 +188,8 @@ schain *scm__point_chain(const scm_scene *sc, size_t p)
     return *chain_slot((scm_scene *)sc, &sc->points[p]);
 }
 
+static scm_status chain_keys(scm_scene *sc, const spoint *pt, schain *ch, scm_error *err);
+
 /* The chain of point pt, built at its first use: a scene's points cost
  * nothing until tugged (crowds of clones, scm_scene_clone). */
 static scm_status point_chain(scm_scene *sc, spoint *pt, schain **out, scm_error *err)
@@ -204,6 +207,8 @@ static scm_status point_chain(scm_scene *sc, spoint *pt, schain **out, scm_error
     st = chain_layout(sc, pt->model, ch, err);
     if (st == SCM_OK && ch->n_models > 1)
         st = chain_space(sc, ch, pt->reuse, err);
+    if (st == SCM_OK)
+        st = chain_keys(sc, pt, ch, err);
     if (st != SCM_OK) {
         scm__chain_free(ch);
         return st;
@@ -423,15 +428,26 @@ typedef struct chain_target {
     scm_scene *sc;
     const spoint *pt;
     schain *ch;
-    /* The parameters the image depends on, per model a range of keys. */
-    size_t key[SCM_MAX_POINT_PARAMS];
-    size_t key_of[SCM_MAX_POINT_PARAMS]; /* sp.key[i] is key[key_of[i]] */
-    double val[SCM_MAX_POINT_PARAMS];
-    size_t key_start[SCM_MAX_ATTACH_DEPTH + 1];
-    size_t base[SCM_MAX_ATTACH_DEPTH]; /* model k's keys are base[k] + parameter */
+    double val[SCM_MAX_POINT_PARAMS]; /* the values of ch->key */
     gvalues values[SCM_MAX_ATTACH_DEPTH];
     scm__sparse_point sp;
 } chain_target;
+
+/* A target for point pt's chain ch, its keys' values in ct->val. */
+static void chain_target_init(chain_target *ct, scm_scene *sc, const spoint *pt, schain *ch)
+{
+    size_t k;
+    ct->sc = sc;
+    ct->pt = pt;
+    ct->ch = ch;
+    for (k = 0; k < ch->n_models; k++) {
+        memset(&ct->values[k], 0, sizeof ct->values[k]);
+        ct->values[k].key_base = ch->base[k];
+        ct->values[k].keys = ch->key ? ch->key + ch->key_start[k] : NULL;
+        ct->values[k].vals = ct->val + ch->key_start[k];
+        ct->values[k].n_keys = ch->key_start[k + 1] - ch->key_start[k];
+    }
+}
 
 /* Model k's part of a state of the chain's space: the state itself for a
  * chain of one model. */
@@ -494,42 +510,43 @@ static scm_status image(chain_target *ct, scm_error *err)
 }
 
 /* Which model a key belongs to. */
-static size_t model_of_key(const chain_target *ct, size_t key)
+static size_t model_of_key(const schain *ch, size_t key)
 {
-    size_t k = ct->ch->n_models - 1;
-    while (k > 0 && key < ct->base[k])
+    size_t k = ch->n_models - 1;
+    while (k > 0 && key < ch->base[k])
         k--;
     return k;
 }
 
-/* Collects the keys the image depends on (evaluated with no values) and
- * lays them out per model. */
-static scm_status collect_keys(chain_target *ct, scm_error *err)
+/* Finds the keys the image depends on (by evaluating it with no values)
+ * and lays them out per model, at the chain's building: which parameters
+ * they are follows from the graphics' bindings alone, which never change. */
+static scm_status chain_keys(scm_scene *sc, const spoint *pt, schain *ch, scm_error *err)
 {
-    const schain *ch = ct->ch;
+    chain_target ct;
     size_t k, i, n = 0, base = 0;
     scm_status st;
     for (k = 0; k < ch->n_models; k++) {
-        memset(&ct->values[k], 0, sizeof ct->values[k]);
-        ct->base[k] = base;
-        ct->values[k].key_base = base;
-        base += scm_model_param_count(ct->sc->models[ch->model[k]].model);
+        ch->base[k] = base;
+        base += scm_model_param_count(sc->models[ch->model[k]].model);
     }
-    st = image(ct, err);
+    chain_target_init(&ct, sc, pt, ch); /* no keys yet: n_keys 0 */
+    st = image(&ct, err);
     if (st != SCM_OK)
         return st;
+    if (ct.sp.n > 0 && (ch->key = scm__calloc(&ch->alloc, 2 * ct.sp.n, sizeof(size_t))) == NULL)
+        return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
+    ch->key_of = ch->key ? ch->key + ct.sp.n : NULL;
     for (k = 0; k < ch->n_models; k++) { /* by model, in model order */
-        ct->key_start[k] = n;
-        for (i = 0; i < ct->sp.n; i++)
-            if (model_of_key(ct, ct->sp.key[i]) == k) {
-                ct->key_of[i] = n;
-                ct->key[n++] = ct->sp.key[i] - ct->base[k];
+        ch->key_start[k] = n;
+        for (i = 0; i < ct.sp.n; i++)
+            if (model_of_key(ch, ct.sp.key[i]) == k) {
+                ch->key_of[i] = n;
+                ch->key[n++] = ct.sp.key[i] - ch->base[k];
             }
-        ct->values[k].keys = ct->key + ct->key_start[k];
-        ct->values[k].vals = ct->val + ct->key_start[k];
-        ct->values[k].n_keys = n - ct->key_start[k];
     }
-    ct->key_start[ch->n_models] = n;
+    ch->key_start[ch->n_models] = n;
+    ch->n_keys = n;
     return SCM_OK;
 }
 
@@ -570,9 +587,8 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
     for (k = 0; k < ch->n_models; k++) { /* each model's keys in one walk */
         part[k] = part_of(ch, k, trial);
         scm__instance_trial_values(ct->sc->models[ch->model[k]].inst, part[k],
-                                   ct->key + ct->key_start[k],
-                                   ct->key_start[k + 1] - ct->key_start[k],
-                                   ct->val + ct->key_start[k], NULL);
+                                   ct->values[k].keys, ct->values[k].n_keys,
+                                   ct->val + ch->key_start[k], NULL);
     }
     st = image(ct, err);
     if (st != SCM_OK)
@@ -587,15 +603,14 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
     for (k = 0, total = 0; k < ch->n_models; k++) {
         row_at[k] = total;
         m_cols[k] = scm_state_zone_weight_count(part[k]);
-        total += (ct->key_start[k + 1] - ct->key_start[k]) * m_cols[k];
+        total += ct->values[k].n_keys * m_cols[k];
     }
     if (total > 0 && chain_rows(ch, total) == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "out of memory");
     for (k = 0; k < ch->n_models; k++)
-        if (ct->key_start[k + 1] > ct->key_start[k])
+        if (ct->values[k].n_keys > 0)
             scm__instance_trial_values(ct->sc->models[ch->model[k]].inst, part[k],
-                                       ct->key + ct->key_start[k],
-                                       ct->key_start[k + 1] - ct->key_start[k], NULL,
+                                       ct->values[k].keys, ct->values[k].n_keys, NULL,
                                        ch->rows + row_at[k]);
     memset(jac, 0, 2 * cols * sizeof(double));
     zone_offsets(trial, chain_off);
@@ -603,8 +618,8 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
         size_t m_off[SCM_MAX_FACTORS], i, c, n;
         double dx = ct->sp.dxy[j][0], dy = ct->sp.dxy[j][1];
         const double *row;
-        k = model_of_key(ct, ct->sp.key[j]);
-        row = ch->rows + row_at[k] + (ct->key_of[j] - ct->key_start[k]) * m_cols[k];
+        k = model_of_key(ch, ct->sp.key[j]);
+        row = ch->rows + row_at[k] + (ch->key_of[j] - ch->key_start[k]) * m_cols[k];
         zone_offsets(part[k], m_off);
         n = scm_space_factor_count(part[k]->space);
         for (i = 0; i < n; i++) {
@@ -784,12 +799,7 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
             locked[n_locked++] = c;
     o.locked_factors = locked;
     o.n_locked_factors = n_locked;
-    ct.sc = sc;
-    ct.pt = pt;
-    ct.ch = ch;
-    st = collect_keys(&ct, err);
-    if (st != SCM_OK)
-        return st;
+    chain_target_init(&ct, sc, pt, ch);
     target.rows = 2;
     target.goal = goal;
     target.eval = eval_chain;
@@ -811,24 +821,20 @@ scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2]
                                   scm_error *err)
 {
     scm_scene *sc = (scm_scene *)scene; /* evaluation writes scratch only */
+    schain *ch = scm__point_chain(sc, p);
     chain_target ct;
     size_t k;
     scm_status st;
     *done = 0;
-    ct.ch = scm__point_chain(sc, p);
-    if (ct.ch == NULL)
+    if (ch == NULL)
         return SCM_OK;
-    ct.sc = sc;
-    ct.pt = &sc->points[p];
-    st = collect_keys(&ct, err);
-    for (k = 0; k < ct.ch->n_models && st == SCM_OK; k++) {
-        scm_instance *inst = sc->models[ct.ch->model[k]].inst;
-        scm__instance_trial_values(inst, inst->state, ct.key + ct.key_start[k],
-                                   ct.key_start[k + 1] - ct.key_start[k],
-                                   ct.val + ct.key_start[k], NULL);
+    chain_target_init(&ct, sc, &sc->points[p], ch);
+    for (k = 0; k < ch->n_models; k++) {
+        scm_instance *inst = sc->models[ch->model[k]].inst;
+        scm__instance_trial_values(inst, inst->state, ct.values[k].keys,
+                                   ct.values[k].n_keys, ct.val + ch->key_start[k], NULL);
     }
-    if (st == SCM_OK)
-        st = image(&ct, err);
+    st = image(&ct, err);
     if (st != SCM_OK)
         return st;
     xy[0] = ct.sp.xy[0];
@@ -867,12 +873,8 @@ scm_status scm_scene_tug_point_jacobian(const scm_scene *scene, size_t p, double
     zone_jac = scm__calloc(&sc->alloc, 2 * cols, sizeof(double));
     if (zone_jac == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
-    ct.sc = sc;
-    ct.pt = &sc->points[p];
-    ct.ch = ch;
-    st = collect_keys(&ct, err);
-    if (st == SCM_OK)
-        st = eval_chain(&ct, s, xy, zone_jac, 2, cols, err);
+    chain_target_init(&ct, sc, &sc->points[p], ch);
+    st = eval_chain(&ct, s, xy, zone_jac, 2, cols, err);
     if (st == SCM_OK) { /* zone columns to the dense columns of each factor */
         memset(jac, 0, 2 * total * sizeof(double));
         for (c = 0; c < ch->n_factors; c++) {
