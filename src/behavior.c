@@ -426,9 +426,7 @@ static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double dt, scm_er
             before[i] = b->pos[i];
             b->pos[i] += h * b->vel[i];
         }
-        st = scm__scene_tug(sc, b->point, b->pos, NULL, 0, NULL, NULL, err);
-        if (st == SCM_OK)
-            st = scm_scene_tug_point_position(sc, b->point, got, err);
+        st = scm__scene_tug(sc, b->point, b->pos, NULL, 0, NULL, NULL, got, err);
         if (st != SCM_OK)
             return st;
         for (i = 0; i < 2; i++) {

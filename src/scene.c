@@ -631,7 +631,7 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
         if (extra[i] >= sc->n_factors)
             return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: extra_locked[%zu] = %zu, but "
                              "the scene has %zu factors", fn, i, extra[i], sc->n_factors);
-    st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, err);
+    st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, NULL, err);
     if (st == SCM_OK)
         st = run_phase(sc, SCM__PHASE_RECORD, sc->time, 0.0, err);
     return st == SCM_OK ? scm__ok(err) : st;
@@ -736,7 +736,7 @@ scm_status scm_scene_step(scm_scene *sc, double dt, scm_error *err)
     for (i = 0; i < sc->n_points && st == SCM_OK; i++)
         if (sc->points[i].pending) {
             sc->points[i].pending = 0;
-            st = scm__scene_tug(sc, i, sc->points[i].goal, NULL, 0, NULL, NULL, err);
+            st = scm__scene_tug(sc, i, sc->points[i].goal, NULL, 0, NULL, NULL, NULL, err);
         }
     if (st != SCM_OK)
         return st;

@@ -51,8 +51,9 @@ const scm_allocator *scm__scene_allocator(const scm_scene *scene);
 /* Factor f's state (one factor), for the recorder. */
 const scm_state *scm__scene_factor_state(const scm_scene *scene, size_t f);
 /* Tugs point toward goal with the given extra locks (scene factors), and
- * every driven factor locked; no recording. */
+ * every driven factor locked; no recording. reached (NULL: not wanted) is
+ * where the point is after it, as scm_scene_tug_point_position says. */
 scm_status scm__scene_tug(scm_scene *scene, size_t point, const double *goal,
                           const size_t *extra, size_t n_extra, const scm_tug_options *opts,
-                          scm_tug_report *report, scm_error *err);
+                          scm_tug_report *report, double *reached, scm_error *err);
 #endif

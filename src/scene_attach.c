@@ -10,6 +10,7 @@
 #include "hysteresis.h"
 #include "scene_layout.h"
 #include "state.h"
+#include "tug.h"
 
 static const double identity[6] = {1, 0, 0, 1, 0, 0};
 
@@ -774,7 +775,7 @@ static scm_state *tugged_state(const scm_scene *sc, const spoint *pt, const scha
 
 scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const size_t *extra,
                           size_t n_extra, const scm_tug_options *opts,
-                          scm_tug_report *report, scm_error *err)
+                          scm_tug_report *report, double *reached, scm_error *err)
 {
     spoint *pt = &sc->points[p];
     schain *ch;
@@ -814,7 +815,10 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
         undo_tug(sc, ch);
         return st;
     }
-    return end_tug(sc, ch, s, target.moved != NULL, err);
+    st = end_tug(sc, ch, s, target.moved != NULL, err);
+    if (st == SCM_OK && reached != NULL)
+        memcpy(reached, scm__tugger_values(tugger), 2 * sizeof(double));
+    return st;
 }
 
 scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2], int *done,

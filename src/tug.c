@@ -713,6 +713,10 @@ static scm_status restart(tug_call *c, const tug_call *fresh, scm_state *s, doub
     return refresh(c, s, res);
 }
 
+/* Every way a call ends successfully leaves t->values at its state: a
+ * refresh there, or a converged trial's values. */
+const double *scm__tugger_values(const scm_tugger *t) { return t->values; }
+
 static void write_report(scm_tug_report *out, const scm_tug_report *r)
 {
     if (out == NULL || out->struct_size < sizeof(size_t))

@@ -102,6 +102,10 @@ void scm__tug_zone_layout(const scm_state *s, size_t *col_start, size_t *cols);
 /* The weight behind zone column col, and the factor it belongs to. */
 const double *scm__tug_state_weight(const scm_state *s, size_t col,
                                     const size_t *col_start, size_t *factor);
+/* The tugged quantities' values at the state the tugger's last successful
+ * call left (its target's rows): what a caller that wants the image it
+ * reached would otherwise evaluate again. */
+const double *scm__tugger_values(const scm_tugger *t);
 /* Values (and, when jac is not NULL, the Jacobian) of the tugged quantities
  * at s, checked to be finite. */
 scm_status scm__tug_evaluate(tug_call *c, const scm_state *s, double *values,

@@ -994,6 +994,42 @@ static void positions_agree_before_and_after_chains(void **state)
         }
 }
 
+/* A mass-spring's mass ends each substep where its point could go, taken
+ * from the tug's own last evaluation: bit for bit the position the scene
+ * reports for the point, on the trapeze guy (his feet through the bar he
+ * rides on) while his bar is dragged, and on the swing above. */
+static void mass_sits_where_its_point_is(void **state)
+{
+    scm_file *files[2];
+    size_t fi;
+    (void)state;
+    files[0] = load_example("trapeze.json");
+    files[1] = load_text(SWING ", \"anchor\": \"bar\"}]}");
+    for (fi = 0; fi < 2; fi++) {
+        scm_scene *sc = scm_file_scene(files[fi]);
+        size_t bar = index_of(sc, "point", "bar"), point;
+        double start[2], mass[2], xy[2], first[2];
+        int k;
+        position(sc, "bar", start);
+        position(sc, "feet", first);
+        for (k = 0; k < 90; k++) {
+            double goal[2];
+            goal[0] = start[0] + 40 * sin(k / 9.0);
+            goal[1] = start[1];
+            /* now, not requested: a requested tug comes after the
+             * behaviours in a step and moves the feet with the bar */
+            expect_ok(scm_scene_tug(sc, bar, goal, NULL, 0, NULL, NULL, NULL));
+            expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+            expect_ok(scm_scene_get_mass(sc, 0, mass, NULL, NULL));
+            point = index_of(sc, "point", "feet");
+            expect_ok(scm_scene_tug_point_position(sc, point, xy, NULL));
+            assert_true(mass[0] == xy[0] && mass[1] == xy[1]);
+        }
+        assert_true(fabs(xy[0] - first[0]) + fabs(xy[1] - first[1]) > 1); /* it swung */
+        scm_file_destroy(files[fi]);
+    }
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -1015,6 +1051,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(file_errors_are_located),
         cmocka_unit_test(allocation_failures),
         cmocka_unit_test(positions_agree_before_and_after_chains),
+        cmocka_unit_test(mass_sits_where_its_point_is),
     };
     examples = argc > 1 ? argv[1] : "examples";
     return cmocka_run_group_tests(tests, NULL, NULL);
