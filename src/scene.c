@@ -391,6 +391,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
                          "model has %zu", fn, scm_graphic_param_count(graphic),
                          scm_model_param_count(model));
     memset(&mo, 0, sizeof mo);
+    mo.placed[0] = mo.placed[3] = 1.0; /* at the origin, unturned */
     mo.n_factors = n;
     mo.parent = SCM_SCENE_NONE;
     mo.attach = scm_attach_default_def();
@@ -471,6 +472,14 @@ scm_status scm_scene_set_model_actual(scm_scene *sc, size_t m, size_t param, dou
                : st;
 }
 
+/* The placement as an affine transform (rotate, then translate). */
+static void placement_transform(const double *placement, double *t)
+{
+    double c = scm__cos(placement[2]), s = scm__sin(placement[2]);
+    t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
+    t[4] = placement[0], t[5] = placement[1];
+}
+
 scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,
                                    double angle, scm_error *err)
 {
@@ -484,6 +493,7 @@ scm_status scm_scene_set_placement(scm_scene *sc, size_t m, double x, double y,
     sc->models[m].placement[0] = x;
     sc->models[m].placement[1] = y;
     sc->models[m].placement[2] = angle;
+    placement_transform(sc->models[m].placement, sc->models[m].placed);
     return scm__ok(err);
 }
 
@@ -497,14 +507,6 @@ scm_status scm_scene_get_placement(const scm_scene *sc, size_t m, double placeme
     SCM__CHECK_ARG(err, fn, placement);
     memcpy(placement, sc->models[m].placement, 3 * sizeof(double));
     return scm__ok(err);
-}
-
-/* The placement as an affine transform (rotate, then translate). */
-void scm__placement_transform(const double *placement, double *t)
-{
-    double c = scm__cos(placement[2]), s = scm__sin(placement[2]);
-    t[0] = c, t[1] = s, t[2] = -s, t[3] = c;
-    t[4] = placement[0], t[5] = placement[1];
 }
 
 /* ---- tug points -------------------------------------------------------- */

@@ -29,7 +29,7 @@ scm_attach_def scm_attach_default_def(void)
 scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error *err)
 {
     const smodel *mo = &sc->models[m];
-    double carrier[6], place[6];
+    double carrier[6];
     if (mo->parent == SCM_SCENE_NONE) {
         memcpy(carrier, identity, sizeof carrier);
     } else {
@@ -54,8 +54,7 @@ scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error 
             scm__affine_apply(outer, local[0], local[1], carrier + 4);
         }
     }
-    scm__placement_transform(mo->placement, place);
-    scm__affine_compose(carrier, place, t);
+    scm__affine_compose(carrier, mo->placed, t);
     return SCM_OK;
 }
 
@@ -475,11 +474,9 @@ static scm_status image(chain_target *ct, scm_error *err)
     const schain *ch = ct->ch;
     const scm_scene *sc = ct->sc;
     scm__sparse_tf st;
-    double place[6];
     size_t k = ch->n_models - 1;
     scm_status s;
-    scm__placement_transform(sc->models[ch->model[k]].placement, place);
-    scm__sparse_set(&st, place);
+    scm__sparse_set(&st, sc->models[ch->model[k]].placed);
     for (; k > 0; k--) {
         const smodel *parent = &sc->models[ch->model[k]];
         const smodel *child = &sc->models[ch->model[k - 1]];
@@ -503,8 +500,7 @@ static scm_status image(chain_target *ct, scm_error *err)
         }
         if (s != SCM_OK)
             return s;
-        scm__placement_transform(child->placement, place);
-        scm__sparse_then(&st, place);
+        scm__sparse_then(&st, child->placed);
     }
     return scm__sparse_tug_point(sc->models[ch->model[0]].graphic, ct->pt->graphic_point,
                                  &ct->values[0], &st, &ct->sp, err);

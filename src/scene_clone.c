@@ -45,6 +45,7 @@ static scm_status clone_models(scm_scene *sc, const scm_scene *src, scm_error *e
         memcpy(to->inst->actual, from->inst->actual,
                scm_model_param_count(from->model) * sizeof(double));
         memcpy(to->placement, from->placement, sizeof to->placement);
+        memcpy(to->placed, from->placed, sizeof to->placed);
     }
     for (m = 0; m < src->n_models; m++) { /* the source has no cycles */
         sc->models[m].parent = src->models[m].parent;

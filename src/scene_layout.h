@@ -24,6 +24,8 @@ typedef struct smodel {
     size_t n_factors;
     size_t *factor;                 /* scene factor of each model factor */
     double placement[3];            /* x, y, angle */
+    double placed[6];               /* the placement as a transform: made when
+                                       set, composed at every tug's evaluation */
     size_t parent;                  /* SCM_SCENE_NONE: rides on nothing */
     scm_attach_def attach;          /* how, when parent is a model */
 } smodel;
@@ -124,7 +126,6 @@ scm_status scm__scene_push_factor(scm_scene *scene, const char *name, scm_comple
                                   scm_space *space, const char *fn, scm_error *err);
 scm_status scm__scene_check_model(const scm_scene *scene, size_t m, const char *fn,
                                  scm_error *err);
-void scm__placement_transform(const double *placement, double *t);
 scm_status scm__scene_sync(scm_scene *scene, const unsigned char *changed,
                            const size_t *skip, size_t n_skip, scm_error *err);
 
