@@ -1,6 +1,7 @@
-"""What the Python bindings add to a call: Model.eval(state, out=) at
-P = 100 and Tugger.tug on a triangle -- plain, with a Report to fill
-(report=), and as plans (Model.plan_eval, Tugger.plan_tug) -- each against
+"""What the Python bindings add to a call: Model.eval(state, out=) and
+Instance.eval(out=) at P = 100, Tugger.tug and Instance.tug on a triangle
+-- plain, with a Report to fill (report=), and as plans (plan_eval,
+plan_tug) -- each against
 the same C function called straight through cffi's lib (the floor of any
 cffi binding) in the same run. Prints ns a call (best of 100 short runs)
 and the difference, and, as a unit that travels between machines, what an
@@ -24,7 +25,7 @@ def best(call, number):
 
 
 def row(what, api, raw):
-    print(f"{what:<34} {api:9.0f} {raw:9.0f} {api - raw:9.0f}")
+    print(f"{what:<37} {api:9.0f} {raw:9.0f} {api - raw:9.0f}")
     return api - raw
 
 
@@ -44,12 +45,20 @@ def main():
     state = scm.State(space)
     out = np.empty(100)
     p, err = ffi.from_buffer("double[]", out), _err()
-    print(f"{'call':<34} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
+    print(f"{'call':<37} {'python':>9} {'raw cffi':>9} {'added':>9}   (ns)")
     def raw_eval():
         lib.scm_model_eval(model._ptr, state._ptr, p, 100, err)
-    added = [row(what, best(call, 200000), best(raw_eval, 200000)) for what, call in (
+    plans = [row(what, best(call, 200000), best(raw_eval, 200000)) for what, call in (
         ("Model.eval(state, out=), P = 100", lambda: model.eval(state, out=out)),
-        ("Model.plan_eval's plan(), P = 100", model.plan_eval(state, out)))]
+        ("Model.plan_eval's plan(), P = 100", model.plan_eval(state, out)))][1:]
+    inst = scm.Instance(model, state)
+
+    def raw_instance_eval():
+        lib.scm_instance_eval(inst._ptr, p, 100, err)
+    plans += [row(what, best(call, 200000), best(raw_instance_eval, 200000))
+              for what, call in (
+        ("Instance.eval(out=), P = 100", lambda: inst.eval(out=out)),
+        ("Instance.plan_eval's plan(), P = 100", inst.plan_eval(out)))][1:]
 
     tri = scm.Complex(["a", "b", "c"], [["a", "b", "c"]])
     space = scm.Space([tri])
@@ -68,17 +77,23 @@ def main():
                                   ffi.NULL, rep, err)
     kept = scm.Report()
     tug_plan = tugger.plan_tug(state, model, [0, 1], goal)
-    for what, call in (("Tugger.tug, triangle, new Report",
-                        lambda: tugger.tug(state, model, [0, 1], goal)),
-                       ("Tugger.tug(report=), triangle",
-                        lambda: tugger.tug(state, model, [0, 1], goal, report=kept)),
-                       ("Tugger.plan_tug's plan(), triangle", tug_plan)):
-        added.append(row(what, best(call, 50000), best(raw_tug, 50000)))
+    plans += [row(what, best(call, 50000), best(raw_tug, 50000)) for what, call in (
+        ("Tugger.tug, triangle, new Report", lambda: tugger.tug(state, model, [0, 1], goal)),
+        ("Tugger.tug(report=), triangle",
+         lambda: tugger.tug(state, model, [0, 1], goal, report=kept)),
+        ("Tugger.plan_tug's plan(), triangle", tug_plan))][2:]
+    inst = scm.Instance(model, state)
+
+    def raw_instance_tug():
+        lib.scm_instance_tug(inst._ptr, tugger._ptr, idx, 2, gp, ffi.NULL, ffi.NULL, rep, err)
+    plans += [row(what, best(call, 50000), best(raw_instance_tug, 50000)) for what, call in (
+        ("Instance.tug(report=), triangle", lambda: inst.tug(tugger, [0, 1], goal, report=kept)),
+        ("Instance.plan_tug's plan(), triangle", inst.plan_tug(tugger, [0, 1], goal)))][1:]
 
     def nothing():
         pass
-    print(f"{'an empty Python function call':<34} {best(nothing, 200000):9.0f}")
-    print_goal([added[1], added[4]])
+    print(f"{'an empty Python function call':<37} {best(nothing, 200000):9.0f}")
+    print_goal(plans)
 
 
 if __name__ == "__main__":

@@ -92,3 +92,26 @@ def test_an_instance_starts_where_it_is_told():
     assert np.array_equal(inst.state.weights, state.weights)
     assert inst.eval() == pytest.approx(model.eval(state))  # nothing accumulated
     assert np.array_equal(scm.Instance(model).state.weights, [1.0, 0.0, 0.0])
+
+
+def test_instance_plans_accumulate_as_plain_tugs_do():
+    # An instance's plans drive it as its plain calls drive a twin: the
+    # same states, actual values (the lap's turn) and reports, bit for bit.
+    space, model = wheel()
+    planned, plain = scm.Instance(model), scm.Instance(model)
+    drag = planned.plan_tug(scm.Tugger(space, 1), ["x"])
+    look = planned.plan_eval()
+    tugger = scm.Tugger(space, 1)
+    assert drag.goal.shape == (1,) and look.out.shape == (2,)
+    for x in [0.6, 1.2, 1.8, 2.0, 1.0, 0.0, 0.5, 1.5, 1.9]:
+        drag.goal[0] = x
+        got = drag()
+        want = plain.tug(tugger, ["x"], [x])
+        assert got is drag.report and got == want
+        assert np.array_equal(planned.state.weights, plain.state.weights)
+        assert look() is look.out and np.array_equal(look.out, plain.eval())
+    assert planned.actual("angle") == plain.actual("angle") != 0.0
+    with pytest.raises(TypeError, match="goal: a plan reads it in place"):
+        planned.plan_tug(tugger, ["x"], [1.0])
+    with pytest.raises(ValueError, match="out: expected 2 numbers, got 3"):
+        planned.plan_eval(np.zeros(3))

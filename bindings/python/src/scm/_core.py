@@ -842,8 +842,9 @@ class _Plan:
 
 
 class EvalPlan(_Plan):
-    """Model.plan_eval's plan: plan() writes the configuration at the
-    state's current point into plan.out and returns it."""
+    """Model.plan_eval's and Instance.plan_eval's plan: plan() writes the
+    configuration at the state's (or instance's) current point into
+    plan.out and returns it."""
 
     __slots__ = ()
 
@@ -853,9 +854,9 @@ class EvalPlan(_Plan):
 
 
 class TugPlan(_Plan):
-    """Tugger.plan_tug's plan: plan() tugs the state toward what plan.goal
-    holds now (write it in place: plan.goal[:] = mouse) and returns
-    plan.report, filled in place."""
+    """Tugger.plan_tug's and Instance.plan_tug's plan: plan() tugs the
+    state (or instance) toward what plan.goal holds now (write it in
+    place: plan.goal[:] = mouse) and returns plan.report, filled in place."""
 
     __slots__ = ()
 
@@ -992,13 +993,19 @@ class Tugger:
         array of zeros. Parameters, weights and options are read here,
         once; the library checks the goal's numbers at every call."""
         idx, n = model._params(params)
-        g, gp = _bound(goal, n, "goal", False)
-        w, wp = (None, ffi.NULL) if weights is None else _in(weights, "weights", n)
-        o, keep = _options(self.space, **options) if options else (ffi.NULL, None)
-        rep = _report_out(report)
-        return TugPlan(lib.scm_tugger_tug_params,
-                       (self._ptr, state._ptr, model._ptr, idx, n, gp, wp, o, rep._c), rep,
-                       (g, w, o, keep, idx, self, state, model))
+        return _plan_tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
+                         goal, weights, n, self.space, options, report,
+                         (idx, self, state, model))
+
+
+def _plan_tug(fn, head, goal, weights, n, space, options, report, keep) -> TugPlan:
+    """A plan of fn(*head, goal, row weights, options, report), the way
+    _tug calls it, holding what the call's pointers point into (keep)."""
+    g, gp = _bound(goal, n, "goal", False)
+    w, wp = (None, ffi.NULL) if weights is None else _in(weights, "weights", n)
+    o, held = _options(space, **options) if options else (ffi.NULL, None)
+    rep = _report_out(report)
+    return TugPlan(fn, (*head, gp, wp, o, rep._c), rep, (g, w, o, held) + keep)
 
 
 class Instance:
@@ -1034,6 +1041,23 @@ class Instance:
         out, p = _out_flat(out, n, "out")
         _call(lib.scm_instance_eval, self._ptr, p, n)
         return out
+
+    def plan_eval(self, out: Optional[np.ndarray] = None) -> "EvalPlan":
+        """eval(out=out) as a plan for a frame loop, as Model.plan_eval:
+        plan() writes the configuration the instance is at then into
+        plan.out (out: float64, C-contiguous, used in place; None: new)."""
+        n = self.model._n_params
+        out, p = _bound(out, n, "out", True)
+        return EvalPlan(lib.scm_instance_eval, (self._ptr, p, n), out, (self,))
+
+    def plan_tug(self, tugger: Tugger, params, goal: Optional[np.ndarray] = None, weights=None,
+                 report: Optional[Report] = None, **options) -> "TugPlan":
+        """tug(tugger, params, goal, ...) as a plan, as Tugger.plan_tug:
+        plan() tugs toward what plan.goal holds at that moment, accumulating
+        hysteretic values, and returns plan.report, filled in place."""
+        idx, n = self.model._params(params)
+        return _plan_tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights,
+                         n, self.model.space, options, report, (idx, self, tugger))
 
     def actual(self, param) -> float:
         """The accumulated actual value of a parameter."""
