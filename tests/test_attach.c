@@ -997,32 +997,51 @@ static void positions_agree_before_and_after_chains(void **state)
 /* A mass-spring's mass ends each substep where its point could go, taken
  * from the tug's own last evaluation: bit for bit the position the scene
  * reports for the point, on the trapeze guy (his feet through the bar he
- * rides on) while his bar is dragged, and on the swing above. */
+ * rides on) while his bar is dragged, on the swing above, and on the
+ * wheel's rim, whose angle is hysteretic (it rolls as it is dragged), its
+ * anchor moved by hand. */
 static void mass_sits_where_its_point_is(void **state)
 {
-    scm_file *files[2];
+    scm_file *files[3];
     size_t fi;
     (void)state;
     files[0] = load_example("trapeze.json");
     files[1] = load_text(SWING ", \"anchor\": \"bar\"}]}");
-    for (fi = 0; fi < 2; fi++) {
+    files[2] = load_example("wheel.json");
+    {
+        scm_scene *sc = scm_file_scene(files[2]);
+        scm_mass_spring_def d = scm_mass_spring_default_def();
+        double rim[2];
+        size_t ms;
+        position(sc, "rim", rim);
+        d.anchor_given = 1;
+        d.anchor[0] = rim[0] + 60;
+        d.anchor[1] = rim[1];
+        expect_ok(scm_scene_add_mass_spring(sc, index_of(sc, "point", "rim"), &d, &ms, NULL));
+        assert_int_equal(ms, 0);
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL)); /* the mass's point tugged once */
+    }
+    for (fi = 0; fi < 3; fi++) {
         scm_scene *sc = scm_file_scene(files[fi]);
-        size_t bar = index_of(sc, "point", "bar"), point;
+        const char *moved = fi < 2 ? "bar" : NULL, *on = fi < 2 ? "feet" : "rim";
         double start[2], mass[2], xy[2], first[2];
         int k;
-        position(sc, "bar", start);
-        position(sc, "feet", first);
+        position(sc, fi < 2 ? "bar" : "rim", start);
+        position(sc, on, first);
         for (k = 0; k < 90; k++) {
             double goal[2];
             goal[0] = start[0] + 40 * sin(k / 9.0);
             goal[1] = start[1];
             /* now, not requested: a requested tug comes after the
              * behaviours in a step and moves the feet with the bar */
-            expect_ok(scm_scene_tug(sc, bar, goal, NULL, 0, NULL, NULL, NULL));
+            if (moved != NULL)
+                expect_ok(scm_scene_tug(sc, index_of(sc, "point", moved), goal, NULL, 0, NULL,
+                                        NULL, NULL));
+            else
+                expect_ok(scm_scene_set_anchor(sc, 0, goal[0] + 60, goal[1], NULL));
             expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
             expect_ok(scm_scene_get_mass(sc, 0, mass, NULL, NULL));
-            point = index_of(sc, "point", "feet");
-            expect_ok(scm_scene_tug_point_position(sc, point, xy, NULL));
+            expect_ok(scm_scene_tug_point_position(sc, index_of(sc, "point", on), xy, NULL));
             assert_true(mass[0] == xy[0] && mass[1] == xy[1]);
         }
         assert_true(fabs(xy[0] - first[0]) + fabs(xy[1] - first[1]) > 1); /* it swung */
