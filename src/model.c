@@ -424,14 +424,19 @@ static void add_corners(double *restrict out, size_t n, const size_t *params,
 }
 
 /* Rows few enough (a tug's few parameters) that add_corners' set-up for
- * sweeping long rows costs more than the sums: one sum a row, in corner
- * order as add_corners adds, and so the same bits. */
+ * sweeping long rows costs more than the sums. */
 #define EVAL_FEW_ROWS 8
 
-static void add_corners_few(double *out, size_t n, const size_t *params,
-                            const double *w, const double *const *x, size_t nc, int fresh)
+/* add_corners, or for a few rows one sum a row over the gathered corners,
+ * in corner order as add_corners adds them, and so the same bits. */
+static void add_gathered(double *out, size_t n, const size_t *params, const double *w,
+                         const double *const *x, size_t nc, int fresh)
 {
     size_t r, c;
+    if (n > EVAL_FEW_ROWS) {
+        add_corners(out, n, params, w, x, nc, fresh);
+        return;
+    }
     for (r = 0; r < n; r++) {
         size_t i = params != NULL ? params[r] : r;
         double sum = fresh ? 0.0 : out[r];
@@ -458,14 +463,13 @@ void scm__model_eval_zone(const scm_model *m, const scm_state *s, const size_t *
         w[nc] = wc;
         x[nc++] = m->configs + cw.off[cw.z.k] * m->n_params;
         if (nc == EVAL_GATHER) {
-            (n <= EVAL_FEW_ROWS ? add_corners_few : add_corners)(out, n, params, w, x, nc,
-                                                                  fresh);
+            add_gathered(out, n, params, w, x, nc, fresh);
             nc = 0;
             fresh = 0;
         }
     } while (scm__corner_next(&cw));
     if (nc > 0)
-        (n <= EVAL_FEW_ROWS ? add_corners_few : add_corners)(out, n, params, w, x, nc, fresh);
+        add_gathered(out, n, params, w, x, nc, fresh);
     else if (fresh) /* not reached: a zone has a corner of positive weight */
         memset(out, 0, n * sizeof(double));
     for (r = 0; r < n && m->n_hyst > 0; r++) { /* relative values of the zone's own */

@@ -543,7 +543,6 @@ static scm_status chain_keys(scm_scene *sc, const spoint *pt, schain *ch, scm_er
             }
     }
     ch->key_start[ch->n_models] = n;
-    ch->n_keys = n;
     return SCM_OK;
 }
 

@@ -49,11 +49,11 @@ typedef struct schain {
     double *rows;      /* scratch: a model's Jacobian rows for its keys */
     size_t rows_cap;
     /* The parameters the point's image depends on, found when the chain is
-     * built (they follow from the graphics' bindings alone): key[0 ..
-     * n_keys-1], model k's in key[key_start[k] .. key_start[k+1]-1], and
-     * the image's i-th parameter is key[key_of[i]]; model k's parameters
-     * are numbered from base[k] in the image. */
-    size_t n_keys, *key, *key_of;
+     * built (they follow from the graphics' bindings alone): model k's in
+     * key[key_start[k] .. key_start[k+1]-1], and the image's i-th
+     * parameter is key[key_of[i]]; model k's parameters are numbered from
+     * base[k] in the image. */
+    size_t *key, *key_of;
     size_t key_start[SCM_MAX_ATTACH_DEPTH + 1], base[SCM_MAX_ATTACH_DEPTH];
 } schain;
 
