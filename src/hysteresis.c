@@ -762,7 +762,7 @@ void scm__instance_trial_values(scm_instance *inst, const scm_state *trial,
                                 const size_t *params, size_t n, double *out, double *rows)
 {
     const scm_model *m = inst->model;
-    size_t cols = scm_state_zone_weight_count(trial), i;
+    size_t cols, i;
     int conservative = 1;
     for (i = 0; i < n; i++)
         conservative &= !is_hysteretic(m, params[i]);
@@ -773,6 +773,7 @@ void scm__instance_trial_values(scm_instance *inst, const scm_state *trial,
             scm__model_jacobian_zone(m, trial, params, n, rows);
         return;
     }
+    cols = scm_state_zone_weight_count(trial);
     for (i = 0; i < n; i++) {
         double v = scm__instance_trial_value(inst, trial, params[i], rows != NULL);
         if (out != NULL)

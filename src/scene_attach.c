@@ -577,7 +577,8 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
     schain *ch = ct->ch;
     const scm_state *part[SCM_MAX_ATTACH_DEPTH];
     size_t k, j, chain_off[SCM_MAX_FACTORS], row_at[SCM_MAX_ATTACH_DEPTH];
-    size_t m_cols[SCM_MAX_ATTACH_DEPTH], total;
+    size_t m_cols[SCM_MAX_ATTACH_DEPTH], m_off[SCM_MAX_FACTORS], off_of = SCM__NONE_MODEL;
+    size_t total;
     scm_status st;
     (void)rows;
     for (k = 0; k < ch->n_models; k++) { /* each model's keys in one walk */
@@ -611,12 +612,13 @@ static scm_status eval_chain(void *user_data, const scm_state *trial, double *va
     memset(jac, 0, 2 * cols * sizeof(double));
     zone_offsets(trial, chain_off);
     for (j = 0; j < ct->sp.n; j++) {
-        size_t m_off[SCM_MAX_FACTORS], i, c, n;
+        size_t i, c, n;
         double dx = ct->sp.dxy[j][0], dy = ct->sp.dxy[j][1];
         const double *row;
         k = model_of_key(ch, ct->sp.key[j]);
         row = ch->rows + row_at[k] + (ch->key_of[j] - ch->key_start[k]) * m_cols[k];
-        zone_offsets(part[k], m_off);
+        if (k != off_of) /* the image's keys come model by model */
+            zone_offsets(part[off_of = k], m_off);
         n = scm_space_factor_count(part[k]->space);
         for (i = 0; i < n; i++) {
             size_t size = SCM__STATE_SIMPLEX_SIZE(part[k], i);
