@@ -10,7 +10,9 @@
  *    or shared in one family (share_scratch), and for comparison each its
  *    own loaded file: the bytes each takes (live allocations, counted
  *    by the allocator), and the time to step every one by 1/60 s and
- *    evaluate its models -- how many fit a 16.7 ms frame.
+ *    evaluate its models -- how many fit a 16.7 ms frame; and, for the
+ *    family, the same frames with every spring switched off: what the
+ *    spring's tugs cost of a frame, and what 5000 a frame would leave them.
  *
  *    bench_frame EXAMPLES_DIR
  */
@@ -144,6 +146,23 @@ static void crowd_line(const char *how, size_t n, double bytes, double per_frame
            (1.0 / 60) / (per_frame / (double)n));
 }
 
+/* The same frames with every guy's spring switched off: what the spring
+ * (its substeps' tugs) costs of a guy's frame (per_guy), and what 5000
+ * guys a frame would leave it. */
+static void spring_line(scm_scene **scenes, size_t n, double per_guy)
+{
+    double without;
+    size_t i;
+    for (i = 0; i < n; i++)
+        scm_scene_enable_behavior(scenes[i], 0, 0, NULL);
+    without = step_all(scenes, n, 60) / (double)n;
+    for (i = 0; i < n; i++)
+        scm_scene_enable_behavior(scenes[i], 0, 1, NULL);
+    printf("of which the spring (its substeps' tugs) %.2f us, the rest %.2f us; 5000 a frame "
+           "would leave %.2f us for the spring\n",
+           (per_guy - without) * 1e6, without * 1e6, ((1.0 / 60) / 5000 - without) * 1e6);
+}
+
 /* The crowd as n loaded files (each keeps its JSON tree, for saving), the
  * way before scm_scene_clone. */
 static int crowd_of_files(const char *dir, size_t n)
@@ -180,7 +199,7 @@ static int crowd_of_clones(const char *dir, size_t n, int family)
     scm_scene **scenes = calloc(n, sizeof *scenes);
     scm_file *f = NULL;
     size_t i, bar = 0;
-    double cloned, xy[2];
+    double cloned, xy[2], per_frame;
     if (load(dir, "trapeze.json", NULL, &f) != 0)
         return 1;
     /* One step of the source first: its tug points' chains then exist,
@@ -204,8 +223,11 @@ static int crowd_of_clones(const char *dir, size_t n, int family)
     step_all(scenes, n, 2);
     printf("crowd of %zu clones%s: %.1f KB each when cloned\n", n,
            family ? " in one family" : "", cloned / (double)n / 1024);
+    per_frame = step_all(scenes, n, 60);
     crowd_line(family ? "cloned, sharing their scratch" : "cloned, scratch their own", n,
-               (double)count.live, step_all(scenes, n, 60));
+               (double)count.live, per_frame);
+    if (family)
+        spring_line(scenes, n, per_frame / (double)n);
     for (i = 0; i < n; i++)
         scm_scene_destroy(scenes[i]);
     free(scenes);
