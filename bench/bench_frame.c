@@ -97,8 +97,9 @@ static int cartoon(const char *dir)
     }
     per_frame = (clock_now() - t0) / (double)frames;
     printf("cartoon (%zu models, %zu display items): drag + step + render %.3f ms a frame "
-           "(goal < 1 ms)\n",
-           scm_scene_model_count(sc), scm_display_list_count(dl), per_frame * 1e3);
+           "(goal < 1 ms: %s)\n",
+           scm_scene_model_count(sc), scm_display_list_count(dl), per_frame * 1e3,
+           per_frame < 1e-3 ? "met" : "not met");
 #if SCM_HAS_CAIRO
     {
         scm_render_options ro = scm_render_default_options();
@@ -140,10 +141,11 @@ static double step_all(scm_scene **scenes, size_t n, size_t frames)
 
 static void crowd_line(const char *how, size_t n, double bytes, double per_frame)
 {
+    double kb = bytes / (double)n / 1024, fit = (1.0 / 60) / (per_frame / (double)n);
     printf("crowd of %zu trapeze guys %s: %.1f KB each, step + eval %.2f us each: %.0f fit a "
-           "16.7 ms frame (goals: 5000, 8 KB)\n",
-           n, how, bytes / (double)n / 1024, per_frame / (double)n * 1e6,
-           (1.0 / 60) / (per_frame / (double)n));
+           "16.7 ms frame (goals: 5000 %s, 8 KB %s)\n",
+           n, how, kb, per_frame / (double)n * 1e6, fit, fit >= 5000 ? "met" : "not met",
+           kb <= 8 ? "met" : "not met");
 }
 
 /* The same frames with every guy's spring switched off: what the spring
