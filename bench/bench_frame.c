@@ -70,6 +70,9 @@ static int load(const char *dir, const char *name, scm_file_def *def, scm_file *
     return 0;
 }
 
+/* How a goal's line ends. */
+static const char *verdict(int met) { return met ? "met" : "not met"; }
+
 static int cartoon(const char *dir)
 {
     scm_file *f = NULL;
@@ -99,7 +102,7 @@ static int cartoon(const char *dir)
     printf("cartoon (%zu models, %zu display items): drag + step + render %.3f ms a frame "
            "(goal < 1 ms: %s)\n",
            scm_scene_model_count(sc), scm_display_list_count(dl), per_frame * 1e3,
-           per_frame < 1e-3 ? "met" : "not met");
+           verdict(per_frame < 1e-3));
 #if SCM_HAS_CAIRO
     {
         scm_render_options ro = scm_render_default_options();
@@ -144,8 +147,8 @@ static void crowd_line(const char *how, size_t n, double bytes, double per_frame
     double kb = bytes / (double)n / 1024, fit = (1.0 / 60) / (per_frame / (double)n);
     printf("crowd of %zu trapeze guys %s: %.1f KB each, step + eval %.2f us each: %.0f fit a "
            "16.7 ms frame (goals: 5000 %s, 8 KB %s)\n",
-           n, how, kb, per_frame / (double)n * 1e6, fit, fit >= 5000 ? "met" : "not met",
-           kb <= 8 ? "met" : "not met");
+           n, how, kb, per_frame / (double)n * 1e6, fit, verdict(fit >= 5000),
+           verdict(kb <= 8));
 }
 
 /* The same frames with every guy's spring switched off: what the spring
