@@ -1,4 +1,4 @@
-scm_tool = executable('scm', 'scm.c', 'os.c',
+scm_tool = executable('scm', 'scm.c', 'child.c', 'os.c',
   dependencies: [scm_dep, jansson_private_dep, m_dep],
   install: true)
 scm_play = executable('scm-play', 'scm_play.c', 'player.c', 'os.c',

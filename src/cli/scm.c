@@ -11,7 +11,7 @@
  * Exit codes: 0 success, 1 the scene or an argument was refused (the
  * reason on stderr, one line), 2 bad usage, 3 a file could not be read or
  * written. */
-#define _POSIX_C_SOURCE 200809L /* popen, getpid */
+#define _POSIX_C_SOURCE 200809L /* getpid */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,6 +26,7 @@
 #if SCM_HAS_CAIRO
 #include <scm/scm_cairo.h>
 
+#include "child.h"
 #include "os.h"
 #include "view.h"
 #endif
@@ -863,10 +864,88 @@ typedef struct sink {
     scm_render_options ro;
     double fps;
     int folder, made_folder, written;
-    FILE *pipe, *svg;
+    FILE *svg;
     char svg_temp[4200];
+    child video;           /* ffmpeg, writing video_temp */
+    char video_temp[4200]; /* beside out, with out's extension (ffmpeg's format) */
     unsigned char *rgba;
 } sink;
+
+/* A temporary name beside out that ends as out does: "dir/walk.mp4" gives
+ * "dir/walk.tmp-PID.mp4". 0, or an exit status (said). */
+static int video_temp_name(const char *out, char *temp, size_t size)
+{
+    const char *dot = strrchr(out, '.') ? strrchr(out, '.') : out + strlen(out);
+    int n = snprintf(temp, size, "%.*s.tmp-%ld%s", (int)(dot - out), out, (long)getpid(), dot);
+    if (n < 0 || (size_t)n >= size) {
+        fprintf(stderr, "scm: the name %s is too long\n", out);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* Starts ffmpeg reading raw RGBA frames of ro's size on its standard
+ * input and encoding them into k->video_temp, renamed over out when
+ * complete. ffmpeg gets an argument vector, never a shell command: the
+ * output name reaches it as it was typed, behind "file:" so that no name
+ * is read as an option ("-x.mp4") or another protocol ("pipe:x.mp4").
+ * 0, or an exit status (said). */
+static int video_open(sink *k, const char *out, const scm_render_options *ro, double fps)
+{
+    char size[64], rate[64], target[4300];
+    char *argv[] = {"ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba",
+                    "-s", size, "-r", rate, "-i", "pipe:0", "-pix_fmt", "yuv420p", target,
+                    NULL};
+    int status = video_temp_name(out, k->video_temp, sizeof k->video_temp), rc;
+    if (status != 0)
+        return status;
+    snprintf(size, sizeof size, "%dx%d", ro->width, ro->height);
+    snprintf(rate, sizeof rate, "%.17g", fps);
+    snprintf(target, sizeof target, "file:%s", k->video_temp);
+    k->rgba = malloc((size_t)ro->width * ro->height * 4);
+    if (k->rgba == NULL) {
+        fprintf(stderr, "scm: no memory for a %dx%d frame\n", ro->width, ro->height);
+        return EXIT_REFUSED;
+    }
+    rc = child_start(argv, &k->video);
+    if (rc == ENOENT) {
+        fprintf(stderr, "scm: writing %s needs ffmpeg, which is not installed (write a "
+                        "folder of PNG frames or an .svg instead)\n", out);
+        return EXIT_REFUSED;
+    }
+    if (rc != 0) {
+        fprintf(stderr, "scm: cannot start ffmpeg for %s: %s (write a folder of PNG frames "
+                        "or an .svg instead)\n", out, strerror(rc));
+        return rc == ENOSYS ? EXIT_REFUSED : EXIT_IO;
+    }
+    return 0;
+}
+
+/* Ends ffmpeg's input and waits for it; on success (status 0 and ffmpeg's
+ * own) the video replaces out, otherwise what ffmpeg wrote is removed.
+ * Returns the final status. */
+static int video_close(sink *k, int status)
+{
+    int flushed = fflush(k->video.in) == 0, code;
+    if (!flushed && status == 0) {
+        fprintf(stderr, "scm: writing frames to ffmpeg for %s failed: %s\n", k->out,
+                strerror(errno));
+        status = EXIT_IO;
+    }
+    code = child_finish(&k->video);
+    if (code != 0 && status == 0) {
+        fprintf(stderr, "scm: ffmpeg failed writing %s (%s %d)\n", k->out,
+                code > 255 ? "signal" : "exit status", code > 255 ? code - 256 : code);
+        status = EXIT_IO;
+    }
+    if (status == 0 && rename(k->video_temp, k->out) != 0) {
+        fprintf(stderr, "scm: cannot replace %s: %s\n", k->out, strerror(errno));
+        status = EXIT_IO;
+    }
+    if (status != 0)
+        remove(k->video_temp);
+    return status;
+}
 
 /* Opens the sink for frames of ro's size; 0 or an exit status (said). */
 static int sink_open(sink *k, const char *out, const scm_render_options *ro, double fps,
@@ -898,21 +977,9 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
                         "dur=\"%gs\"/>\n",
                 ro->width, ro->height, loop ? ";all.end" : "", seconds);
     } else {
-        char cmd[2048];
-        if (system("ffmpeg -version >/dev/null 2>&1") != 0) {
-            fprintf(stderr, "scm: writing %s needs ffmpeg, which is not installed (write a "
-                            "folder of PNG frames or an .svg instead)\n", out);
-            return EXIT_REFUSED;
-        }
-        snprintf(cmd, sizeof cmd, "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s %dx%d "
-                                  "-r %g -i - -pix_fmt yuv420p '%s'", ro->width, ro->height, fps,
-                 out);
-        k->pipe = popen(cmd, "w");
-        k->rgba = malloc((size_t)ro->width * ro->height * 4);
-        if (k->pipe == NULL || k->rgba == NULL) {
-            fprintf(stderr, "scm: cannot start ffmpeg\n");
-            return EXIT_IO;
-        }
+        int status = video_open(k, out, ro, fps);
+        if (status != 0)
+            return status;
     }
     return 0;
 }
@@ -939,8 +1006,11 @@ static int sink_frame(sink *k, const scm_display_list *dl, int i)
     } else {
         if (scm_cairo_render_rgba(dl, &k->ro, k->rgba, bytes, &err) != SCM_OK)
             return refused(&err);
-        if (fwrite(k->rgba, 1, bytes, k->pipe) != bytes)
+        if (fwrite(k->rgba, 1, bytes, k->video.in) != bytes) {
+            fprintf(stderr, "scm: writing frames to ffmpeg for %s failed: %s\n", k->out,
+                    strerror(errno));
             return EXIT_IO;
+        }
     }
     return 0;
 }
@@ -962,10 +1032,8 @@ static int sink_close(sink *k, int status)
         if (status != 0)
             remove(k->svg_temp);
     }
-    if (k->pipe != NULL && pclose(k->pipe) != 0 && status == 0) {
-        fprintf(stderr, "scm: ffmpeg failed writing %s\n", k->out);
-        status = EXIT_IO;
-    }
+    if (k->video.in != NULL)
+        status = video_close(k, status);
     if (status != 0 && k->folder)
         remove_frames(k->out, k->written, k->made_folder);
     free(k->rgba);
