@@ -54,6 +54,12 @@ if lapacke_dep.found()
   lapacke_dep = declare_dependency(dependencies: [lapacke_dep, lapack_dep])
 endif
 
+# The sample scenes (examples/make_scenes.py writes them).
+sample_scenes = files(
+  'examples/arm.json', 'examples/beach.json', 'examples/bounce.json',
+  'examples/cartoon.json', 'examples/fern.json', 'examples/s1xs2.json',
+  'examples/trapeze.json', 'examples/walker.json', 'examples/wheel.json')
+
 subdir('include')
 subdir('src')
 # As a subproject libscm is a library only: no tests, examples or
@@ -63,9 +69,12 @@ if is_wasm
 elif not meson.is_subproject()
   if get_option('tests').allowed()
     subdir('tests')
+    subdir('bench')
   endif
   subdir('examples')
-  subdir('bench')
+  # The sample scenes, for C hosts and the tools (the Python package ships
+  # its own copy): share/libscm/examples/*.json.
+  install_data(sample_scenes, install_dir: get_option('datadir') / 'libscm' / 'examples')
 endif
 if get_option('python').enabled()
   subdir('bindings/python')

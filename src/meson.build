@@ -91,6 +91,17 @@ pkg.generate(scm_lib,
   requires_private: (cairo_dep.found() ? ['cairo'] : []) + (glu_dep.found() ? ['glu'] : []),
   libraries_private: ['-lm'])
 
-if have_json and not is_wasm
+# The programs: a top-level build makes and installs them; a game that
+# takes libscm as a subproject gets the library alone unless it asks
+# (-Dlibscm:tools=enabled).
+tools_option = get_option('tools')
+if tools_option.enabled() and (not have_json or is_wasm)
+  error('-Dtools=enabled needs scene files (-Djson) and a system with processes (not WASI)')
+endif
+build_tools = have_json and not is_wasm and \
+  (tools_option.enabled() or (tools_option.auto() and not meson.is_subproject()))
+if build_tools
   subdir('cli')
+elif get_option('viewer').enabled()
+  error('-Dviewer=enabled needs the tools (-Dtools, -Djson)')
 endif

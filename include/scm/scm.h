@@ -19,7 +19,8 @@
  * limits, and the version. scm_features.h says which optional parts
  * (SCM_HAS_CAIRO, SCM_HAS_LAPACKE, SCM_HAS_JSON, SCM_HAS_GLU) this build has; with
  * SCM_HAS_JSON, scm_file.h (scene files) is included too. scm_cairo.h (the
- * cairo backend) is included on its own, as it needs cairo's headers.
+ * cairo backend) is included on its own, as it needs cairo's headers (a
+ * program calling cairo itself links it: pkg-config --libs scm cairo).
  */
 #ifndef SCM_H
 #define SCM_H

@@ -2,7 +2,10 @@
  * cairo_t, and writes PNG, SVG and PDF files or streams.
  *
  * Only present when libscm was built with cairo (SCM_HAS_CAIRO is 1);
- * hosts with a renderer of their own read display lists instead. */
+ * hosts with a renderer of their own read display lists instead. libscm
+ * links cairo privately: a program that calls cairo itself (its own
+ * surface and cairo_t for scm_cairo_draw) links it too, with
+ * `pkg-config --cflags --libs scm cairo`. */
 #ifndef SCM_CAIRO_H
 #define SCM_CAIRO_H
 
