@@ -46,7 +46,7 @@ static const char *const usage_text =
     "\n"
     "commands:\n"
     "  validate FILE                     check a scene file; exit 0 if valid\n"
-    "  info FILE [--json]                factors, models, tug points, clips\n"
+    "  info FILE [--json]                factors, models, tug points, clips, behaviours\n"
     "  eval FILE [--state SPEC] [--json] every model's configuration\n"
     "  render FILE [--state SPEC] [--size WxH] [--no-fit] -o OUT.png|.svg|.pdf\n"
     "          (fitted into the view, or with --no-fit one unit a pixel)\n"
@@ -255,13 +255,102 @@ static json_t *attachment(const scm_scene *sc, size_t m)
                      frame, "point", point, "parent_follows", d.parent_follows);
 }
 
+/* The scene's behaviours: each one's entry of the document, "name" null
+ * when it has none. The library keeps no kind or target of a behaviour
+ * that a caller can read, so they come from the file itself, read again;
+ * a file that no longer has the behaviours it was loaded with changed
+ * under the tool (NULL, said). */
+static json_t *behaviors_json(const scm_file *f, const char *path)
+{
+    size_t i, n = scm_scene_behavior_count(scm_file_scene(f));
+    json_error_t jerr;
+    json_t *doc = json_load_file(path, JSON_REJECT_DUPLICATES, &jerr), *list = NULL;
+    json_t *entries = json_object_get(doc, "behaviors");
+    if (n == 0 && entries == NULL) {
+        json_decref(doc);
+        return json_array();
+    }
+    if (!json_is_array(entries) || json_array_size(entries) != n) {
+        fprintf(stderr, "scm: %s changed while it was read (its behaviours are not the ones "
+                        "it was loaded with)\n", path);
+        json_decref(doc);
+        return NULL;
+    }
+    list = json_array();
+    for (i = 0; i < n; i++) {
+        json_t *entry = json_deep_copy(json_array_get(entries, i));
+        const char *name = scm_file_behavior_name(f, i);
+        json_object_set_new(entry, "name", name ? json_string(name) : json_null());
+        json_array_append_new(list, entry);
+    }
+    json_decref(doc);
+    return list;
+}
+
+/* A member of a behaviour's entry as text: a string as it is, a number
+ * or a list of numbers ([x, y]) with %g. */
+static void print_member(const json_t *entry, const char *key)
+{
+    const json_t *v = json_object_get(entry, key);
+    size_t i;
+    if (json_is_string(v)) {
+        printf("%s", json_string_value(v));
+    } else if (json_is_array(v)) {
+        for (i = 0; i < json_array_size(v); i++)
+            printf("%s%g", i ? ", " : "[", json_number_value(json_array_get(v, i)));
+        printf("]");
+    } else {
+        printf("%g", json_number_value(v));
+    }
+}
+
+/* "behaviour swing: mass_spring on tug point feet, anchor hang": what it
+ * is and what it drives (the other fields are the file's, in --json). */
+static void print_behavior(const json_t *b, size_t i)
+{
+    const char *kind = json_string_value(json_object_get(b, "kind"));
+    if (json_is_string(json_object_get(b, "name")))
+        printf("behaviour %s: %s", json_string_value(json_object_get(b, "name")), kind);
+    else
+        printf("behaviour #%zu: %s", i, kind);
+    if (strcmp(kind, "oscillator") == 0) {
+        printf(" on factor ");
+        print_member(b, "factor");
+        printf(", period %g s", json_object_get(b, "period")
+                                    ? json_number_value(json_object_get(b, "period"))
+                                    : scm_oscillator_default_def().period);
+    } else if (strcmp(kind, "mass_spring") == 0) {
+        printf(" on tug point ");
+        print_member(b, "tug_point");
+        printf(", anchor ");
+        if (json_object_get(b, "anchor"))
+            print_member(b, "anchor");
+        else
+            printf("where the mass starts");
+    } else {
+        printf(" of model ");
+        print_member(b, "model");
+        printf(", factor ");
+        print_member(b, "factor");
+        printf("%s", json_is_true(json_object_get(b, "ballistic")) ? ", ballistic" : "");
+    }
+    printf("\n");
+}
+
 static int info(scm_file *f, const options *o)
 {
     scm_scene *sc = scm_file_scene(f);
     size_t i, j, k, n_models = scm_scene_model_count(sc);
     size_t *order = calloc(n_models + 1, sizeof *order);
+    json_t *behaviors = behaviors_json(f, o->file);
     json_t *doc = json_pack("{s:[],s:[],s:[],s:[],s:[]}", "factors", "models", "draw_order",
                             "tug_points", "clips");
+    if (behaviors == NULL) {
+        free(order);
+        json_decref(doc);
+        return EXIT_IO;
+    }
+    json_object_set_new(doc, "behaviors", behaviors);
     for (i = 0; i < scm_scene_factor_count(sc); i++) {
         scm_complex *c = scm_scene_factor_complex(sc, i);
         json_t *syms = json_array(), *simps = json_array();
@@ -368,6 +457,8 @@ static int info(scm_file *f, const options *o)
     for (i = 0; i < scm_file_clip_count(f); i++)
         printf("clip %s: %g s\n", scm_file_clip_name(f, i),
                scm_clip_duration(scm_file_clip(f, i)));
+    for (i = 0; i < json_array_size(behaviors); i++)
+        print_behavior(json_array_get(behaviors, i), i);
     json_decref(doc);
     return 0;
 }

@@ -23,7 +23,7 @@ def test_validate_examples(scm_tool, examples, name):
 
 def test_info_json(scm_tool, examples):
     doc = json.loads(run(scm_tool, "info", examples / "arm.json", "--json").stdout)
-    assert set(doc) >= {"factors", "models", "tug_points", "clips"}
+    assert set(doc) >= {"factors", "models", "tug_points", "clips", "behaviors"}
     assert doc["factors"][0] == {"name": "elbow", "symbols": ["e1", "e2", "e3"],
                                  "simplices": [["e1", "e2"], ["e2", "e3"]]}
     assert doc["models"][0]["factors"] == ["elbow", "shoulder"]
@@ -46,6 +46,43 @@ def test_info_shows_attachments(scm_tool, examples):
     text = run(scm_tool, "info", examples / "cartoon.json").stdout
     assert "model head rides on torso, frame neck\n" in text
     assert "model l_eye rides on head, frame face (the parent does not follow)" in text
+
+
+def test_info_lists_behaviours(scm_tool, examples, tmp_path):
+    doc = json.loads(run(scm_tool, "info", examples / "trapeze.json", "--json").stdout)
+    assert doc["behaviors"] == [{"kind": "mass_spring", "name": "swing", "tug_point": "feet",
+                                 "mass": 1, "stiffness": 30, "damping": 1, "viscosity": 0.3,
+                                 "anchor": "hang"}]
+    text = run(scm_tool, "info", examples / "trapeze.json").stdout
+    assert "behaviour swing: mass_spring on tug point feet, anchor hang\n" in text
+    bounce = run(scm_tool, "info", examples / "bounce.json").stdout
+    assert ("behaviour ball: squash_stretch of model ball, factor ball_shape, ballistic\n"
+            "behaviour block: squash_stretch of model block, factor block_shape, ballistic\n"
+            in bounce)
+    assert "behaviour waves: oscillator on factor waves, period 3 s\n" in run(
+        scm_tool, "info", examples / "beach.json").stdout
+    # Unnamed ones by their index; defaults said; a fixed anchor as numbers.
+    scene = json.loads((examples / "trapeze.json").read_text())
+    del scene["behaviors"][0]["name"]
+    scene["behaviors"][0]["anchor"] = [10.5, -3]
+    path = tmp_path / "unnamed.json"
+    path.write_text(json.dumps(scene))
+    assert "behaviour #0: mass_spring on tug point feet, anchor [10.5, -3]\n" in run(
+        scm_tool, "info", path).stdout
+    assert json.loads(run(scm_tool, "info", path, "--json").stdout)["behaviors"][0]["name"] is None
+    del scene["behaviors"][0]["anchor"]
+    path.write_text(json.dumps(scene))
+    assert "anchor where the mass starts\n" in run(scm_tool, "info", path).stdout
+    beach = json.loads((examples / "beach.json").read_text())
+    del beach["behaviors"][0]["period"]
+    path.write_text(json.dumps(beach))
+    assert "behaviour waves: oscillator on factor waves, period 2 s\n" in run(
+        scm_tool, "info", path).stdout
+    # None at all: an empty list, and no line.
+    arm = run(scm_tool, "info", examples / "arm.json")
+    assert "behaviour" not in arm.stdout
+    assert json.loads(run(scm_tool, "info", examples / "arm.json", "--json").stdout)[
+        "behaviors"] == []
 
 
 def test_eval_paper_state(scm_tool, examples):

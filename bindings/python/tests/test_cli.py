@@ -35,6 +35,7 @@ def c(*args):
     ["tug", "arm.json", "--point", "hand", "--to", "150,200", "--steps", "1",
      "--max-iterations", "1"],
     ["validate", "trapeze.json"], ["info", "cartoon.json"],
+    ["info", "trapeze.json"], ["info", "bounce.json"], ["info", "beach.json"],  # behaviours
     ["tug", "cartoon.json", "--point", "l_hand", "--to", "120,160"],
     ["tug", "fern.json", "--point", "tip", "--to", "40,-170", "--animate", "DRAG.svg"],
 ])
@@ -48,6 +49,7 @@ def test_same_text_output(args, tmp_path):
 @needs_tool
 @pytest.mark.parametrize("args", [["info", "wheel.json", "--json"], ["eval", "arm.json", "--json"],
                                   ["info", "cartoon.json", "--json"],
+                                  ["info", "trapeze.json", "--json"],
                                   ["tug", "wheel.json", "--point", "rim", "--to", "0,0", "--json"],
                                   ["tug", "arm.json", "--point", "hand", "--to", "1500,200",
                                    "--json"]])

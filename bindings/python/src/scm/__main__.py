@@ -109,10 +109,46 @@ def warn_symmetric_differences(scene):
     return warnings
 
 
+def _behaviors(f, path):
+    """Each behaviour's entry of the file, "name" None when it has none (as
+    scm info: the library keeps no kind or target a caller can read)."""
+    with open(path, encoding="utf-8") as src:
+        entries = json.load(src).get("behaviors", [])
+    if len(entries) != f.scene.behavior_count:
+        print(f"scm: {path} changed while it was read (its behaviours are not the ones it "
+              "was loaded with)", file=sys.stderr)
+        return None
+    return [dict(e, name=e.get("name")) for e in entries]
+
+
+def _member(entry, key):
+    v = entry[key]
+    if isinstance(v, str):
+        return v
+    if isinstance(v, list):
+        return "[" + ", ".join(f"{x:g}" for x in v) + "]"
+    return f"{v:g}"
+
+
+def _behavior_line(b, i):
+    head = f"behaviour {b['name']}" if b["name"] is not None else f"behaviour #{i}"
+    if b["kind"] == "oscillator":
+        what = f"on factor {_member(b, 'factor')}, period {b.get('period', 2):g} s"
+    elif b["kind"] == "mass_spring":
+        anchor = _member(b, "anchor") if "anchor" in b else "where the mass starts"
+        what = f"on tug point {_member(b, 'tug_point')}, anchor {anchor}"
+    else:
+        what = (f"of model {_member(b, 'model')}, factor {_member(b, 'factor')}"
+                + (", ballistic" if b.get("ballistic") is True else ""))
+    return f"{head}: {b['kind']} {what}"
+
+
 def info(f, args):
     sc = f.scene
     doc = {"factors": [], "models": [], "draw_order": sc.draw_order, "tug_points": [],
-           "clips": []}
+           "clips": [], "behaviors": _behaviors(f, args.file)}
+    if doc["behaviors"] is None:
+        return EXIT_IO
     for name in sc.factors:
         c = sc.factor_complex(name)
         doc["factors"].append({"name": name, "symbols": list(c.symbols),
@@ -149,6 +185,8 @@ def info(f, args):
         print(f"tug point {p['name']} on {p['model']}")
     for c in doc["clips"]:
         print(f"clip {c['name']}: {c['duration']:g} s")
+    for i, b in enumerate(doc["behaviors"]):
+        print(_behavior_line(b, i))
     return 0
 
 
