@@ -1,4 +1,5 @@
 /* render_cairo.c: the optional cairo backend for display lists. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -113,10 +114,18 @@ static void paint_path(cairo_t *cr, const scm_display_item *it)
     }
 }
 
+/* cairo's failures as statuses: its memory running out, the stream it
+ * writes failing (SCM_ERR_IO), and the rest -- a context already in error,
+ * what cairo cannot draw -- a refused argument, not reading or writing. */
 static scm_status cairo_failure(cairo_status_t cs, const char *fn, scm_error *err)
 {
-    return scm__fail(err, cs == CAIRO_STATUS_NO_MEMORY ? SCM_ERR_NO_MEMORY : SCM_ERR_IO,
-                     "%s: cairo: %s", fn, cairo_status_to_string(cs));
+    scm_status st = SCM_ERR_INVALID_ARGUMENT;
+    if (cs == CAIRO_STATUS_NO_MEMORY)
+        st = SCM_ERR_NO_MEMORY;
+    else if (cs == CAIRO_STATUS_WRITE_ERROR || cs == CAIRO_STATUS_READ_ERROR ||
+             cs == CAIRO_STATUS_FILE_NOT_FOUND || cs == CAIRO_STATUS_TEMP_FILE_ERROR)
+        st = SCM_ERR_IO;
+    return scm__fail(err, st, "%s: cairo: %s", fn, cairo_status_to_string(cs));
 }
 
 scm_status scm_cairo_draw(const scm_display_list *dl, cairo_t *cr, scm_error *err)
@@ -166,17 +175,40 @@ static scm_status read_options(const scm_render_options *in, scm_render_options 
     return SCM_OK;
 }
 
+/* cairo draws only through a view it can invert: a list too large to fit
+ * (bounds 1e300 wide scale by 1e-298, whose determinant is 0) is refused
+ * here, naming its bounds, rather than by cairo's "invalid matrix". */
+static scm_status check_view(const double v[6], int fitted, const scm_display_list *dl,
+                             const scm_render_options *o, const char *fn, scm_error *err)
+{
+    double det = v[0] * v[3] - v[1] * v[2], box[4] = {0, 0, 0, 0};
+    int finite = isfinite(det) && det != 0 && isfinite(1 / det), i;
+    for (i = 0; i < 6; i++)
+        finite = finite && isfinite(v[i]);
+    if (finite)
+        return SCM_OK;
+    if (!fitted)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: view [%g, %g, %g, %g, %g, %g] "
+                         "cannot be inverted", fn, v[0], v[1], v[2], v[3], v[4], v[5]);
+    scm_display_list_bounds(dl, box, NULL);
+    return scm__fail(err, SCM_ERR_LIMIT, "%s: the picture's bounds [%g, %g, %g, %g] are too "
+                     "large or too small to fit into %d x %d", fn, box[0], box[1], box[2],
+                     box[3], o->width, o->height);
+}
+
 /* Background, view transform (fit or given), then the list. */
 static scm_status draw_view(const scm_display_list *dl, cairo_t *cr,
-                            const scm_render_options *o, scm_error *err)
+                            const scm_render_options *o, const char *fn, scm_error *err)
 {
     double fit[6];
     /* an empty list has no bounds to fit and draws nothing anyway */
-    const double *v =
-        o->fit && scm_display_list_fit(dl, o->width, o->height, o->margin, fit, NULL) == SCM_OK
-            ? fit
-            : o->view;
+    int fitted =
+        o->fit && scm_display_list_fit(dl, o->width, o->height, o->margin, fit, NULL) == SCM_OK;
+    const double *v = fitted ? fit : o->view;
     cairo_matrix_t m;
+    scm_status st = check_view(v, fitted, dl, o, fn, err);
+    if (st != SCM_OK)
+        return st;
     cairo_set_source_rgba(cr, o->background[0], o->background[1], o->background[2],
                           o->background[3]);
     cairo_set_operator(cr, CAIRO_OPERATOR_SOURCE);
@@ -232,7 +264,7 @@ scm_status scm_cairo_write(const scm_display_list *dl, scm_image_format format,
                          fn_name, (int)format);
     }
     cr = cairo_create(surface);
-    st = draw_view(dl, cr, &o, err);
+    st = draw_view(dl, cr, &o, fn_name, err);
     cairo_destroy(cr);
     if (st == SCM_OK && format == SCM_FORMAT_PNG) {
         cs = cairo_surface_write_to_png_stream(surface, to_stream, &out);
@@ -299,7 +331,7 @@ scm_status scm_cairo_render_rgba(const scm_display_list *dl, const scm_render_op
                          (size_t)o.width * (size_t)o.height * 4, len);
     surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
     cr = cairo_create(surface);
-    st = draw_view(dl, cr, &o, err);
+    st = draw_view(dl, cr, &o, fn, err);
     cairo_destroy(cr);
     cairo_surface_flush(surface);
     if (st == SCM_OK && cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)

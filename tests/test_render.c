@@ -200,12 +200,81 @@ static void streams_fit_and_errors(void **unused)
     scene_free(&s);
 }
 
+/* A list of one stroked line from (x0, y0) to (x1, y1). */
+static scm_display_list *line_list(double x0, double y0, double x1, double y1)
+{
+    static const scm_path_op ops[] = {SCM_PATH_MOVE, SCM_PATH_LINE};
+    scm_binding pts[4];
+    scm_path_def d = scm_path_def_init();
+    scm_graphic *g = NULL;
+    scm_display_list *dl = NULL;
+    int i;
+    pts[0] = scm_const(x0), pts[1] = scm_const(y0), pts[2] = scm_const(x1),
+    pts[3] = scm_const(y1);
+    d.n_ops = 2;
+    d.ops = ops;
+    d.n_points = 2;
+    d.points = pts;
+    d.stroke = 1;
+    d.stroke_width = scm_const(1);
+    for (i = 0; i < 4; i++)
+        d.stroke_rgba[i] = scm_const(i == 3);
+    expect_ok(scm_graphic_create(NULL, 0, &g, NULL));
+    expect_ok(scm_graphic_add_path(g, &d, NULL, NULL));
+    expect_ok(scm_display_list_create(NULL, &dl, NULL));
+    expect_ok(scm_graphic_render(g, NULL, 0, NULL, 0, dl, NULL));
+    scm_graphic_destroy(g);
+    return dl;
+}
+
+/* What cairo cannot draw is a refused argument or a limit, not a failed
+ * write (scm render exits 1 for it, 3 only when the file fails): bounds
+ * too wide to fit (the fitted scale's determinant underflows to 0), a view
+ * that cannot be inverted, a context already in error. */
+static void undrawable_lists_are_refused_not_io(void **unused)
+{
+    scm_display_list *huge = line_list(-1e300, 0, 3e300, 3e300), *fine = line_list(0, 0, 9, 9);
+    scm_render_options o = scm_render_default_options();
+    unsigned char rgba[256 * 256 * 4];
+    size_t bytes = 0;
+    int format;
+    scm_error err;
+    cairo_surface_t *surface;
+    cairo_t *cr;
+    (void)unused;
+    for (format = SCM_FORMAT_PNG; format <= SCM_FORMAT_PDF; format++)
+        expect_error(&err, scm_cairo_write(huge, (scm_image_format)format, NULL, count_bytes,
+                                           &bytes, &err),
+                     SCM_ERR_LIMIT, "scm_cairo_write: the picture's bounds [-1e+300, ",
+                     "too large or too small to fit into 256 x 256");
+    expect_error(&err, scm_cairo_render_rgba(huge, NULL, rgba, sizeof rgba, &err),
+                 SCM_ERR_LIMIT, "scm_cairo_render_rgba: the picture's bounds");
+    o.fit = 0;
+    expect_ok(scm_cairo_render_rgba(huge, &o, rgba, sizeof rgba, NULL)); /* unfitted: drawn */
+    o.view[0] = o.view[3] = 0;
+    expect_error(&err, scm_cairo_write(fine, SCM_FORMAT_PNG, &o, count_bytes, &bytes, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "view [0, 0, 0, 0, 0, 0] cannot be inverted");
+    o.view[0] = o.view[3] = 1e-200; /* a determinant of 1e-400: 0 */
+    expect_error(&err, scm_cairo_render_rgba(fine, &o, rgba, sizeof rgba, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "cannot be inverted");
+    surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+    cr = cairo_create(surface);
+    cairo_scale(cr, 0, 0); /* puts cr in an error state */
+    expect_error(&err, scm_cairo_draw(fine, cr, &err), SCM_ERR_INVALID_ARGUMENT,
+                 "scm_cairo_draw: cairo: invalid matrix");
+    cairo_destroy(cr);
+    cairo_surface_destroy(surface);
+    scm_display_list_destroy(huge);
+    scm_display_list_destroy(fine);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(scenes_match_their_references),
         cmocka_unit_test(z_order_switches_at_the_zone_boundary),
         cmocka_unit_test(streams_fit_and_errors),
+        cmocka_unit_test(undrawable_lists_are_refused_not_io),
     };
     reference_dir = argc > 1 ? argv[1] : "tests/reference";
     output_dir = argc > 2 ? argv[2] : ".";

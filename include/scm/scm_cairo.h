@@ -24,7 +24,9 @@ extern "C" {
 /* Draws the list on cr in cr's current user space (picture coordinates),
  * fills before strokes, path and group opacity applied as a whole (a
  * half-transparent path with fill and stroke shows no seam). cr's state is
- * saved and restored. SCM_ERR_IO carries cairo's own error. */
+ * saved and restored. cairo's own errors carry its message: SCM_ERR_NO_MEMORY
+ * when it ran out, SCM_ERR_IO when its stream failed, SCM_ERR_INVALID_ARGUMENT
+ * for the rest (cr already in an error state, ...). */
 SCM_API scm_status scm_cairo_draw(const scm_display_list *list, cairo_t *cr,
                                   scm_error *err);
 
@@ -52,7 +54,11 @@ SCM_API scm_render_options scm_render_default_options(void);
  * SCM_ERR_NO_MEMORY. */
 
 /* Writes the list as an image of the given format to fn, or to the file at
- * path (replaced atomically, as scm_file_save does). opts may be NULL. */
+ * path (replaced atomically, as scm_file_save does). opts may be NULL.
+ * SCM_ERR_IO when fn or the file fails; SCM_ERR_LIMIT when the list's
+ * bounds are too large or too small to fit the view (a fitted scale that
+ * underflows); SCM_ERR_INVALID_ARGUMENT for a given view that cannot be
+ * inverted. The same for scm_cairo_render_rgba. */
 SCM_API scm_status scm_cairo_write(const scm_display_list *list, scm_image_format format,
                                    const scm_render_options *opts, scm_write_fn fn,
                                    void *closure, scm_error *err);
