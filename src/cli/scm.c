@@ -10,13 +10,14 @@
  *
  * Exit codes: 0 success, 1 the scene or an argument was refused (the
  * reason on stderr, one line), 2 bad usage, 3 a file could not be read or
- * written. */
-#define _POSIX_C_SOURCE 200809L /* getpid */
+ * written (stdout included). */
+#define _XOPEN_SOURCE 700 /* getpid, realpath */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <jansson.h>
@@ -69,7 +70,7 @@ static const char *const usage_text =
     "\n"
     "SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the\n"
     "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr),\n"
-    "2 bad usage, 3 a file could not be read or written.\n";
+    "2 bad usage, 3 a file could not be read or written (stdout included).\n";
 
 /* A problem with the command line is one line on stderr; without one, the
  * whole usage text on stdout (--help). */
@@ -955,19 +956,33 @@ typedef struct sink {
     scm_render_options ro;
     double fps;
     int folder, made_folder, written;
+    char target[4200]; /* out, or the file a link at out points to */
+    char temp[4300];   /* beside target, renamed over it; "" to write in place */
+    long mode;         /* the target's permissions, kept; -1: a new file */
     FILE *svg;
-    char svg_temp[4200];
-    child video;           /* ffmpeg, writing video_temp */
-    char video_temp[4200]; /* beside out, with out's extension (ffmpeg's format) */
+    child video;       /* ffmpeg, writing temp (or target) */
     unsigned char *rgba;
 } sink;
 
-/* A temporary name beside out that ends as out does: "dir/walk.mp4" gives
- * "dir/walk.tmp-PID.mp4". 0, or an exit status (said). */
-static int video_temp_name(const char *out, char *temp, size_t size)
+/* Where an atomic write of out lands, as scm_cairo_write_file does it:
+ * out, or the file a link at out points to (the link stays); whether that
+ * is not a regular file (a device, a FIFO), which is written in place,
+ * without a temporary beside it; and its permissions (-1: none yet). 0, or
+ * an exit status (said). */
+static int output_target(const char *out, char *target, size_t size, int *in_place,
+                         long *mode)
 {
-    const char *dot = strrchr(out, '.') ? strrchr(out, '.') : out + strlen(out);
-    int n = snprintf(temp, size, "%.*s.tmp-%ld%s", (int)(dot - out), out, (long)getpid(), dot);
+    struct stat info;
+    char *real = NULL;
+    int n, exists = stat(out, &info) == 0;
+    *in_place = exists && !S_ISREG(info.st_mode);
+    *mode = exists ? (long)(info.st_mode & 07777) : -1;
+#if !defined(_WIN32)
+    if (exists && S_ISREG(info.st_mode))
+        real = realpath(out, NULL);
+#endif
+    n = snprintf(target, size, "%s", real ? real : out);
+    free(real);
     if (n < 0 || (size_t)n >= size) {
         fprintf(stderr, "scm: the name %s is too long\n", out);
         return EXIT_USAGE;
@@ -975,24 +990,54 @@ static int video_temp_name(const char *out, char *temp, size_t size)
     return 0;
 }
 
+/* k->temp: beside k->target, ending as it does ("dir/walk.mp4" gives
+ * "dir/walk.tmp-PID.mp4": ffmpeg takes the format from the extension);
+ * empty when the target is written in place. */
+static void temp_name(sink *k, int in_place)
+{
+    const char *slash = strrchr(k->target, '/'), *dot = strrchr(k->target, '.');
+    if (dot == NULL || (slash != NULL && dot < slash))
+        dot = k->target + strlen(k->target);
+    k->temp[0] = '\0';
+    if (!in_place)
+        snprintf(k->temp, sizeof k->temp, "%.*s.tmp-%ld%s", (int)(dot - k->target),
+                 k->target, (long)getpid(), dot);
+}
+
+/* The finished file in place: the temporary renamed over the target, or
+ * (status not 0) removed. Returns the final status. */
+static int replace_target(const sink *k, int status)
+{
+    if (k->temp[0] == '\0')
+        return status;
+#if !defined(_WIN32)
+    if (status == 0 && k->mode >= 0)
+        (void)chmod(k->temp, (mode_t)k->mode); /* the file keeps its permissions */
+#endif
+    if (status == 0 && rename(k->temp, k->target) != 0) {
+        fprintf(stderr, "scm: cannot replace %s: %s\n", k->out, strerror(errno));
+        status = EXIT_IO;
+    }
+    if (status != 0)
+        remove(k->temp);
+    return status;
+}
+
 /* Starts ffmpeg reading raw RGBA frames of ro's size on its standard
- * input and encoding them into k->video_temp, renamed over out when
- * complete. ffmpeg gets an argument vector, never a shell command: the
- * output name reaches it as it was typed, behind "file:" so that no name
- * is read as an option ("-x.mp4") or another protocol ("pipe:x.mp4").
- * 0, or an exit status (said). */
+ * input and encoding them into k->temp (renamed over the target when
+ * complete) or the target itself. ffmpeg gets an argument vector, never a
+ * shell command: the output name reaches it as it was typed, behind
+ * "file:" so that no name is read as an option ("-x.mp4") or another
+ * protocol ("pipe:x.mp4"). 0, or an exit status (said). */
 static int video_open(sink *k, const char *out, const scm_render_options *ro, double fps)
 {
-    char size[64], rate[64], target[4300];
+    char size[64], rate[64], file[4400];
     char *argv[] = {"ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba",
-                    "-s", size, "-r", rate, "-i", "pipe:0", "-pix_fmt", "yuv420p", target,
-                    NULL};
-    int status = video_temp_name(out, k->video_temp, sizeof k->video_temp), rc;
-    if (status != 0)
-        return status;
+                    "-s", size, "-r", rate, "-i", "pipe:0", "-pix_fmt", "yuv420p", file, NULL};
+    int rc;
     snprintf(size, sizeof size, "%dx%d", ro->width, ro->height);
     snprintf(rate, sizeof rate, "%.17g", fps);
-    snprintf(target, sizeof target, "file:%s", k->video_temp);
+    snprintf(file, sizeof file, "file:%s", k->temp[0] ? k->temp : k->target);
     k->rgba = malloc((size_t)ro->width * ro->height * 4);
     if (k->rgba == NULL) {
         fprintf(stderr, "scm: no memory for a %dx%d frame\n", ro->width, ro->height);
@@ -1029,12 +1074,6 @@ static int video_close(sink *k, int status)
                 code > 255 ? "signal" : "exit status", code > 255 ? code - 256 : code);
         status = EXIT_IO;
     }
-    if (status == 0 && rename(k->video_temp, k->out) != 0) {
-        fprintf(stderr, "scm: cannot replace %s: %s\n", k->out, strerror(errno));
-        status = EXIT_IO;
-    }
-    if (status != 0)
-        remove(k->video_temp);
     return status;
 }
 
@@ -1043,6 +1082,7 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
                      double seconds, int loop)
 {
     const char *ext = extension(out);
+    int status, in_place;
     memset(k, 0, sizeof *k);
     k->out = out;
     k->ro = *ro;
@@ -1055,11 +1095,15 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
             fprintf(stderr, "scm: cannot create folder %s\n", out);
             return EXIT_IO;
         }
-    } else if (strcmp(ext, "svg") == 0) {
-        snprintf(k->svg_temp, sizeof k->svg_temp, "%s.tmp-%ld", out, (long)getpid());
-        k->svg = fopen(k->svg_temp, "w");
+        return 0;
+    }
+    if ((status = output_target(out, k->target, sizeof k->target, &in_place, &k->mode)) != 0)
+        return status;
+    temp_name(k, in_place);
+    if (strcmp(ext, "svg") == 0) {
+        k->svg = fopen(k->temp[0] ? k->temp : k->target, "w");
         if (k->svg == NULL) {
-            fprintf(stderr, "scm: cannot write %s\n", out);
+            fprintf(stderr, "scm: cannot write %s: %s\n", out, strerror(errno));
             return EXIT_IO;
         }
         fprintf(k->svg, "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
@@ -1067,10 +1111,8 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
                         "<animate id=\"all\" attributeName=\"x\" from=\"0\" to=\"0\" begin=\"0s%s\" "
                         "dur=\"%gs\"/>\n",
                 ro->width, ro->height, loop ? ";all.end" : "", seconds);
-    } else {
-        int status = video_open(k, out, ro, fps);
-        if (status != 0)
-            return status;
+    } else if ((status = video_open(k, out, ro, fps)) != 0) {
+        return status;
     }
     return 0;
 }
@@ -1111,20 +1153,19 @@ static int sink_frame(sink *k, const scm_display_list *dl, int i)
 static int sink_close(sink *k, int status)
 {
     if (k->svg != NULL) {
+        int failed;
         fprintf(k->svg, "</svg>\n");
-        if (fclose(k->svg) != 0 && status == 0) {
-            fprintf(stderr, "scm: writing %s failed\n", k->out);
+        failed = fflush(k->svg) != 0 || ferror(k->svg);
+        failed = fclose(k->svg) != 0 || failed;
+        if (failed && status == 0) {
+            fprintf(stderr, "scm: writing %s failed: %s\n", k->out, strerror(errno));
             status = EXIT_IO;
         }
-        if (status == 0 && rename(k->svg_temp, k->out) != 0) {
-            fprintf(stderr, "scm: cannot replace %s\n", k->out);
-            status = EXIT_IO;
-        }
-        if (status != 0)
-            remove(k->svg_temp);
     }
     if (k->video.in != NULL)
         status = video_close(k, status);
+    if (!k->folder)
+        status = replace_target(k, status);
     if (status != 0 && k->folder)
         remove_frames(k->out, k->written, k->made_folder);
     free(k->rgba);
@@ -1142,6 +1183,21 @@ static scm_render_options animation_view(const options *o, const double box[4])
     ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
     fixed_view_box(box, 1.1, &ro); /* one view for the whole animation */
     return ro;
+}
+
+/* A box no view can fit (1e300 wide: its scale underflows, and cairo
+ * could not invert it) is refused before anything is written. 0, or
+ * EXIT_REFUSED (said). */
+static int check_animation_view(const scm_render_options *ro, const double box[4])
+{
+    double det = ro->view[0] * ro->view[3] - ro->view[1] * ro->view[2];
+    if (isfinite(det) && det != 0 && isfinite(1 / det) && isfinite(ro->view[4]) &&
+        isfinite(ro->view[5]))
+        return 0;
+    fprintf(stderr, "scm: the animation's bounds [%g, %g, %g, %g] are too large or too small "
+                    "to fit into %d x %d\n", box[0], box[1], box[2], box[3], ro->width,
+            ro->height);
+    return EXIT_REFUSED;
 }
 
 /* scm tug --animate: the drag once on a fresh copy of the file for the box
@@ -1201,6 +1257,9 @@ static int tug_animation(scm_file *f, size_t point, const double from[2], const 
         if (!d.any)
             d.box[0] = d.box[1] = 0, d.box[2] = d.box[3] = 1;
         ro = animation_view(o, d.box);
+        status = check_animation_view(&ro, d.box);
+    }
+    if (status == 0) {
         status = sink_open(&k, o->animate, &ro, fps, (o->steps + 1) / fps, 1);
         d.k = &k;
         if (status == 0)
@@ -1244,6 +1303,8 @@ static int animate(scm_file *f, const options *o)
     if (start_animation(f, o, &err) != SCM_OK || animation_box(o, frames, box, &err) != SCM_OK)
         return refused(&err);
     ro = animation_view(o, box);
+    if ((status = check_animation_view(&ro, box)) != 0)
+        return status;
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK)
         return refused(&err);
     status = sink_open(&k, o->out, &ro, o->fps, o->seconds, o->loop);
@@ -1269,7 +1330,8 @@ static int animate(scm_file *f, const options *o)
 #endif
 }
 
-int main(int argc, char **argv)
+/* The command line's work; main adds the check of stdout. */
+static int run(int argc, char **argv)
 {
     options o;
     scm_file *f = NULL;
@@ -1308,4 +1370,20 @@ int main(int argc, char **argv)
         status = animate(f, &o);
     scm_file_destroy(f);
     return status;
+}
+
+/* What did not reach stdout (a full disk, a closed file) is a failed
+ * write, not a success: status, or EXIT_IO (said) when it was 0. */
+static int finish_output(int status)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout))
+        return status;
+    fprintf(stderr, "scm: writing the output failed: %s\n", strerror(errno));
+    return status == 0 ? EXIT_IO : status;
+}
+
+int main(int argc, char **argv)
+{
+    int status = run(argc, argv);
+    return finish_output(status);
 }

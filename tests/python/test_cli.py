@@ -305,6 +305,31 @@ def test_failed_writes_touch_nothing(scm_tool, examples, tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["arm.png", "full.png", "link.png"]
 
 
+def test_animations_write_through_links_as_pictures_do(scm_tool, examples, tmp_path):
+    # An animated SVG replaces the file a link points to, whole; the link
+    # stays (it was replaced by a file, and a link to a device was lost),
+    # and so do the file's permissions.
+    import os
+    import stat
+    real = tmp_path / "real.svg"
+    real.write_text("old")
+    os.chmod(real, 0o640)
+    link = tmp_path / "link.svg"
+    os.symlink(real.name, link)
+    run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds", "0.5",
+        "--fps", "4", "-o", link)
+    assert os.path.islink(link) and os.readlink(link) == real.name
+    assert real.read_text().count("<g visibility") == 2
+    assert stat.S_IMODE(os.stat(real).st_mode) == 0o640
+    full = tmp_path / "full.svg"
+    os.symlink("/dev/full", full)
+    p = run(scm_tool, "tug", examples / "fern.json", "--point", "tip", "--to", "40,-170",
+            "--steps", "2", "--animate", full, check=False)
+    assert p.returncode == 3 and "writing " in p.stderr and "full.svg" in p.stderr
+    assert os.path.islink(full) and os.readlink(full) == "/dev/full"
+    assert sorted(os.listdir(tmp_path)) == ["full.svg", "link.svg", "real.svg"]
+
+
 def test_animate_fits_the_whole_animation_loops_and_caps(scm_tool, examples, tmp_path):
     # One view for every frame: the walker walks right, and its last frame
     # still sits inside the picture (the first frame's view lost it).

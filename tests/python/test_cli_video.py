@@ -128,3 +128,15 @@ def test_no_ffmpeg_on_path_is_refused(scm_tool, examples, tmp_path):
     assert p.returncode == 1
     assert "needs ffmpeg, which is not installed" in p.stderr
     assert sorted(os.listdir(tmp_path)) == ["empty"]
+
+
+def test_a_video_through_a_link_replaces_its_target(scm_tool, examples, tmp_path, fake_ffmpeg):
+    env, log = fake_ffmpeg
+    (tmp_path / "real.mp4").write_bytes(b"old")
+    os.symlink("real.mp4", tmp_path / "link.mp4")
+    p = animate(scm_tool, examples, "link.mp4", env, tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert os.readlink(tmp_path / "link.mp4") == "real.mp4"
+    assert (tmp_path / "real.mp4").read_bytes() == b"fake video"
+    [call] = calls(log)
+    assert call["argv"][-1].startswith(f"file:{tmp_path / 'real.tmp-'}")
