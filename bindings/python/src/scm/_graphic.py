@@ -1,9 +1,11 @@
 """Graphics (the rendering map), display lists, and writing them as PNG,
 SVG, PDF or a numpy RGBA array through the cairo backend."""
+import os
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple, Union
+from typing import Any, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from ._core import (UnknownName, Unsupported, _call, _def, _in, _name_list, _out, _string,
                     ffi, lib)
@@ -25,6 +27,7 @@ class param:
 
 
 Number = Union[float, int, str, param]
+Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # an array of reals, or a list
 
 _KINDS = {"translate": (lib.SCM_TRANSFORM_TRANSLATE, 2), "rotate": (lib.SCM_TRANSFORM_ROTATE, 3),
           "scale": (lib.SCM_TRANSFORM_SCALE, 4), "affine": (lib.SCM_TRANSFORM_AFFINE, 6),
@@ -330,9 +333,38 @@ def scm_py_write(closure, data, length):
     return 0
 
 
-def _render_options(width, height, fit, margin, view, background):
+def _pixels(value: object, name: str) -> int:
+    """A width or height: a whole number (an int, not 100.5 or "100")."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected a whole number of pixels (an int), got {value!r}")
+    if not -2**31 <= value < 2**31:  # cffi's own words would not name the option
+        raise ValueError(f"{name}: {value} is not in 1 to 32768")
+    return int(value)
+
+
+def _real(value: object, name: str) -> float:
+    """A number option (not a string or a bool that float() would take)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a number, got {value!r}")
+    return float(value)
+
+
+def _render_options(width: object, height: object, fit: object, margin: object,
+                    view: object, background: object):
+    """scm_render_options from to_png's and save's options, each checked
+    here (the library checks the sizes' and margin's ranges). fit None:
+    fit unless a view is given."""
     o = ffi.new("scm_render_options *", lib.scm_render_default_options())
-    o.width, o.height, o.fit, o.margin = width, height, bool(fit), margin
+    o.width, o.height = _pixels(width, "width"), _pixels(height, "height")
+    o.margin = _real(margin, "margin")
+    if fit is None:
+        fit = view is None
+    if not isinstance(fit, (bool, np.bool_)):
+        raise TypeError(f"fit: expected True or False, got {fit!r}")
+    if fit and view is not None:  # the view would be ignored without a word
+        raise ValueError("fit and view: fit=True scales the bounds into the image and "
+                         "ignores view; give view= alone (or fit=False) to draw through it")
+    o.fit = bool(fit)
     if view is not None:
         v, _ = _in(view, "view", 6)
         for i in range(6):
@@ -454,36 +486,44 @@ class DisplayList:
               lib.scm_py_write, handle)
         return b"".join(chunks)
 
-    def to_png(self, width=256, height=256, fit=True, margin=8.0, view=None,
-               background=None) -> bytes:
-        """PNG bytes. fit scales the bounds into the image; else `view` (an
-        affine a, b, c, d, e, f) maps picture to pixels."""
+    def to_png(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
+               margin: float = 8.0, view: Optional[Numbers] = None,
+               background: Optional[Numbers] = None) -> bytes:
+        """PNG bytes, width x height pixels. fit (the default unless a view
+        is given) scales the bounds into the image within margin; else
+        `view` (an affine a, b, c, d, e, f) maps picture to pixels: give
+        the same view to every frame of a drag and nothing jumps in scale
+        (fit() makes one). background: RGBA (default transparent)."""
         return self._write(lib.SCM_FORMAT_PNG, width, height, fit, margin, view, background)
 
-    def to_svg(self, width=256, height=256, fit=True, margin=8.0, view=None,
-               background=None) -> str:
+    def to_svg(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
+               margin: float = 8.0, view: Optional[Numbers] = None,
+               background: Optional[Numbers] = None) -> str:
         """An SVG document (options as to_png, in points)."""
         return self._write(lib.SCM_FORMAT_SVG, width, height, fit, margin, view,
                            background).decode("utf-8")
 
-    def to_pdf(self, width=256, height=256, fit=True, margin=8.0, view=None,
-               background=None) -> bytes:
+    def to_pdf(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
+               margin: float = 8.0, view: Optional[Numbers] = None,
+               background: Optional[Numbers] = None) -> bytes:
         """PDF bytes (options as to_png, in points)."""
         return self._write(lib.SCM_FORMAT_PDF, width, height, fit, margin, view, background)
 
-    def to_rgba(self, width=256, height=256, fit=True, margin=8.0, view=None,
-                background=None, out: Optional[np.ndarray] = None) -> np.ndarray:
-        """(height, width, 4) uint8 straight RGBA, written in place into
-        `out` when given."""
+    def to_rgba(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
+                margin: float = 8.0, view: Optional[Numbers] = None,
+                background: Optional[Numbers] = None,
+                out: Optional["npt.NDArray[np.uint8]"] = None) -> "npt.NDArray[np.uint8]":
+        """(height, width, 4) uint8 straight RGBA (options as to_png),
+        written in place into `out` when given."""
         _need_cairo()
+        options = _render_options(width, height, fit, margin, view, background)
         if out is None:
-            out = np.zeros((height, width, 4), dtype=np.uint8)
+            out = np.zeros((options.height, options.width, 4), dtype=np.uint8)
         elif out.dtype != np.uint8 or out.shape != (height, width, 4):
             raise ValueError(f"out: expected a uint8 array of shape {(height, width, 4)}")
         elif not out.flags.c_contiguous or not out.flags.writeable:
             raise ValueError("out: the array must be C-contiguous and writeable")
-        _call(lib.scm_cairo_render_rgba, self._ptr,
-              _render_options(width, height, fit, margin, view, background),
+        _call(lib.scm_cairo_render_rgba, self._ptr, options,
               ffi.cast("unsigned char *", ffi.from_buffer(out, require_writable=True)), out.size)
         return out
 
@@ -499,17 +539,19 @@ class DisplayList:
         address = int(cairocffi.ffi.cast("uintptr_t", pointer))
         _call(lib.scm_cairo_draw, self._ptr, ffi.cast("cairo_t *", address))
 
-    def save(self, path: str, **options):
-        """Writes a PNG, SVG or PDF file, chosen by the path's extension."""
+    def save(self, path: Union[str, "os.PathLike[str]"], *, width: int = 256,
+             height: int = 256, fit: Optional[bool] = None, margin: float = 8.0,
+             view: Optional[Numbers] = None, background: Optional[Numbers] = None) -> None:
+        """Writes a PNG, SVG or PDF file, chosen by the path's extension
+        (options as to_png). Everything is checked before the file is
+        touched, and the file is replaced atomically (scm_cairo_write_file):
+        a refusal or a failure leaves what was there as it was."""
         _need_cairo()
-        ext = str(path).rsplit(".", 1)[-1].lower()
+        ext = os.fspath(path).rsplit(".", 1)[-1].lower()
         fmt = _choice({"png": lib.SCM_FORMAT_PNG, "svg": lib.SCM_FORMAT_SVG,
                        "pdf": lib.SCM_FORMAT_PDF}, ext, "extension")
-        args = {k: options.get(k, d) for k, d in (("width", 256), ("height", 256), ("fit", True),
-                                                  ("margin", 8.0), ("view", None),
-                                                  ("background", None))}
-        with open(path, "wb") as f:
-            f.write(self._write(fmt, **args))
+        options = _render_options(width, height, fit, margin, view, background)
+        _call(lib.scm_cairo_write_file, self._ptr, fmt, os.fsencode(path), options)
 
     def _repr_png_(self):
         return self.to_png() if HAS_CAIRO else None
