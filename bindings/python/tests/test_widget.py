@@ -5,6 +5,7 @@ Jupyter's: state from GET /state, model.send() as POST /msg, answered by
 the widget's own handler in this process. A mouse drags the fern's tip;
 the Python scene follows. Screenshots go to build/web-screens/.
 """
+import base64
 import functools
 import http.server
 import io
@@ -83,6 +84,48 @@ def test_locked_factors_hold():
     x, y = sc.tug_point_position("hand")
     w.tug("hand", x - 30, y + 20)
     np.testing.assert_array_equal(sc.factor("shoulder")[1], before)
+
+
+# What nbconvert and notebook viewers render, richest first (nbconvert's
+# default display_data_priority); the widget view needs the live front end.
+STATIC_PRIORITY = ["text/html", "application/pdf", "text/latex", "image/svg+xml", "image/png",
+                   "image/jpeg", "text/markdown", "text/plain"]
+
+
+def saved_output(obj):
+    """The display_data output Jupyter would store in the .ipynb for obj:
+    IPython's own formatter, the bundle made JSON as the kernel sends it."""
+    from IPython.core.formatters import DisplayFormatter
+    data, metadata = DisplayFormatter().format(obj)
+    return json.loads(json.dumps({"output_type": "display_data", "data": data,
+                                  "metadata": metadata}))
+
+
+@pytest.mark.skipif(not scm.HAS_CAIRO, reason="built without cairo")
+def test_without_a_live_front_end_the_cell_shows_the_picture():
+    pytest.importorskip("IPython")
+    sc = fern()
+    w = Widget(sc, width=400, height=300)
+    output = saved_output(w)
+    data = output["data"]
+    assert "application/vnd.jupyter.widget-view+json" in data  # the live view is still there
+    shown = next(kind for kind in STATIC_PRIORITY if kind in data)
+    assert shown == "image/svg+xml" and "<svg" in data[shown]
+    png = Image.open(io.BytesIO(base64.b64decode(data["image/png"]))).convert("RGBA")
+    assert png.size == (400, 300)
+    view = w.view_affine()
+    want = Image.open(io.BytesIO(sc.render().to_png(400, 300, view=view,
+                                                    background=(1, 1, 1, 1)))).convert("RGBA")
+    assert np.array_equal(np.asarray(png), np.asarray(want))
+    assert len(set(np.asarray(png).reshape(-1, 4)[:, :3].sum(axis=1).tolist())) > 10  # drawn
+    assert "growth" in data["text/plain"]
+    assert "object at 0x" not in data["text/plain"]
+    # Driven from Python, the still follows the scene, in the same view.
+    w.tug("tip", 40.0, -170.0)
+    after = saved_output(w)["data"]["image/png"]
+    assert after != data["image/png"] and w.view_affine() == view
+    SCREENS.mkdir(parents=True, exist_ok=True)
+    (SCREENS / "widget-still-after-tug.png").write_bytes(base64.b64decode(after))
 
 
 def test_display_items_match_the_javascript_binding_shape():

@@ -16,11 +16,17 @@ way newer positions replace each other, so a slow kernel only falls
 behind by one move. The drawing code is the web player's (draw.mjs).
 
 Changed the scene from Python? Call refresh() to redraw it.
+
+Without a live front end (nbconvert, a notebook viewer on the web, a
+headless run) the cell shows a still picture instead: the display bundle
+carries the scene as PNG and SVG beside the widget view, drawn with the
+widget's view at the moment it is displayed.
 """
 from __future__ import annotations
 
+import base64
 import pathlib
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 try:
     import anywidget
@@ -30,7 +36,7 @@ except ImportError as e:  # an optional dependency: say how to get it
                       "(or pip install 'libscm[widget]')") from e
 
 from ._core import Error
-from ._graphic import DisplayList
+from ._graphic import HAS_CAIRO, DisplayList
 from ._scene import Scene
 
 _HERE = pathlib.Path(__file__).resolve().parent
@@ -162,6 +168,38 @@ class Widget(anywidget.AnyWidget):
         """Advances the scene's time (behaviours, clips), then redraws."""
         self.scene.step(dt)
         self.refresh()
+
+    def still(self) -> DisplayList:
+        """What the cell shows as a still picture: the scene's display
+        list (draw it with view_affine() at width x height)."""
+        return self.scene.render()
+
+    def view_affine(self) -> Tuple[float, float, float, float, float, float]:
+        """The widget's view as an affine (a, b, c, d, e, f): picture to
+        pixels, the same for every frame (so a drag never rescales)."""
+        scale, tx, ty = self.view
+        return (scale, 0.0, 0.0, scale, tx, ty)
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+        """The widget view (a live front end draws it), and the scene as
+        PNG and SVG for everything else: Jupyter stores the whole bundle in
+        the notebook and a viewer without the widget's JavaScript shows the
+        richest picture it knows, where it would show only text/plain."""
+        live = super()._repr_mimebundle_(**kwargs)  # anywidget: (data, metadata) or None
+        bundle, metadata = (dict(live[0]), dict(live[1])) if isinstance(live, tuple) else \
+            (dict(live or {}), {})
+        bundle["text/plain"] = repr(self)
+        if HAS_CAIRO:
+            picture = self.still()
+            options = dict(width=self.width, height=self.height, view=self.view_affine(),
+                           background=(1.0, 1.0, 1.0, 1.0))
+            bundle["image/png"] = base64.b64encode(picture.to_png(**options)).decode("ascii")
+            bundle["image/svg+xml"] = picture.to_svg(**options)
+        return bundle, metadata
+
+    def __repr__(self) -> str:
+        return (f"scm.Widget({self.width} x {self.height}, factors {list(self.scene.factors)}, "
+                f"tug points {list(self.scene.tug_points)}, spec {self.scene.spec!r})")
 
     def _on_message(self, _widget, content: Any, _buffers) -> None:
         if isinstance(content, dict) and content.get("type") == "tug":
