@@ -8,6 +8,7 @@ import shutil
 import subprocess
 
 import pytest
+from PIL import Image, ImageOps
 
 import scm
 from conftest import ROOT
@@ -61,3 +62,10 @@ def test_python_blocks_run_in_order(tmp_path, monkeypatch, capsys):
     assert "'parent': 'head'" in printed and "drawn first: ['l_upper_arm'" in printed
     assert (tmp_path / "tutorial-cartoon.png").read_bytes().startswith(b"\x89PNG")
     assert "masses apart: 7" in printed  # seven different pushes, seven swings
+    assert "drag: 8 scales fitted frame by frame, one with view=" in printed
+    first, last = (Image.open(tmp_path / f"tutorial-drag-{i}.png").convert("L")
+                   for i in (1, 8))
+    # One view: the arm's top-left corner (its shoulder) is drawn at the
+    # same pixel in both frames, while the hand has moved.
+    ink = [ImageOps.invert(im).getbbox() for im in (first, last)]
+    assert ink[0][:2] == ink[1][:2] and ink[0] != ink[1]
