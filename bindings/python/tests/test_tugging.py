@@ -273,7 +273,7 @@ def test_a_report_is_built_from_its_fields():
         (0.5, 0.25, 3, "stalled", 2)
     assert r == scm.Report(**r.as_dict()) and r != scm.Report()
     assert repr(r).startswith("Report(residual_before=0.5, residual_after=0.25, steps=3,")
-    with pytest.raises(TypeError, match="no field 'speed'"):
+    with pytest.raises(TypeError, match="no keyword argument 'speed'"):
         scm.Report(speed=1)
     with pytest.raises(TypeError, match="at most 9 fields"):
         scm.Report(*range(10))

@@ -2,22 +2,35 @@
 the Python layer over libscm's core. Arrays cross into C without copies
 (numpy buffers through ffi.from_buffer); every object keeps alive what it
 depends on, so objects can be dropped in any order."""
+import inspect
 import math
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import (TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Optional, Sequence,
+                    Tuple, TypedDict, TypeVar, Union, cast)
 
 import numpy as np
+import numpy.typing as npt
 
 from ._scm_cffi import ffi, lib
 
+if TYPE_CHECKING:  # for the annotations only: _graphic imports this module
+    from typing_extensions import Unpack
+
+    from ._graphic import DisplayList, Graphic
+
 __all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
            "EvalPlan", "TugPlan", "live_allocations"]
+
+# The types of the public API's parameters (py.typed: a user's mypy checks them).
+Key = Union[int, str]                               # a name, or its index
+Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # reals: a list, a tuple, an array
+Params = Optional[Sequence[Key]]                    # parameters by name or index; None: all
 
 
 class Error(Exception):
     """A call that libscm refused. `status` is the C status name
     ("SCM_ERR_NOT_FINITE"), the message the library's own."""
 
-    def __init__(self, message: str, status: str):
+    def __init__(self, message: str, status: str) -> None:
         super().__init__(message)
         self.status = status
 
@@ -41,7 +54,7 @@ class NotFinite(Error, ValueError):
 class UnknownName(Error, KeyError):
     """No symbol, factor, parameter or point has that name."""
 
-    def __str__(self):  # KeyError would quote the message
+    def __str__(self) -> str:  # KeyError would quote the message
         return self.args[0]
 
 
@@ -120,10 +133,77 @@ def live_allocations() -> int:
     return lib.scm_py_live_allocations()
 
 
-def _names(strings):
-    """char*[] for names, and the buffers that must outlive the call."""
-    keep = [ffi.new("char[]", s.encode("utf-8")) for s in strings]
+def _sequence(items: object, what: str) -> List[Any]:
+    """items as a list: a sequence of names (or indices), refused when it is
+    one string, which list() would split into one-letter names."""
+    if isinstance(items, (str, bytes)):
+        raise TypeError(f"{what}: expected a sequence of names, got the string {items!r} "
+                        f"(write [{items!r}] for one name)")
+    try:
+        return list(cast(Iterable[Any], items))
+    except TypeError:
+        raise TypeError(f"{what}: expected a sequence of names, got "
+                        f"{type(items).__name__}") from None
+
+
+def _names(strings: object, what: str = "names"):
+    """char*[] for a sequence of names, and the buffers that must outlive
+    the call."""
+    keep = []
+    for i, s in enumerate(_sequence(strings, what)):
+        if not isinstance(s, str):
+            raise TypeError(f"{what}[{i}]: expected a name (a string), got {s!r}")
+        keep.append(ffi.new("char[]", s.encode("utf-8")))
     return ffi.new("char *[]", keep), keep
+
+
+def _whole(value: object, name: str) -> int:
+    """An integer option (not 2.5, "3" or True), in C's int range."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {value!r}")
+    if not -2**31 <= value < 2**31:  # cffi's own words would not name the option
+        raise ValueError(f"{name}: {value} is out of range")
+    return int(value)
+
+
+def _real(value: object, name: str) -> float:
+    """A number option (not a string or a bool, which float() would take)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a number, got {value!r}")
+    return float(value)
+
+
+class NoOtherKeywords(TypedDict):
+    """No keys: what **refused of the functions with options is typed as,
+    so that a type checker refuses a keyword they do not take ("did you
+    mean ...?") while at run time it lands in refused, for _refuse."""
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _refusing_others(fn: _F) -> _F:
+    """Marks fn, whose last parameter **refused catches the keywords it has
+    no parameter for, and which begins with `if refused: _refuse(...)`:
+    Python's own TypeError would name the stranger but not the keywords fn
+    takes. fn itself is returned (nothing is added to a call); its
+    signature, as inspect shows it, leaves **refused out."""
+    kinds = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    signature = inspect.signature(fn)
+    fn.__scm_keywords__ = tuple(  # type: ignore[attr-defined]
+        n for n, p in signature.parameters.items() if p.kind in kinds and n != "self")
+    fn.__signature__ = signature.replace(  # type: ignore[attr-defined]
+        parameters=[p for p in signature.parameters.values()
+                    if p.kind != inspect.Parameter.VAR_KEYWORD])
+    return fn
+
+
+def _refuse(fn: Callable[..., Any], refused: Dict[str, Any]) -> None:
+    """The TypeError for keywords fn (marked by _refusing_others) does not
+    take, naming them and listing the ones it does."""
+    strangers = ", ".join(repr(k) for k in refused)
+    raise TypeError(f"scm.{fn.__qualname__}() has no keyword argument {strangers}; its "
+                    f"keywords are {', '.join(fn.__scm_keywords__)}")  # type: ignore[attr-defined]
 
 
 def _string(cdata):
@@ -204,10 +284,12 @@ class Complex:
     """A simplicial complex: named symbols and top-level simplices (section
     2.3). Immutable."""
 
-    def __init__(self, symbols: Sequence[str], simplices: Sequence[Sequence[str]]):
-        sym, keep1 = _names(symbols)
+    def __init__(self, symbols: Sequence[str], simplices: Sequence[Sequence[str]]) -> None:
+        sym, keep1 = _names(symbols, "symbols")
+        simplices = [_sequence(s, f"simplices[{i}]")
+                     for i, s in enumerate(_sequence(simplices, "simplices"))]
         members = [m for s in simplices for m in s]
-        mem, keep2 = _names(members)
+        mem, keep2 = _names(members, "simplices")
         sizes = ffi.new("size_t[]", [len(s) for s in simplices] or [0])
         out = ffi.new("scm_complex **")
         _call(lib.scm_complex_create_named, _def("scm_complex_def"), len(symbols), sym,
@@ -215,18 +297,18 @@ class Complex:
         self._ptr = ffi.gc(out[0], lib.scm_complex_destroy)
 
     @classmethod
-    def _borrow(cls, ptr):
+    def _borrow(cls, ptr: Any) -> "Complex":
         self = cls.__new__(cls)
         self._ptr = ffi.gc(lib.scm_complex_reference(ptr), lib.scm_complex_destroy)
         return self
 
     @property
-    def symbols(self):
+    def symbols(self) -> Tuple[str, ...]:
         """Symbol names, in index order."""
         return _name_list(lib.scm_complex_symbol_count, lib.scm_complex_symbol_name, self._ptr)
 
     @property
-    def simplices(self):
+    def simplices(self) -> Tuple[Tuple[str, ...], ...]:
         """Top-level simplices as tuples of symbol names."""
         names = self.symbols
         out = []
@@ -257,14 +339,14 @@ class Complex:
         theirs = other.symbols
         return {s: theirs[out[i]] for i, s in enumerate(self.symbols)}, bool(iso[0])
 
-    def locate(self, weights, tolerance: float = 1e-9) -> int:
+    def locate(self, weights: Numbers, tolerance: float = 1e-9) -> int:
         """The simplex holding a point of the standard embedding."""
         w, p = _in(weights, "weights")
         out = ffi.new("size_t *")
         _call(lib.scm_complex_locate, self._ptr, p, w.size, tolerance, out)
         return out[0]
 
-    def layout(self) -> np.ndarray:
+    def layout(self) -> "npt.NDArray[np.float64]":
         """Where a state-space diagram draws each symbol: (symbols, 2), in
         about a unit square (scm_complex_layout; the same on every machine)."""
         n = len(self.symbols)
@@ -272,9 +354,10 @@ class Complex:
         _call(lib.scm_complex_layout, self._ptr, p, 2 * n)
         return out
 
-    def simplices_containing(self, face: Sequence[str]):
+    def simplices_containing(self, face: Sequence[str]) -> List[int]:
         """Indices of the top-level simplices that contain face (symbol names)."""
         symbols = self.symbols
+        face = _sequence(face, "face")
         for s in face:
             if s not in symbols:
                 raise UnknownName(f"face: no symbol named '{s}'", "SCM_ERR_UNKNOWN_NAME")
@@ -287,7 +370,7 @@ class Complex:
               count)
         return [out[i] for i in range(count[0])]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         simplices = [list(s) for s in self.simplices]
         return f"Complex(symbols={list(self.symbols)}, simplices={simplices})"
 
@@ -295,29 +378,47 @@ class Complex:
 class Space:
     """A state space: the cross product of complexes (its factors)."""
 
-    def __init__(self, factors: Sequence[Complex], names: Optional[Sequence[str]] = None):
-        self._factors = list(factors)
+    def __init__(self, factors: Sequence[Complex], names: Optional[Sequence[str]] = None) -> None:
+        self._factors = _sequence(factors, "factors")
+        for i, f in enumerate(self._factors):
+            if not isinstance(f, Complex):
+                raise TypeError(f"factors[{i}]: expected an scm.Complex, got {type(f).__name__}")
         arr = ffi.new("scm_complex *[]", [f._ptr for f in self._factors])
-        nm, keep = _names(names) if names is not None else (ffi.NULL, None)
+        nm, keep = _names(names, "names") if names is not None else (ffi.NULL, None)
         out = ffi.new("scm_space **")
         _call(lib.scm_space_create, _def("scm_space_def"), len(self._factors), arr, nm, out)
         self._ptr = ffi.gc(out[0], lib.scm_space_destroy)
 
     @classmethod
-    def _borrow(cls, ptr):
+    def _borrow(cls, ptr: Any) -> "Space":
         self = cls.__new__(cls)
         self._ptr = ffi.gc(lib.scm_space_reference(ptr), lib.scm_space_destroy)
         self._factors = [Complex._borrow(lib.scm_space_factor(ptr, i))
                          for i in range(lib.scm_space_factor_count(ptr))]
         return self
 
-    factors = property(lambda self: tuple(self._factors))
-    vertex_count = property(lambda self: lib.scm_space_vertex_count(self._ptr))
-    zone_count = property(lambda self: lib.scm_space_zone_count(self._ptr))
-    symbol_count = property(lambda self: lib.scm_space_symbol_count(self._ptr))
+    @property
+    def factors(self) -> Tuple[Complex, ...]:
+        """The factors' complexes, in order."""
+        return tuple(self._factors)
 
     @property
-    def factor_names(self):
+    def vertex_count(self) -> int:
+        """Vertices of the space: the product of the factors' symbol counts."""
+        return int(lib.scm_space_vertex_count(self._ptr))
+
+    @property
+    def zone_count(self) -> int:
+        """Zones: one per choice of a top-level simplex in each factor."""
+        return int(lib.scm_space_zone_count(self._ptr))
+
+    @property
+    def symbol_count(self) -> int:
+        """Symbols of every factor: the length of a state's dense weights."""
+        return int(lib.scm_space_symbol_count(self._ptr))
+
+    @property
+    def factor_names(self) -> Tuple[str, ...]:
         """The factors' names (S1, S2, ... when none were given)."""
         return _name_list(lib.scm_space_factor_count, lib.scm_space_factor_name, self._ptr)
 
@@ -331,7 +432,7 @@ class Space:
 
     def vertex_index(self, symbols: Sequence[str]) -> int:
         """The vertex with one symbol per factor (factor 0 slowest)."""
-        nm, keep = _names(symbols)
+        nm, keep = _names(symbols, "symbols")
         out = ffi.new("size_t *")
         _call(lib.scm_space_vertex_index_named, self._ptr, nm, len(symbols), out)
         return out[0]
@@ -352,26 +453,26 @@ class Space:
 
     def zone_index(self, simplices: Sequence[int]) -> int:
         """The zone with these simplices, one a factor."""
-        arr = ffi.new("size_t[]", list(simplices) or [0])
+        arr = ffi.new("size_t[]", _sequence(simplices, "simplices") or [0])
         out = ffi.new("size_t *")
         _call(lib.scm_space_zone_index, self._ptr, arr, len(simplices), out)
         return out[0]
 
-    def symbol_offset(self, factor) -> int:
+    def symbol_offset(self, factor: Key) -> int:
         """Where the factor's symbols start in a state's dense weights."""
         f = self.factor_index(factor)
         if not 0 <= f < len(self._factors):
             raise IndexError(f"factor {f}: the space has {len(self._factors)} factors")
         return lib.scm_space_symbol_offset(self._ptr, f)
 
-    def zone_corners(self, zone: int):
+    def zone_corners(self, zone: int) -> List[int]:
         """The zone's corner vertices, in the order zone data uses."""
         n = lib.scm_space_zone_corner_count(self._ptr, zone)
         out = ffi.new("size_t[]", max(n, 1))
         _call(lib.scm_space_zone_corners, self._ptr, zone, out, n)
         return [out[i] for i in range(n)]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Space({list(self.factor_names)}, {self.vertex_count} vertices, "
                 f"{self.zone_count} zones)")
 
@@ -379,14 +480,14 @@ class Space:
 class State:
     """A point of a space: per factor an owning simplex and its weights."""
 
-    def __init__(self, space: Space):
+    def __init__(self, space: Space) -> None:
         self.space = space
         out = ffi.new("scm_state **")
         _call(lib.scm_state_create, _def("scm_state_def"), space._ptr, out)
         self._ptr = ffi.gc(out[0], lib.scm_state_destroy)
 
     @classmethod
-    def _clone(cls, ptr, space):
+    def _clone(cls, ptr: Any, space: "Space") -> "State":
         self = cls.__new__(cls)
         self.space = space
         out = ffi.new("scm_state **")
@@ -394,11 +495,11 @@ class State:
         self._ptr = ffi.gc(out[0], lib.scm_state_destroy)
         return self
 
-    def assign(self, other: "State"):
+    def assign(self, other: "State") -> None:
         """Makes this state equal to other (of the same space), in place."""
         _call(lib.scm_state_copy, self._ptr, other._ptr)
 
-    def factor_weights(self, factor) -> np.ndarray:
+    def factor_weights(self, factor: Key) -> "npt.NDArray[np.float64]":
         """Dense weights of one factor (one per symbol)."""
         f = self.space.factor_index(factor)
         if not 0 <= f < len(self.space.factors):
@@ -407,9 +508,11 @@ class State:
         _call(lib.scm_state_factor_weights, self._ptr, f, p, out.size)
         return out
 
-    def set_factor_named(self, factor: str, weights: Dict[str, float]):
+    def set_factor_named(self, factor: str, weights: Dict[str, float]) -> None:
         """Sets a factor from {symbol: weight} (the symbols of one simplex)."""
-        nm, keep = _names(list(weights))
+        if not isinstance(weights, dict):
+            raise TypeError(f"weights: expected {{symbol: weight}}, got {type(weights).__name__}")
+        nm, keep = _names(list(weights), "weights")
         w, p = _in(list(weights.values()), "weights")
         _call(lib.scm_state_set_factor_named, self._ptr, factor.encode(), len(weights), nm, p)
 
@@ -418,39 +521,39 @@ class State:
         return State._clone(self._ptr, self.space)
 
     @property
-    def weights(self) -> np.ndarray:
+    def weights(self) -> "npt.NDArray[np.float64]":
         """Dense weights of all factors, one after another (a copy; see
         get_weights to fill an array of yours)."""
         return self.get_weights()
 
     @weights.setter
-    def weights(self, values):
+    def weights(self, values: Numbers) -> None:
         w, p = _in(values, "weights", self.space.symbol_count)
         _call(lib.scm_state_set_weights, self._ptr, p, w.size)
 
-    def get_weights(self, out: Optional[np.ndarray] = None) -> np.ndarray:
+    def get_weights(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """Dense weights of all factors, written into out when given."""
         out, p = _out(out, (self.space.symbol_count,), "out")
         _call(lib.scm_state_get_weights, self._ptr, p, out.size)
         return out
 
-    def set_factor(self, factor, simplex: int, weights):
+    def set_factor(self, factor: Key, simplex: int, weights: Numbers) -> None:
         """Sets a factor to a simplex (by index) and its weights in simplex order."""
         w, p = _in(weights, "weights")
         _call(lib.scm_state_set_factor, self._ptr, self.space.factor_index(factor), simplex, p,
               w.size)
 
-    def set_factor_weights(self, factor, weights):
+    def set_factor_weights(self, factor: Key, weights: Numbers) -> None:
         """Sets a factor from dense weights (one per symbol)."""
         w, p = _in(weights, "weights")
         _call(lib.scm_state_set_factor_weights, self._ptr, self.space.factor_index(factor), p,
               w.size)
 
-    def set_vertex(self, symbols: Sequence[str]):
+    def set_vertex(self, symbols: Sequence[str]) -> None:
         """Moves to the vertex with these symbols (one per factor)."""
         _call(lib.scm_state_set_vertex_index, self._ptr, self.space.vertex_index(symbols))
 
-    def factor_simplex(self, factor) -> int:
+    def factor_simplex(self, factor: Key) -> int:
         """The index of the simplex that owns the factor's weights."""
         return lib.scm_state_factor_simplex(self._ptr, self.space.factor_index(factor))
 
@@ -464,11 +567,11 @@ class State:
         """The index of the zone the state is in."""
         return lib.scm_state_zone(self._ptr)
 
-    def check(self):
+    def check(self) -> None:
         """Raises if the state's invariants do not hold (they always should)."""
         _call(lib.scm_state_check, self._ptr)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"State(zone={self.zone}, weights={self.weights.tolist()})"
 
 
@@ -479,11 +582,11 @@ class Model:
     """The re-parameterization map: one configuration per vertex of a space,
     multilinear in each zone (section 2.4), with hysteresis modes (A.2)."""
 
-    def __init__(self, space: Space, params: Sequence[str], discrete: int = 0):
+    def __init__(self, space: Space, params: Sequence[str], discrete: int = 0) -> None:
         self.space = space
         d = _def("scm_model_def")
-        d.discrete_count = discrete
-        nm, keep = _names(params)
+        d.discrete_count = _whole(discrete, "discrete")
+        nm, keep = _names(params, "params")
         out = ffi.new("scm_model **")
         _call(lib.scm_model_create, d, space._ptr, len(params), nm, out)
         self._ptr = ffi.gc(out[0], lib.scm_model_destroy)
@@ -491,19 +594,22 @@ class Model:
         self._index_arrays: Dict[Optional[tuple], tuple] = {}
 
     @classmethod
-    def _borrow(cls, ptr):
+    def _borrow(cls, ptr: Any) -> "Model":
         self = cls.__new__(cls)
         self._ptr = ffi.gc(lib.scm_model_reference(ptr), lib.scm_model_destroy)
         self.space = Space._borrow(lib.scm_model_space(ptr))
         self._n_params = lib.scm_model_param_count(ptr)
-        self._index_arrays: Dict[Optional[tuple], tuple] = {}
+        self._index_arrays = {}
         return self
 
     # Fixed when the model is made: read once, not through C at every call.
-    param_count = property(lambda self: self._n_params)
+    @property
+    def param_count(self) -> int:
+        """How many parameters a configuration has."""
+        return self._n_params
 
     @property
-    def param_names(self):
+    def param_names(self) -> Tuple[str, ...]:
         """Parameter names, in index order."""
         return _name_list(lib.scm_model_param_count, lib.scm_model_param_name, self._ptr)
 
@@ -518,6 +624,8 @@ class Model:
     def _params(self, params):
         """size_t[] of parameter indices (None: all), and their count; kept
         per tuple of indices, since a host tugs the same ones every frame."""
+        if isinstance(params, (str, bytes)):  # tuple("xy") would be ("x", "y")
+            _sequence(params, "params")
         try:
             key = None if params is None else tuple(params)
             hit = self._index_arrays.get(key)
@@ -533,37 +641,37 @@ class Model:
         return made
 
     @property
-    def vertices(self) -> np.ndarray:
+    def vertices(self) -> "npt.NDArray[np.float64]":
         """(vertices, parameters) configurations (a copy)."""
         out, p = _out(None, (self.space.vertex_count, self.param_count), "vertices")
         _call(lib.scm_model_get_vertices, self._ptr, p, out.size)
         return out
 
     @vertices.setter
-    def vertices(self, values):
+    def vertices(self, values: Numbers) -> None:
         v, p = _in(values, "vertices", self.space.vertex_count * self.param_count)
         _call(lib.scm_model_set_vertices, self._ptr, p, v.size)
 
-    def set_vertex(self, symbols: Sequence[str], config):
+    def set_vertex(self, symbols: Sequence[str], config: Numbers) -> None:
         """Sets the configuration of the vertex with these symbols."""
-        nm, keep = _names(symbols)
+        nm, keep = _names(symbols, "symbols")
         c, p = _in(config, "config")
         _call(lib.scm_model_set_vertex_named, self._ptr, nm, len(symbols), p, c.size)
 
-    def vertex(self, vertex: Union[int, Sequence[str]]) -> np.ndarray:
+    def vertex(self, vertex: Union[int, Sequence[str]]) -> "npt.NDArray[np.float64]":
         """The configuration at a vertex (index or one symbol a factor)."""
         v = vertex if isinstance(vertex, (int, np.integer)) else self.space.vertex_index(vertex)
         out, p = _out(None, (self.param_count,), "config")
         _call(lib.scm_model_get_vertex, self._ptr, v, p, out.size)
         return out
 
-    def eval(self, state: State, out: Optional[np.ndarray] = None) -> np.ndarray:
+    def eval(self, state: State, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """The configuration at state (into out when given)."""
         out, p = _out_flat(out, self._n_params, "out")
         _call(lib.scm_model_eval, self._ptr, state._ptr, p, self._n_params)
         return out
 
-    def plan_eval(self, state: State, out: Optional[np.ndarray] = None) -> "EvalPlan":
+    def plan_eval(self, state: State, out: Optional["npt.NDArray[np.float64]"] = None) -> "EvalPlan":
         """eval(state, out=out) as a plan for a frame loop: plan() evaluates
         at the state's current point into plan.out (out, a float64
         C-contiguous array of param_count numbers, used in place; None: a
@@ -572,14 +680,14 @@ class Model:
         return EvalPlan(lib.scm_model_eval, (self._ptr, state._ptr, p, self._n_params), out,
                         (self, state))
 
-    def eval_subset(self, state: State, params, out=None) -> np.ndarray:
+    def eval_subset(self, state: State, params: Params, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """The configuration's params (names or indices) at state."""
         idx, n = self._params(params)
         out, p = _out(out, (n,), "out")
         _call(lib.scm_model_eval_subset, self._ptr, state._ptr, idx, n, p)
         return out
 
-    def jacobian(self, state: State, params=None, out=None) -> np.ndarray:
+    def jacobian(self, state: State, params: Params = None, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """(params, zone weights) Jacobian at state."""
         idx, n = self._params(params)
         cols = lib.scm_state_zone_weight_count(state._ptr)
@@ -587,23 +695,23 @@ class Model:
         _call(lib.scm_model_jacobian, self._ptr, state._ptr, idx, n, p, out.size)
         return out
 
-    def mode(self, param) -> str:
+    def mode(self, param: Key) -> str:
         """The parameter's hysteresis mode: conservative, semi-conservative or non-conservative."""
         m = lib.scm_model_param_mode(self._ptr, self.param_index(param))
         return {v: k for k, v in _MODES.items()}[m]
 
-    def set_mode(self, param, mode: str):
+    def set_mode(self, param: Key, mode: str) -> None:
         """Sets the parameter's hysteresis mode (appendix A.2)."""
         if mode not in _MODES:
             raise ValueError(f"mode: expected one of {list(_MODES)}, got {mode!r}")
         _call(lib.scm_model_set_param_mode, self._ptr, self.param_index(param), _MODES[mode])
 
-    def set_zone_relative(self, param, zone: int, values):
+    def set_zone_relative(self, param: Key, zone: int, values: Numbers) -> None:
         """Semi-conservative: the zone's relative values at its corners."""
         v, p = _in(values, "values")
         _call(lib.scm_model_set_zone_relative, self._ptr, self.param_index(param), zone, p, v.size)
 
-    def set_zone_differences(self, param, zone: int, dx):
+    def set_zone_differences(self, param: Key, zone: int, dx: Numbers) -> None:
         """Non-conservative: the zone's corner-to-corner differences
         (corners x corners, row-major)."""
         v, p = _in(dx, "dx")
@@ -613,7 +721,7 @@ class Model:
     def _corners(self, zone):
         return lib.scm_space_zone_corner_count(self.space._ptr, zone)
 
-    def zone_relative(self, param, zone: int) -> Tuple[np.ndarray, bool]:
+    def zone_relative(self, param: Key, zone: int) -> Tuple["npt.NDArray[np.float64]", bool]:
         """Semi-conservative data of a zone: (values at its corners, whether
         the zone has its own data rather than the vertex fallback)."""
         own = ffi.new("int *")
@@ -622,7 +730,7 @@ class Model:
               out.size, own)
         return out, bool(own[0])
 
-    def zone_differences(self, param, zone: int) -> Tuple[np.ndarray, bool]:
+    def zone_differences(self, param: Key, zone: int) -> Tuple["npt.NDArray[np.float64]", bool]:
         """Non-conservative data of a zone: ((corners, corners) differences,
         whether the zone has its own data)."""
         n = self._corners(zone)
@@ -632,11 +740,11 @@ class Model:
               out.size, own)
         return out, bool(own[0])
 
-    def clear_zone_data(self, param, zone: int):
+    def clear_zone_data(self, param: Key, zone: int) -> None:
         """Makes the zone fall back on the vertex configurations again."""
         _call(lib.scm_model_clear_zone_data, self._ptr, self.param_index(param), zone)
 
-    def data_zones(self, param) -> List[int]:
+    def data_zones(self, param: Key) -> List[int]:
         """The zones with their own hysteresis data for param."""
         count = ffi.new("size_t *")
         i = self.param_index(param)
@@ -652,7 +760,7 @@ class Model:
         _call(lib.scm_model_zone_discrete, self._ptr, zone, arr, n)
         return [arr[i] for i in range(n)]
 
-    def clear_zone_discrete(self, zone: int):
+    def clear_zone_discrete(self, zone: int) -> None:
         """Makes the zone's discrete value fall back on the default."""
         _call(lib.scm_model_clear_zone_discrete, self._ptr, zone)
 
@@ -661,22 +769,23 @@ class Model:
         """Integers per zone of the discrete value (a draw order, say)."""
         return lib.scm_model_discrete_count(self._ptr)
 
-    def set_zone_discrete(self, zone: Optional[int], values: Sequence[int]):
+    def set_zone_discrete(self, zone: Optional[int], values: Sequence[int]) -> None:
         """The zone's discrete value (zone None: the default)."""
-        arr = ffi.new("int32_t[]", list(values) or [0])
+        values = _sequence(values, "values")
+        arr = ffi.new("int32_t[]", values or [0])
         if zone is None:
             _call(lib.scm_model_set_discrete_default, self._ptr, arr, len(values))
         else:
             _call(lib.scm_model_set_zone_discrete, self._ptr, zone, arr, len(values))
 
-    def discrete(self, state: State):
+    def discrete(self, state: State) -> List[int]:
         """The discrete value of the state's zone."""
         n = self.discrete_count
         arr = ffi.new("int32_t[]", max(n, 1))
         _call(lib.scm_model_discrete, self._ptr, state._ptr, arr, n)
         return [arr[i] for i in range(n)]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Model({list(self.param_names)} over {self.space!r})"
 
 
@@ -703,7 +812,7 @@ class Report:
     FIELDS = ("residual_before", "residual_after", "steps", "zones_entered", "on_boundary",
               "stop", "face_moves", "stationarity", "restarts")
 
-    def __init__(self, *values, **fields):
+    def __init__(self, *values: Any, **fields: Any) -> None:
         """Report() is the library's initial report (what a tug then fills);
         Report(residual_before, ..., restarts), by position or name, one
         with those fields."""
@@ -717,7 +826,8 @@ class Report:
                             f"got {len(values)}")
         for name, value in [*zip(self.FIELDS, values), *fields.items()]:
             if name not in self.FIELDS:
-                raise TypeError(f"Report: no field {name!r}")
+                raise TypeError(f"scm.Report() has no keyword argument {name!r}; its keywords "
+                                f"are {', '.join(self.FIELDS)}")
             if name == "stop":
                 if value not in _STOPS:
                     raise ValueError(f"stop: expected one of {list(_STOPS)}, got {value!r}")
@@ -773,14 +883,14 @@ class Report:
     def __reduce__(self):  # pickle and the copy module: the fields, not the C struct
         return Report, tuple(getattr(self, name) for name in self.FIELDS)
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         if not isinstance(other, Report):
             return NotImplemented
         return self.as_dict() == other.as_dict()
 
     __hash__ = None  # type: ignore[assignment]  # filled in place: not hashable
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "Report(" + ", ".join(f"{k}={v!r}" for k, v in self.as_dict().items()) + ")"
 
 
@@ -793,25 +903,42 @@ def _report_out(report: Optional[Report]) -> Report:
     return report
 
 
-def _options(space, max_iterations=None, tolerance=None, svd_rtol=None, damping=None,
-             svd=None, locked=(), max_face_moves=None, stationarity_tol=None,
-             max_restarts=None):
+# The tugs' keyword options: scm_tug_options's fields of the same names
+# (scm_tug.h says what each does), and how each is checked.
+_TUG_OPTIONS = (("max_iterations", _whole), ("tolerance", _real), ("svd_rtol", _real),
+                ("damping", _real), ("max_face_moves", _whole), ("stationarity_tol", _real),
+                ("max_restarts", _whole))
+
+
+def _options(space: Optional["Space"], max_iterations: Optional[int], tolerance: Optional[float],
+             svd_rtol: Optional[float], damping: Optional[float], svd: Optional[str],
+             locked: Sequence[Key], max_face_moves: Optional[int],
+             stationarity_tol: Optional[float], max_restarts: Optional[int]):
+    """The scm_tug_options a tug's keyword options make, and what must
+    outlive the call; (NULL, None) when every option is left at its default
+    (the library's own defaults: no struct to fill, the per-frame path)."""
+    if (max_iterations is None and tolerance is None and svd_rtol is None and damping is None
+            and svd is None and max_face_moves is None and stationarity_tol is None
+            and max_restarts is None and isinstance(locked, (tuple, list)) and not locked):
+        return ffi.NULL, None
     o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
-    keep = None
-    given = dict(max_iterations=max_iterations, max_face_moves=max_face_moves,
-                 stationarity_tol=stationarity_tol, max_restarts=max_restarts,
-                 tolerance=tolerance, svd_rtol=svd_rtol, damping=damping)
-    for field, value in given.items():  # the C struct's fields of the same names
+    values = (max_iterations, tolerance, svd_rtol, damping, max_face_moves, stationarity_tol,
+              max_restarts)
+    for (field, check), value in zip(_TUG_OPTIONS, values):
         if value is not None:
-            setattr(o, field, value)
+            setattr(o, field, check(value, field))
     if svd is not None:
         if svd not in _SVD:
             raise ValueError(f"svd: expected one of {list(_SVD)}, got {svd!r}")
         o.svd = _SVD[svd]
-    if locked:
-        keep = ffi.new("size_t[]", [space.factor_index(f) for f in locked])
+    keep = None
+    factors = _sequence(locked, "locked")
+    if factors:
+        if space is None:
+            raise ValueError("locked: this tug takes no locked factors")
+        keep = ffi.new("size_t[]", [space.factor_index(f) for f in factors])
         o.locked_factors = keep
-        o.n_locked_factors = len(locked)
+        o.n_locked_factors = len(factors)
     return o, keep
 
 
@@ -833,10 +960,10 @@ class _Plan:
 
     __slots__ = ("_fn", "_args", "_result", "_keep")
 
-    def __init__(self, fn, args, result, keep):
+    def __init__(self, fn: Any, args: Tuple[Any, ...], result: Any, keep: Any) -> None:
         self._fn, self._args, self._result, self._keep = fn, args, result, keep
 
-    def __call__(self):
+    def __call__(self) -> Any:
         _call(self._fn, *self._args)
         return self._result
 
@@ -848,9 +975,13 @@ class EvalPlan(_Plan):
 
     __slots__ = ()
 
+    if TYPE_CHECKING:  # what plan() returns, for a type checker (the call is _Plan's)
+        def __call__(self) -> "npt.NDArray[np.float64]": ...
+
     @property
-    def out(self) -> np.ndarray:
-        return self._result
+    def out(self) -> "npt.NDArray[np.float64]":
+        """The array plan() writes the configuration into."""
+        return self._result  # type: ignore[no-any-return]
 
 
 class TugPlan(_Plan):
@@ -860,25 +991,30 @@ class TugPlan(_Plan):
 
     __slots__ = ()
 
+    if TYPE_CHECKING:
+        def __call__(self) -> Report: ...
+
     @property
-    def goal(self) -> np.ndarray:
-        return self._keep[0]
+    def goal(self) -> "npt.NDArray[np.float64]":
+        """The goal plan() tugs toward: write it in place."""
+        return self._keep[0]  # type: ignore[no-any-return]
 
     @property
     def report(self) -> Report:
-        return self._result
+        """The report plan() fills in place."""
+        return self._result  # type: ignore[no-any-return]
 
 
-def _tug(fn, head, goal, weights, n, space, options, report) -> Report:
+def _tug(fn: Any, head: Tuple[Any, ...], goal: Numbers, weights: Optional[Numbers], n: int,
+         options: Tuple[Any, Any], report: Optional[Report]) -> Report:
     """fn(*head, goal, row weights, options, report): the tugging calls
-    (no options: NULL, the library's defaults)."""
+    (options: what _options made; NULL for the library's defaults)."""
     g, gp = _in(goal, "goal", n)
     wp = ffi.NULL
     if weights is not None:
         w, wp = _in(weights, "weights", n)
-    o, keep = _options(space, **options) if options else (ffi.NULL, None)
     rep = _report_out(report)
-    _call(fn, *head, gp, wp, o, rep._c)
+    _call(fn, *head, gp, wp, options[0], rep._c)
     return rep
 
 
@@ -936,25 +1072,35 @@ def scm_py_tug_moved(user, before, after, crossed):
 class Tugger:
     """Scratch for tugging states of a space (appendix A.1)."""
 
-    def __init__(self, space: Space, max_rows: int = 4):
+    def __init__(self, space: Space, max_rows: int = 4) -> None:
         self.space = space
         out = ffi.new("scm_tugger **")
         _call(lib.scm_tugger_create, _def("scm_tugger_def"), space._ptr, max_rows, out)
         self._ptr = ffi.gc(out[0], lib.scm_tugger_destroy)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Tugger({self.space!r})"
 
-    def tug_target(self, state: State, fn: Callable[[State], Tuple[Any, Any]], goal,
-                   weights=None, moved: Optional[Callable[[State, State, bool], None]] = None,
-                   report: Optional[Report] = None, **options) -> Report:
+    @_refusing_others
+    def tug_target(self, state: State, fn: Callable[[State], Tuple[Any, Any]], goal: Numbers,
+                   weights: Optional[Numbers] = None,
+                   moved: Optional[Callable[[State, State, bool], None]] = None,
+                   report: Optional[Report] = None, *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> Report:
         """Tugs any quantities: fn(state) returns (values, jacobian), the
         len(goal) values at state and their Jacobian with respect to the
         state's zone weights ((rows, state.zone_weight_count), columns as
         Model.jacobian lays them out). moved(before, after, crossed), if
         given, is told of every move the tug commits. An exception in fn
         ends the call, leaves the state as it was and is raised; one in
-        moved is raised when the call returns (the state has moved)."""
+        moved is raised when the call returns (the state has moved).
+        Options as Tugger.tug."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Tugger.tug_target, refused)
         g, gp = _in(goal, "goal")
         target = _Target(fn, moved, self.space)
         handle = ffi.new_handle(target)
@@ -964,7 +1110,8 @@ class Tugger:
         if weights is not None:
             w, wp = _in(weights, "weights", g.size)
             t.row_weights = wp
-        o, keep = _options(self.space, **options)
+        o, keep = _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd, locked,
+                           max_face_moves, stationarity_tol, max_restarts)
         rep = _report_out(report)
         try:
             _call(lib.scm_tugger_tug, self._ptr, state._ptr, t, o, rep._c)
@@ -976,42 +1123,73 @@ class Tugger:
             raise target.error
         return rep
 
-    def tug(self, state: State, model: Model, params, goal, weights=None,
-            report: Optional[Report] = None, **options) -> Report:
-        """Moves state so that the model's params approach goal (report:
-        a Report to fill instead of a new one)."""
+    @_refusing_others
+    def tug(self, state: State, model: Model, params: Params, goal: Numbers,
+            weights: Optional[Numbers] = None, report: Optional[Report] = None,
+            *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> Report:
+        """Moves state so that the model's params (names or indices; None:
+        all) approach goal (report: a Report to fill instead of a new one).
+
+        Options, keywords only (None: the library's default, scm_tug.h):
+        max_iterations, tolerance, svd_rtol, damping, svd ("auto",
+        "lapacke" or "internal"), locked (factors of the space that must
+        not move, names or indices), max_face_moves, stationarity_tol,
+        max_restarts. Instance's and Scene's tugs take the same."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Tugger.tug, refused)
         idx, n = model._params(params)
         return _tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
-                    goal, weights, n, self.space, options, report)
+                    goal, weights, n,
+                    _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd, locked,
+                           max_face_moves, stationarity_tol, max_restarts),
+                    report)
 
-    def plan_tug(self, state: State, model: Model, params, goal: Optional[np.ndarray] = None,
-                 weights=None, report: Optional[Report] = None, **options) -> "TugPlan":
+    @_refusing_others
+    def plan_tug(self, state: State, model: Model, params: Params,
+                 goal: Optional["npt.NDArray[np.float64]"] = None,
+                 weights: Optional[Numbers] = None, report: Optional[Report] = None,
+                 *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> "TugPlan":
         """tug(state, model, params, goal, ...) as a plan for a frame loop:
         plan() tugs toward what plan.goal holds at that moment and returns
         plan.report, filled in place. goal (a float64 C-contiguous array of
         len(params) numbers) is read in place at every call; None: a new
-        array of zeros. Parameters, weights and options are read here,
-        once; the library checks the goal's numbers at every call."""
+        array of zeros. Parameters, weights and options (as tug's) are read
+        here, once; the library checks the goal's numbers at every call."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Tugger.plan_tug, refused)
         idx, n = model._params(params)
         return _plan_tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
-                         goal, weights, n, self.space, options, report,
-                         (idx, self, state, model))
+                         goal, weights, n,
+                         _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd, locked,
+                           max_face_moves, stationarity_tol, max_restarts),
+                         report, (idx, self, state, model))
 
 
-def _plan_tug(fn, head, goal, weights, n, space, options, report, keep) -> TugPlan:
+def _plan_tug(fn: Any, head: Tuple[Any, ...], goal: Optional["npt.NDArray[np.float64]"],
+              weights: Optional[Numbers], n: int, options: Tuple[Any, Any],
+              report: Optional[Report], keep: Tuple[Any, ...]) -> "TugPlan":
     """A plan of fn(*head, goal, row weights, options, report), the way
     _tug calls it, holding what the call's pointers point into (keep)."""
     g, gp = _bound(goal, n, "goal", False)
     w, wp = (None, ffi.NULL) if weights is None else _in(weights, "weights", n)
-    o, held = _options(space, **options) if options else (ffi.NULL, None)
     rep = _report_out(report)
-    return TugPlan(fn, (*head, gp, wp, o, rep._c), rep, (g, w, o, held) + keep)
+    return TugPlan(fn, (*head, gp, wp, options[0], rep._c), rep, (g, w, options) + keep)
 
 
 class Instance:
     """A model's state and the actual values of its hysteretic parameters."""
 
-    def __init__(self, model: Model, state: Optional["State"] = None):
+    def __init__(self, model: Model, state: Optional["State"] = None) -> None:
         """Starts at `state` (default: the first vertex), its actual values
         the map's values there."""
         self.model = model
@@ -1022,7 +1200,7 @@ class Instance:
         _call(lib.scm_instance_create, d, model._ptr, out)
         self._ptr = ffi.gc(out[0], lib.scm_instance_destroy)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Instance(zone={lib.scm_state_zone(lib.scm_instance_state(self._ptr))}, " \
                f"config={self.eval().tolist()})"
 
@@ -1031,18 +1209,18 @@ class Instance:
         """A copy of the instance's state."""
         return State._clone(lib.scm_instance_state(self._ptr), self.model.space)
 
-    def move(self, state: State):
+    def move(self, state: State) -> None:
         """Moves to state, accumulating hysteretic parameters along the way."""
         _call(lib.scm_instance_move, self._ptr, state._ptr)
 
-    def eval(self, out=None) -> np.ndarray:
+    def eval(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """The configuration with the actual values of hysteretic parameters."""
         n = self.model._n_params
         out, p = _out_flat(out, n, "out")
         _call(lib.scm_instance_eval, self._ptr, p, n)
         return out
 
-    def plan_eval(self, out: Optional[np.ndarray] = None) -> "EvalPlan":
+    def plan_eval(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "EvalPlan":
         """eval(out=out) as a plan for a frame loop, as Model.plan_eval:
         plan() writes the configuration the instance is at then into
         plan.out (out: float64, C-contiguous, used in place; None: new)."""
@@ -1050,30 +1228,43 @@ class Instance:
         out, p = _bound(out, n, "out", True)
         return EvalPlan(lib.scm_instance_eval, (self._ptr, p, n), out, (self,))
 
-    def plan_tug(self, tugger: Tugger, params, goal: Optional[np.ndarray] = None, weights=None,
-                 report: Optional[Report] = None, **options) -> "TugPlan":
+    @_refusing_others
+    def plan_tug(self, tugger: Tugger, params: Params,
+                 goal: Optional["npt.NDArray[np.float64]"] = None,
+                 weights: Optional[Numbers] = None, report: Optional[Report] = None,
+                 *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> "TugPlan":
         """tug(tugger, params, goal, ...) as a plan, as Tugger.plan_tug:
         plan() tugs toward what plan.goal holds at that moment, accumulating
         hysteretic values, and returns plan.report, filled in place."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Instance.plan_tug, refused)
         idx, n = self.model._params(params)
         return _plan_tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights,
-                         n, self.model.space, options, report, (idx, self, tugger))
+                         n, _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                             locked, max_face_moves, stationarity_tol, max_restarts), report,
+                         (idx, self, tugger))
 
-    def actual(self, param) -> float:
+    def actual(self, param: Key) -> float:
         """The accumulated actual value of a parameter."""
         v = ffi.new("double *")
         _call(lib.scm_instance_get_actual, self._ptr, self.model.param_index(param), v)
-        return v[0]
+        return float(v[0])
 
-    def set_actual(self, param, value: float):
+    def set_actual(self, param: Key, value: float) -> None:
         """Sets the actual value of a hysteretic parameter."""
         _call(lib.scm_instance_set_actual, self._ptr, self.model.param_index(param), value)
 
-    def reset_actual(self):
+    def reset_actual(self) -> None:
         """Resets every actual value to the map's relative value."""
         _call(lib.scm_instance_reset_actual, self._ptr)
 
-    def jacobian(self, params=None, out=None) -> np.ndarray:
+    def jacobian(self, params: Params = None,
+                 out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
         """The Jacobian of params (actual values) with respect to the zone's weights."""
         idx, n = self.model._params(params)
         cols = lib.scm_state_zone_weight_count(lib.scm_instance_state(self._ptr))
@@ -1081,24 +1272,46 @@ class Instance:
         _call(lib.scm_instance_jacobian, self._ptr, idx, n, p, out.size)
         return out
 
-    def tug(self, tugger: Tugger, params, goal, weights=None,
-            report: Optional[Report] = None, **options) -> Report:
-        """Tugs params toward goal, accumulating hysteretic values as it moves."""
+    @_refusing_others
+    def tug(self, tugger: Tugger, params: Params, goal: Numbers,
+            weights: Optional[Numbers] = None, report: Optional[Report] = None,
+            *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> Report:
+        """Tugs params toward goal, accumulating hysteretic values as it
+        moves (options as Tugger.tug)."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Instance.tug, refused)
         idx, n = self.model._params(params)
         return _tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights, n,
-                    self.model.space, options, report)
+                    _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                             locked, max_face_moves, stationarity_tol, max_restarts), report)
 
-    def tug_points(self, tugger: Tugger, graphic, points, goals, weights=None,
-                   report: Optional[Report] = None, **options) -> Report:
+    @_refusing_others
+    def tug_points(self, tugger: Tugger, graphic: "Graphic", points: Sequence[Key],
+                   goals: Numbers, weights: Optional[Numbers] = None,
+                   report: Optional[Report] = None, *, max_iterations: Optional[int] = None,
+            tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+            damping: Optional[float] = None, svd: Optional[str] = None,
+            locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+            stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> Report:
         """Tugs tug points of graphic (names or indices) toward goals
-        ((x, y) per point): image-space tugging."""
-        idx = [graphic.tug_point_index(p) for p in points]
+        ((x, y) per point, flat): image-space tugging (options as
+        Tugger.tug)."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Instance.tug_points, refused)
+        idx = [graphic.tug_point_index(p) for p in _sequence(points, "points")]
         pts = ffi.new("size_t[]", idx or [0])
         return _tug(lib.scm_instance_tug_points,
                     (self._ptr, tugger._ptr, graphic._ptr, pts, len(idx)), goals, weights,
-                    2 * len(idx), self.model.space, options, report)
+                    2 * len(idx), _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                             locked, max_face_moves, stationarity_tol, max_restarts), report)
 
-    def render(self, graphic):
+    def render(self, graphic: "Graphic") -> "DisplayList":
         """The display list of graphic at the instance's configuration and zone's draw order."""
         from ._graphic import DisplayList
         dl = DisplayList()

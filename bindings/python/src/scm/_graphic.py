@@ -2,13 +2,19 @@
 SVG, PDF or a numpy RGBA array through the cairo backend."""
 import os
 from dataclasses import dataclass
-from typing import Any, List, Optional, Sequence, Tuple, Union
+from typing import (TYPE_CHECKING, Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple,
+                    Union, overload)
 
 import numpy as np
 import numpy.typing as npt
 
-from ._core import (UnknownName, Unsupported, _call, _def, _in, _name_list, _out, _string,
-                    ffi, lib)
+from ._core import (Key, NoOtherKeywords, UnknownName, Unsupported, _call, _def, _in, _name_list,
+                    _out, _real, _refuse, _refusing_others, _sequence, _string, _whole, ffi, lib)
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from ._mesh import Mesh
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
 
@@ -19,15 +25,17 @@ class param:
     """A binding to configuration parameter `index` (plain numbers are
     constants; strings name a parameter of the graphic)."""
 
-    def __init__(self, index: int):
-        self.index = int(index)
+    def __init__(self, index: int) -> None:
+        self.index = _whole(index, "index")
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"param({self.index})"
 
 
 Number = Union[float, int, str, param]
 Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # an array of reals, or a list
+# A paint: RGBA numbers (each a constant or a parameter) or a gradient dict.
+Paint = Union[Sequence[Number], Dict[str, Any]]
 
 _KINDS = {"translate": (lib.SCM_TRANSFORM_TRANSLATE, 2), "rotate": (lib.SCM_TRANSFORM_ROTATE, 3),
           "scale": (lib.SCM_TRANSFORM_SCALE, 4), "affine": (lib.SCM_TRANSFORM_AFFINE, 6),
@@ -59,8 +67,8 @@ class Graphic:
     or their names (names can then be used in bindings and match a
     model's parameters)."""
 
-    def __init__(self, params: Union[int, Sequence[str]] = 0):
-        self.param_names = None if isinstance(params, int) else tuple(params)
+    def __init__(self, params: Union[int, Sequence[str]] = 0) -> None:
+        self.param_names = None if isinstance(params, int) else tuple(_sequence(params, "params"))
         n = params if isinstance(params, int) else len(params)
         out = ffi.new("scm_graphic **")
         _call(lib.scm_graphic_create, _def("scm_graphic_def"), n, out)
@@ -68,16 +76,27 @@ class Graphic:
         self.preview: Optional[np.ndarray] = None  # configuration _repr_png_ shows
 
     @classmethod
-    def _borrow(cls, ptr):
+    def _borrow(cls, ptr: Any) -> "Graphic":
         self = cls.__new__(cls)
         self.param_names = None
         self._ptr = ffi.gc(lib.scm_graphic_reference(ptr), lib.scm_graphic_destroy)
         self.preview = None
         return self
 
-    param_count = property(lambda self: lib.scm_graphic_param_count(self._ptr))
-    frame_count = property(lambda self: lib.scm_graphic_frame_count(self._ptr))
-    item_count = property(lambda self: lib.scm_graphic_item_count(self._ptr))
+    @property
+    def param_count(self) -> int:
+        """How many configuration parameters the graphic reads."""
+        return int(lib.scm_graphic_param_count(self._ptr))
+
+    @property
+    def frame_count(self) -> int:
+        """Frames, the root (frame 0) included."""
+        return int(lib.scm_graphic_frame_count(self._ptr))
+
+    @property
+    def item_count(self) -> int:
+        """Top-level items: paths, groups and instances."""
+        return int(lib.scm_graphic_item_count(self._ptr))
 
     def _binding(self, value: Number, where: str):
         b = ffi.new("scm_binding *")
@@ -112,7 +131,7 @@ class Graphic:
             self.name_frame(out[0], name)
         return out[0]
 
-    def name_frame(self, frame: int, name: str):
+    def name_frame(self, frame: int, name: str) -> None:
         """Names an added frame (distinct within the graphic; frame 0 is "root")."""
         _call(lib.scm_graphic_name_frame, self._ptr, frame, name.encode())
 
@@ -159,12 +178,15 @@ class Graphic:
         g.extend = _choice(_EXTENDS, spec.get("extend", "pad"), "extend")
         return g
 
+    @_refusing_others
     def add_path(self, commands: Sequence[tuple], frames: Optional[Sequence[int]] = None,
-                 frame: int = 0, fill=None, stroke=None, stroke_width: Number = 1.0,
+                 frame: int = 0, fill: Optional[Paint] = None, stroke: Optional[Paint] = None,
+                 stroke_width: Number = 1.0,
                  join: str = "miter", cap: str = "butt", opacity: Number = 1.0,
                  group: Optional[int] = None, fill_rule: str = "nonzero",
                  miter_limit: Number = 10.0, dashes: Sequence[Number] = (),
-                 dash_offset: Number = 0.0) -> Optional[int]:
+                 dash_offset: Number = 0.0,
+            **refused: "Unpack[NoOtherKeywords]") -> Optional[int]:
         """A path from commands ("M", x, y), ("L", x, y), ("C", x1, y1, x2,
         y2, x, y), ("Z",); fill and stroke are RGBA 4-tuples, gradients
         (a dict, see _gradient: linear or radial, stops of (offset, r, g, b,
@@ -172,6 +194,8 @@ class Graphic:
         (else all in `frame`); fill_rule "nonzero" or "evenodd"; dashes are
         dash and gap lengths (up to 16). Returns its top-level item index,
         or None inside a group."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(Graphic.add_path, refused)
         ops: List[int] = []
         coords: List[Number] = []
         for c in commands:
@@ -262,7 +286,17 @@ class Graphic:
         _call(lib.scm_graphic_tug_point_index, self._ptr, point.encode(), out)
         return out[0]
 
-    def tug_point_position(self, point, config, jacobian: bool = False):
+    @overload
+    def tug_point_position(self, point: Key, config: Numbers,
+                           jacobian: Literal[False] = False) -> "npt.NDArray[np.float64]": ...
+
+    @overload
+    def tug_point_position(self, point: Key, config: Numbers, jacobian: Literal[True]
+                           ) -> Tuple["npt.NDArray[np.float64]", "npt.NDArray[np.float64]"]: ...
+
+    def tug_point_position(self, point: Key, config: Numbers, jacobian: bool = False
+                           ) -> Union["npt.NDArray[np.float64]",
+                                      Tuple["npt.NDArray[np.float64]", "npt.NDArray[np.float64]"]]:
         """The point's (x, y) for config; with jacobian, also d(x, y)/d(config)
         as a (2, params) array."""
         c, cp = _in(config, "config", self.param_count)
@@ -272,10 +306,11 @@ class Graphic:
             jac, jp = _out(None, (2, self.param_count), "jacobian")
         _call(lib.scm_graphic_tug_point_position, self._ptr, self.tug_point_index(point), cp,
               c.size, xy, jp, 0 if jac is None else jac.size)
-        pos = np.array([xy[0], xy[1]])
-        return (pos, jac) if jacobian else pos
+        pos = np.array([xy[0], xy[1]], dtype=np.float64)
+        return pos if jac is None else (pos, jac)
 
-    def render(self, config=None, order: Optional[Sequence[int]] = None) -> "DisplayList":
+    def render(self, config: Optional[Numbers] = None,
+               order: Optional[Sequence[int]] = None) -> "DisplayList":
         """The display list for config (zeros if None), items in document
         order or in `order` (a permutation of the top-level items)."""
         if config is None:
@@ -288,13 +323,13 @@ class Graphic:
         _call(lib.scm_graphic_render, self._ptr, cp, c.size, op, n, dl._ptr)
         return dl
 
-    def _repr_png_(self):
+    def _repr_png_(self) -> Optional[bytes]:
         return self.render(self.preview).to_png() if HAS_CAIRO else None
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> Optional[str]:
         return self.render(self.preview).to_svg() if HAS_CAIRO else None
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Graphic({self.param_count} params, {self.frame_count} frames, "
                 f"{self.item_count} items, tug points {list(self.tug_points)})")
 
@@ -340,13 +375,6 @@ def _pixels(value: object, name: str) -> int:
     if not -2**31 <= value < 2**31:  # cffi's own words would not name the option
         raise ValueError(f"{name}: {value} is not in 1 to 32768")
     return int(value)
-
-
-def _real(value: object, name: str) -> float:
-    """A number option (not a string or a bool that float() would take)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name}: expected a number, got {value!r}")
-    return float(value)
 
 
 def _render_options(width: object, height: object, fit: object, margin: object,
@@ -397,15 +425,15 @@ class DisplayList:
     """Absolute geometry and paints in draw order, from Graphic.render,
     Instance.render or Scene.render. Sequence of DisplayItem."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         out = ffi.new("scm_display_list **")
         _call(lib.scm_display_list_create, lib.scm_py_allocator(), out)
         self._ptr = ffi.gc(out[0], lib.scm_display_list_destroy)
 
-    def __len__(self):
-        return lib.scm_display_list_count(self._ptr)
+    def __len__(self) -> int:
+        return int(lib.scm_display_list_count(self._ptr))
 
-    def append(self, other: "DisplayList", transform=None) -> "DisplayList":
+    def append(self, other: "DisplayList", transform: Optional[Numbers] = None) -> "DisplayList":
         """Appends a copy of other's items, their points through transform
         (an affine a, b, c, d, e, f; None: identity): an overlay over a
         picture. Returns self."""
@@ -442,18 +470,18 @@ class DisplayList:
                            _drawn_gradient(it.fill_gradient),
                            _drawn_gradient(it.stroke_gradient))
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[DisplayItem]:
         return (self[i] for i in range(len(self)))
 
     @property
-    def bounds(self) -> np.ndarray:
+    def bounds(self) -> "npt.NDArray[np.float64]":
         """x0, y0, x1, y1 of every point, grown by half the stroke width."""
         box = np.empty(4)
         _call(lib.scm_display_list_bounds, self._ptr,
               ffi.cast("double *", ffi.from_buffer(box, require_writable=True)))
         return box
 
-    def fit(self, width: float, height: float, margin: float = 8.0) -> np.ndarray:
+    def fit(self, width: float, height: float, margin: float = 8.0) -> "npt.NDArray[np.float64]":
         """The view (a, b, c, d, e, f) that scales the bounds into width x
         height less margin, centred: what to_png(fit=True) draws with, and
         a Mesh's transform."""
@@ -462,13 +490,14 @@ class DisplayList:
               ffi.cast("double *", ffi.from_buffer(view, require_writable=True)))
         return view
 
-    def to_mesh(self, tolerance: float = 0.25, transform=None):
+    def to_mesh(self, tolerance: float = 0.25, transform: Optional[Numbers] = None) -> "Mesh":
         """This list as triangles (scm.Mesh) through transform (None:
         identity), within tolerance pixels of its curves."""
         from ._mesh import Mesh
         return Mesh(self, tolerance, transform)
 
-    def flatten(self, index: int, tolerance: float = 0.25, transform=None):
+    def flatten(self, index: int, tolerance: float = 0.25, transform: Optional[Numbers] = None
+                ) -> List[Tuple["npt.NDArray[np.float64]", bool]]:
         """Item index's path as polylines through transform (None:
         identity), within tolerance of its curves: a list of ((n, 2)
         points, closed), one a subpath."""
@@ -486,35 +515,51 @@ class DisplayList:
               lib.scm_py_write, handle)
         return b"".join(chunks)
 
+    @_refusing_others
     def to_png(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
                margin: float = 8.0, view: Optional[Numbers] = None,
-               background: Optional[Numbers] = None) -> bytes:
+               background: Optional[Numbers] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> bytes:
         """PNG bytes, width x height pixels. fit (the default unless a view
         is given) scales the bounds into the image within margin; else
         `view` (an affine a, b, c, d, e, f) maps picture to pixels: give
         the same view to every frame of a drag and nothing jumps in scale
         (fit() makes one). background: RGBA (default transparent)."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(DisplayList.to_png, refused)
         return self._write(lib.SCM_FORMAT_PNG, width, height, fit, margin, view, background)
 
+    @_refusing_others
     def to_svg(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
                margin: float = 8.0, view: Optional[Numbers] = None,
-               background: Optional[Numbers] = None) -> str:
+               background: Optional[Numbers] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> str:
         """An SVG document (options as to_png, in points)."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(DisplayList.to_svg, refused)
         return self._write(lib.SCM_FORMAT_SVG, width, height, fit, margin, view,
                            background).decode("utf-8")
 
+    @_refusing_others
     def to_pdf(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
                margin: float = 8.0, view: Optional[Numbers] = None,
-               background: Optional[Numbers] = None) -> bytes:
+               background: Optional[Numbers] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> bytes:
         """PDF bytes (options as to_png, in points)."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(DisplayList.to_pdf, refused)
         return self._write(lib.SCM_FORMAT_PDF, width, height, fit, margin, view, background)
 
+    @_refusing_others
     def to_rgba(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
                 margin: float = 8.0, view: Optional[Numbers] = None,
                 background: Optional[Numbers] = None,
-                out: Optional["npt.NDArray[np.uint8]"] = None) -> "npt.NDArray[np.uint8]":
+                out: Optional["npt.NDArray[np.uint8]"] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> "npt.NDArray[np.uint8]":
         """(height, width, 4) uint8 straight RGBA (options as to_png),
         written in place into `out` when given."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(DisplayList.to_rgba, refused)
         _need_cairo()
         options = _render_options(width, height, fit, margin, view, background)
         if out is None:
@@ -527,7 +572,7 @@ class DisplayList:
               ffi.cast("unsigned char *", ffi.from_buffer(out, require_writable=True)), out.size)
         return out
 
-    def draw(self, context) -> None:
+    def draw(self, context: Any) -> None:
         """Draws on a cairocffi Context in its current user space (picture
         coordinates): how a host composes scm pictures with its own
         drawing. The context must use the same libcairo as libscm."""
@@ -539,13 +584,17 @@ class DisplayList:
         address = int(cairocffi.ffi.cast("uintptr_t", pointer))
         _call(lib.scm_cairo_draw, self._ptr, ffi.cast("cairo_t *", address))
 
+    @_refusing_others
     def save(self, path: Union[str, "os.PathLike[str]"], *, width: int = 256,
              height: int = 256, fit: Optional[bool] = None, margin: float = 8.0,
-             view: Optional[Numbers] = None, background: Optional[Numbers] = None) -> None:
+             view: Optional[Numbers] = None, background: Optional[Numbers] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> None:
         """Writes a PNG, SVG or PDF file, chosen by the path's extension
         (options as to_png). Everything is checked before the file is
         touched, and the file is replaced atomically (scm_cairo_write_file):
         a refusal or a failure leaves what was there as it was."""
+        if refused:  # a keyword it does not take: say which it does
+            _refuse(DisplayList.save, refused)
         _need_cairo()
         ext = os.fspath(path).rsplit(".", 1)[-1].lower()
         fmt = _choice({"png": lib.SCM_FORMAT_PNG, "svg": lib.SCM_FORMAT_SVG,
@@ -553,11 +602,11 @@ class DisplayList:
         options = _render_options(width, height, fit, margin, view, background)
         _call(lib.scm_cairo_write_file, self._ptr, fmt, os.fsencode(path), options)
 
-    def _repr_png_(self):
+    def _repr_png_(self) -> Optional[bytes]:
         return self.to_png() if HAS_CAIRO else None
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> Optional[str]:
         return self.to_svg() if HAS_CAIRO else None
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"DisplayList({len(self)} items)"

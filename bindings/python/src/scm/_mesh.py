@@ -1,11 +1,12 @@
 """Display lists as triangle meshes for GPU hosts (scm_mesh.h): numpy
 arrays a renderer uploads as they are, and the batches that say how to
 draw them."""
-from typing import List, NamedTuple, Optional, Tuple
+from typing import Any, List, NamedTuple, Optional, Tuple
 
 import numpy as np
+import numpy.typing as npt
 
-from ._core import _call, _check, _in, ffi, lib
+from ._core import Numbers, _call, _check, _in, ffi, lib
 from ._graphic import DisplayList, _drawn_gradient
 
 __all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
@@ -26,7 +27,7 @@ def _options(tolerance, transform):
 
 
 def flatten(display_list: DisplayList, index: int, tolerance: float = 0.25,
-            transform=None) -> List[Tuple[np.ndarray, bool]]:
+            transform: Optional[Numbers] = None) -> List[Tuple["npt.NDArray[np.float64]", bool]]:
     """Item index's path as polylines in device pixels: a list of
     ((n, 2) float64 points, closed) a subpath (scm_display_list_flatten)."""
     opts = _options(tolerance, transform)
@@ -76,7 +77,7 @@ class Mesh:
     valid after the next build. Fills need GLU (HAS_GLU)."""
 
     def __init__(self, display_list: Optional[DisplayList] = None, tolerance: float = 0.25,
-                 transform=None):
+                 transform: Optional[Numbers] = None) -> None:
         out = ffi.new("scm_mesh **")
         _call(lib.scm_mesh_create, lib.scm_py_allocator(), out)
         self._ptr = ffi.gc(out[0], lib.scm_mesh_destroy)
@@ -85,7 +86,7 @@ class Mesh:
             self.build(display_list, tolerance, transform)
 
     def build(self, display_list: DisplayList, tolerance: float = 0.25,
-              transform=None) -> "Mesh":
+              transform: Optional[Numbers] = None) -> "Mesh":
         """Rebuilds from display_list (the mesh keeps its C memory: steady
         frames allocate nothing there). Returns self."""
         if not isinstance(display_list, DisplayList):
@@ -137,9 +138,9 @@ class Mesh:
                 "layers": r.n_layers, "offscreen_layers": r.n_offscreen_layers,
                 "curves": r.n_curves, "limited": r.n_limited}
 
-    def __len__(self):
+    def __len__(self) -> int:
         return lib.scm_mesh_index_count(self._ptr) // 3
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Mesh({len(self)} triangles, {lib.scm_mesh_vertex_count(self._ptr)} vertices, "
                 f"{lib.scm_mesh_batch_count(self._ptr)} batches)")

@@ -35,7 +35,7 @@ except ImportError as e:  # an optional dependency: say how to get it
     raise ImportError("scm.Widget needs anywidget: pip install anywidget "
                       "(or pip install 'libscm[widget]')") from e
 
-from ._core import Error
+from ._core import Error, _sequence
 from ._graphic import HAS_CAIRO, DisplayList
 from ._scene import Scene
 
@@ -121,11 +121,16 @@ class Widget(anywidget.AnyWidget):
     revision = traitlets.Int(0).tag(sync=True)
 
     def __init__(self, scene: Scene, width: int = 640, height: int = 480,
-                 locked: Sequence[str] = ()):
+                 locked: Sequence[str] = ()) -> None:
         if not isinstance(scene, Scene):
             raise TypeError(f"scene: expected an scm.Scene, got {type(scene).__name__}")
+        for name, value in (("width", width), ("height", height)):
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise TypeError(f"{name}: expected a whole number of pixels (an int), "
+                                f"got {value!r}")
         if width < 16 or height < 16:
             raise ValueError(f"width and height: at least 16 pixels, got {width} x {height}")
+        locked = _sequence(locked, "locked")
         for f in locked:
             scene.factor_index(f)  # an unknown name is refused now, not at the first drag
         super().__init__(width=width, height=height)
@@ -190,11 +195,11 @@ class Widget(anywidget.AnyWidget):
             (dict(live or {}), {})
         bundle["text/plain"] = repr(self)
         if HAS_CAIRO:
-            picture = self.still()
-            options = dict(width=self.width, height=self.height, view=self.view_affine(),
-                           background=(1.0, 1.0, 1.0, 1.0))
-            bundle["image/png"] = base64.b64encode(picture.to_png(**options)).decode("ascii")
-            bundle["image/svg+xml"] = picture.to_svg(**options)
+            picture, view, white = self.still(), self.view_affine(), (1.0, 1.0, 1.0, 1.0)
+            png = picture.to_png(self.width, self.height, view=view, background=white)
+            bundle["image/png"] = base64.b64encode(png).decode("ascii")
+            bundle["image/svg+xml"] = picture.to_svg(self.width, self.height, view=view,
+                                                     background=white)
         return bundle, metadata
 
     def __repr__(self) -> str:
