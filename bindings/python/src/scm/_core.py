@@ -23,6 +23,7 @@ __all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "I
 # The types of the public API's parameters (py.typed: a user's mypy checks them).
 Key = Union[int, str]                               # a name, or its index
 Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # reals: a list, a tuple, an array
+FloatArray = npt.NDArray[np.float64]                # what the library's numbers come back as
 Params = Optional[Sequence[Key]]                    # parameters by name or index; None: all
 
 
@@ -346,7 +347,7 @@ class Complex:
         _call(lib.scm_complex_locate, self._ptr, p, w.size, tolerance, out)
         return out[0]
 
-    def layout(self) -> "npt.NDArray[np.float64]":
+    def layout(self) -> FloatArray:
         """Where a state-space diagram draws each symbol: (symbols, 2), in
         about a unit square (scm_complex_layout; the same on every machine)."""
         n = len(self.symbols)
@@ -499,7 +500,7 @@ class State:
         """Makes this state equal to other (of the same space), in place."""
         _call(lib.scm_state_copy, self._ptr, other._ptr)
 
-    def factor_weights(self, factor: Key) -> "npt.NDArray[np.float64]":
+    def factor_weights(self, factor: Key) -> FloatArray:
         """Dense weights of one factor (one per symbol)."""
         f = self.space.factor_index(factor)
         if not 0 <= f < len(self.space.factors):
@@ -521,7 +522,7 @@ class State:
         return State._clone(self._ptr, self.space)
 
     @property
-    def weights(self) -> "npt.NDArray[np.float64]":
+    def weights(self) -> FloatArray:
         """Dense weights of all factors, one after another (a copy; see
         get_weights to fill an array of yours)."""
         return self.get_weights()
@@ -531,7 +532,7 @@ class State:
         w, p = _in(values, "weights", self.space.symbol_count)
         _call(lib.scm_state_set_weights, self._ptr, p, w.size)
 
-    def get_weights(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def get_weights(self, out: Optional[FloatArray] = None) -> FloatArray:
         """Dense weights of all factors, written into out when given."""
         out, p = _out(out, (self.space.symbol_count,), "out")
         _call(lib.scm_state_get_weights, self._ptr, p, out.size)
@@ -641,7 +642,7 @@ class Model:
         return made
 
     @property
-    def vertices(self) -> "npt.NDArray[np.float64]":
+    def vertices(self) -> FloatArray:
         """(vertices, parameters) configurations (a copy)."""
         out, p = _out(None, (self.space.vertex_count, self.param_count), "vertices")
         _call(lib.scm_model_get_vertices, self._ptr, p, out.size)
@@ -658,20 +659,20 @@ class Model:
         c, p = _in(config, "config")
         _call(lib.scm_model_set_vertex_named, self._ptr, nm, len(symbols), p, c.size)
 
-    def vertex(self, vertex: Union[int, Sequence[str]]) -> "npt.NDArray[np.float64]":
+    def vertex(self, vertex: Union[int, Sequence[str]]) -> FloatArray:
         """The configuration at a vertex (index or one symbol a factor)."""
         v = vertex if isinstance(vertex, (int, np.integer)) else self.space.vertex_index(vertex)
         out, p = _out(None, (self.param_count,), "config")
         _call(lib.scm_model_get_vertex, self._ptr, v, p, out.size)
         return out
 
-    def eval(self, state: State, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def eval(self, state: State, out: Optional[FloatArray] = None) -> FloatArray:
         """The configuration at state (into out when given)."""
         out, p = _out_flat(out, self._n_params, "out")
         _call(lib.scm_model_eval, self._ptr, state._ptr, p, self._n_params)
         return out
 
-    def plan_eval(self, state: State, out: Optional["npt.NDArray[np.float64]"] = None) -> "EvalPlan":
+    def plan_eval(self, state: State, out: Optional[FloatArray] = None) -> "EvalPlan":
         """eval(state, out=out) as a plan for a frame loop: plan() evaluates
         at the state's current point into plan.out (out, a float64
         C-contiguous array of param_count numbers, used in place; None: a
@@ -680,14 +681,16 @@ class Model:
         return EvalPlan(lib.scm_model_eval, (self._ptr, state._ptr, p, self._n_params), out,
                         (self, state))
 
-    def eval_subset(self, state: State, params: Params, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def eval_subset(self, state: State, params: Params,
+                    out: Optional[FloatArray] = None) -> FloatArray:
         """The configuration's params (names or indices) at state."""
         idx, n = self._params(params)
         out, p = _out(out, (n,), "out")
         _call(lib.scm_model_eval_subset, self._ptr, state._ptr, idx, n, p)
         return out
 
-    def jacobian(self, state: State, params: Params = None, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def jacobian(self, state: State, params: Params = None,
+                 out: Optional[FloatArray] = None) -> FloatArray:
         """(params, zone weights) Jacobian at state."""
         idx, n = self._params(params)
         cols = lib.scm_state_zone_weight_count(state._ptr)
@@ -721,7 +724,7 @@ class Model:
     def _corners(self, zone):
         return lib.scm_space_zone_corner_count(self.space._ptr, zone)
 
-    def zone_relative(self, param: Key, zone: int) -> Tuple["npt.NDArray[np.float64]", bool]:
+    def zone_relative(self, param: Key, zone: int) -> Tuple[FloatArray, bool]:
         """Semi-conservative data of a zone: (values at its corners, whether
         the zone has its own data rather than the vertex fallback)."""
         own = ffi.new("int *")
@@ -730,7 +733,7 @@ class Model:
               out.size, own)
         return out, bool(own[0])
 
-    def zone_differences(self, param: Key, zone: int) -> Tuple["npt.NDArray[np.float64]", bool]:
+    def zone_differences(self, param: Key, zone: int) -> Tuple[FloatArray, bool]:
         """Non-conservative data of a zone: ((corners, corners) differences,
         whether the zone has its own data)."""
         n = self._corners(zone)
@@ -976,10 +979,10 @@ class EvalPlan(_Plan):
     __slots__ = ()
 
     if TYPE_CHECKING:  # what plan() returns, for a type checker (the call is _Plan's)
-        def __call__(self) -> "npt.NDArray[np.float64]": ...
+        def __call__(self) -> FloatArray: ...
 
     @property
-    def out(self) -> "npt.NDArray[np.float64]":
+    def out(self) -> FloatArray:
         """The array plan() writes the configuration into."""
         return self._result  # type: ignore[no-any-return]
 
@@ -995,7 +998,7 @@ class TugPlan(_Plan):
         def __call__(self) -> Report: ...
 
     @property
-    def goal(self) -> "npt.NDArray[np.float64]":
+    def goal(self) -> FloatArray:
         """The goal plan() tugs toward: write it in place."""
         return self._keep[0]  # type: ignore[no-any-return]
 
@@ -1143,15 +1146,14 @@ class Tugger:
         if refused:  # a keyword it does not take: say which it does
             _refuse(Tugger.tug, refused)
         idx, n = model._params(params)
+        options = _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                           locked, max_face_moves, stationarity_tol, max_restarts)
         return _tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
-                    goal, weights, n,
-                    _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd, locked,
-                           max_face_moves, stationarity_tol, max_restarts),
-                    report)
+                    goal, weights, n, options, report)
 
     @_refusing_others
     def plan_tug(self, state: State, model: Model, params: Params,
-                 goal: Optional["npt.NDArray[np.float64]"] = None,
+                 goal: Optional[FloatArray] = None,
                  weights: Optional[Numbers] = None, report: Optional[Report] = None,
                  *, max_iterations: Optional[int] = None,
             tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
@@ -1168,14 +1170,13 @@ class Tugger:
         if refused:  # a keyword it does not take: say which it does
             _refuse(Tugger.plan_tug, refused)
         idx, n = model._params(params)
+        options = _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                           locked, max_face_moves, stationarity_tol, max_restarts)
         return _plan_tug(lib.scm_tugger_tug_params, (self._ptr, state._ptr, model._ptr, idx, n),
-                         goal, weights, n,
-                         _options(self.space, max_iterations, tolerance, svd_rtol, damping, svd, locked,
-                           max_face_moves, stationarity_tol, max_restarts),
-                         report, (idx, self, state, model))
+                         goal, weights, n, options, report, (idx, self, state, model))
 
 
-def _plan_tug(fn: Any, head: Tuple[Any, ...], goal: Optional["npt.NDArray[np.float64]"],
+def _plan_tug(fn: Any, head: Tuple[Any, ...], goal: Optional[FloatArray],
               weights: Optional[Numbers], n: int, options: Tuple[Any, Any],
               report: Optional[Report], keep: Tuple[Any, ...]) -> "TugPlan":
     """A plan of fn(*head, goal, row weights, options, report), the way
@@ -1213,14 +1214,14 @@ class Instance:
         """Moves to state, accumulating hysteretic parameters along the way."""
         _call(lib.scm_instance_move, self._ptr, state._ptr)
 
-    def eval(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def eval(self, out: Optional[FloatArray] = None) -> FloatArray:
         """The configuration with the actual values of hysteretic parameters."""
         n = self.model._n_params
         out, p = _out_flat(out, n, "out")
         _call(lib.scm_instance_eval, self._ptr, p, n)
         return out
 
-    def plan_eval(self, out: Optional["npt.NDArray[np.float64]"] = None) -> "EvalPlan":
+    def plan_eval(self, out: Optional[FloatArray] = None) -> "EvalPlan":
         """eval(out=out) as a plan for a frame loop, as Model.plan_eval:
         plan() writes the configuration the instance is at then into
         plan.out (out: float64, C-contiguous, used in place; None: new)."""
@@ -1230,7 +1231,7 @@ class Instance:
 
     @_refusing_others
     def plan_tug(self, tugger: Tugger, params: Params,
-                 goal: Optional["npt.NDArray[np.float64]"] = None,
+                 goal: Optional[FloatArray] = None,
                  weights: Optional[Numbers] = None, report: Optional[Report] = None,
                  *, max_iterations: Optional[int] = None,
             tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
@@ -1244,9 +1245,10 @@ class Instance:
         if refused:  # a keyword it does not take: say which it does
             _refuse(Instance.plan_tug, refused)
         idx, n = self.model._params(params)
+        options = _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                           locked, max_face_moves, stationarity_tol, max_restarts)
         return _plan_tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights,
-                         n, _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
-                             locked, max_face_moves, stationarity_tol, max_restarts), report,
+                         n, options, report,
                          (idx, self, tugger))
 
     def actual(self, param: Key) -> float:
@@ -1264,7 +1266,7 @@ class Instance:
         _call(lib.scm_instance_reset_actual, self._ptr)
 
     def jacobian(self, params: Params = None,
-                 out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+                 out: Optional[FloatArray] = None) -> FloatArray:
         """The Jacobian of params (actual values) with respect to the zone's weights."""
         idx, n = self.model._params(params)
         cols = lib.scm_state_zone_weight_count(lib.scm_instance_state(self._ptr))
@@ -1286,9 +1288,10 @@ class Instance:
         if refused:  # a keyword it does not take: say which it does
             _refuse(Instance.tug, refused)
         idx, n = self.model._params(params)
+        options = _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                           locked, max_face_moves, stationarity_tol, max_restarts)
         return _tug(lib.scm_instance_tug, (self._ptr, tugger._ptr, idx, n), goal, weights, n,
-                    _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
-                             locked, max_face_moves, stationarity_tol, max_restarts), report)
+                    options, report)
 
     @_refusing_others
     def tug_points(self, tugger: Tugger, graphic: "Graphic", points: Sequence[Key],
@@ -1306,10 +1309,11 @@ class Instance:
             _refuse(Instance.tug_points, refused)
         idx = [graphic.tug_point_index(p) for p in _sequence(points, "points")]
         pts = ffi.new("size_t[]", idx or [0])
+        options = _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                           locked, max_face_moves, stationarity_tol, max_restarts)
         return _tug(lib.scm_instance_tug_points,
                     (self._ptr, tugger._ptr, graphic._ptr, pts, len(idx)), goals, weights,
-                    2 * len(idx), _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
-                             locked, max_face_moves, stationarity_tol, max_restarts), report)
+                    2 * len(idx), options, report)
 
     def render(self, graphic: "Graphic") -> "DisplayList":
         """The display list of graphic at the instance's configuration and zone's draw order."""

@@ -8,8 +8,9 @@ from typing import (TYPE_CHECKING, Any, Dict, Iterator, List, Literal, Optional,
 import numpy as np
 import numpy.typing as npt
 
-from ._core import (Key, NoOtherKeywords, UnknownName, Unsupported, _call, _def, _in, _name_list,
-                    _out, _real, _refuse, _refusing_others, _sequence, _string, _whole, ffi, lib)
+from ._core import (FloatArray, Key, NoOtherKeywords, UnknownName, Unsupported, _call, _def, _in,
+                    _name_list, _out, _real, _refuse, _refusing_others, _sequence, _string,
+                    _whole, ffi, lib)
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -288,15 +289,15 @@ class Graphic:
 
     @overload
     def tug_point_position(self, point: Key, config: Numbers,
-                           jacobian: Literal[False] = False) -> "npt.NDArray[np.float64]": ...
+                           jacobian: Literal[False] = False) -> FloatArray: ...
 
     @overload
     def tug_point_position(self, point: Key, config: Numbers, jacobian: Literal[True]
-                           ) -> Tuple["npt.NDArray[np.float64]", "npt.NDArray[np.float64]"]: ...
+                           ) -> Tuple[FloatArray, FloatArray]: ...
 
     def tug_point_position(self, point: Key, config: Numbers, jacobian: bool = False
-                           ) -> Union["npt.NDArray[np.float64]",
-                                      Tuple["npt.NDArray[np.float64]", "npt.NDArray[np.float64]"]]:
+                           ) -> Union[FloatArray,
+                                      Tuple[FloatArray, FloatArray]]:
         """The point's (x, y) for config; with jacobian, also d(x, y)/d(config)
         as a (2, params) array."""
         c, cp = _in(config, "config", self.param_count)
@@ -474,14 +475,14 @@ class DisplayList:
         return (self[i] for i in range(len(self)))
 
     @property
-    def bounds(self) -> "npt.NDArray[np.float64]":
+    def bounds(self) -> FloatArray:
         """x0, y0, x1, y1 of every point, grown by half the stroke width."""
         box = np.empty(4)
         _call(lib.scm_display_list_bounds, self._ptr,
               ffi.cast("double *", ffi.from_buffer(box, require_writable=True)))
         return box
 
-    def fit(self, width: float, height: float, margin: float = 8.0) -> "npt.NDArray[np.float64]":
+    def fit(self, width: float, height: float, margin: float = 8.0) -> FloatArray:
         """The view (a, b, c, d, e, f) that scales the bounds into width x
         height less margin, centred: what to_png(fit=True) draws with, and
         a Mesh's transform."""
@@ -497,7 +498,7 @@ class DisplayList:
         return Mesh(self, tolerance, transform)
 
     def flatten(self, index: int, tolerance: float = 0.25, transform: Optional[Numbers] = None
-                ) -> List[Tuple["npt.NDArray[np.float64]", bool]]:
+                ) -> List[Tuple[FloatArray, bool]]:
         """Item index's path as polylines through transform (None:
         identity), within tolerance of its curves: a list of ((n, 2)
         points, closed), one a subpath."""

@@ -4,9 +4,8 @@ draw them."""
 from typing import Any, List, NamedTuple, Optional, Tuple
 
 import numpy as np
-import numpy.typing as npt
 
-from ._core import Numbers, _call, _check, _in, ffi, lib
+from ._core import FloatArray, Numbers, _call, _check, _in, ffi, lib
 from ._graphic import DisplayList, _drawn_gradient
 
 __all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
@@ -27,7 +26,7 @@ def _options(tolerance, transform):
 
 
 def flatten(display_list: DisplayList, index: int, tolerance: float = 0.25,
-            transform: Optional[Numbers] = None) -> List[Tuple["npt.NDArray[np.float64]", bool]]:
+            transform: Optional[Numbers] = None) -> List[Tuple[FloatArray, bool]]:
     """Item index's path as polylines in device pixels: a list of
     ((n, 2) float64 points, closed) a subpath (scm_display_list_flatten)."""
     opts = _options(tolerance, transform)

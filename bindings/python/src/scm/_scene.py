@@ -4,10 +4,9 @@ import os
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
-import numpy.typing as npt
 
-from ._core import (Complex, Key, Model, NoOtherKeywords, Numbers, Report, State, UnknownName,
-                    Unsupported, _call, _def, _in, _name_list, _names, _options, _out,
+from ._core import (Complex, FloatArray, Key, Model, NoOtherKeywords, Numbers, Report, State,
+                    UnknownName, Unsupported, _call, _def, _in, _name_list, _names, _options, _out,
                     _refuse, _refusing_others, _report_out, _sequence, _string, ffi, lib)
 from ._graphic import DisplayList, Graphic, HAS_CAIRO, NO_INDEX
 
@@ -80,7 +79,7 @@ class Clip:
     def _symbols(self, track):
         return lib.scm_complex_symbol_count(lib.scm_clip_track_complex(self._ptr, track))
 
-    def key(self, track: Key, key: int) -> Tuple[float, int, "npt.NDArray[np.float64]"]:
+    def key(self, track: Key, key: int) -> Tuple[float, int, FloatArray]:
         """(time, simplex, dense weights) of a key."""
         track = self._track(track)
         if not 0 <= track < lib.scm_clip_track_count(self._ptr):
@@ -90,7 +89,7 @@ class Clip:
         _call(lib.scm_clip_get_key, self._ptr, track, key, t, s, p, w.size)
         return t[0], s[0], w
 
-    def sample(self, track: Key, t: float) -> Tuple[int, "npt.NDArray[np.float64]"]:
+    def sample(self, track: Key, t: float) -> Tuple[int, FloatArray]:
         """(simplex, dense weights) of the track at time t."""
         track = self._track(track)
         if not 0 <= track < lib.scm_clip_track_count(self._ptr):
@@ -177,7 +176,7 @@ class Scene:
         w, p = _in(weights, "weights")
         _call(lib.scm_scene_set_factor_weights, self._ptr, self.factor_index(factor), p, w.size)
 
-    def factor(self, factor: Key) -> Tuple[int, "npt.NDArray[np.float64]"]:
+    def factor(self, factor: Key) -> Tuple[int, FloatArray]:
         """(owning simplex, dense weights) of a factor."""
         f = self.factor_index(factor)
         n = len(self.factor_complex(f).symbols)
@@ -243,7 +242,7 @@ class Scene:
         inst = lib.scm_scene_model_instance(self._ptr, m)
         return State._clone(lib.scm_instance_state(inst), self.model(m).space)
 
-    def eval(self, model: Key, out: Optional["npt.NDArray[np.float64]"] = None) -> "npt.NDArray[np.float64]":
+    def eval(self, model: Key, out: Optional[FloatArray] = None) -> FloatArray:
         """The model's configuration, hysteretic values included."""
         m = self._model_checked(model)
         n = lib.scm_model_param_count(lib.scm_instance_model(
@@ -257,7 +256,7 @@ class Scene:
         (in the scene, or in what the model rides on)."""
         _call(lib.scm_scene_set_placement, self._ptr, self.model_index(model), x, y, angle)
 
-    def placement(self, model: Key) -> "npt.NDArray[np.float64]":
+    def placement(self, model: Key) -> FloatArray:
         """(x, y, angle) of the model's picture."""
         out, p = _out(None, (3,), "placement")
         _call(lib.scm_scene_get_placement, self._ptr, self.model_index(model), p)
@@ -305,7 +304,7 @@ class Scene:
         return {"parent": self.models[parent[0]], "frame": frame, "point": point,
                 "parent_follows": bool(d.parent_follows)}
 
-    def model_transform(self, model: Key) -> "npt.NDArray[np.float64]":
+    def model_transform(self, model: Key) -> FloatArray:
         """The model's world transform (a, b, c, d, e, f): its placement and
         everything it rides on."""
         out, p = _out(None, (6,), "transform")
@@ -367,13 +366,13 @@ class Scene:
         _call(lib.scm_scene_tug_point_model, self._ptr, self.tug_point_index(point), out)
         return out[0]
 
-    def tug_point_position(self, point: Key) -> "npt.NDArray[np.float64]":
+    def tug_point_position(self, point: Key) -> FloatArray:
         """The point's position in scene coordinates."""
         out, p = _out(None, (2,), "xy")
         _call(lib.scm_scene_tug_point_position, self._ptr, self.tug_point_index(point), p)
         return out
 
-    def tug_point_jacobian(self, point: Key) -> "npt.NDArray[np.float64]":
+    def tug_point_jacobian(self, point: Key) -> FloatArray:
         """d(x, y)/d(weights) of the point at the current state: 2 rows, a
         column per symbol of every factor in scene order (0 outside each
         factor's owning simplex), through every model the point rides on."""
@@ -524,7 +523,7 @@ class Scene:
         """Moves a mass-spring behaviour's anchor."""
         _call(lib.scm_scene_set_anchor, self._ptr, behavior, x, y)
 
-    def mass(self, behavior: int) -> Tuple["npt.NDArray[np.float64]", "npt.NDArray[np.float64]"]:
+    def mass(self, behavior: int) -> Tuple[FloatArray, FloatArray]:
         """(position, velocity) of a mass-spring behaviour's mass."""
         pos, pp = _out(None, (2,), "position")
         vel, vp = _out(None, (2,), "velocity")
