@@ -22,7 +22,7 @@ __all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "I
 
 # The types of the public API's parameters (py.typed: a user's mypy checks them).
 Key = Union[int, str]                               # a name, or its index
-Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # reals: a list, a tuple, an array
+Numbers = Union[Sequence[float], npt.NDArray[Any]]  # reals: a list, a tuple, an array
 FloatArray = npt.NDArray[np.float64]                # what the library's numbers come back as
 Params = Optional[Sequence[Key]]                    # parameters by name or index; None: all
 

@@ -8,9 +8,9 @@ from typing import (TYPE_CHECKING, Any, Dict, Iterator, List, Literal, Optional,
 import numpy as np
 import numpy.typing as npt
 
-from ._core import (FloatArray, Key, NoOtherKeywords, UnknownName, Unsupported, _call, _def, _in,
-                    _name_list, _out, _real, _refuse, _refusing_others, _sequence, _string,
-                    _whole, ffi, lib)
+from ._core import (FloatArray, Key, NoOtherKeywords, Numbers, UnknownName, Unsupported, _call,
+                    _def, _in, _name_list, _out, _real, _refuse, _refusing_others, _sequence,
+                    _string, _whole, ffi, lib)
 
 if TYPE_CHECKING:
     from typing_extensions import Unpack
@@ -34,7 +34,6 @@ class param:
 
 
 Number = Union[float, int, str, param]
-Numbers = Union[Sequence[float], "npt.NDArray[Any]"]  # an array of reals, or a list
 # A paint: RGBA numbers (each a constant or a parameter) or a gradient dict.
 Paint = Union[Sequence[Number], Dict[str, Any]]
 
@@ -555,8 +554,8 @@ class DisplayList:
     def to_rgba(self, width: int = 256, height: int = 256, fit: Optional[bool] = None,
                 margin: float = 8.0, view: Optional[Numbers] = None,
                 background: Optional[Numbers] = None,
-                out: Optional["npt.NDArray[np.uint8]"] = None,
-            **refused: "Unpack[NoOtherKeywords]") -> "npt.NDArray[np.uint8]":
+                out: Optional[npt.NDArray[np.uint8]] = None,
+            **refused: "Unpack[NoOtherKeywords]") -> npt.NDArray[np.uint8]:
         """(height, width, 4) uint8 straight RGBA (options as to_png),
         written in place into `out` when given."""
         if refused:  # a keyword it does not take: say which it does
