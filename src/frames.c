@@ -171,6 +171,71 @@ void scm__sparse_then(scm__sparse_tf *st, const double *t)
     scm__affine_compose(st->t, t, st->t);
 }
 
+/* The derivative pair of key in p (added, zeroed, if new); NULL when more
+ * than SCM_MAX_POINT_PARAMS parameters are involved. */
+static double *point_slot(scm__sparse_point *p, size_t key)
+{
+    size_t i;
+    for (i = 0; i < p->n; i++)
+        if (p->key[i] == key)
+            return p->dxy[i];
+    if (p->n == SCM_MAX_POINT_PARAMS)
+        return NULL;
+    p->key[p->n] = key;
+    p->dxy[p->n][0] = p->dxy[p->n][1] = 0.0;
+    return p->dxy[p->n++];
+}
+
+static scm_status too_many_params(scm_error *err)
+{
+    return scm__fail(err, SCM_ERR_LIMIT, "tug point depends on more than "
+                     "SCM_MAX_POINT_PARAMS (%d) parameters", SCM_MAX_POINT_PARAMS);
+}
+
+scm_status scm__sparse_follow(scm__sparse_tf *st, const scm__sparse_tf *t, scm_error *err)
+{
+    size_t i, n = st->n;
+    /* d(S T) = dS T + L_S dT: st's own derivatives first, then t's added
+     * through st's linear part (before st itself changes) */
+    for (i = 0; i < n; i++)
+        scm__affine_compose(st->d[i], t->t, st->d[i]);
+    for (i = 0; i < t->n; i++) {
+        double *d = slot(st, t->key[i]), pd[6];
+        size_t c;
+        if (d == NULL)
+            return too_many_params(err);
+        linear_compose(st->t, t->d[i], pd);
+        for (c = 0; c < 6; c++)
+            d[c] += pd[c];
+    }
+    scm__affine_compose(st->t, t->t, st->t);
+    return SCM_OK;
+}
+
+scm_status scm__sparse_apply(const scm__sparse_tf *outer, scm__sparse_point *p,
+                             scm_error *err)
+{
+    const double *t = outer->t;
+    double x = p->xy[0], y = p->xy[1];
+    size_t i;
+    /* d(O p) = L_O dp + dO p */
+    for (i = 0; i < p->n; i++) {
+        double dx = p->dxy[i][0], dy = p->dxy[i][1];
+        p->dxy[i][0] = t[0] * dx + t[2] * dy;
+        p->dxy[i][1] = t[1] * dx + t[3] * dy;
+    }
+    for (i = 0; i < outer->n; i++) {
+        const double *d = outer->d[i];
+        double *dp = point_slot(p, outer->key[i]);
+        if (dp == NULL)
+            return too_many_params(err);
+        dp[0] += d[0] * x + d[2] * y + d[4];
+        dp[1] += d[1] * x + d[3] * y + d[5];
+    }
+    scm__affine_apply(t, x, y, p->xy);
+    return SCM_OK;
+}
+
 /* st := st (the parent's world transform) followed by frame f. */
 static scm_status sparse_frame(scm__sparse_tf *st, const gframe *f, const gnest *ctx,
                                scm_error *err)
@@ -198,7 +263,7 @@ static scm_status sparse_frame(scm__sparse_tf *st, const gframe *f, const gnest 
         st->t[4] = origin[0], st->t[5] = origin[1];
         for (k = 0; k < 4; k++) {
             double *d;
-            if (key[k] < 0)
+            if (key[k] < 0 || ctx->values->values_only)
                 continue;
             if ((d = slot(st, ctx->values->key_base + (size_t)key[k])) == NULL)
                 goto too_many;
@@ -221,7 +286,7 @@ static scm_status sparse_frame(scm__sparse_tf *st, const gframe *f, const gnest 
         scm__affine_compose(parent, local, st->t);
         for (k = 0; k < f->n_params; k++) {
             double *d, pd[6];
-            if (key[k] < 0)
+            if (key[k] < 0 || ctx->values->values_only)
                 continue;
             if ((d = slot(st, ctx->values->key_base + (size_t)key[k])) == NULL)
                 goto too_many;
@@ -297,7 +362,7 @@ static scm_status eval_point(const gnest *ctx, size_t point, scm__sparse_tf *st,
     }
     for (i = 0; i < 2; i++) { /* + L dq */
         size_t j, key;
-        if (qkey[i] < 0)
+        if (qkey[i] < 0 || ctx->values->values_only)
             continue;
         key = ctx->values->key_base + (size_t)qkey[i];
         for (j = 0; j < out->n && out->key[j] != key; j++)
@@ -345,22 +410,6 @@ static scm_status eval_top_point(const scm_graphic *g, size_t point, const gvalu
     scm__sparse_tf st;
     scm__sparse_set(&st, identity);
     return scm__sparse_tug_point(g, point, values, &st, out, err);
-}
-
-void scm__graphic_frame_world(const scm_graphic *g, size_t frame, const double *config,
-                              const double *outer, double *out)
-{
-    size_t chain[SCM_MAX_FRAME_DEPTH + 1], n = 0, k;
-    memcpy(out, outer, 6 * sizeof(double));
-    for (; frame != 0; frame = g->frames[frame].parent)
-        chain[n++] = frame;
-    while (n-- > 0) {
-        const gframe *f = &g->frames[chain[n]];
-        double v[6];
-        for (k = 0; k < f->n_params; k++)
-            v[k] = f->params[k].param < 0 ? f->params[k].value : config[f->params[k].param];
-        scm__frame_world(f, v, out, out);
-    }
 }
 
 scm_status scm_graphic_tug_point_position(const scm_graphic *g, size_t point,
@@ -429,7 +478,7 @@ static scm_status eval_points(void *user_data, const scm_state *trial, double *v
     size_t i, j;
     (void)rows;
     scm__instance_trial_values(pt->inst, trial, pt->keys, pt->n_keys, pt->vals, NULL);
-    gv.dense = NULL;
+    memset(&gv, 0, sizeof gv);
     gv.keys = pt->keys;
     gv.vals = pt->vals;
     gv.n_keys = pt->n_keys;

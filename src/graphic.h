@@ -86,6 +86,8 @@ typedef struct gvalues {
     size_t n_keys;
     size_t key_base; /* derivatives are keyed key_base + parameter (a scene
                         keys several models' parameters in one transform) */
+    int values_only; /* 1: no derivatives (a position or a picture, which
+                        has no SCM_MAX_POINT_PARAMS limit) */
 } gvalues;
 
 typedef struct gnest {
@@ -133,6 +135,12 @@ typedef struct sparse_point {
  * followed by the constant t. */
 void scm__sparse_set(scm__sparse_tf *st, const double *t);
 void scm__sparse_then(scm__sparse_tf *st, const double *t);
+/* st := st followed by t, with the derivatives of both (SCM_ERR_LIMIT past
+ * SCM_MAX_POINT_PARAMS keys between them). */
+scm_status scm__sparse_follow(scm__sparse_tf *st, const scm__sparse_tf *t, scm_error *err);
+/* p := outer applied to p, with the derivatives of both. */
+scm_status scm__sparse_apply(const scm__sparse_tf *outer, scm__sparse_point *p,
+                             scm_error *err);
 /* st := st followed by the world transform of g's frame `frame`, for the
  * given values, with derivatives. */
 scm_status scm__sparse_frame_world(const scm_graphic *g, size_t frame, const gvalues *values,
@@ -141,10 +149,6 @@ scm_status scm__sparse_frame_world(const scm_graphic *g, size_t frame, const gva
  * transform st (consumed), with derivatives. */
 scm_status scm__sparse_tug_point(const scm_graphic *g, size_t point, const gvalues *values,
                                  scm__sparse_tf *st, scm__sparse_point *out, scm_error *err);
-/* out := outer followed by the world transform of g's frame `frame`, for
- * configuration config (dense; no derivatives). out may be outer. */
-void scm__graphic_frame_world(const scm_graphic *g, size_t frame, const double *config,
-                              const double *outer, double *out);
 
 /* The allocator the list was made with (for work done on its behalf). */
 const scm_allocator *scm__display_list_allocator(const scm_display_list *dl);

@@ -592,29 +592,15 @@ scm_status scm_scene_tug_point_position(const scm_scene *sc, size_t p, double xy
                                         scm_error *err)
 {
     static const char fn[] = "scm_scene_tug_point_position";
-    const smodel *mo;
-    double local[2], t[6];
-    size_t P;
     int sparse;
     scm_status st = check_point(sc, p, fn, err);
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, xy);
     st = scm__scene_point_image(sc, p, xy, &sparse, err);
-    if (st != SCM_OK || sparse)
-        return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
-    mo = &sc->models[sc->points[p].model];
-    P = scm_model_param_count(mo->model);
-    st = scm_instance_eval(mo->inst, mo->config, P, err);
-    if (st == SCM_OK)
-        st = scm_graphic_tug_point_position(mo->graphic, sc->points[p].graphic_point,
-                                            mo->config, P, local, NULL, 0, err);
-    if (st == SCM_OK)
-        st = scm__scene_world(sc, sc->points[p].model, t, err);
-    if (st != SCM_OK)
-        return st;
-    scm__affine_apply(t, local[0], local[1], xy);
-    return scm__ok(err);
+    if (st == SCM_OK && !sparse)
+        st = scm__scene_point_whole(sc, p, xy, err);
+    return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
 }
 
 scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],

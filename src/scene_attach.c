@@ -26,36 +26,131 @@ scm_attach_def scm_attach_default_def(void)
 
 /* ---- world transforms -------------------------------------------------- */
 
-scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error *err)
+/* Every position in the scene -- a model's world transform, a tug point's
+ * position, the image a tug drives to the goal -- comes from chain_world
+ * and chain_point below, so the point a tug optimises, the point reported
+ * and the point drawn are one function of the state. Only where the
+ * parameters come from differs: whole configurations (positions, the
+ * picture) or the few a point depends on, with derivatives (tugs). */
+
+/* w := w (the parent's world transform) followed by what carries a child
+ * attached by `at`: the parent's frame as the parent's picture draws it
+ * (in the picture's own coordinates, so a rubber sheet's axis is the
+ * picture's, turned with the picture by the placement), or a translation
+ * to the parent's tug point keeping the scene's axes. */
+static scm_status carry(const smodel *parent, const scm_attach_def *at,
+                        const gvalues *values, scm__sparse_tf *w, scm_error *err)
 {
-    const smodel *mo = &sc->models[m];
-    double carrier[6];
-    if (mo->parent == SCM_SCENE_NONE) {
-        memcpy(carrier, identity, sizeof carrier);
-    } else {
-        const smodel *pa = &sc->models[mo->parent];
-        size_t P = scm_model_param_count(pa->model);
-        double outer[6];
-        scm_status st = scm__scene_world(sc, mo->parent, outer, err);
-        if (st == SCM_OK)
-            st = scm_instance_eval(pa->inst, pa->config, P, err);
+    scm__sparse_tf local;
+    scm__sparse_point p;
+    scm_status st;
+    size_t i;
+    scm__sparse_set(&local, identity);
+    if (at->tug_point == SCM_SCENE_NONE) {
+        st = scm__sparse_frame_world(parent->graphic, at->frame, values, &local, err);
+        return st == SCM_OK ? scm__sparse_follow(w, &local, err) : st;
+    }
+    st = scm__sparse_tug_point(parent->graphic, at->tug_point, values, &local, &p, err);
+    if (st == SCM_OK)
+        st = scm__sparse_apply(w, &p, err);
+    if (st != SCM_OK)
+        return st;
+    scm__sparse_set(w, identity);
+    w->t[4] = p.xy[0];
+    w->t[5] = p.xy[1];
+    w->n = p.n;
+    for (i = 0; i < p.n; i++) {
+        w->key[i] = p.key[i];
+        memset(w->d[i], 0, 4 * sizeof(double));
+        w->d[i][4] = p.dxy[i][0];
+        w->d[i][5] = p.dxy[i][1];
+    }
+    return SCM_OK;
+}
+
+/* w := the world transform of models[0], which rides on models[1], and so
+ * on up to models[n - 1], which rides on nothing; model models[k]'s
+ * parameters in values[k]. */
+static scm_status chain_world(const scm_scene *sc, const size_t *models, size_t n,
+                              const gvalues *values, scm__sparse_tf *w, scm_error *err)
+{
+    size_t k = n - 1;
+    scm__sparse_set(w, sc->models[models[k]].placed);
+    for (; k > 0; k--) {
+        const smodel *child = &sc->models[models[k - 1]];
+        scm_status st = carry(&sc->models[models[k]], &child->attach, &values[k], w, err);
         if (st != SCM_OK)
             return st;
-        if (mo->attach.tug_point == SCM_SCENE_NONE) {
-            scm__graphic_frame_world(pa->graphic, mo->attach.frame, pa->config, outer,
-                                     carrier);
-        } else { /* a point: translation only */
-            double local[2];
-            st = scm_graphic_tug_point_position(pa->graphic, mo->attach.tug_point,
-                                                pa->config, P, local, NULL, 0, err);
+        scm__sparse_then(w, child->placed);
+    }
+    return SCM_OK;
+}
+
+/* The scene image of tug point `point` of models[0]'s graphic: the point in
+ * the picture's coordinates, then the model's world transform. */
+static scm_status chain_point(const scm_scene *sc, const size_t *models, size_t n,
+                              size_t point, const gvalues *values, scm__sparse_point *out,
+                              scm_error *err)
+{
+    scm__sparse_tf w, local;
+    scm_status st = chain_world(sc, models, n, values, &w, err);
+    scm__sparse_set(&local, identity);
+    if (st == SCM_OK)
+        st = scm__sparse_tug_point(sc->models[models[0]].graphic, point, &values[0], &local,
+                                   out, err);
+    return st == SCM_OK ? scm__sparse_apply(&w, out, err) : st;
+}
+
+/* Model m and the models it rides on into models (n of them), and their
+ * configurations, whole (no derivatives), into values; model m's own only
+ * when with_own (its world transform does not read it). */
+static scm_status whole_values(const scm_scene *sc, size_t m, int with_own, size_t *models,
+                               gvalues *values, size_t *n, scm_error *err)
+{
+    size_t k = 0;
+    for (; m != SCM_SCENE_NONE; m = sc->models[m].parent, k++) {
+        const smodel *mo = &sc->models[m];
+        memset(&values[k], 0, sizeof values[k]);
+        values[k].dense = mo->config;
+        values[k].values_only = 1;
+        models[k] = m;
+        if (k > 0 || with_own) {
+            scm_status st = scm_instance_eval(mo->inst, mo->config,
+                                              scm_model_param_count(mo->model), err);
             if (st != SCM_OK)
                 return st;
-            memcpy(carrier, identity, sizeof carrier);
-            scm__affine_apply(outer, local[0], local[1], carrier + 4);
         }
     }
-    scm__affine_compose(carrier, mo->placed, t);
+    *n = k;
     return SCM_OK;
+}
+
+scm_status scm__scene_world(const scm_scene *sc, size_t m, double *t, scm_error *err)
+{
+    size_t models[SCM_MAX_ATTACH_DEPTH], n;
+    gvalues values[SCM_MAX_ATTACH_DEPTH];
+    scm__sparse_tf w;
+    scm_status st = whole_values(sc, m, 0, models, values, &n, err);
+    if (st == SCM_OK)
+        st = chain_world(sc, models, n, values, &w, err);
+    if (st == SCM_OK)
+        memcpy(t, w.t, sizeof w.t);
+    return st;
+}
+
+scm_status scm__scene_point_whole(const scm_scene *sc, size_t p, double xy[2], scm_error *err)
+{
+    size_t models[SCM_MAX_ATTACH_DEPTH], n;
+    gvalues values[SCM_MAX_ATTACH_DEPTH];
+    scm__sparse_point sp;
+    scm_status st = whole_values(sc, sc->points[p].model, 1, models, values, &n, err);
+    if (st == SCM_OK)
+        st = chain_point(sc, models, n, sc->points[p].graphic_point, values, &sp, err);
+    if (st == SCM_OK) {
+        xy[0] = sp.xy[0];
+        xy[1] = sp.xy[1];
+    }
+    return st;
 }
 
 scm_status scm_scene_model_transform(const scm_scene *sc, size_t m, double transform[6],
@@ -467,43 +562,11 @@ static const scm_state *part_of(const schain *ch, size_t k, const scm_state *s)
 }
 
 /* The image of the point and its derivatives with respect to the keyed
- * parameters, for the values in ct->values: the chain's transforms from
- * the root model down, then the point. */
+ * parameters, for the values in ct->values. */
 static scm_status image(chain_target *ct, scm_error *err)
 {
-    const schain *ch = ct->ch;
-    const scm_scene *sc = ct->sc;
-    scm__sparse_tf st;
-    size_t k = ch->n_models - 1;
-    scm_status s;
-    scm__sparse_set(&st, sc->models[ch->model[k]].placed);
-    for (; k > 0; k--) {
-        const smodel *parent = &sc->models[ch->model[k]];
-        const smodel *child = &sc->models[ch->model[k - 1]];
-        if (child->attach.tug_point == SCM_SCENE_NONE) {
-            s = scm__sparse_frame_world(parent->graphic, child->attach.frame, &ct->values[k],
-                                        &st, err);
-        } else { /* translation to the point's image */
-            size_t i;
-            s = scm__sparse_tug_point(parent->graphic, child->attach.tug_point,
-                                      &ct->values[k], &st, &ct->sp, err);
-            scm__sparse_set(&st, identity);
-            st.t[4] = ct->sp.xy[0];
-            st.t[5] = ct->sp.xy[1];
-            st.n = ct->sp.n;
-            for (i = 0; i < ct->sp.n; i++) {
-                st.key[i] = ct->sp.key[i];
-                memset(st.d[i], 0, 4 * sizeof(double));
-                st.d[i][4] = ct->sp.dxy[i][0];
-                st.d[i][5] = ct->sp.dxy[i][1];
-            }
-        }
-        if (s != SCM_OK)
-            return s;
-        scm__sparse_then(&st, child->placed);
-    }
-    return scm__sparse_tug_point(sc->models[ch->model[0]].graphic, ct->pt->graphic_point,
-                                 &ct->values[0], &st, &ct->sp, err);
+    return chain_point(ct->sc, ct->ch->model, ct->ch->n_models, ct->pt->graphic_point,
+                       ct->values, &ct->sp, err);
 }
 
 /* Which model a key belongs to. */

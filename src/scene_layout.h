@@ -142,10 +142,14 @@ schain *scm__point_chain(const scm_scene *scene, size_t p);
  * tuggers are its own again, built at their next use). */
 scm_status scm__family_join(scm_scene *scene, const scm_scene *src, scm_error *err);
 void scm__family_leave(scm_scene *scene);
+/* Model's world transform, and point p's position, from the models' whole
+ * configurations; the same function of the state as the chain's image. */
 scm_status scm__scene_world(const scm_scene *scene, size_t model, double *t, scm_error *err);
+scm_status scm__scene_point_whole(const scm_scene *scene, size_t p, double xy[2],
+                                  scm_error *err);
 /* Point p's position from only the parameters it depends on, through its
  * chain (*done = 1); *done = 0 when the point has no chain yet (it was
- * never tugged), for the dense path. */
+ * never tugged), for scm__scene_point_whole. */
 scm_status scm__scene_point_image(const scm_scene *scene, size_t p, double xy[2], int *done,
                                   scm_error *err);
 

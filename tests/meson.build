@@ -20,7 +20,7 @@ support_dep = declare_dependency(link_with: support_lib, compile_args: test_args
   dependencies: [scm_dep, cmocka_dep, m_dep])
 
 foreach module : ['common', 'complex', 'space', 'state', 'model', 'tug',
-                 'hysteresis', 'graphic', 'scene', 'defs', 'tug_quality']
+                 'hysteresis', 'graphic', 'scene', 'defs', 'tug_quality', 'chain']
   exe = executable('test_' + module, 'test_' + module + '.c',
     dependencies: support_dep)
   test(module, exe, suite: 'unit', timeout: 120)

@@ -176,8 +176,9 @@ typedef struct scm_attach_def {
 SCM_API scm_attach_def scm_attach_default_def(void);
 /* Attaches model child to model parent (replacing any attachment child
  * had): child's world transform becomes parent's world transform, then
- * the frame (at parent's configuration) or the tug point's position, then
- * child's placement. A model can carry several children; chains are at
+ * the frame as parent's picture draws it at parent's configuration (a
+ * rubber sheet's axis is the picture's, turned by parent's placement) or
+ * the tug point's position, then child's placement. A model can carry several children; chains are at
  * most SCM_MAX_ATTACH_DEPTH models long. SCM_ERR_INVALID_ARGUMENT names
  * the models of a cycle ("attaching 'torso' to 'hand' makes a cycle: hand
  * -> forearm -> torso"); SCM_ERR_OUT_OF_RANGE a frame or tug point the
