@@ -1,6 +1,9 @@
 """The scm command-line tool: every subcommand on the bundled examples, the
 --json shapes, exit codes and one-line errors."""
 import json
+import math
+import pathlib
+import re
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
@@ -347,6 +350,82 @@ def test_the_drag_picture_marks_target_and_point(scm_tool, examples, tmp_path):
         ry, rx = np.argwhere(red).mean(0)
         by, bx = np.argwhere(blue).mean(0)
         assert (np.hypot(rx - bx, ry - by) < 10) == reached, to
+
+
+NESTED = pathlib.Path(__file__).parent / "data" / "nested_tug.json"
+
+
+def nested_points(p):
+    """nested_tug.json's two tug points for its model's parameter p, from
+    the paper's map written out: "end" lies two graphics down (on a rubber
+    sheet of the middle graphic, p bound through both instances), "tip" on
+    a model riding a rubber sheet of the first; the model placed turned by
+    0.9 and moved by (100, 50). A rubber sheet's axis and stretch are in
+    its picture's coordinates, which the placement then turns."""
+    def rot(a, x, y):
+        return (math.cos(a) * x - math.sin(a) * y, math.sin(a) * x + math.cos(a) * y)
+
+    def sheet(angle, stretch, x, y):  # R(angle) diag(stretch, 1) R(-angle)
+        u, v = rot(-angle, x, y)
+        return rot(angle, stretch * u, v)
+
+    def placed(x, y):
+        x, y = rot(0.9, x, y)
+        return (x + 100, y + 50)
+
+    ox, oy = rot(0.2, 20, 0)  # the middle sheet's origin, in the turned frame
+    dx, dy = sheet(0.3, p, p, 5)
+    end = placed(ox + dx, oy + dy)
+    dx, dy = sheet(0.4, p, 1, 0)
+    tip = placed(30 + dx, 0 + dy)
+    return {"end": end, "tip": tip}
+
+
+def spec_of(state):
+    return ";".join(f"{f}:" + ",".join(f"{s}={w!r}" for s, w in v["weights"].items())
+                    for f, v in state.items())
+
+
+def drawn_ends(svg):
+    """The end of each stroked line in an SVG the tool rendered, by colour."""
+    text = svg.read_text()
+    ends = {}
+    for colour, d in re.findall(r'stroke:rgb\(([^)]*)\)[^>]*d="([^"]*)"', text):
+        numbers = [float(x) for x in re.findall(r"-?[0-9.]+", d)]
+        ends[colour] = tuple(numbers[-2:])
+    return ends
+
+
+@pytest.mark.parametrize("point,colour", [("end", "100%,0%,0%"), ("tip", "0%,100%,0%")])
+@pytest.mark.parametrize("reachable", [True, False])
+def test_tug_ends_where_the_point_is_drawn(scm_tool, tmp_path, point, colour, reachable):
+    """`scm tug --json` reports the point where the scene puts it at the
+    state it reports: the paper's map at that state and the rendered
+    picture agree with it, whether the tug converged (a goal the point
+    reaches at a = 0.2) or stopped short (a goal off its curve). They did
+    not when the tug's chain composed a rubber sheet under a turned
+    placement otherwise than the picture: the tug stopped on a point not
+    drawn."""
+    goal = nested_points(0.2 * 1 + 0.8 * 4)[point]
+    if not reachable:
+        goal = (goal[0] + 15, goal[1] - 10)
+    doc = json.loads(run(scm_tool, "tug", NESTED, "--point", point, "--to",
+                         f"{goal[0]!r},{goal[1]!r}", "--steps", "4", "--json").stdout)
+    if reachable:
+        assert doc["stop"] == "converged"
+        assert doc["residual"] < 1e-9
+        assert doc["point"] == pytest.approx(goal, abs=1e-8)
+    else:
+        assert doc["stop"] == "stalled"
+    assert math.dist(doc["point"], goal) == pytest.approx(doc["residual"], abs=1e-9)
+    spec = spec_of(doc["state"])
+    models = json.loads(run(scm_tool, "eval", NESTED, "--state", spec, "--json").stdout)
+    want = nested_points(models["models"]["arm"]["p"])[point]
+    assert doc["point"] == pytest.approx(want, abs=1e-9)
+    svg = tmp_path / "drawn.svg"
+    run(scm_tool, "render", NESTED, "--state", spec, "--no-fit", "--size", "200x200", "-o", svg)
+    drawn = drawn_ends(svg)[colour]
+    assert drawn == pytest.approx(doc["point"], abs=0.01)  # SVG keeps 1/256
 
 
 def test_tug_animates_the_drag(scm_tool, examples, tmp_path):
