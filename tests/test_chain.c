@@ -2,11 +2,13 @@
  * goal, and its Jacobian -- is the point as drawn. Random scenes of nested
  * graphics (a graphic instanced in a frame, often a rubber sheet, of an
  * instanced graphic), parameters bound through the instances, placements
- * with rotations and models attached to frames and tug points; at random
- * states the chain's image equals the whole-configuration position, the
- * point in the rendered display list and an independent evaluation of the
- * paper's map written here, and the chain's Jacobian the drawn point's
- * finite differences; every converged tug ends where the point is drawn. */
+ * with rotations, models attached to frames and tug points, and
+ * semi-conservative parameters (the picture drawn from accumulated values);
+ * at random states the chain's image equals the whole-configuration
+ * position, the point in the rendered display list and an independent
+ * evaluation of the paper's map written here, and the chain's Jacobian the
+ * drawn point's finite differences; every converged tug ends where the
+ * point is drawn. */
 #include "support.h"
 
 #include <math.h>
@@ -254,6 +256,25 @@ static const char *factor_name(size_t f)
     return names[f];
 }
 
+/* Makes model's parameter semi-conservative with random relative values
+ * in every zone: the map jumps at zone boundaries, so the values drawn
+ * (the actual ones, accumulated) part from the map as the state crosses
+ * them. */
+static void semi_conservative(test_rng *r, scm_model *model, const scm_space *sp,
+                              size_t param)
+{
+    size_t z, k;
+    expect_ok(scm_model_set_param_mode(model, param, SCM_PARAM_SEMI_CONSERVATIVE, NULL));
+    for (z = 0; z < scm_space_zone_count(sp); z++) {
+        double rel[64];
+        size_t n = scm_space_zone_corner_count(sp, z);
+        assert_true(n <= 64);
+        for (k = 0; k < n; k++)
+            rel[k] = uniform(r, -1.5, 1.5);
+        expect_ok(scm_model_set_zone_relative(model, param, z, rel, n, NULL));
+    }
+}
+
 /* The scene of the mirror, its vertex configurations from seed. */
 static scm_scene *make_scene(const mscene *ms, uint64_t seed)
 {
@@ -285,6 +306,8 @@ static scm_scene *make_scene(const mscene *ms, uint64_t seed)
         for (v = 0; v < nv * mo->n_params; v++)
             configs[v] = uniform(&r, -1.5, 1.5);
         expect_ok(scm_model_set_vertices(model, configs, nv * mo->n_params, NULL));
+        if (rng_below(&r, 2) == 0)
+            semi_conservative(&r, model, sp, mo->n_params - 1);
         snprintf(name, sizeof name, "m%zu", m);
         expect_ok(scm_scene_add_model(sc, name, model, names, n, ms->graphics[mo->graphic].g,
                                       NULL, NULL));
@@ -579,6 +602,15 @@ static void same_point(const double *got, const double *want, size_t p, const ch
                      got[1], want[0], want[1]);
 }
 
+/* A copy of sc (its state and hysteretic values included) whose points
+ * have no chains yet: their positions from whole configurations. */
+static scm_scene *fresh(const scm_scene *sc)
+{
+    scm_scene *copy = NULL;
+    expect_ok(scm_scene_clone(sc, NULL, &copy, NULL));
+    return copy;
+}
+
 /* The drawn point after moving weight t from symbol a to symbol b of
  * factor f's owning simplex (positions ia, ib in it), w its weights. */
 static void drawn_moved(const mscene *ms, scm_scene *sc, scm_display_list *dl, size_t p,
@@ -597,20 +629,20 @@ static void drawn_moved(const mscene *ms, scm_scene *sc, scm_display_list *dl, s
 /* The chain's Jacobian of point p against central differences of the
  * drawn point (Richardson-extrapolated, so rounding dominates), along
  * every move of weight between the first symbol of a factor's owning
- * simplex and another: J_b - J_a, as scm_scene_tug_point_jacobian says. */
-static void check_jacobian(const mscene *ms, scm_scene *sc, scm_scene *twin,
-                           scm_display_list *dl, size_t p)
+ * simplex and another: J_b - J_a, as scm_scene_tug_point_jacobian says.
+ * The moves are made on a copy (hysteretic values accumulate there). */
+static void check_jacobian(const mscene *ms, scm_scene *sc, scm_display_list *dl, size_t p)
 {
     double jac[2 * 3 * 4], h = 1e-4;
     size_t total = total_symbols(ms), f;
+    scm_scene *copy = fresh(sc);
     expect_ok(scm_scene_tug_point_jacobian(sc, p, jac, 2 * total, NULL));
     for (f = 0; f < ms->n_factors; f++) {
         double w[SCM_MAX_SIMPLEX_SIZE], dense[64];
         size_t s, n, j, off = symbol_offset(ms, f);
         const size_t *sym;
-        expect_ok(scm_scene_get_factor(twin, f, &s, dense,
+        expect_ok(scm_scene_get_factor(copy, f, &s, dense,
                                        scm_complex_symbol_count(ms->complexes[f]), NULL));
-        n = scm_complex_simplex_size(ms->complexes[f], s);
         sym = scm_complex_simplex_symbols(ms->complexes[f], s, &n);
         for (j = 0; j < n; j++)
             w[j] = dense[sym[j]];
@@ -621,8 +653,8 @@ static void check_jacobian(const mscene *ms, scm_scene *sc, scm_scene *twin,
                 continue; /* a move off the simplex */
             for (k = 0; k < 2; k++) {
                 double t = k == 0 ? h : h / 2;
-                drawn_moved(ms, twin, dl, p, f, s, w, n, 0, j, t, plus);
-                drawn_moved(ms, twin, dl, p, f, s, w, n, 0, j, -t, minus);
+                drawn_moved(ms, copy, dl, p, f, s, w, n, 0, j, t, plus);
+                drawn_moved(ms, copy, dl, p, f, s, w, n, 0, j, -t, minus);
                 for (i = 0; i < 2; i++)
                     d[k][i] = (plus[i] - minus[i]) / (2 * t);
             }
@@ -638,67 +670,66 @@ static void check_jacobian(const mscene *ms, scm_scene *sc, scm_scene *twin,
                              i ? 'y' : 'x', an[i], fd[i]);
         }
     }
+    scm_scene_destroy(copy);
 }
 
-/* Point p of sc (whose chain is built) agrees with the twin at the same
- * state (whose chains never are), the twin's picture and the reference. */
-static void check_point(const mscene *ms, scm_scene *sc, scm_scene *twin,
-                        scm_display_list *dl, size_t p)
+/* Point p of sc: through its chain (built by asking for its Jacobian), from
+ * a copy's whole configurations, as drawn and by the reference. */
+static void check_point(const mscene *ms, scm_scene *sc, scm_display_list *dl, size_t p)
 {
     double chain[2], whole[2], drawn[2], ref[2], jac[2 * 3 * 4];
+    scm_scene *copy = fresh(sc);
     expect_ok(scm_scene_tug_point_jacobian(sc, p, jac, 2 * total_symbols(ms), NULL));
     expect_ok(scm_scene_tug_point_position(sc, p, chain, NULL)); /* through the chain */
-    expect_ok(scm_scene_tug_point_position(twin, p, whole, NULL));
-    drawn_position(ms, twin, dl, p, drawn);
-    reference_position(ms, twin, p, ref);
+    expect_ok(scm_scene_tug_point_position(copy, p, whole, NULL));
+    drawn_position(ms, sc, dl, p, drawn);
+    reference_position(ms, sc, p, ref);
     same_point(drawn, ref, p, "drawn at");
     same_point(whole, ref, p, "whole-configuration position");
     same_point(chain, ref, p, "chain's image");
+    scm_scene_destroy(copy);
 }
 
 /* Where point p is drawn with its own model's factors (which a tug of it
  * may always move) a little way off in their simplices: a goal a tug can
  * reach. */
 static void reachable_goal(test_rng *r, const mscene *ms, const scm_scene *sc,
-                           scm_scene *twin, scm_display_list *dl, size_t p, double *goal)
+                           scm_display_list *dl, size_t p, double *goal)
 {
     size_t fac[2], n_fac = model_factors(ms, ms->point_model[p], fac), i, j;
-    copy_state(sc, twin);
+    scm_scene *copy = fresh(sc);
     for (i = 0; i < n_fac; i++) {
         double dense[64], w[SCM_MAX_SIMPLEX_SIZE], sum = 0;
         const size_t *sym;
         size_t s, n;
-        expect_ok(scm_scene_get_factor(twin, fac[i], &s, dense,
+        expect_ok(scm_scene_get_factor(copy, fac[i], &s, dense,
                                        scm_complex_symbol_count(ms->complexes[fac[i]]), NULL));
         sym = scm_complex_simplex_symbols(ms->complexes[fac[i]], s, &n);
         for (j = 0; j < n; j++)
             sum += w[j] = 0.8 * dense[sym[j]] + 0.2 * rng_uniform(r);
         for (j = 0; j < n; j++)
             w[j] /= sum;
-        expect_ok(scm_scene_set_factor(twin, fac[i], s, w, n, NULL));
+        expect_ok(scm_scene_set_factor(copy, fac[i], s, w, n, NULL));
     }
-    drawn_position(ms, twin, dl, p, goal);
+    drawn_position(ms, copy, dl, p, goal);
+    scm_scene_destroy(copy);
 }
 
 /* Tugs point p toward a goal near it; a converged tug's point (the chain's
  * image the tugger drove, |goal - point| = the residual it reports) is
- * where the point is drawn at the state it left. */
-static void check_tug(test_rng *r, const mscene *ms, scm_scene *sc, scm_scene *twin,
-                      scm_display_list *dl, size_t p, size_t *converged)
+ * where the point is drawn at the state it left, and the point agrees
+ * every way. */
+static void check_tug(test_rng *r, const mscene *ms, scm_scene *sc, scm_display_list *dl,
+                      size_t p, size_t *converged)
 {
-    double from[2], goal[2], at[2], drawn[2], ref[2];
+    double goal[2], drawn[2];
     scm_tug_report rep = scm_tug_report_init();
     scm_error err;
-    expect_ok(scm_scene_tug_point_position(sc, p, from, NULL));
-    reachable_goal(r, ms, sc, twin, dl, p, goal);
+    reachable_goal(r, ms, sc, dl, p, goal);
     if (scm_scene_tug(sc, p, goal, NULL, 0, NULL, &rep, &err) != SCM_OK)
         fail_msg("point %zu: %s", p, err.message);
-    expect_ok(scm_scene_tug_point_position(sc, p, at, NULL));
-    copy_state(sc, twin);
-    drawn_position(ms, twin, dl, p, drawn);
-    reference_position(ms, twin, p, ref);
-    same_point(at, drawn, p, "position after the tug");
-    same_point(ref, drawn, p, "reference after the tug");
+    check_point(ms, sc, dl, p);
+    drawn_position(ms, sc, dl, p, drawn);
     if (rep.stop == SCM_TUG_CONVERGED) {
         double off = hypot(drawn[0] - goal[0], drawn[1] - goal[1]);
         if (!(fabs(off - rep.residual_after) <= TOL * fmax(1.0, fabs(goal[0]) + fabs(goal[1]))))
@@ -906,44 +937,36 @@ static void chains_are_the_drawn_points(void **unused)
     expect_ok(scm_display_list_create(NULL, &dl, NULL));
     for (round = 0; round < 40; round++) {
         mscene ms;
-        uint64_t seed = rng_next(&r);
-        scm_scene *sc, *twin, *clone = NULL, *clone_twin = NULL;
+        scm_scene *sc, *clone = NULL;
         scm_scene_def cdef = scm_scene_default_def();
         size_t state, p, m;
         random_mirror(&r, &ms);
-        sc = make_scene(&ms, seed);
-        twin = make_scene(&ms, seed);
+        sc = make_scene(&ms, rng_next(&r));
         for (state = 0; state < 3; state++) {
             interior_state(&r, &ms, sc);
-            copy_state(sc, twin);
             for (p = 0; p < ms.n_points; p++, compared++) {
-                check_point(&ms, sc, twin, dl, p);
-                check_jacobian(&ms, sc, twin, dl, p);
+                check_point(&ms, sc, dl, p);
+                check_jacobian(&ms, sc, dl, p);
             }
         }
         for (p = 0; p < ms.n_points; p++, tugs++)
-            check_tug(&r, &ms, sc, twin, dl, p, &converged);
+            check_tug(&r, &ms, sc, dl, p, &converged);
         cdef.share_scratch = 1;
         expect_ok(scm_scene_clone(sc, &cdef, &clone, NULL));
-        expect_ok(scm_scene_clone(twin, NULL, &clone_twin, NULL));
         for (m = 0; m < ms.n_models; m++) { /* moved: the mirror too */
             double *pl = ms.models[m].placement;
             pl[0] = uniform(&r, -20, 20);
             pl[1] = uniform(&r, -20, 20);
             pl[2] = uniform(&r, -3, 3);
             expect_ok(scm_scene_set_placement(clone, m, pl[0], pl[1], pl[2], NULL));
-            expect_ok(scm_scene_set_placement(clone_twin, m, pl[0], pl[1], pl[2], NULL));
         }
         interior_state(&r, &ms, clone);
-        copy_state(clone, clone_twin);
         for (p = 0; p < ms.n_points; p++, compared++)
-            check_point(&ms, clone, clone_twin, dl, p);
+            check_point(&ms, clone, dl, p);
         for (p = 0; p < ms.n_points; p++, tugs++)
-            check_tug(&r, &ms, clone, clone_twin, dl, p, &converged);
+            check_tug(&r, &ms, clone, dl, p, &converged);
         scm_scene_destroy(clone);
-        scm_scene_destroy(clone_twin);
         scm_scene_destroy(sc);
-        scm_scene_destroy(twin);
         free_mirror(&ms);
     }
     scm_display_list_destroy(dl);
