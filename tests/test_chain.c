@@ -2,8 +2,8 @@
  * goal, and its Jacobian -- is the point as drawn. Random scenes of nested
  * graphics (a graphic instanced in a frame, often a rubber sheet, of an
  * instanced graphic), parameters bound through the instances, placements
- * with rotations, models attached to frames and tug points, and
- * semi-conservative parameters (the picture drawn from accumulated values);
+ * with rotations, models attached to frames and tug points, and semi- and
+ * non-conservative parameters (the picture drawn from accumulated values);
  * at random states the chain's image equals the whole-configuration
  * position, the point in the rendered display list and an independent
  * evaluation of the paper's map written here, and the chain's Jacobian the
@@ -275,6 +275,27 @@ static void semi_conservative(test_rng *r, scm_model *model, const scm_space *sp
     }
 }
 
+/* Makes model's parameter non-conservative with random antisymmetric
+ * differences in every zone: its value is its history's. */
+static void non_conservative(test_rng *r, scm_model *model, const scm_space *sp, size_t param)
+{
+    size_t z, a, b;
+    expect_ok(scm_model_set_param_mode(model, param, SCM_PARAM_NON_CONSERVATIVE, NULL));
+    for (z = 0; z < scm_space_zone_count(sp); z++) {
+        double dx[64 * 64];
+        size_t n = scm_space_zone_corner_count(sp, z);
+        assert_true(n <= 64);
+        for (a = 0; a < n; a++) {
+            dx[a * n + a] = 0;
+            for (b = a + 1; b < n; b++) {
+                dx[a * n + b] = uniform(r, -1.5, 1.5);
+                dx[b * n + a] = -dx[a * n + b];
+            }
+        }
+        expect_ok(scm_model_set_zone_differences(model, param, z, dx, n * n, NULL));
+    }
+}
+
 /* The scene of the mirror, its vertex configurations from seed. */
 static scm_scene *make_scene(const mscene *ms, uint64_t seed)
 {
@@ -306,8 +327,16 @@ static scm_scene *make_scene(const mscene *ms, uint64_t seed)
         for (v = 0; v < nv * mo->n_params; v++)
             configs[v] = uniform(&r, -1.5, 1.5);
         expect_ok(scm_model_set_vertices(model, configs, nv * mo->n_params, NULL));
-        if (rng_below(&r, 2) == 0)
+        switch (rng_below(&r, 3)) {
+        case 0:
             semi_conservative(&r, model, sp, mo->n_params - 1);
+            break;
+        case 1:
+            non_conservative(&r, model, sp, mo->n_params - 1);
+            break;
+        default:
+            break;
+        }
         snprintf(name, sizeof name, "m%zu", m);
         expect_ok(scm_scene_add_model(sc, name, model, names, n, ms->graphics[mo->graphic].g,
                                       NULL, NULL));
