@@ -110,6 +110,9 @@ static scm_status whole_values(const scm_scene *sc, size_t m, int with_own, size
     size_t k = 0;
     for (; m != SCM_SCENE_NONE; m = sc->models[m].parent, k++) {
         const smodel *mo = &sc->models[m];
+        if (k == SCM_MAX_ATTACH_DEPTH) /* scm_scene_attach keeps chains shorter */
+            return scm__fail(err, SCM_ERR_LIMIT, "model '%s' rides on more than %d models",
+                             sc->models[models[0]].name, SCM_MAX_ATTACH_DEPTH - 1);
         memset(&values[k], 0, sizeof values[k]);
         values[k].dense = mo->config;
         values[k].values_only = 1;
