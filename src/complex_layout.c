@@ -90,10 +90,110 @@ static double leading_axis(const double *b, size_t n, const double *against, dou
     return lambda;
 }
 
+/* ---- room for the labels ------------------------------------------------ */
+
+/* Hosts draw a symbol as a dot with its name below it, in a box of
+ * SCM_LAYOUT_LABEL_HEIGHT by SCM_LAYOUT_LABEL_CHAR per character
+ * (scm_complex.h); the layout moves symbols until no two boxes come nearer
+ * than GAP, so that hosts which keep to their boxes never overlap labels. */
+#define LABEL_H SCM_LAYOUT_LABEL_HEIGHT
+#define BOX_H (1.5 * LABEL_H) /* the dot's quarter line above, the name below */
+#define GAP (LABEL_H / 8)
+#define PUSH (LABEL_H / 1000) /* beyond the overlap, so that rounding cannot keep one */
+#define PASSES 100
+#define GROWTHS 8
+
+/* Half the box's width for a name: its characters (UTF-8 code points, at
+ * least two, so the dot has room too). */
+static double label_half_width(const char *name)
+{
+    size_t chars = 0;
+    const unsigned char *p;
+    for (p = (const unsigned char *)name; *p != '\0'; p++)
+        if ((*p & 0xC0) != 0x80) /* not a continuation byte */
+            chars++;
+    return (double)(chars < 2 ? 2 : chars) * SCM_LAYOUT_LABEL_CHAR / 2;
+}
+
+/* How far boxes i and j overlap, GAP included, along x and y (either at
+ * most 0: they do not). */
+static int overlap(const double *xy, const double *hw, size_t i, size_t j, double *ox,
+                   double *oy)
+{
+    *ox = hw[i] + hw[j] + GAP - fabs(xy[2 * i] - xy[2 * j]);
+    *oy = BOX_H + GAP - fabs(xy[2 * i + 1] - xy[2 * j + 1]);
+    return *ox > 0 && *oy > 0;
+}
+
+/* One sweep over every pair: each overlapping pair is pushed apart, half
+ * each, along the axis where it overlaps less for the boxes' size there (so
+ * a chain of long names stretches along itself instead of zigzagging;
+ * coinciding symbols stack, i, the later, below). Returns the pairs that
+ * overlapped. */
+static size_t push_apart(double *xy, const double *hw, size_t k)
+{
+    size_t i, j, found = 0;
+    for (i = 1; i < k; i++)
+        for (j = 0; j < i; j++) {
+            double ox, oy;
+            int a;
+            if (!overlap(xy, hw, i, j, &ox, &oy))
+                continue;
+            found++;
+            a = ox / (hw[i] + hw[j] + GAP) < oy / (BOX_H + GAP) ? 0 : 1;
+            {
+                double by = (a == 0 ? ox : oy) / 2 + PUSH;
+                double side = xy[2 * i + a] < xy[2 * j + a] ? -1 : 1;
+                xy[2 * i + a] += side * by;
+                xy[2 * j + a] -= side * by;
+            }
+        }
+    return found;
+}
+
+/* The last resort, never needed by the complexes tried: rows of boxes in
+ * symbol order, which cannot overlap. */
+static void grid(double *xy, const double *hw, size_t k)
+{
+    size_t cols = 1, i;
+    double wide = 0;
+    while (cols * cols < k)
+        cols++;
+    for (i = 0; i < k; i++)
+        wide = fmax(wide, 2 * hw[i]);
+    for (i = 0; i < k; i++) {
+        xy[2 * i] = ((double)(i % cols) - (double)(cols - 1) / 2) * (wide + 2 * GAP);
+        xy[2 * i + 1] = ((double)(i / cols) - (double)((k - 1) / cols) / 2) * (BOX_H + 2 * GAP);
+    }
+}
+
+/* Moves the symbols until no two label boxes overlap: sweeps of pushes;
+ * should they not settle (a crowd), the drawing grows about its middle by
+ * half and they start again; and last, the grid. Deterministic: +, -, *,
+ * / and fabs only. */
+static void spread_labels(double *xy, const double *hw, size_t k)
+{
+    size_t pass, growth, i;
+    double mid[2] = {0, 0};
+    for (i = 0; i < k; i++) {
+        mid[0] += xy[2 * i] / (double)k;
+        mid[1] += xy[2 * i + 1] / (double)k;
+    }
+    for (growth = 0; growth < GROWTHS; growth++) {
+        for (pass = 0; pass < PASSES; pass++)
+            if (push_apart(xy, hw, k) == 0)
+                return;
+        for (i = 0; i < 2 * k; i++)
+            xy[i] = mid[i % 2] + 1.5 * (xy[i] - mid[i % 2]);
+    }
+    if (push_apart(xy, hw, k) != 0)
+        grid(xy, hw, k);
+}
+
 scm_status scm_complex_layout(const scm_complex *c, double *xy, size_t n, scm_error *err)
 {
     static const char fn[] = "scm_complex_layout";
-    size_t k, i, j;
+    size_t k, i;
     double *d, *axes, *u, lambda[2];
     size_t *queue;
     SCM__CHECK_PARAM(err, fn, c, "complex");
@@ -129,12 +229,9 @@ scm_status scm_complex_layout(const scm_complex *c, double *xy, size_t n, scm_er
         xy[2 * i] = axes[i] * sqrt(fmax(lambda[0], 0));
         xy[2 * i + 1] = axes[k + i] * sqrt(fmax(lambda[1], 0));
     }
-    for (i = 0; i < k; i++) /* symmetric symbols land together: set them apart */
-        for (j = 0; j < i; j++) {
-            double dx = xy[2 * i] - xy[2 * j], dy = xy[2 * i + 1] - xy[2 * j + 1];
-            if (dx * dx + dy * dy < 0.0025)
-                xy[2 * i + 1] += 0.35;
-        }
+    for (i = 0; i < k; i++)
+        u[i] = label_half_width(c->symbol_names[i]);
+    spread_labels(xy, u, k);
     scm__free(&c->alloc, d);
     scm__free(&c->alloc, axes);
     scm__free(&c->alloc, u);

@@ -376,6 +376,65 @@ static void diagram_layouts(void **unused)
     }
 }
 
+/* The label boxes scm_complex.h promises hosts: no two nearer than an
+ * eighth of a line, in x or in y. */
+static void assert_labels_apart(const scm_complex *c, const double *xy)
+{
+    size_t n = scm_complex_symbol_count(c), i, j;
+    const double h = SCM_LAYOUT_LABEL_HEIGHT;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < i; j++) {
+            size_t ci = 0, cj = 0;
+            const unsigned char *p;
+            double wi, wj, dx, dy;
+            for (p = (const unsigned char *)scm_complex_symbol_name(c, i); *p; p++)
+                ci += (*p & 0xC0) != 0x80;
+            for (p = (const unsigned char *)scm_complex_symbol_name(c, j); *p; p++)
+                cj += (*p & 0xC0) != 0x80;
+            wi = (double)(ci < 2 ? 2 : ci) * SCM_LAYOUT_LABEL_CHAR;
+            wj = (double)(cj < 2 ? 2 : cj) * SCM_LAYOUT_LABEL_CHAR;
+            dx = fabs(xy[2 * i] - xy[2 * j]) - (wi + wj) / 2;
+            dy = fabs(xy[2 * i + 1] - xy[2 * j + 1]) - 1.5 * h;
+            if (dx < h / 8 && dy < h / 8)
+                fail_msg("labels %s and %s overlap: %g, %g apart in x and y (%g needed)",
+                         scm_complex_symbol_name(c, i), scm_complex_symbol_name(c, j), dx, dy,
+                         h / 8);
+        }
+}
+
+/* Names never overlap: the cartoon's chain of long names and its mouth,
+ * whose symmetric symbols land together, the fern's unfurling chains, names
+ * of multibyte characters, a crowd in one simplex, random complexes. */
+static void layout_labels_never_overlap(void **unused)
+{
+    scm_complex *turn = make_complex("front three_quarter side", "front three_quarter|three_quarter side");
+    scm_complex *mouth = make_complex("rest smile open frown pout grin laugh sulk cry",
+                                      "rest smile open|rest frown pout|smile grin|open grin|"
+                                      "grin laugh|frown sulk|pout sulk|sulk cry");
+    scm_complex *utf8 = make_complex("\xc3\xa9t\xc3\xa9 hiver printemps automne",
+                                     "\xc3\xa9t\xc3\xa9 automne|automne hiver|hiver printemps");
+    scm_complex *crowd = make_complex("a b c d e f g h", "a b c d e f g h");
+    scm_complex *all[] = {turn, mouth, utf8, crowd};
+    test_rng rng = {777};
+    double xy[128], again[128];
+    size_t i, round;
+    (void)unused;
+    for (i = 0; i < sizeof all / sizeof *all; i++) {
+        size_t n = scm_complex_symbol_count(all[i]);
+        expect_ok(scm_complex_layout(all[i], xy, 2 * n, NULL));
+        assert_labels_apart(all[i], xy);
+        expect_ok(scm_complex_layout(all[i], again, 2 * n, NULL));
+        assert_memory_equal(xy, again, 2 * n * sizeof *xy);
+        scm_complex_destroy(all[i]);
+    }
+    for (round = 0; round < 200; round++) {
+        scm_complex *c = random_complex(&rng, 40, 6);
+        expect_ok(scm_complex_layout(c, xy, 2 * scm_complex_symbol_count(c), NULL));
+        assert_labels_apart(c, xy);
+        scm_complex_destroy(c);
+    }
+}
+
 static void random_locate_brute_force(void **unused)
 {
     test_rng rng = {12345};
@@ -430,6 +489,7 @@ int main(void)
         cmocka_unit_test(reference_counting),
         cmocka_unit_test(random_locate_brute_force),
         cmocka_unit_test(diagram_layouts),
+        cmocka_unit_test(layout_labels_never_overlap),
     };
     return cmocka_run_group_tests_name("complex", tests, NULL, NULL);
 }

@@ -23,7 +23,7 @@ export interface FactorInfo {
   symbols: string[];
   /** Each simplex as symbol indices. */
   simplices: number[][];
-  /** Where each symbol sits in the state-space diagram (about a unit square). */
+  /** Where each symbol sits in the state-space diagram (in units of an edge; label boxes apart, scm_complex_layout). */
   layout: [number, number][];
 }
 

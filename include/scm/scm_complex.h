@@ -113,15 +113,29 @@ SCM_API scm_status scm_complex_locate(const scm_complex *complex,
                                       scm_error *err);
 
 /* A drawing of the complex as a state-space diagram (the paper's Figure 5):
- * xy[2 i], xy[2 i + 1] place symbol i (n must be twice the symbol count) in
- * about a unit square. Classical multidimensional scaling of the symbols'
- * distances along edges: chains come out straight, rings round, a kite as
- * a kite; parts that do not touch a little apart. Deterministic: the same
- * bits on every target. Hosts draw simplices between these places and a
- * state at the weighted sum of its symbols' places (scm-view, the web
- * player and the Jupyter widget do). SCM_ERR_SIZE for a wrong n,
- * SCM_ERR_LIMIT past SCM_MAX_LAYOUT_SYMBOLS symbols (the cost grows with
- * their square); xy is written only on success. */
+ * xy[2 i], xy[2 i + 1] place symbol i (n must be twice the symbol count),
+ * y down, in units of an edge: symbols that share a simplex are about 1
+ * apart. Classical multidimensional scaling of the symbols' distances along
+ * edges: chains come out straight, rings round, a kite as a kite; parts
+ * that do not touch a little apart. Then room for the names: each symbol
+ * owns a label box, its dot above its name,
+ *   x from xy[2 i] - w / 2 to xy[2 i] + w / 2, w = SCM_LAYOUT_LABEL_CHAR
+ *     times the name's characters (UTF-8 code points, at least 2),
+ *   y from xy[2 i + 1] - SCM_LAYOUT_LABEL_HEIGHT / 4 (the dot) to
+ *     xy[2 i + 1] + 5 / 4 SCM_LAYOUT_LABEL_HEIGHT (the name below it),
+ * and symbols are moved apart until no two boxes come nearer than
+ * SCM_LAYOUT_LABEL_HEIGHT / 8, in x or in y. A host that scales the
+ * drawing by s, writes each name centred under its dot in a font of at
+ * most s * SCM_LAYOUT_LABEL_HEIGHT, and shrinks a name whose text is wider
+ * than s * w, never overlaps two names (scm-view, the web player and the
+ * Jupyter widget do; they fit the boxes, not only the dots, into their
+ * cells). Deterministic: the same bits on every target. Hosts draw
+ * simplices between these places and a state at the weighted sum of its
+ * symbols' places. A single symbol is at (0.5, 0.5). SCM_ERR_SIZE for a
+ * wrong n, SCM_ERR_LIMIT past SCM_MAX_LAYOUT_SYMBOLS symbols (the cost
+ * grows with their square); xy is written only on success. */
+#define SCM_LAYOUT_LABEL_HEIGHT 0.25
+#define SCM_LAYOUT_LABEL_CHAR 0.16
 #define SCM_MAX_LAYOUT_SYMBOLS 1024
 SCM_API scm_status scm_complex_layout(const scm_complex *complex, double *xy, size_t n,
                                       scm_error *err);

@@ -266,7 +266,8 @@ class Complex:
 
     def layout(self) -> np.ndarray:
         """Where a state-space diagram draws each symbol: (symbols, 2), in
-        about a unit square (scm_complex_layout; the same on every machine)."""
+        units of an edge, spread so that no two names' label boxes overlap
+        (scm_complex_layout; the same on every machine)."""
         n = len(self.symbols)
         out, p = _out(None, (n, 2), "layout")
         _call(lib.scm_complex_layout, self._ptr, p, 2 * n)
