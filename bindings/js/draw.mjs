@@ -183,20 +183,59 @@ function hullOrder(pos, symbols) {
     Math.atan2(pos[a][1] - cy, pos[a][0] - cx) - Math.atan2(pos[b][1] - cy, pos[b][0] - cx));
 }
 
-/** Where each symbol of a factor sits in a cell [x, y, w, h] (its layout from
- * the library, scaled to fit, room left for the title). */
+// The label box scm_complex_layout keeps clear for each symbol (its dot
+// above its name): SCM_LAYOUT_LABEL_HEIGHT and SCM_LAYOUT_LABEL_CHAR of
+// scm_complex.h, in the layout's units.
+export const LABEL_HEIGHT = 0.25, LABEL_CHAR = 0.16;
+const MAX_FONT = 11, TITLE = 16, PAD = 6; // pixels
+
+function labelBox([x, y], name) {
+  const w = Math.max(2, [...name].length) * LABEL_CHAR; // code points, as the library counts
+  return [x - w / 2, y - LABEL_HEIGHT / 4, x + w / 2, y + 1.25 * LABEL_HEIGHT];
+}
+
+/** A factor's diagram fitted into a cell [x, y, w, h] below its title:
+ * { scale (pixels per layout unit), positions (each symbol's, pixels),
+ * boxes (each symbol's label box, [x0, y0, x1, y1] pixels) }. The boxes,
+ * not only the dots, are fitted, so no name leaves the cell. */
+export function diagramFit(factor, cell) {
+  const [x, y, w, h] = cell;
+  const boxes = factor.layout.map((p, i) => labelBox(p, factor.symbols[i]));
+  const lo = [Math.min(...boxes.map((b) => b[0])), Math.min(...boxes.map((b) => b[1]))];
+  const hi = [Math.max(...boxes.map((b) => b[2])), Math.max(...boxes.map((b) => b[3]))];
+  const aw = Math.max(0, w - 2 * PAD), ah = Math.max(0, h - TITLE - 2 * PAD);
+  const scale = Math.min(aw / Math.max(hi[0] - lo[0], 1e-9), ah / Math.max(hi[1] - lo[1], 1e-9));
+  const ox = x + PAD + (aw - scale * (hi[0] - lo[0])) / 2 - scale * lo[0];
+  const oy = y + TITLE + PAD + (ah - scale * (hi[1] - lo[1])) / 2 - scale * lo[1];
+  const at = ([px, py]) => [ox + scale * px, oy + scale * py];
+  return { scale, positions: factor.layout.map(at),
+           boxes: boxes.map((b) => [...at([b[0], b[1]]), ...at([b[2], b[3]])]) };
+}
+
+/** Where each symbol of a factor sits in a cell [x, y, w, h], in pixels. */
 export function diagramPositions(factor, cell) {
-  // Labels sit to the right of their symbols: more room on that side.
-  const [x, y, w, h] = cell, left = 14, right = 52, pad = 16, title = 16;
-  const lay = factor.layout;
-  const xs = lay.map((p) => p[0]), ys = lay.map((p) => p[1]);
-  const lo = [Math.min(...xs), Math.min(...ys)], hi = [Math.max(...xs), Math.max(...ys)];
-  const s = Math.min((w - left - right) / Math.max(hi[0] - lo[0], 1e-9),
-                     (h - 2 * pad - title) / Math.max(hi[1] - lo[1], 1e-9));
-  const cx = x + left + (w - left - right) / 2, cy = y + title + (h - title) / 2;
-  return lay.map(([px, py]) => lay.length > 1
-    ? [cx + s * (px - (lo[0] + hi[0]) / 2), cy + s * (py - (lo[1] + hi[1]) / 2)]
-    : [cx, cy]);
+  return diagramFit(factor, cell).positions;
+}
+
+/** Where each symbol's name is written in a cell: { text, size (font
+ * pixels), x, baseline, box: [x0, y0, x1, y1] the text's }, measure(text,
+ * size) giving a text's width in pixels. The font is the largest that
+ * fits a label box (at most 11 px); a name wider than its box is written
+ * smaller, so each label stays in its box and no two overlap. */
+export function diagramLabels(factor, cell, measure) {
+  const fit = diagramFit(factor, cell);
+  const font = Math.min(MAX_FONT, fit.scale * LABEL_HEIGHT);
+  return factor.symbols.map((text, i) => {
+    const [x0, , x1] = fit.boxes[i], room = x1 - x0;
+    let size = font, wide = measure(text, size);
+    for (let k = 0; k < 4 && wide > room; k++) { // widths are nearly linear in the size
+      size *= (room / wide) * 0.999;
+      wide = measure(text, size);
+    }
+    const [px, py] = fit.positions[i], top = py + (fit.scale * LABEL_HEIGHT) / 4;
+    return { text, size, x: px - wide / 2, baseline: top + 0.8 * size,
+             box: [px - wide / 2, top, px + wide / 2, top + size] };
+  });
 }
 
 /** The cells of a panel [x, y, w, h] for n factors (two columns past six). */
@@ -208,13 +247,21 @@ export function diagramCells(n, panel) {
 
 /**
  * Draws every factor's complex in its cell: simplices as light polygons,
- * edges, symbols with their names, the owning simplex darker, and the state
- * as a red dot at the weighted sum of the symbols' places (as scm-view).
+ * edges, symbols with their names below them (diagramLabels: never two
+ * overlapping; left out past 24 symbols), the owning simplex darker, and the
+ * state as a red dot at the weighted sum of the symbols' places (as scm-view).
  */
 export function drawDiagrams(ctx, factors, states, panel) {
   const cells = diagramCells(factors.length, panel);
+  const FONT = `${MAX_FONT}px sans-serif`;
+  const measure = (text, size) => {
+    ctx.font = `${size}px sans-serif`;
+    return ctx.measureText(text).width;
+  };
   ctx.save();
-  ctx.font = '11px sans-serif';
+  ctx.font = FONT;
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'alphabetic';
   factors.forEach((factor, f) => {
     const pos = diagramPositions(factor, cells[f]);
     const state = states[f];
@@ -246,11 +293,15 @@ export function drawDiagrams(ctx, factors, states, panel) {
       ctx.beginPath();
       ctx.arc(pos[i][0], pos[i][1], 2.5, 0, 2 * Math.PI);
       ctx.fill();
-      if (factor.symbols.length <= 24) {
-        ctx.fillStyle = '#555';
-        ctx.fillText(name, pos[i][0] + 4, pos[i][1] - 4);
-      }
     });
+    if (factor.symbols.length <= 24) {
+      ctx.fillStyle = '#555';
+      for (const label of diagramLabels(factor, cells[f], measure)) {
+        ctx.font = `${label.size}px sans-serif`;
+        ctx.fillText(label.text, label.x, label.baseline);
+      }
+      ctx.font = FONT;
+    }
     if (state) {
       let dx = 0, dy = 0;
       state.weights.forEach((w, i) => { dx += w * pos[i][0]; dy += w * pos[i][1]; });

@@ -15,7 +15,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import path from 'node:path';
 
 import { loadLibrary, ScmError, Scene } from '../scm.mjs';
-import { bounds, fitView } from '../draw.mjs';
+import { bounds, fitView, diagramCells, diagramLabels } from '../draw.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
 const wasm = process.env.SCM_WASM ?? path.join(root, 'build-wasm/bindings/js/libscm.wasm');
@@ -62,6 +62,45 @@ function assertRejects(fn, status, ...words) {
     return true;
   });
 }
+
+// Text widths for a font of `size` pixels: the widths of node's missing
+// canvas, from an average letter of `em` of the size (wide: every letter an
+// m; narrow: DejaVu Sans's lowercase).
+const measureAs = (em) => (text, size) => [...text].length * em * size;
+const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+
+test('no two names overlap in any factor\'s diagram of any sample', () => {
+  // The web page's panel (360 x 480), the widget's (its default 300 x 400)
+  // and a cramped one; fonts as wide as an m and as narrow as a lowercase
+  // average.
+  for (const name of samples) {
+    const scene = load(name);
+    const factors = scene.info().factors;
+    for (const [w, h] of [[360, 480], [300, 400], [200, 240]]) {
+      const cells = diagramCells(factors.length, [0, 0, w, h]);
+      factors.forEach((factor, f) => {
+        for (const em of [1.0, 0.6]) {
+          const labels = diagramLabels(factor, cells[f], measureAs(em));
+          const [cx, cy, cw, ch] = cells[f];
+          labels.forEach((a, i) => {
+            const where = `${name} ${factor.name} ${a.text} in ${w}x${h} at ${em} em`;
+            assert.ok(a.box[0] >= cx && a.box[2] <= cx + cw && a.box[1] >= cy &&
+                      a.box[3] <= cy + ch, `${where}: outside its cell`);
+            assert.ok(a.size > 0 && a.size <= 11, `${where}: font ${a.size}`);
+            if (w === 360 && em === 0.6) { // the page: readable, not shrunk to nothing
+              assert.ok(a.size >= 7, `${where}: font ${a.size.toFixed(1)} px`);
+            }
+            labels.slice(0, i).forEach((b) => {
+              assert.ok(!overlaps(a.box, b.box), `${where}: overlaps ${b.text} ` +
+                        `(${a.box.map((v) => v.toFixed(1))} and ${b.box.map((v) => v.toFixed(1))})`);
+            });
+          });
+        }
+      });
+    }
+    scene.destroy();
+  }
+});
 
 test('every sample loads, and says what it is made of as the native tool does', () => {
   for (const name of samples) {
