@@ -163,6 +163,14 @@ if have_json
     dependencies: [support_dep, cairo_dep])
   test('null-args', null_args_exe, suite: 'unit', timeout: 120,
     args: [meson.project_source_root() / 'examples'])
+  # scm-view's diagrams: their names never overlap (src/cli/diagram.c).
+  if is_variable('scm_view')
+    diagram_exe = executable('test_diagram', 'test_diagram.c', '../src/cli/diagram.c',
+      include_directories: include_directories('../src/cli'),
+      dependencies: [support_dep, cairo_direct])
+    test('diagram', diagram_exe, suite: 'unit', timeout: 120,
+      args: [meson.project_source_root() / 'examples'])
+  endif
   # Meshes, against the cairo backend's pixels where there is cairo.
   mesh_exe = executable('test_mesh', 'test_mesh.c', include_directories: scm_inc,
     dependencies: internal_dep)

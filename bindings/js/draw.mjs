@@ -186,7 +186,7 @@ function hullOrder(pos, symbols) {
 // The label box scm_complex_layout keeps clear for each symbol (its dot
 // above its name): SCM_LAYOUT_LABEL_HEIGHT and SCM_LAYOUT_LABEL_CHAR of
 // scm_complex.h, in the layout's units.
-export const LABEL_HEIGHT = 0.25, LABEL_CHAR = 0.16;
+export const LABEL_HEIGHT = 0.35, LABEL_CHAR = 0.22;
 const MAX_FONT = 11, TITLE = 16, PAD = 6; // pixels
 
 function labelBox([x, y], name) {
@@ -233,7 +233,7 @@ export function diagramLabels(factor, cell, measure) {
       wide = measure(text, size);
     }
     const [px, py] = fit.positions[i], top = py + (fit.scale * LABEL_HEIGHT) / 4;
-    return { text, size, x: px - wide / 2, baseline: top + 0.8 * size,
+    return { text, size, x: px - wide / 2, baseline: top + 0.76 * size,
              box: [px - wide / 2, top, px + wide / 2, top + size] };
   });
 }
@@ -295,9 +295,13 @@ export function drawDiagrams(ctx, factors, states, panel) {
       ctx.fill();
     });
     if (factor.symbols.length <= 24) {
-      ctx.fillStyle = '#555';
+      ctx.fillStyle = '#444';
+      ctx.strokeStyle = 'rgba(255, 255, 255, 0.85)'; // a halo: the name reads over the edges
+      ctx.lineWidth = 2.5;
+      ctx.lineJoin = 'round';
       for (const label of diagramLabels(factor, cells[f], measure)) {
         ctx.font = `${label.size}px sans-serif`;
+        ctx.strokeText(label.text, label.x, label.baseline);
         ctx.fillText(label.text, label.x, label.baseline);
       }
       ctx.font = FONT;

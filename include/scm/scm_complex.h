@@ -134,8 +134,8 @@ SCM_API scm_status scm_complex_locate(const scm_complex *complex,
  * symbols' places. A single symbol is at (0.5, 0.5). SCM_ERR_SIZE for a
  * wrong n, SCM_ERR_LIMIT past SCM_MAX_LAYOUT_SYMBOLS symbols (the cost
  * grows with their square); xy is written only on success. */
-#define SCM_LAYOUT_LABEL_HEIGHT 0.25
-#define SCM_LAYOUT_LABEL_CHAR 0.16
+#define SCM_LAYOUT_LABEL_HEIGHT 0.35
+#define SCM_LAYOUT_LABEL_CHAR 0.22
 #define SCM_MAX_LAYOUT_SYMBOLS 1024
 SCM_API scm_status scm_complex_layout(const scm_complex *complex, double *xy, size_t n,
                                       scm_error *err);

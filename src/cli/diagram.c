@@ -11,25 +11,45 @@
 
 /* ---- layout ------------------------------------------------------------ */
 
-/* Scales unit-square positions into the cell, keeping the aspect ratio,
- * with room for labels. */
-static void fit_cell(double (*p)[2], size_t n, const double *cell)
+/* scm_complex_layout's label box for symbol i (scm_complex.h), in layout
+ * units: x0, y0, x1, y1. */
+static void layout_box(const double *p, const char *name, double *box)
 {
-    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, s, pad = 16;
+    size_t chars = 0;
+    const unsigned char *c;
+    double w;
+    for (c = (const unsigned char *)name; *c != '\0'; c++)
+        chars += (*c & 0xC0) != 0x80; /* code points, as the library counts */
+    w = (double)(chars < 2 ? 2 : chars) * SCM_LAYOUT_LABEL_CHAR;
+    box[0] = p[0] - w / 2;
+    box[1] = p[1] - SCM_LAYOUT_LABEL_HEIGHT / 4;
+    box[2] = p[0] + w / 2;
+    box[3] = p[1] + 1.25 * SCM_LAYOUT_LABEL_HEIGHT;
+}
+
+/* Scales the layout into the cell below its title, keeping the aspect
+ * ratio: the label boxes, not only the dots, are fitted, so no name leaves
+ * the cell. */
+static void fit_cell(diagram *d, const scm_complex *c)
+{
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, box[4], w, h, o[2];
     size_t i, a;
-    for (i = 0; i < n; i++)
+    for (i = 0; i < d->n_symbols; i++) {
+        layout_box(d->pos[i], scm_complex_symbol_name(c, i), box);
         for (a = 0; a < 2; a++) {
-            lo[a] = fmin(lo[a], p[i][a]);
-            hi[a] = fmax(hi[a], p[i][a]);
+            lo[a] = fmin(lo[a], box[a]);
+            hi[a] = fmax(hi[a], box[a + 2]);
         }
-    s = fmin((cell[2] - 2 * pad) / fmax(hi[0] - lo[0], 1e-9),
-             (cell[3] - 2 * pad - 14) / fmax(hi[1] - lo[1], 1e-9));
-    for (i = 0; i < n; i++) {
-        double cx = n > 1 ? p[i][0] - (lo[0] + hi[0]) / 2 : 0;
-        double cy = n > 1 ? p[i][1] - (lo[1] + hi[1]) / 2 : 0;
-        p[i][0] = cell[0] + cell[2] / 2 + s * cx;
-        p[i][1] = cell[1] + 14 + (cell[3] - 14) / 2 + s * cy;
     }
+    w = fmax(d->cell[2] - 2 * DIAGRAM_PAD, 0);
+    h = fmax(d->cell[3] - DIAGRAM_TITLE - 2 * DIAGRAM_PAD, 0);
+    d->scale = fmin(w / fmax(hi[0] - lo[0], 1e-9), h / fmax(hi[1] - lo[1], 1e-9));
+    o[0] = d->cell[0] + DIAGRAM_PAD + (w - d->scale * (hi[0] - lo[0])) / 2 - d->scale * lo[0];
+    o[1] = d->cell[1] + DIAGRAM_TITLE + DIAGRAM_PAD + (h - d->scale * (hi[1] - lo[1])) / 2 -
+           d->scale * lo[1];
+    for (i = 0; i < d->n_symbols; i++)
+        for (a = 0; a < 2; a++)
+            d->pos[i][a] = o[a] + d->scale * d->pos[i][a];
 }
 
 void diagrams_free(diagrams *dg)
@@ -67,7 +87,7 @@ void diagrams_layout(diagrams *dg, const scm_scene *sc, double x, double y, doub
             free(d->pos); /* past the layout's limit: no diagram for this factor */
             continue;
         }
-        fit_cell(d->pos, d->n_symbols, d->cell);
+        fit_cell(d, c);
         dg->n++;
     }
 }
@@ -100,15 +120,38 @@ static size_t hull_order(const diagram *d, const size_t *sym, size_t size, size_
     return size;
 }
 
-/* Text centred at (x, y), kept inside the cell. */
-static void label(cairo_t *cr, const diagram *d, double x, double y, const char *text)
+void diagram_label_place(const diagram *d, const char *name, size_t i, cairo_t *cr,
+                         diagram_label *out)
 {
+    double layout_units[2], room[4], size, top;
     cairo_text_extents_t e;
-    cairo_text_extents(cr, text, &e);
-    x -= e.width / 2 + e.x_bearing;
-    x = fmax(d->cell[0] + 3, fmin(x, d->cell[0] + d->cell[2] - 3 - e.width));
-    cairo_move_to(cr, x, y);
-    cairo_show_text(cr, text);
+    int k;
+    /* The symbol's box in pixels: its layout box scaled about the dot. */
+    layout_units[0] = layout_units[1] = 0;
+    layout_box(layout_units, name, room);
+    for (k = 0; k < 4; k++)
+        room[k] = d->pos[i][k % 2] + d->scale * room[k];
+    top = d->pos[i][1] + d->scale * SCM_LAYOUT_LABEL_HEIGHT / 4; /* below the dot */
+    size = fmin(DIAGRAM_FONT, d->scale * SCM_LAYOUT_LABEL_HEIGHT);
+    for (k = 0; k < 6; k++) { /* extents are nearly linear in the size */
+        double ink_top, ink_bottom, over;
+        cairo_set_font_size(cr, size);
+        cairo_text_extents(cr, name, &e);
+        ink_top = top + 0.76 * size + e.y_bearing;
+        ink_bottom = ink_top + e.height;
+        over = fmax(e.width / (room[2] - room[0]),
+                    fmax((ink_bottom - top) / (room[3] - top), (top - ink_top) / (top - room[1])));
+        if (over <= 1)
+            break;
+        size *= 0.999 / over;
+    }
+    out->size = size;
+    out->x = d->pos[i][0] - e.width / 2 - e.x_bearing;
+    out->y = top + 0.76 * size;
+    out->box[0] = out->x + e.x_bearing;
+    out->box[1] = out->y + e.y_bearing;
+    out->box[2] = out->box[0] + e.width;
+    out->box[3] = out->box[1] + e.height;
 }
 
 static void draw_one(const diagram *d, const scm_scene *sc, int locked, cairo_t *cr)
@@ -134,13 +177,27 @@ static void draw_one(const diagram *d, const scm_scene *sc, int locked, cairo_t 
         cairo_set_line_width(cr, 1.2);
         cairo_stroke(cr);
     }
-    cairo_set_font_size(cr, 9);
     for (i = 0; i < d->n_symbols; i++) {
         cairo_new_path(cr);
         cairo_arc(cr, d->pos[i][0], d->pos[i][1], 2.5, 0, 2 * M_PI);
         cairo_set_source_rgba(cr, 0.3, 0.35, 0.45, 1);
         cairo_fill(cr);
-        label(cr, d, d->pos[i][0], d->pos[i][1] + 11, scm_complex_symbol_name(c, i));
+    }
+    for (i = 0; i < d->n_symbols; i++) {
+        diagram_label l;
+        const char *name = scm_complex_symbol_name(c, i);
+        diagram_label_place(d, name, i, cr, &l);
+        cairo_set_font_size(cr, l.size);
+        cairo_new_path(cr);
+        cairo_move_to(cr, l.x, l.y);
+        cairo_text_path(cr, name);
+        /* A halo of the cell's colour: the name reads over the edges. */
+        cairo_set_source_rgba(cr, locked ? 0.93 : 0.97, 0.96, locked ? 0.9 : 0.97, 0.85);
+        cairo_set_line_width(cr, 2.5);
+        cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+        cairo_stroke_preserve(cr);
+        cairo_set_source_rgba(cr, 0.25, 0.3, 0.4, 1);
+        cairo_fill(cr);
     }
     if (d->n_symbols <= 256 &&
         scm_scene_get_factor(sc, d->factor, &simplex, w, d->n_symbols, NULL) == SCM_OK)
