@@ -45,7 +45,9 @@ static const char help_text[] =
     "               (as scm-play's); any key or click ends it\n"
     "  --seconds S  quit after S seconds (for scripted runs)\n"
     "At start and at the end it prints each tug point's window position to\n"
-    "stdout, one a line ('point NAME X Y'), for scripts that drive it.\n"
+    "stdout, one a line ('point NAME X Y'), for scripts that drive it; a drag\n"
+    "whose last tug stopped short of the hand prints why when it ends\n"
+    "('stopped NAME REASON: MEANING', e.g. 'stalled: a local optimum ...').\n"
     "Exit codes: 0 done, 1 refused (a bad file), 2 usage, 3 no display.\n";
 
 #define PANEL 280   /* the diagrams' width */
@@ -61,6 +63,7 @@ typedef struct viewer {
     int width, height;
     int running, behaviors_on, clips_paused, show_help, show_time;
     int dragging, hover;   /* tug point indices, -1 none */
+    scm_tug_stop drag_stop; /* how the drag's last tug stopped */
     int diagram_drag;      /* factor being set in the panel, -1 none */
     unsigned long locked;  /* a bit per factor (the first 64) */
     scm_clip *recording, *recorded;
@@ -156,6 +159,20 @@ static int point_at(const viewer *v, double x, double y)
 
 /* ---- input ------------------------------------------------------------- */
 
+/* scm_tug.h's stops in words: the name and what it means. */
+static const char *stop_words(scm_tug_stop stop)
+{
+    switch (stop) {
+    case SCM_TUG_CONVERGED:
+        return "converged: the goal reached";
+    case SCM_TUG_STALLED:
+        return "stalled: a local optimum short of the goal (no feasible move lowers the residual)";
+    case SCM_TUG_ITERATION_LIMIT:
+        return "iteration_limit: the step budget ran out short of the goal";
+    }
+    return "a stop this viewer does not know (scm_tug_stop)";
+}
+
 static void drag_to(viewer *v, double x, double y)
 {
     size_t locks[64], n = 0, f;
@@ -166,11 +183,14 @@ static void drag_to(viewer *v, double x, double y)
         if (v->locked >> f & 1)
             locks[n++] = f;
     to_picture(v, x, y, goal);
-    if (scm_scene_tug(v->sc, (size_t)v->dragging, goal, locks, n, NULL, &r, &err) != SCM_OK)
+    if (scm_scene_tug(v->sc, (size_t)v->dragging, goal, locks, n, NULL, &r, &err) != SCM_OK) {
         say(v, "%s", err.message);
-    else if (r.stop != SCM_TUG_CONVERGED)
-        say(v, "%s", r.stop == SCM_TUG_STALLED ? "as far as it goes: no move brings it closer"
-                                              : "the tug ran out of steps");
+        return;
+    }
+    v->drag_stop = r.stop;
+    if (r.stop != SCM_TUG_CONVERGED)
+        snprintf(v->message, sizeof v->message, "%s %s",
+                 scm_scene_tug_point_name(v->sc, (size_t)v->dragging), stop_words(r.stop));
     else
         say(v, "%s", scm_scene_tug_point_name(v->sc, (size_t)v->dragging));
 }
@@ -436,9 +456,17 @@ static int handle(viewer *v, const SDL_Event *e, int kiosk, cairo_surface_t *sur
             v->diagram_drag = diagrams_click(&v->dg, v->sc, e->button.x, e->button.y);
         } else {
             v->dragging = point_at(v, e->button.x, e->button.y);
+            v->drag_stop = SCM_TUG_CONVERGED;
         }
         break;
-    case SDL_MOUSEBUTTONUP: v->dragging = v->diagram_drag = -1; break;
+    case SDL_MOUSEBUTTONUP:
+        if (v->dragging >= 0 && v->drag_stop != SCM_TUG_CONVERGED) { /* for scripts */
+            printf("stopped %s %s\n", scm_scene_tug_point_name(v->sc, (size_t)v->dragging),
+                   stop_words(v->drag_stop));
+            fflush(stdout);
+        }
+        v->dragging = v->diagram_drag = -1;
+        break;
     case SDL_MOUSEMOTION:
         if (v->dragging >= 0)
             drag_to(v, e->motion.x, e->motion.y);

@@ -115,6 +115,21 @@ def test_dragging_a_point_moves_the_state(viewer, display, examples, tmp_path):
 
 
 @needs_x
+def test_a_drag_past_the_arms_reach_says_why_it_stopped(viewer, display, examples, tmp_path):
+    scene = tmp_path / "arm.json"
+    shutil.copy(examples / "arm.json", scene)
+    w = Window(viewer, display, scene, tmp_path)
+    hand = w.points["hand"]
+    w.drag(hand, (8, 8))  # the window's corner, far past the arm's length
+    w.key("x")  # the status line, to be looked at
+    assert w.quit() == 0
+    out = w.proc.stdout.read().splitlines()
+    stops = [line for line in out if line.startswith("stopped ")]
+    assert stops == ["stopped hand stalled: a local optimum short of the goal "
+                     "(no feasible move lowers the residual)"]
+
+
+@needs_x
 def test_the_panel_sets_a_factor_and_locks_hold(viewer, display, examples, tmp_path):
     scene = tmp_path / "arm.json"
     shutil.copy(examples / "arm.json", scene)
