@@ -245,6 +245,18 @@ export function diagramCells(n, panel) {
     [x + (w * (i % cols)) / cols, y + (h * Math.floor(i / cols)) / rows, w / cols, h / rows]);
 }
 
+// A factor's labels for a cell, measured once: a host that draws every
+// frame passes the same factor objects (its info()), whose names and layout
+// do not change.
+const labelCache = new WeakMap();
+function cachedLabels(factor, cell, measure) {
+  const key = cell.join(' '), hit = labelCache.get(factor);
+  if (hit && hit.key === key) return hit.labels;
+  const labels = diagramLabels(factor, cell, measure);
+  labelCache.set(factor, { key, labels });
+  return labels;
+}
+
 /**
  * Draws every factor's complex in its cell: simplices as light polygons,
  * edges, symbols with their names below them (diagramLabels: never two
@@ -299,7 +311,7 @@ export function drawDiagrams(ctx, factors, states, panel) {
       ctx.strokeStyle = 'rgba(255, 255, 255, 0.85)'; // a halo: the name reads over the edges
       ctx.lineWidth = 2.5;
       ctx.lineJoin = 'round';
-      for (const label of diagramLabels(factor, cells[f], measure)) {
+      for (const label of cachedLabels(factor, cells[f], measure)) {
         ctx.font = `${label.size}px sans-serif`;
         ctx.strokeText(label.text, label.x, label.baseline);
         ctx.fillText(label.text, label.x, label.baseline);

@@ -1,6 +1,11 @@
 // TypeScript declarations for scm.mjs (libscm through WebAssembly).
 
 /** A refusal from libscm; status is its name, e.g. "SCM_ERR_UNKNOWN_NAME". */
+/** scm_tug_stop's values in order: each stop's name and meaning. */
+export const TUG_STOPS: readonly { readonly name: string; readonly meaning: string }[];
+/** A tug report's stop in words, e.g. "stalled: a local optimum short of the goal (...)". */
+export function describeStop(stop: number): string;
+
 export class ScmError extends Error {
   readonly status: string;
   constructor(status: string, message: string);
@@ -49,7 +54,7 @@ export interface SceneState {
 }
 
 export interface TugReport {
-  /** 0: reached the goal; else why it stopped (scm_tug_stop). */
+  /** 0: reached the goal; else why it stopped (scm_tug_stop; describeStop says it in words). */
   stop: number;
   residualBefore: number;
   residualAfter: number;

@@ -14,6 +14,24 @@
 // significant digits, so states are the native library's bit for bit.
 
 /** A refusal from libscm: `status` is the status name ("SCM_ERR_..."). */
+/** scm_tug_stop's values in order (scm_tug.h, "Stops"): each stop's name
+ * and what it means, for a status line or a log. */
+export const TUG_STOPS = Object.freeze([
+  Object.freeze({ name: 'converged', meaning: 'the goal reached (the residual within the tolerance)' }),
+  Object.freeze({ name: 'stalled',
+                  meaning: 'a local optimum short of the goal (no feasible move lowers the residual)' }),
+  Object.freeze({ name: 'iteration_limit',
+                  meaning: 'the step budget ran out short of the goal (max_iterations or max_face_moves)' }),
+]);
+
+/** A tug report's stop in words: "stalled: a local optimum short of the
+ * goal (...)"; a number this binding does not know is said to be one. */
+export function describeStop(stop) {
+  const known = TUG_STOPS[stop];
+  return known ? `${known.name}: ${known.meaning}`
+    : `stop ${stop}: a reason this binding does not know (scm_tug_stop)`;
+}
+
 export class ScmError extends Error {
   constructor(status, message) {
     super(message);
@@ -230,7 +248,7 @@ export class Scene {
 
   /** Tugs a named point toward (x, y) now (scm_scene_tug); locked: factor
    * names that must not move. Returns the report (stop: 0 reached, else
-   * the reason as scm_tug_stop). */
+   * the reason as scm_tug_stop; describeStop says it in words). */
   tug(point, x, y, { locked = [] } = {}) {
     checkNumber('x', x);
     checkNumber('y', y);

@@ -14,7 +14,7 @@ import { execFileSync } from 'node:child_process';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import path from 'node:path';
 
-import { loadLibrary, ScmError, Scene } from '../scm.mjs';
+import { loadLibrary, ScmError, Scene, TUG_STOPS, describeStop } from '../scm.mjs';
 import { bounds, fitView, diagramCells, diagramLabels } from '../draw.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
@@ -62,6 +62,19 @@ function assertRejects(fn, status, ...words) {
     return true;
   });
 }
+
+test('a tug\'s stop is said in words: the name and meaning scm_tug.h gives', () => {
+  assert.deepEqual(TUG_STOPS.map((s) => s.name), ['converged', 'stalled', 'iteration_limit']);
+  assert.match(describeStop(1), /^stalled: a local optimum short of the goal \(no feasible move/);
+  assert.match(describeStop(2), /^iteration_limit: the step budget ran out/);
+  assert.match(describeStop(7), /^stop 7: a reason this binding does not know/);
+  // A stall as a drag makes one: the fern's tip far past its reach.
+  const scene = load('fern.json');
+  const r = scene.tug('tip', 4000, -4000);
+  assert.equal(r.stop, 1);
+  assert.match(describeStop(r.stop), /^stalled: /);
+  scene.destroy();
+});
 
 // Text widths for a font of `size` pixels: the widths of node's missing
 // canvas, from an average letter of `em` of the size (wide: every letter an

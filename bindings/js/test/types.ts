@@ -1,6 +1,6 @@
 // Type-checked by scripts/test (tsc --strict --noEmit): the declarations in
 // scm.d.ts describe how the binding is used.
-import { loadLibrary, ScmError, Scene, SceneState, TugReport } from '../scm';
+import { describeStop, loadLibrary, ScmError, Scene, SceneState, TUG_STOPS, TugReport } from '../scm';
 
 export async function drag(wasm: URL, text: string): Promise<SceneState> {
   const scm = await loadLibrary(wasm);
@@ -11,7 +11,8 @@ export async function drag(wasm: URL, text: string): Promise<SceneState> {
   });
   for (const item of scene.render().items) {
     if (item.kind === 'path' && item.fill_gradient !== null) {
-      console.log(item.fill_gradient.stops.length, item.fill_rule, report.stop);
+      console.log(item.fill_gradient.stops.length, item.fill_rule, describeStop(report.stop),
+                  TUG_STOPS[report.stop].name);
     }
   }
   try {

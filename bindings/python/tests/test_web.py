@@ -121,15 +121,95 @@ def test_dragging_the_fern_follows_the_hand_as_the_native_library_does(browser, 
     assert tip[1] < -100
     report = page.evaluate("window.scmPage.lastReport")
     assert report["stop"] == 0 and report["residualAfter"] < 1e-6
+    assert "last tug (tip) -- converged: the goal reached" in status(page)
+    assert errors == []
+
+
+def status(page):
+    return page.evaluate("document.getElementById('status').textContent")
+
+
+def handle_at(page, point):
+    """The point's handle on the screen (client pixels) and in the canvas's."""
+    index = page.evaluate(
+        f"window.scmPage.scene.info().tugPoints.findIndex(p => p.name === {point!r})")
+    x, y = page.evaluate(f"window.scmPage.scene.tugPointPositions()[{index}]")
+    client = page.evaluate(f"window.scmPage.toClient({x}, {y})")
+    box = page.locator("#picture").bounding_box()
+    return client, (round(client[0] - box["x"]), round(client[1] - box["y"]))
+
+
+def names_drawn(page):
+    return page.evaluate("window.scmPage.handleNames")
+
+
+def overlapping(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def test_the_fern_handle_reads_over_its_leaves_and_is_named(browser, server):
+    page, errors = open_page(browser, server, "fern")
+    drag(page, "tip", (40, -170))  # the tip among the leaves
+    page.mouse.move(5, 5)  # the pointer away: the name stays, a sample of one point
+    page.wait_for_function("window.scmPage.hover === null")
+    pixels = canvas_pixels(page)[..., :3].astype(int)
+    _, (cx, cy) = handle_at(page, "tip")
+    ring = pixels[cy - 10:cy + 11, cx - 10:cx + 11]
+    light = (ring.min(axis=-1) > 235).sum()
+    dark = (ring.max(axis=-1) < 70).sum()
+    assert light > 20 and dark > 20, f"the ring: {light} light, {dark} dark pixels"
+    names = names_drawn(page)
+    assert [n["name"] for n in names] == ["tip"]
+    x0, y0, x1, y1 = (round(v) for v in names[0]["box"])
+    tag = pixels[y0:y1, x0:x1]
+    assert (tag.max(axis=-1) < 80).sum() > 10, "no text in the name's tag"
+    page.screenshot(path=str(SCREENS / "fern-handle.png"))
+    assert errors == []
+
+
+def test_a_stop_short_of_the_goal_is_said_in_words(browser, server):
+    page, errors = open_page(browser, server, "fern")
+    drag(page, "tip", (4000, -4000), moves=8)  # far past the fern's reach
+    assert page.evaluate("window.scmPage.lastReport.stop") == 1
+    text = status(page)
+    assert ("last tug (tip) -- stalled: a local optimum short of the goal "
+            "(no feasible move lowers the residual); residual") in text
+    assert "(1)" not in text
+    page.screenshot(path=str(SCREENS / "fern-stalled.png"))
+    assert errors == []
+
+
+def test_every_cartoon_handle_is_named_under_the_pointer_and_grabs_itself(browser, server):
+    page, errors = open_page(browser, server, "cartoon")
+    points = page.evaluate("window.scmPage.scene.info().tugPoints.map(p => p.name)")
+    assert len(points) == 15
+    assert names_drawn(page) == []  # fifteen names would hide the face: none until pointed at
+    for point in points:
+        client, _ = handle_at(page, point)
+        page.mouse.move(client[0] + 1, client[1] + 1)
+        page.wait_for_function(f"window.scmPage.hover && window.scmPage.scene.info()"
+                               f".tugPoints[window.scmPage.hover.i].name === {point!r}")
+        names = names_drawn(page)
+        assert [n["name"] for n in names] == [point]
+        if point == "nose":
+            page.screenshot(path=str(SCREENS / "cartoon-nose.png"))
+    # Grabbing where a handle is drags that one.
+    client, _ = handle_at(page, "nose")
+    page.mouse.move(*client)
+    page.mouse.down()
+    page.mouse.move(client[0] + 20, client[1], steps=4)
+    page.mouse.up()
+    assert {t[0] for t in page.evaluate("window.scmPage.tugs")} == {"nose"}
     assert errors == []
 
 
 def test_behaviours_run_every_frame_and_the_trapeze_bar_can_be_dragged(browser, server):
     page, errors = open_page(browser, server, "trapeze")
     t0 = state(page)["time"]
-    page.wait_for_timeout(1500)
-    assert state(page)["time"] - t0 > 0.5
-    assert page.evaluate("window.scmPage.frames") > 20
+    f0 = page.evaluate("window.scmPage.frames")
+    # Twenty frames and half a second of scene time, however busy the machine.
+    page.wait_for_function(f"window.scmPage.frames > {f0 + 20} && "
+                           f"window.scmPage.scene.state().time > {t0 + 0.5}", timeout=60000)
     points = page.evaluate("window.scmPage.scene.info().tugPoints.map(p => p.name)")
     x, y = page.evaluate("window.scmPage.scene.tugPointPositions()[0]")
     before = state(page)["spec"]
@@ -152,5 +232,29 @@ def test_every_sample_can_be_picked_and_draws(browser, server):
         pixels = canvas_pixels(page)
         assert np.any(pixels[..., :3] < 200), f"{name}: the canvas is blank"
         assert_valid(page)
+        # The handles' names: no two overlap, and a crowd is not named at all.
+        names = names_drawn(page)
+        count = page.evaluate("window.scmPage.scene.info().tugPoints.length")
+        assert len(names) == (count if count <= 6 else 0), name
+        for i, a in enumerate(names):
+            assert not any(overlapping(a["box"], b["box"]) for b in names[:i]), (name, a)
+        # The diagrams' names as Chromium measures them: no two overlap.
+        clashes = page.evaluate("""async () => {
+          const { diagramCells, diagramLabels } = await import('./draw.mjs');
+          const ctx = document.getElementById('diagram').getContext('2d');
+          const measure = (t, size) => { ctx.font = `${size}px sans-serif`;
+                                         return ctx.measureText(t).width; };
+          const factors = window.scmPage.scene.info().factors, out = [];
+          const cells = diagramCells(factors.length, [0, 0, 360, 480]);
+          factors.forEach((f, i) => {
+            const labels = diagramLabels(f, cells[i], measure);
+            labels.forEach((a, j) => labels.slice(0, j).forEach((b) => {
+              if (a.box[0] < b.box[2] && b.box[0] < a.box[2] && a.box[1] < b.box[3] &&
+                  b.box[1] < a.box[3]) out.push(`${f.name}: ${a.text} over ${b.text}`);
+            }));
+          });
+          return out;
+        }""")
+        assert clashes == [], name
         page.screenshot(path=str(SCREENS / f"sample-{name}.png"))
     assert errors == []
