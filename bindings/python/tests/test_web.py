@@ -221,6 +221,24 @@ def test_behaviours_run_every_frame_and_the_trapeze_bar_can_be_dragged(browser, 
     assert errors == []
 
 
+def test_the_walker_starts_where_its_file_says_and_stays_in_the_picture(browser, server):
+    # The view is fitted on copies: the walker's stride (hysteretic) is not
+    # moved by the fitting, and six seconds of walking stay in view.
+    page, errors = open_page(browser, server, "walker")
+    page.evaluate("document.getElementById('play').click()")  # hold time still
+    page.select_option("#sample", "fern")
+    page.wait_for_function("window.scmPage.sample === 'fern'")
+    page.select_option("#sample", "walker")
+    page.wait_for_function("window.scmPage.sample === 'walker'")
+    assert page.evaluate("window.scmPage.scene.tugPointPositions()[0]") == [32, 60]
+    page.evaluate("document.getElementById('play').click()")
+    page.wait_for_function("window.scmPage.scene.state().time > 6", timeout=120000)
+    pixels = canvas_pixels(page)
+    assert np.any(pixels[..., :3] < 200), "the walker walked out of the picture"
+    page.screenshot(path=str(SCREENS / "walker-6s.png"))
+    assert errors == []
+
+
 def test_every_sample_can_be_picked_and_draws(browser, server):
     page, errors = open_page(browser, server, "fern")
     names = page.evaluate("[...document.querySelectorAll('#sample option')].map(o => o.value)")
