@@ -167,7 +167,7 @@ if have_json
   if is_variable('scm_view')
     diagram_exe = executable('test_diagram', 'test_diagram.c', '../src/cli/diagram.c',
       include_directories: include_directories('../src/cli'),
-      dependencies: [support_dep, cairo_direct])
+      dependencies: [support_dep, cairo_dep])
     test('diagram', diagram_exe, suite: 'unit', timeout: 120,
       args: [meson.project_source_root() / 'examples'])
   endif
