@@ -2,6 +2,7 @@
  * squash and stretch. They plug into the scene as drivers (scene.h) and act
  * on factors, tug points and placements only. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "detmath.h"
@@ -59,6 +60,7 @@ enum { BEHAVIOR_OSCILLATOR, BEHAVIOR_MASS_SPRING, BEHAVIOR_SQUASH };
 /* One behaviour: a driver of the scene. */
 typedef struct sbehavior {
     int kind, disabled;
+    char fault[192]; /* why the behaviour stopped itself, or "" */
     size_t factor, point, model;
     double *dense; /* scratch: one weight per symbol of the factor */
     /* oscillator */
@@ -218,9 +220,13 @@ scm_status scm_scene_add_oscillator(scm_scene *sc, size_t factor,
                          factor);
     memset(&b, 0, sizeof b);
     READ_DEF(b.osc, def, scm_oscillator_default_def(), fn, err);
-    if (!(b.osc.period > 0) || !isfinite(b.osc.period) || !isfinite(b.osc.phase))
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: period %g or phase %g", fn,
-                         b.osc.period, b.osc.phase);
+    if (!(b.osc.period >= SCM_BEHAVIOR_MIN_PERIOD && b.osc.period <= SCM_BEHAVIOR_MAX_VALUE))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: period %g is not in [%g, %g] "
+                         "seconds", fn, b.osc.period, SCM_BEHAVIOR_MIN_PERIOD,
+                         SCM_BEHAVIOR_MAX_VALUE);
+    if (!(fabs(b.osc.phase) <= SCM_BEHAVIOR_MAX_VALUE))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: phase %g is not in [-%g, %g]",
+                         fn, b.osc.phase, SCM_BEHAVIOR_MAX_VALUE, SCM_BEHAVIOR_MAX_VALUE);
     c = scm_scene_factor_complex(sc, factor);
     a = scm__scene_allocator(sc);
     b.kind = BEHAVIOR_OSCILLATOR;
@@ -315,6 +321,98 @@ static scm_status run_oscillator(scm_scene *sc, sbehavior *b, double t, scm_erro
     return scm__scene_drive_factor(sc, b->factor, b->dense, err);
 }
 
+/* ---- parameter bounds --------------------------------------------------- */
+
+/* Fails naming `what` when v is not in [lo, hi] (NaN is in no range). */
+static scm_status check_range(double v, double lo, double hi, const char *what,
+                              const char *fn, scm_error *err)
+{
+    if (v >= lo && v <= hi)
+        return SCM_OK;
+    return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: %s %g is not in [%g, %g]", fn, what,
+                     v, lo, hi);
+}
+
+/* Each value in its range, then what the integration needs of them
+ * together (scm_behavior.h says the bounds): the first bad one named. */
+static scm_status check_mass_spring(const scm_mass_spring_def *d, const char *fn,
+                                    scm_error *err)
+{
+    const double big = SCM_BEHAVIOR_MAX_VALUE;
+    scm_status st = SCM_OK;
+    double stiff, damp;
+    if (!(d->mass > 0))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: mass %g must be > 0", fn,
+                         d->mass);
+    if (st == SCM_OK)
+        st = check_range(d->mass, 1 / big, big, "mass", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->stiffness, 0, big, "stiffness", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->damping, 0, big, "damping", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->viscosity, 0, big, "viscosity", fn, err);
+    if (st == SCM_OK && !(d->substep > 0 && d->substep <= 0.1))
+        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: substep %g is not in (0, 0.1]", fn,
+                       d->substep);
+    if (st == SCM_OK && d->anchor_given &&
+        !(fabs(d->anchor[0]) <= big && fabs(d->anchor[1]) <= big))
+        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: the given anchor (%g, %g) is not "
+                       "finite within %g", fn, d->anchor[0], d->anchor[1], big);
+    if (st != SCM_OK)
+        return st;
+    /* Symplectic Euler is stable while (w h)^2 < 4 and the explicit drag
+     * h c / m < 2; one substep of each bounded by 1 leaves room for both
+     * at once. */
+    stiff = d->stiffness / d->mass * d->substep * d->substep;
+    damp = (d->damping + d->viscosity) / d->mass * d->substep;
+    if (!(stiff <= 1))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: stiffness %g is too stiff for "
+                         "mass %g and substep %g (stiffness / mass * substep^2 is %g, at most "
+                         "1)", fn, d->stiffness, d->mass, d->substep, stiff);
+    if (!(damp <= 1))
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: damping %g plus viscosity %g is "
+                         "too much for mass %g and substep %g ((damping + viscosity) / mass * "
+                         "substep is %g, at most 1)", fn, d->damping, d->viscosity, d->mass,
+                         d->substep, damp);
+    return SCM_OK;
+}
+
+static scm_status check_squash(const scm_squash_def *d, const char *fn, scm_error *err)
+{
+    const double big = SCM_BEHAVIOR_MAX_VALUE;
+    scm_status st = check_range(d->full_speed, 1 / big, big, "full_speed", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->impact_time, 1 / big, big, "impact_time", fn, err);
+    if (st == SCM_OK && !(d->substep > 0 && d->substep <= 0.1))
+        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: substep %g is not in (0, 0.1]", fn,
+                       d->substep);
+    if (st == SCM_OK)
+        st = check_range(d->restitution, 0, 1, "restitution", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->gravity, -big, big, "gravity", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->velocity[0], -big, big, "velocity[0]", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->velocity[1], -big, big, "velocity[1]", fn, err);
+    if (st == SCM_OK)
+        st = check_range(d->radius, 0, big, "radius", fn, err);
+    if (st == SCM_OK && isnan(d->ground)) /* 1e300 (no ground) and beyond are fine */
+        st = scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: ground is NaN", fn);
+    return st;
+}
+
+/* The behaviour stops itself, saying why (scm_scene_behavior_fault): its
+ * state went where its integration cannot follow, and the scene goes on. */
+static scm_status fault(sbehavior *b, const char *what, double t, const char *why)
+{
+    static const char *const kind[] = {"oscillator", "mass-spring", "squash and stretch"};
+    b->disabled = 1;
+    snprintf(b->fault, sizeof b->fault, "%s stopped at %.3f s: %s%s%.100s", kind[b->kind], t,
+             what, why ? ": " : "", why ? why : "");
+    return SCM_OK;
+}
+
 /* ---- mass-spring ------------------------------------------------------- */
 
 scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
@@ -330,14 +428,8 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
                          tug_point);
     memset(&b, 0, sizeof b);
     READ_DEF(b.ms, def, scm_mass_spring_default_def(), fn, err);
-    if (!(b.ms.mass > 0) || !(b.ms.stiffness >= 0) || !(b.ms.damping >= 0) ||
-        !(b.ms.viscosity >= 0) || !(b.ms.substep > 0 && b.ms.substep <= 0.1) ||
-        !isfinite(b.ms.mass + b.ms.stiffness + b.ms.damping + b.ms.viscosity) ||
-        (b.ms.anchor_given && !(isfinite(b.ms.anchor[0]) && isfinite(b.ms.anchor[1]))))
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: mass %g must be > 0, stiffness "
-                         "%g, damping %g, viscosity %g >= 0, substep %g in (0, 0.1], a "
-                         "given anchor finite", fn, b.ms.mass, b.ms.stiffness, b.ms.damping,
-                         b.ms.viscosity, b.ms.substep);
+    if ((st = check_mass_spring(&b.ms, fn, err)) != SCM_OK)
+        return st;
     if (b.ms.anchor_point != SCM_SCENE_NONE &&
         (b.ms.anchor_point >= scm_scene_tug_point_count(sc) || b.ms.anchor_point == tug_point))
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: anchor_point %zu is not another "
@@ -401,7 +493,8 @@ scm_status scm_scene_get_mass(const scm_scene *sc, size_t i, double position[2],
  * point follows the mass and the mass stays where the point could go (its
  * velocity from the distance actually moved), so the model's reach acts as
  * a constraint. */
-static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double dt, scm_error *err)
+static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double now, double dt,
+                                  scm_error *err)
 {
     const scm_mass_spring_def *d = &b->ms;
     size_t steps = (size_t)ceil(dt / d->substep - 1e-9), k;
@@ -416,19 +509,25 @@ static scm_status run_mass_spring(scm_scene *sc, sbehavior *b, double dt, scm_er
     b->anchor_prev[0] = b->anchor[0];
     b->anchor_prev[1] = b->anchor[1];
     for (k = 0; k < steps; k++) {
-        double f[2], before[2], got[2];
+        double f[2], before[2], vel[2], pos[2], got[2];
         size_t i;
         scm_status st;
+        scm_error tug_err;
         for (i = 0; i < 2; i++) {
             f[i] = d->stiffness * (b->anchor[i] - b->pos[i]) -
                    d->damping * (b->vel[i] - anchor_vel[i]) - d->viscosity * b->vel[i];
-            b->vel[i] += h * f[i] / d->mass;
+            vel[i] = b->vel[i] + h * f[i] / d->mass;
             before[i] = b->pos[i];
-            b->pos[i] += h * b->vel[i];
+            pos[i] = b->pos[i] + h * vel[i];
         }
-        st = scm__scene_tug(sc, b->point, b->pos, NULL, 0, NULL, NULL, got, err);
+        /* An anchor moved absurdly far: the mass stays where it was. */
+        if (!(isfinite(pos[0]) && isfinite(pos[1]) && isfinite(vel[0]) && isfinite(vel[1])))
+            return fault(b, "its mass's position or velocity went non-finite", now, NULL);
+        st = scm__scene_tug(sc, b->point, pos, NULL, 0, NULL, NULL, got, &tug_err);
+        if (st == SCM_ERR_NO_MEMORY)
+            return scm__fail(err, st, "%s", tug_err.message);
         if (st != SCM_OK)
-            return st;
+            return fault(b, "its tug point could not follow the mass", now, tug_err.message);
         for (i = 0; i < 2; i++) {
             b->vel[i] = (got[i] - before[i]) / h;
             b->pos[i] = got[i];
@@ -470,11 +569,8 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
                          "range", fn, model, factor);
     memset(&b, 0, sizeof b);
     READ_DEF(b.sq, def, scm_squash_default_def(), fn, err);
-    if (!(b.sq.full_speed > 0) || !(b.sq.impact_time > 0) || !(b.sq.substep > 0) ||
-        !(b.sq.restitution >= 0 && b.sq.restitution <= 1) || !isfinite(b.sq.gravity) ||
-        !isfinite(b.sq.velocity[0]) || !isfinite(b.sq.velocity[1]) || !(b.sq.radius >= 0))
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: full_speed, impact_time and "
-                         "substep must be > 0, restitution in [0, 1]", fn);
+    if ((st = check_squash(&b.sq, fn, err)) != SCM_OK)
+        return st;
     c = scm_scene_factor_complex(sc, factor);
     st = scm_complex_symbol_index(c, b.sq.squash ? b.sq.squash : "", &b.sym_squash, err);
     if (st == SCM_OK)
@@ -511,7 +607,8 @@ scm_status scm_scene_add_squash_stretch(scm_scene *sc, size_t model, size_t fact
     return st == SCM_OK ? push_behavior(sc, &b, behavior, NULL, fn, err) : st;
 }
 
-static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *err)
+static scm_status run_squash(scm_scene *sc, sbehavior *b, double now, double dt,
+                             scm_error *err)
 {
     const scm_squash_def *d = &b->sq;
     double place[3], speed, amount;
@@ -555,6 +652,9 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double dt, scm_error *
                 b->impact_left -= h;
             }
         }
+        /* A flight thrown past what doubles hold: the model stays put. */
+        if (!(isfinite(place[0]) && isfinite(place[1]) && isfinite(b->sq_vel[1])))
+            return fault(b, "its flight went non-finite", now, NULL);
         b->prev[0] = place[0];
         b->prev[1] = place[1];
     }
@@ -587,9 +687,9 @@ static scm_status run_behavior(void *self, scm_scene *sc, double now, double dt,
     case BEHAVIOR_OSCILLATOR:
         return run_oscillator(sc, b, now, err);
     case BEHAVIOR_MASS_SPRING:
-        return run_mass_spring(sc, b, dt, err);
+        return run_mass_spring(sc, b, now, dt, err);
     default:
-        return run_squash(sc, b, dt, err);
+        return run_squash(sc, b, now, dt, err);
     }
 }
 
@@ -608,7 +708,17 @@ scm_status scm_scene_enable_behavior(scm_scene *sc, size_t i, int enabled, scm_e
         if (st != SCM_OK)
             return st;
         b->vel[0] = b->vel[1] = 0;
+        b->anchor_prev[0] = b->anchor[0]; /* the anchor at rest too */
+        b->anchor_prev[1] = b->anchor[1];
     }
     b->disabled = !enabled;
+    if (enabled)
+        b->fault[0] = '\0';
     return scm__ok(err);
+}
+
+const char *scm_scene_behavior_fault(const scm_scene *sc, size_t i)
+{
+    const sbehavior *b = sc ? scm__scene_driver(sc, &behavior_ops, i) : NULL;
+    return b != NULL && b->fault[0] != '\0' ? b->fault : NULL;
 }

@@ -796,6 +796,80 @@ static void mass_spring_reenabled_starts_at_rest(void **unused)
     scm_scene_destroy(sc);
 }
 
+/* A parameter past what the integration holds is refused by name, and
+ * only the bad one is named (the mass is not blamed for a bad stiffness). */
+static void behaviour_bounds_name_the_bad_value(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point;
+    scm_error err;
+    scm_mass_spring_def d;
+    scm_oscillator_def o = scm_oscillator_default_def();
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    d = scm_mass_spring_default_def();
+    d.stiffness = -30;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "stiffness -30 is not in [0, 1e+09]");
+    assert_null(strstr(err.message, "mass 1"));
+    d = scm_mass_spring_default_def();
+    d.mass = 1e-300; /* valid one by one before, unstable together */
+    d.stiffness = 1e300;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "mass 1e-300 is not in [1e-09, 1e+09]");
+    d.mass = 1e-3;
+    d.stiffness = 1e6; /* each fine, together too stiff for 1/240 s */
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "stiffness 1e+06 is too stiff for mass 0.001");
+    d = scm_mass_spring_default_def();
+    d.mass = 1e-3;
+    d.damping = 10;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "damping 10 plus viscosity 0.5 is too much");
+    o.period = 1e-300;
+    expect_error(&err, scm_scene_add_oscillator(sc, 0, &o, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "period 1e-300 is not in [0.001, 1e+09]");
+    assert_int_equal(scm_scene_behavior_count(sc), 0);
+    scm_scene_destroy(sc);
+}
+
+/* An anchor thrown to 1e308 sends the mass's state past what doubles hold:
+ * the behaviour stops itself and says why, and the scene steps on (a kiosk
+ * keeps running); turned on again it runs, and the fault is gone. */
+static void a_runaway_behaviour_stops_itself(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point, ms, i;
+    double feet[2], p[2];
+    const char *why;
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    expect_ok(scm_scene_add_mass_spring(sc, point, NULL, &ms, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
+    expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    expect_ok(scm_scene_set_anchor(sc, ms, 1e308, -1e308, NULL));
+    for (i = 0; i < 30; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    why = scm_scene_behavior_fault(sc, ms);
+    assert_non_null(why);
+    assert_non_null(strstr(why, "mass-spring stopped at"));
+    assert_non_null(strstr(why, "non-finite"));
+    expect_ok(scm_scene_get_mass(sc, ms, p, NULL, NULL));
+    assert_true(isfinite(p[0]) && isfinite(p[1])); /* where it was, not inf */
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    assert_true(isfinite(feet[0]) && isfinite(feet[1]));
+    assert_null(scm_scene_behavior_fault(sc, 7));
+    assert_null(scm_scene_behavior_fault(NULL, 0));
+    expect_ok(scm_scene_set_anchor(sc, ms, 30, 45, NULL));
+    expect_ok(scm_scene_enable_behavior(sc, ms, 1, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
+    for (i = 0; i < 30; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
+    scm_scene_destroy(sc);
+}
+
 /* Every refusal of the behaviour constructors names what is wrong and adds
  * nothing. */
 static void behaviour_refusals(void **unused)
@@ -1060,6 +1134,8 @@ int main(void)
         cmocka_unit_test(squash_follows_a_host_moved_flight),
         cmocka_unit_test(mass_spring_reenabled_starts_at_rest),
         cmocka_unit_test(behaviour_refusals),
+        cmocka_unit_test(behaviour_bounds_name_the_bad_value),
+        cmocka_unit_test(a_runaway_behaviour_stops_itself),
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),
         cmocka_unit_test(errors),

@@ -21,6 +21,17 @@
  * Behaviours run in scm_scene_step, in the order they were added; the
  * factors they drive are locked during the step's tugs. Each scm_scene_add_*
  * writes the new behaviour's index to *behavior, which may be NULL.
+ *
+ * Parameters are refused (SCM_ERR_INVALID_ARGUMENT, naming the one bad
+ * value) outside what the integration holds: every magnitude at most
+ * SCM_BEHAVIOR_MAX_VALUE, a positive one (mass, full_speed, impact_time)
+ * at least its inverse, substeps in (0, 0.1], periods at least
+ * SCM_BEHAVIOR_MIN_PERIOD, and a mass-spring stable at its substep h:
+ * stiffness / mass * h^2 <= 1 and (damping + viscosity) / mass * h <= 1.
+ * A behaviour whose state still goes non-finite (an anchor moved to 1e308)
+ * or whose tug point can no longer follow it stops itself instead of
+ * failing the step: the scene goes on, and scm_scene_behavior_fault says
+ * why until scm_scene_enable_behavior turns it on again.
  */
 #ifndef SCM_BEHAVIOR_H
 #define SCM_BEHAVIOR_H
@@ -31,9 +42,13 @@
 extern "C" {
 #endif
 
+#define SCM_BEHAVIOR_MAX_VALUE 1e9
+#define SCM_BEHAVIOR_MIN_PERIOD 1e-3
+
 typedef struct scm_oscillator_def {
     size_t struct_size;
-    double period;            /* seconds per cycle; default 2 */
+    double period;            /* seconds per cycle, in [SCM_BEHAVIOR_MIN_PERIOD,
+                                 SCM_BEHAVIOR_MAX_VALUE]; default 2 */
     double phase;             /* where it starts, in cycles; default 0 */
     const char *const *path;  /* symbols in order, or NULL: the factor's own
                                  ring (a cycle of edges) or chain (a path) */
@@ -115,6 +130,11 @@ SCM_API size_t scm_scene_behavior_count(const scm_scene *scene);
  * at rest where its point is. */
 SCM_API scm_status scm_scene_enable_behavior(scm_scene *scene, size_t behavior,
                                              int enabled, scm_error *err);
+/* Why the behaviour stopped itself ("mass-spring stopped at 1.250 s: its
+ * mass's position or velocity went non-finite"), or NULL while it runs, is
+ * off by the host's choice, or does not exist. The text lives until the
+ * behaviour is turned on again or the scene is destroyed. */
+SCM_API const char *scm_scene_behavior_fault(const scm_scene *scene, size_t behavior);
 
 #ifdef __cplusplus
 }
