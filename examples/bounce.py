@@ -78,8 +78,10 @@ def bounce():
                     "vertices": [[0]], "graphic": {"items": [sand]}}, ball, block],
         "tug_points": [{"name": "ball", "model": "ball", "point": "top"},
                        {"name": "block", "model": "block", "point": "top"}],
+        # Straight up and down: the behaviour has no walls, so a sideways
+        # throw would carry them off the sand of an unattended player.
         "behaviors": [dict(same, name="ball", model="ball", factor="ball_shape",
-                           velocity=[110, 0]),
+                           velocity=[0, 0]),
                       dict(same, name="block", model="block", factor="block_shape",
-                           velocity=[-80, -150])],
+                           velocity=[0, -150])],
     }

@@ -154,6 +154,22 @@ def wheel():
     }
 
 
+def stroll(cycles):
+    """Keys of `cycles` gait cycles round the ring forward, then as many
+    backward (the walker walks back to where he started), 2 s a cycle."""
+    forward = [(0, [1, 0]), (0, [0, 1]), (1, [0, 1]), (2, [0, 1]), (3, [1, 0])]
+    backward = [(3, [1, 0]), (3, [0, 1]), (2, [1, 0]), (1, [1, 0]), (0, [1, 0])]
+    keys, t = [], 0.0
+    for leg in (forward, backward):
+        for _ in range(cycles):
+            for k, (simplex, weights) in enumerate(leg):
+                if k == 0 and keys:
+                    continue  # the cycle starts where the last one ended
+                keys.append({"time": t + 0.5 * k, "simplex": simplex, "weights": weights})
+            t += 2.0
+    return keys
+
+
 def walker():
     phases, walk, crawl = 4, 60.0, 25.0
     ring = [f"p{i}" for i in range(phases)]
@@ -194,15 +210,17 @@ def walker():
                         "items": [body],
                         "tug_points": [{"name": "head", "path": 0, "point": 0}]},
             "placement": [40, 100, 0]}],
-        "tug_points": [{"name": "head", "model": "walker", "point": "head"}],
-        # A gait cycle, vertex to vertex along the ring's edges: edge i is
-        # {p_i, p_i+1}, its symbols in index order (edge 3 is (p0, p3)).
-        "clips": [{"name": "stroll", "tracks": [{"factor": "phase", "keys": [
-            {"time": 0.0, "simplex": 0, "weights": [1, 0]},
-            {"time": 0.5, "simplex": 0, "weights": [0, 1]},
-            {"time": 1.0, "simplex": 1, "weights": [0, 1]},
-            {"time": 1.5, "simplex": 2, "weights": [0, 1]},
-            {"time": 2.0, "simplex": 3, "weights": [1, 0]}]}],
+        # The gait is locked to the head: a drag (the attract mode's circles)
+        # while the stroll plays would crawl one way and walk the other, and
+        # the walker would creep off along his loop.
+        "tug_points": [{"name": "head", "model": "walker", "point": "head",
+                        "locked": ["gait"]}],
+        # A stroll there and back, vertex to vertex along the ring's edges:
+        # edge i is {p_i, p_i+1}, its symbols in index order (edge 3 is
+        # (p0, p3)). Three gait cycles forward, then three backward, so an
+        # unattended player's walker walks on a loop and never leaves the
+        # frame.
+        "clips": [{"name": "stroll", "tracks": [{"factor": "phase", "keys": stroll(3)}],
             "play": {"start": 0, "loop": True}}],
     }
 

@@ -36,10 +36,168 @@ def test_script_errors(player, examples, tmp_path):
     bad.write_text("0.5 tug elbow 1 2\n")
     p = subprocess.run([player, examples / "arm.json", "--script", bad], capture_output=True,
                        text=True)
-    assert p.returncode == 1 and "bad.script:1: no tug named 'elbow'" in p.stderr
+    assert p.returncode == 1 and "bad.script:1: no tug point named 'elbow'" in p.stderr
     p = subprocess.run([player, examples / "arm.json", "--fps", "0"], capture_output=True,
                        text=True)
     assert p.returncode == 2
+
+
+def lines(text):
+    return [x for x in text.splitlines() if x.strip()]
+
+
+@pytest.mark.parametrize("line, says", [
+    ("0 place trapeze 100 60", "place needs 'TIME place MODEL X Y ANGLE': ANGLE missing"),
+    ("0 tug hang 1 2 3", "tug takes 'TIME tug POINT X Y': '3' is one field too many"),
+    ("0 tug hang 1e308 -1e308", "X 1e308 is beyond 1e+09"),
+    ("0 tug hang one 2", "X 'one' is not a number"),
+    ("0 place nobody 1 2 0", "no model named 'nobody'"),
+    ("0 anchor 7 1 2", "no behaviour named '7' (nor one of index 7)"),
+    ("0 move trapeze 1 2 0 0", "move's SECONDS 0 must be > 0"),
+    ("0 jump trapeze 1 2", "unknown event 'jump'"),
+    ("x tug hang 1 2", "TIME 'x' is not a number"),
+    ("0 tug " + "h" * 300, "the line is longer than the limit"),
+])
+def test_each_script_error_names_its_culprit(player, examples, tmp_path, line, says):
+    bad = tmp_path / "bad.script"
+    bad.write_text("# first\n" + line + "\n")
+    p = subprocess.run([player, examples / "trapeze.json", "--script", bad],
+                       capture_output=True, text=True)
+    assert p.returncode == 1
+    assert lines(p.stderr) == [f"scm-play: {bad}:2: {says}"] or \
+        (says in p.stderr and len(lines(p.stderr)) == 1), p.stderr
+
+
+def test_a_script_must_end(player, examples):
+    # /dev/zero never ends (it ran until killed): a device is refused at once.
+    p = subprocess.run([player, examples / "trapeze.json", "--script", "/dev/zero"],
+                       capture_output=True, text=True, timeout=20)
+    assert p.returncode == 1
+    assert lines(p.stderr) == ["scm-play: script /dev/zero is not a regular file or a pipe"]
+
+
+@pytest.mark.parametrize("args, says", [
+    ([], "usage: scm-play FILE"),
+    (["--fps", "0"], "--fps 0 is not in [1, 240]"),
+    (["--fps"], "--fps needs a value"),
+    (["--seconds", "ten"], "--seconds 'ten' is not a number"),
+    (["--size", "3"], "--size '3' is not WxH"),
+    (["--view", "pan"], "--view 'pan' is not fixed or refit"),
+    (["--bogus"], "unknown option '--bogus'"),
+    (["--raw", "--frames", "d"], "--frames and --raw cannot both be given"),
+    (["EX", "EX"], "a second FILE"),
+])
+def test_each_bad_argument_is_named(player, examples, args, says):
+    args = [str(examples / "arm.json") if a == "EX" else a for a in args]
+    if args and args[0] != str(examples / "arm.json") and args != []:
+        args = [str(examples / "arm.json")] + args
+    p = subprocess.run([player] + args, capture_output=True, text=True)
+    assert p.returncode == 2 and says in p.stderr, p.stderr
+    assert "frames per second" not in p.stderr
+
+
+def test_a_failed_event_is_skipped_and_the_run_goes_on(player, examples, tmp_path):
+    # The beach's "waves" is an oscillator: its anchor cannot move. The
+    # event is said and skipped; the later one still runs; exit 4 says so.
+    script = tmp_path / "run.script"
+    script.write_text("0.2 anchor waves 1 2\n0.5 tug tide 100 100\n")
+    p = subprocess.run([player, examples / "beach.json", "--script", script, "--seconds",
+                        "1", "--fps", "10", "--raw", "--size", "16x16"], capture_output=True)
+    err = p.stderr.decode()
+    assert p.returncode == 4, err
+    assert "script line 1 (anchor waves): skipped:" in err and "not a mass-spring" in err
+    assert len(p.stdout) == 10 * 16 * 16 * 4  # every frame was still made
+    assert "1 problems" in err
+
+
+def test_a_failed_write_says_only_why(player, examples, tmp_path):
+    # A file where the folder should be: one line, no frames-per-second.
+    (tmp_path / "f").write_text("in the way")
+    p = subprocess.run([player, examples / "arm.json", "--seconds", "1", "--frames",
+                        tmp_path / "f"], capture_output=True, text=True)
+    assert p.returncode == 3 and len(lines(p.stderr)) == 1, p.stderr
+    assert "frames per second" not in p.stderr
+    p = subprocess.run([player, examples / "arm.json", "--seconds", "1", "--raw"],
+                       stdout=open("/dev/full", "wb"), stderr=subprocess.PIPE, text=True)
+    assert p.returncode == 3 and lines(p.stderr) == [
+        "scm-play: cannot write a frame to stdout: No space left on device"], p.stderr
+
+
+def test_frames_folder_holds_only_this_runs_frames(player, examples, tmp_path):
+    out = tmp_path / "f"
+    run = [player, examples / "arm.json", "--fps", "10", "--size", "16x16", "--frames", out]
+    assert subprocess.run(run + ["--seconds", "2"], capture_output=True).returncode == 0
+    # What a SIGKILL during a write leaves behind, and a stranger's file.
+    (out / "frame-00003.png.tmp-999-1").write_bytes(b"half a frame")
+    (out / "notes.txt").write_text("mine")
+    p = subprocess.run(run + ["--seconds", "1"], capture_output=True, text=True)
+    assert p.returncode == 1
+    assert "holds 20 frames of an earlier run; --overwrite replaces them" in p.stderr
+    p = subprocess.run(run + ["--seconds", "1", "--overwrite"], capture_output=True,
+                       text=True)
+    assert p.returncode == 0, p.stderr
+    assert "removed 20 earlier frames and 1 temporaries" in p.stderr
+    names = sorted(x.name for x in out.iterdir())
+    assert names == [f"frame-{i:05d}.png" for i in range(10)] + ["notes.txt"]
+
+
+def test_a_move_eases_the_placement(player, examples, tmp_path):
+    # The trapeze script's moves glide over their seconds: the rig's left
+    # edge (the ceiling beam) moves a little each frame, not in one jump.
+    import numpy as np
+    script = tmp_path / "move.script"
+    script.write_text("0 move trapeze 220 60 0 1\n")
+    p = subprocess.run([player, examples / "trapeze.json", "--script", script, "--seconds",
+                        "1.2", "--fps", "10", "--raw", "--size", "160x120"],
+                       capture_output=True)
+    assert p.returncode == 0, p.stderr
+    frames = np.frombuffer(p.stdout, np.uint8).reshape(12, 120, 160, 4)
+    lefts = [np.argwhere((f[:, :, :3] < 200).any(axis=2))[:, 1].min() for f in frames]
+    steps = np.diff(lefts)
+    assert lefts[-1] > lefts[0] + 20                 # it went right
+    assert steps.max() <= 0.3 * (lefts[-1] - lefts[0])  # in no single jump
+    assert (steps > 0).sum() >= 5
+
+
+KIOSK = ["arm.json", "wheel.json", "walker.json", "trapeze.json", "bounce.json",
+         "beach.json", "cartoon.json", "fern.json"]
+
+
+@pytest.mark.parametrize("scene", KIOSK)
+def test_kiosk_samples_stay_in_the_frame_for_ten_minutes(player, examples, scene):
+    # Ten simulated minutes in attract mode: scm-play checks every frame's
+    # display-list bounds against the view and says when the picture leaves.
+    p = subprocess.run([player, examples / scene, "--seconds", "600", "--fps", "5"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "3000 frames" in p.stderr
+    assert "frame" in p.stderr and "leaves the frame" not in p.stderr, p.stderr
+    assert "not wholly in the frame" not in p.stderr
+
+
+def test_a_wandering_scene_is_said_or_followed(player, examples, tmp_path):
+    # A ball thrown sideways with no walls rolls off: the fixed view says
+    # when it leaves; --view refit follows it and every frame shows it.
+    import json
+    import numpy as np
+    from PIL import Image
+    scene = json.loads((examples / "bounce.json").read_text())
+    scene["behaviors"][0]["velocity"] = [110, 0]
+    path = tmp_path / "roll.json"
+    path.write_text(json.dumps(scene))
+    p = subprocess.run([player, path, "--seconds", "30", "--fps", "5"], capture_output=True,
+                       text=True)
+    assert p.returncode == 0
+    assert "the picture leaves the frame (--view refit follows it)" in p.stderr
+    assert "not wholly in the frame in" in p.stderr
+    p = subprocess.run([player, path, "--seconds", "30", "--fps", "5", "--view", "refit",
+                        "--size", "80x60", "--frames", tmp_path / "f"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and "the view was refitted" in p.stderr, p.stderr
+    assert "leaves the frame" not in p.stderr
+    for png in sorted((tmp_path / "f").glob("frame-*.png")):
+        ink = np.asarray(Image.open(png).convert("L")) < 250
+        assert ink.any(), png.name
 
 
 def test_stops_cleanly_on_sigterm(player, examples):
