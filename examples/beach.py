@@ -53,7 +53,7 @@ def sky():
         colour = mix(mix([0.98, 0.72, 0.5, 1], [0.55, 0.78, 0.96, 1], h), [0.7, 0.73, 0.78, 1],
                      w * 0.8)
         drift = 60 * (1 - w)  # clouds come in from the right with the weather
-        return {"paths": {"sky": [(-20, -20), (500, -20), (500, HORIZON + 1), (-20, HORIZON + 1)],
+        return {"paths": {"sky": [(-20, -20), (520, -20), (520, HORIZON + 1), (-20, HORIZON + 1)],
                           "cloud0": cloud(150 + drift, 70, 0.9),
                           "cloud1": cloud(360 + drift, 45, 0.7)},
                 "paint": {"sky": {"fill": colour},

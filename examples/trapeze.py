@@ -92,8 +92,10 @@ def guy():
 def trapeze():
     bar = {"path": {"ops": "M L", "frame": "bar", "points": [[-30, 0], [30, 0]],
                     "stroke": [0.4, 0.25, 0.1, 1], "width": 5, "cap": "round"}}
-    ropes = {"path": {"ops": "M L M L", "frame": "bar",
-                      "points": [[-30, -70], [-30, 0], [30, -70], [30, 0]],
+    # Tied to the beam at the top (it stays) and to the bar below (it
+    # sways): the ropes slant with the sway instead of sliding off the beam.
+    ropes = {"path": {"ops": "M L M L", "frames": ["root", "bar", "root", "bar"],
+                      "points": [[-30, -71], [-30, 0], [30, -71], [30, 0]],
                       "stroke": ROPE, "width": 1.5}}
     hooks = {"path": {"ops": "M L", "frame": "root", "points": [[-45, -72], [45, -72]],
                       "stroke": [0.3, 0.3, 0.3, 1], "width": 3, "cap": "round"}}
