@@ -363,15 +363,17 @@ static void end_layer(canvas *cv)
     cv->depth--;
 }
 
-/* Draws the mesh's batches in order; a layer nested past
- * RASTER_MAX_LAYERS is drawn directly. */
+/* Draws the mesh's batches in order. Layers nest (LAYER_END ends the
+ * innermost): an offscreen one gets a canvas of its own, one that needs
+ * none (or nested past RASTER_MAX_LAYERS canvases) is drawn directly. */
 static scm_status draw_batches(canvas *cv, const scm_mesh *mesh, scm_error *err)
 {
-    size_t i, t, n = scm_mesh_batch_count(mesh), direct = 0;
+    size_t i, t, n = scm_mesh_batch_count(mesh), open = 0;
     const float *xy = scm_mesh_xy(mesh);
     const uint8_t *rgba = scm_mesh_rgba(mesh);
     const uint32_t *idx = scm_mesh_indices(mesh);
     size_t n_px = (size_t)cv->width * cv->height * 4;
+    unsigned char own[256]; /* per open layer: it has a canvas */
     for (i = 0; i < n; i++) {
         scm_mesh_batch b = scm_mesh_batch_init();
         scm_status st = scm_mesh_batch_get(mesh, i, &b, err);
@@ -381,18 +383,18 @@ static scm_status draw_batches(canvas *cv, const scm_mesh *mesh, scm_error *err)
             for (t = b.first_index; t + 2 < b.first_index + b.n_indices; t += 3)
                 fill_triangle(cv, xy, rgba, idx + t);
         } else if (b.kind == SCM_MESH_LAYER_BEGIN) {
-            if (!b.offscreen || direct > 0 || cv->depth == RASTER_MAX_LAYERS) {
-                direct += b.offscreen; /* its LAYER_END matches nothing */
+            int mine = b.offscreen && cv->depth < RASTER_MAX_LAYERS;
+            if (open == sizeof own)
+                return set_error(err, SCM_ERR_LIMIT, "layers nested deeper than 256");
+            own[open++] = (unsigned char)mine;
+            if (!mine)
                 continue;
-            }
             if (cv->px[cv->depth + 1] == NULL &&
                 (cv->px[cv->depth + 1] = malloc(n_px * sizeof(float))) == NULL)
                 return set_error(err, SCM_ERR_NO_MEMORY, "out of memory for a layer");
             memset(cv->px[cv->depth + 1], 0, n_px * sizeof(float));
             cv->opacity[++cv->depth] = b.opacity;
-        } else if (b.offscreen && direct > 0) {
-            direct--;
-        } else if (b.offscreen && cv->depth > 0) {
+        } else if (open > 0 && own[--open]) {
             end_layer(cv);
         }
     }

@@ -23,7 +23,7 @@
 static const char help_text[] =
     "usage: scm-play FILE [--seconds S] [--fps F] [--size WxH] [--script FILE]\n"
     "                [--frames DIR [--overwrite] | --raw] [--view fixed|refit]\n"
-    "                [--realtime]\n"
+    "                [--draw cairo|mesh] [--realtime]\n"
     "\n"
     "Runs the scene in FILE for S seconds (default 10, up to 86400) at F frames\n"
     "a second (default 30, 1 to 240): clips and behaviours step every frame.\n"
@@ -32,7 +32,9 @@ static const char help_text[] =
     "  --overwrite   remove DIR's earlier frames first\n"
     "  --raw         write raw RGBA frames (W x H x 4 bytes each) to stdout,\n"
     "                e.g. | ffmpeg -f rawvideo -pix_fmt rgba -s WxH -r F -i - out.mp4\n"
-    "                (drawn by cairo, or without it from the triangle mesh)\n"
+    "  --draw cairo|mesh  how --raw frames are drawn: by cairo (the default where\n"
+    "                libscm has it) or from the triangle mesh without cairo (the\n"
+    "                only way without it: no anti-aliasing)\n"
     "  --size WxH    frame size (default 320x240, 1 to 8192 each)\n"
     "  --view fixed  (default) one view for the whole run, fitted to a dry run\n"
     "                of its first 10 seconds; says when the picture leaves it\n"
@@ -63,7 +65,7 @@ static const char help_text[] =
 static const char usage_text[] =
     "usage: scm-play FILE [--seconds S] [--fps F] [--size WxH] [--script FILE]\n"
     "                [--frames DIR [--overwrite] | --raw] [--view fixed|refit]\n"
-    "                [--realtime]   (--help says more)\n";
+    "                [--draw cairo|mesh] [--realtime]   (--help says more)\n";
 
 static volatile sig_atomic_t stop_signal = 0;
 
@@ -83,6 +85,7 @@ typedef struct options {
     const char *file, *script, *frames;
     double seconds, fps;
     int width, height, raw, realtime, overwrite, refit;
+    int mesh; /* --raw frames drawn from the triangle mesh, not cairo */
 } options;
 
 /* The number after option `name` into out, within [lo, hi]; 0 and a line
@@ -118,13 +121,14 @@ static int option_size(const char *text, int *width, int *height)
 static int parse_options(int argc, char **argv, options *o, int *done)
 {
     static const char *const valued[] = {"--seconds", "--fps", "--size", "--script",
-                                         "--frames", "--view"};
+                                         "--frames", "--view", "--draw"};
     int i, k;
     memset(o, 0, sizeof *o);
     o->seconds = 10;
     o->fps = 30;
     o->width = 320;
     o->height = 240;
+    o->mesh = !SCM_HAS_CAIRO;
     *done = 0;
     if (argc < 2) {
         fputs(usage_text, stderr);
@@ -153,9 +157,9 @@ static int parse_options(int argc, char **argv, options *o, int *done)
             o->file = a;
             continue;
         }
-        for (k = 0; k < 6 && strcmp(a, valued[k]) != 0; k++)
+        for (k = 0; k < 7 && strcmp(a, valued[k]) != 0; k++)
             ;
-        if (k == 6) {
+        if (k == 7) {
             fprintf(stderr, "scm-play: unknown option '%s' (see --help)\n", a);
             return 2;
         }
@@ -178,6 +182,13 @@ static int parse_options(int argc, char **argv, options *o, int *done)
                 return 2;
             }
             o->refit = strcmp(v, "refit") == 0;
+        }
+        if (k == 6) {
+            if (strcmp(v, "cairo") != 0 && strcmp(v, "mesh") != 0) {
+                fprintf(stderr, "scm-play: --draw '%s' is not cairo or mesh\n", v);
+                return 2;
+            }
+            o->mesh = strcmp(v, "mesh") == 0;
         }
     }
     if (o->file == NULL) {
@@ -318,20 +329,19 @@ static int write_frame(const options *o, scm_display_list *dl, const view *v, sc
     ro.margin = 0; /* the view keeps its own (view_fit_box) */
     memcpy(ro.view, v->m, sizeof v->m);
     ro.background[0] = ro.background[1] = ro.background[2] = ro.background[3] = 1;
-    (void)mesh;
     if (o->frames) {
         char path[4096];
         snprintf(path, sizeof path, "%s/frame-%05d.png", o->frames, frame);
         return scm_cairo_write_file(dl, SCM_FORMAT_PNG, path, &ro, &err) == SCM_OK
                    ? 0 : fail(&err);
     }
-    if (scm_cairo_render_rgba(dl, &ro, rgba, bytes, &err) != SCM_OK)
+    if (!o->mesh && scm_cairo_render_rgba(dl, &ro, rgba, bytes, &err) != SCM_OK)
         return fail(&err);
 #else
     (void)frame;
-    if (raster_frame(mesh, dl, v, rgba, &err) != SCM_OK)
-        return fail(&err);
 #endif
+    if (o->mesh && raster_frame(mesh, dl, v, rgba, &err) != SCM_OK)
+        return fail(&err);
     if (fwrite(rgba, 1, bytes, stdout) != bytes || fflush(stdout) != 0) {
         if (errno == EPIPE) {
             *pipe_closed = 1; /* the reader has what it wanted */
@@ -362,18 +372,24 @@ int main(int argc, char **argv)
     if ((status = parse_options(argc, argv, &o, &done)) != 0 || done)
         return status;
     (void)i;
-#if !SCM_HAS_CAIRO
-    if (o.frames) { /* refused before any work: PNG needs cairo */
+    if (!SCM_HAS_CAIRO && o.frames) { /* refused before any work: PNG needs cairo */
         fprintf(stderr, "scm-play: --frames needs cairo (PNG), and this libscm was built "
                         "without it; --raw draws without cairo\n");
         return 1;
     }
-#if !SCM_HAS_GLU
-    if (o.raw)
-        fprintf(stderr, "scm-play: this libscm has neither cairo nor GLU: --raw draws "
-                        "strokes only, a filled path fails its frame\n");
-#endif
-#endif
+    if (!SCM_HAS_CAIRO && !o.mesh) {
+        fprintf(stderr, "scm-play: --draw cairo: this libscm was built without cairo\n");
+        return 1;
+    }
+    if (o.mesh && o.frames) {
+        fprintf(stderr, "scm-play: --draw mesh is for --raw (PNG files are cairo's)\n");
+        return 2;
+    }
+    if (o.raw && o.mesh && !SCM_HAS_GLU) { /* a mesh's fills need GLU's tessellator */
+        fprintf(stderr, "scm-play: --raw without cairo draws from the triangle mesh, whose "
+                        "fills need GLU, and this libscm has neither\n");
+        return 1;
+    }
     drawing = o.raw || o.frames;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -395,7 +411,7 @@ int main(int argc, char **argv)
     }
     opened = 1;
     if (scm_display_list_create(NULL, &dl, &err) != SCM_OK ||
-        (!SCM_HAS_CAIRO && o.raw && scm_mesh_create(NULL, &mesh, &err) != SCM_OK)) {
+        (o.mesh && o.raw && scm_mesh_create(NULL, &mesh, &err) != SCM_OK)) {
         status = fail(&err);
         goto done;
     }

@@ -262,3 +262,60 @@ def test_the_figure_stays_in_view(player, examples, tmp_path, scene):
         assert ink.any(), png.name
         assert not (ink[0].any() or ink[-1].any() or ink[:, 0].any() or ink[:, -1].any()), \
             png.name
+
+
+@pytest.mark.parametrize("scene", ["arm.json", "beach.json", "cartoon.json", "trapeze.json"])
+def test_mesh_frames_match_cairos(player, examples, scene):
+    # --draw mesh is how a build without cairo draws --raw frames (the
+    # triangle mesh, rasterised by the player): the same picture as
+    # cairo's, less the anti-aliasing of edges.
+    import numpy as np
+    frames = []
+    for draw in ("cairo", "mesh"):
+        p = subprocess.run([player, examples / scene, "--seconds", "0.5", "--fps", "4",
+                            "--raw", "--size", "320x240", "--draw", draw],
+                           capture_output=True)
+        assert p.returncode == 0, p.stderr
+        frames.append(np.frombuffer(p.stdout, np.uint8).reshape(2, 240, 320, 4).astype(int))
+    assert (frames[1][..., :3] < 200).any()   # it drew something
+    # Blocks of 8 x 8 pixels: anti-aliased edges average out, a missing or
+    # misplaced shape does not.
+    blocks = [f.reshape(2, 30, 8, 40, 8, 4).mean(axis=(2, 4)) for f in frames]
+    diff = np.abs(blocks[0] - blocks[1])
+    assert diff.mean() < 1.5 and diff.max() < 48, (diff.mean(), diff.max())
+    p = subprocess.run([player, examples / scene, "--frames", "x", "--draw", "mesh"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "--draw mesh is for --raw" in p.stderr
+
+
+def test_mesh_frames_composite_layers(player, tmp_path):
+    # A half-opaque group (an offscreen layer), then an opaque square drawn
+    # after it: the layer ends where its group does, and the square is
+    # drawn on the frame at full strength, as cairo draws it.
+    import json
+    import numpy as np
+
+    def square(x, colour):
+        return {"path": {"ops": "M L L L Z", "fill": colour,
+                         "points": [[x, 0], [x + 40, 0], [x + 40, 40], [x, 40]]}}
+    scene = {"format": "scm-scene", "version": 1,
+             "factors": [{"name": "still", "symbols": ["s"], "simplices": [["s"]]}],
+             "models": [{"name": "m", "factors": ["still"], "parameters": ["u"],
+                         "vertices": [[0]], "graphic": {"items": [
+                             {"group": {"opacity": 0.5, "paths": [
+                                 square(0, [1, 0, 0, 1])["path"],
+                                 square(20, [0, 0, 1, 1])["path"]]}},
+                             square(70, [0, 0.5, 0, 1])]}}]}
+    path = tmp_path / "layers.json"
+    path.write_text(json.dumps(scene))
+    frames = []
+    for draw in ("cairo", "mesh"):
+        p = subprocess.run([player, path, "--seconds", "0.1", "--fps", "10", "--raw", "--size",
+                            "220x80", "--draw", draw], capture_output=True)
+        assert p.returncode == 0, p.stderr
+        frames.append(np.frombuffer(p.stdout, np.uint8).reshape(80, 220, 4).astype(int))
+    cairo, mesh = frames
+    green = (np.abs(mesh[..., :3] - [0, 128, 0]) <= 2).all(axis=2)
+    assert green.sum() > 500  # the square after the group, at full strength
+    inside = (np.abs(cairo - mesh).max(axis=2) <= 2)
+    assert inside.mean() > 0.97, inside.mean()  # all but the edges
