@@ -357,7 +357,7 @@ int main(int argc, char **argv)
 {
     options o;
     double t0, elapsed;
-    int i, status, n_frames, frame = 0, pipe_closed = 0, opened = 0, done, drawing;
+    int status, n_frames, frame = 0, pipe_closed = 0, opened = 0, done, drawing;
     player pl;
     event *events = NULL;
     size_t n_events = 0;
@@ -371,7 +371,6 @@ int main(int argc, char **argv)
     watch w = {2, 0, 0, 0};
     if ((status = parse_options(argc, argv, &o, &done)) != 0 || done)
         return status;
-    (void)i;
     if (!SCM_HAS_CAIRO && o.frames) { /* refused before any work: PNG needs cairo */
         fprintf(stderr, "scm-play: --frames needs cairo (PNG), and this libscm was built "
                         "without it; --raw draws without cairo\n");
