@@ -541,7 +541,7 @@ static void anchor_follows_a_point(void **unused)
         d.anchor_given = 1;
         d.anchor[0] = NAN;
         expect_error(&err, scm_scene_add_mass_spring(sa, 1, &d, NULL, &err),
-                     SCM_ERR_INVALID_ARGUMENT, "a given anchor finite");
+                     SCM_ERR_INVALID_ARGUMENT, "the given anchor (nan, 0) is not finite");
         d = scm_mass_spring_default_def();
         d.anchor_point = 1;
         expect_error(&err, scm_scene_add_mass_spring(sa, 1, &d, NULL, &err),
