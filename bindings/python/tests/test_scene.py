@@ -157,7 +157,7 @@ def test_file_round_trips(tmp_path):
     # (frame 0 does not jump), over the saved phase; the saved gait stays.
     assert g.scene.spec == "phase:p0=1;gait:walk=1"
     assert scm.File.loads(g.dumps()).scene.spec == g.scene.spec
-    assert list(f.clips) == ["stroll"] and f.clip("stroll").duration == 2
+    assert list(f.clips) == ["stroll"] and f.clip("stroll").duration == 12  # 3 cycles there, 3 back
     assert "walker" in repr(f)
 
 
