@@ -646,8 +646,14 @@ static scm_status run_squash(scm_scene *sc, sbehavior *b, double now, double dt,
             place[1] += b->sq_vel[1] * h;
             if (place[1] + d->radius > ground && b->sq_vel[1] > 0) {
                 place[1] = ground - d->radius;
-                b->sq_vel[1] = -b->sq_vel[1] * d->restitution;
-                b->impact_left = d->impact_time;
+                if (b->sq_vel[1] > 2 * fabs(d->gravity) * h) {
+                    b->sq_vel[1] = -b->sq_vel[1] * d->restitution;
+                    b->impact_left = d->impact_time;
+                } else { /* no faster than two substeps of gravity: at rest */
+                    b->sq_vel[1] = 0;
+                    if (b->impact_left > 0)
+                        b->impact_left -= h;
+                }
             } else if (b->impact_left > 0) {
                 b->impact_left -= h;
             }

@@ -721,6 +721,42 @@ static void squash_and_stretch(void **unused)
     }
 }
 
+/* A ballistic ball dropped with restitution below 1 bounces lower and
+ * lower, then rests on the ground neutral: gravity pulling it into the
+ * ground every substep at rest is not an impact (it stayed squashed for
+ * good before, which an unattended player showed for hours). */
+static void a_ball_at_rest_is_not_squashed(void **unused)
+{
+    scm_scene *sc = NULL;
+    scm_complex *c = make_complex("squash neutral stretch", "squash neutral|neutral stretch");
+    scm_squash_def d = scm_squash_default_def();
+    const char *factors[] = {"shape"};
+    size_t model, point, f;
+    double w[3], placement[3];
+    int i, squashed_early = 0;
+    (void)unused;
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "shape", c, &f, NULL));
+    scm_complex_destroy(c);
+    model = add_dot_model(sc, "ball", factors, 1, ball, &point);
+    d.ballistic = 1;
+    d.ground = 300;
+    d.restitution = 0.8;
+    expect_ok(scm_scene_add_squash_stretch(sc, model, f, &d, NULL, NULL));
+    for (i = 0; i < 60 * 30; i++) {
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+        expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+        if (i < 120 && w[0] > 0.5)
+            squashed_early = 1; /* its first bounces still squash it */
+    }
+    assert_true(squashed_early);
+    expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+    expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+    assert_near(placement[1], 300, 1e-9); /* on the ground */
+    assert_true(w[0] == 0 && w[2] == 0);  /* neither squashed nor stretched */
+    scm_scene_destroy(sc);
+}
+
 /* Squash and stretch on a flight the host moves (not ballistic): the ball
  * falls (y grows down) to the ground line and rises again. It stretches
  * while it falls fast, is squashed at the turn, and eases back to neutral
@@ -1135,6 +1171,7 @@ int main(void)
         cmocka_unit_test(mass_spring_reenabled_starts_at_rest),
         cmocka_unit_test(behaviour_refusals),
         cmocka_unit_test(behaviour_bounds_name_the_bad_value),
+        cmocka_unit_test(a_ball_at_rest_is_not_squashed),
         cmocka_unit_test(a_runaway_behaviour_stops_itself),
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),

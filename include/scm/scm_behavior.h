@@ -110,7 +110,10 @@ typedef struct scm_squash_def {
     double impact_time;  /* seconds an impact squashes; default 0.2 */
     int ballistic;       /* 1: the behaviour moves the placement itself */
     double gravity;      /* for ballistic; default 980 */
-    double restitution;  /* bounce, for ballistic; default 0.75 */
+    double restitution;  /* bounce, for ballistic; default 0.75. A landing no
+                            faster than two substeps of gravity is a rest
+                            (no bounce, no squash), so a ball that has
+                            stopped bouncing sits on the ground neutral */
     double velocity[2];  /* starting velocity, for ballistic */
     double substep;      /* seconds; default 1/240 */
     /* Added after 0.1 (appended; older callers keep the defaults). */
