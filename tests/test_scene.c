@@ -721,6 +721,42 @@ static void squash_and_stretch(void **unused)
     }
 }
 
+/* A ballistic ball dropped with restitution below 1 bounces lower and
+ * lower, then rests on the ground neutral: gravity pulling it into the
+ * ground every substep at rest is not an impact (it stayed squashed for
+ * good before, which an unattended player showed for hours). */
+static void a_ball_at_rest_is_not_squashed(void **unused)
+{
+    scm_scene *sc = NULL;
+    scm_complex *c = make_complex("squash neutral stretch", "squash neutral|neutral stretch");
+    scm_squash_def d = scm_squash_default_def();
+    const char *factors[] = {"shape"};
+    size_t model, point, f;
+    double w[3], placement[3];
+    int i, squashed_early = 0;
+    (void)unused;
+    expect_ok(scm_scene_create(NULL, &sc, NULL));
+    expect_ok(scm_scene_add_factor(sc, "shape", c, &f, NULL));
+    scm_complex_destroy(c);
+    model = add_dot_model(sc, "ball", factors, 1, ball, &point);
+    d.ballistic = 1;
+    d.ground = 300;
+    d.restitution = 0.8;
+    expect_ok(scm_scene_add_squash_stretch(sc, model, f, &d, NULL, NULL));
+    for (i = 0; i < 60 * 30; i++) {
+        expect_ok(scm_scene_step(sc, 1.0 / 60, NULL));
+        expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+        if (i < 120 && w[0] > 0.5)
+            squashed_early = 1; /* its first bounces still squash it */
+    }
+    assert_true(squashed_early);
+    expect_ok(scm_scene_get_factor(sc, f, NULL, w, 3, NULL));
+    expect_ok(scm_scene_get_placement(sc, model, placement, NULL));
+    assert_near(placement[1], 300, 1e-9); /* on the ground */
+    assert_true(w[0] == 0 && w[2] == 0);  /* neither squashed nor stretched */
+    scm_scene_destroy(sc);
+}
+
 /* Squash and stretch on a flight the host moves (not ballistic): the ball
  * falls (y grows down) to the ground line and rises again. It stretches
  * while it falls fast, is squashed at the turn, and eases back to neutral
@@ -793,6 +829,80 @@ static void mass_spring_reenabled_starts_at_rest(void **unused)
     assert_near(p[1], feet[1], 1e-12);
     assert_near(v[0], 0, 1e-12);
     assert_near(v[1], 0, 1e-12);
+    scm_scene_destroy(sc);
+}
+
+/* A parameter past what the integration holds is refused by name, and
+ * only the bad one is named (the mass is not blamed for a bad stiffness). */
+static void behaviour_bounds_name_the_bad_value(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point;
+    scm_error err;
+    scm_mass_spring_def d;
+    scm_oscillator_def o = scm_oscillator_default_def();
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    d = scm_mass_spring_default_def();
+    d.stiffness = -30;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "stiffness -30 is not in [0, 1e+09]");
+    assert_null(strstr(err.message, "mass 1"));
+    d = scm_mass_spring_default_def();
+    d.mass = 1e-300; /* valid one by one before, unstable together */
+    d.stiffness = 1e300;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "mass 1e-300 is not in [1e-09, 1e+09]");
+    d.mass = 1e-3;
+    d.stiffness = 1e6; /* each fine, together too stiff for 1/240 s */
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "stiffness 1e+06 is too stiff for mass 0.001");
+    d = scm_mass_spring_default_def();
+    d.mass = 1e-3;
+    d.damping = 10;
+    expect_error(&err, scm_scene_add_mass_spring(sc, point, &d, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "damping 10 plus viscosity 0.5 is too much");
+    o.period = 1e-300;
+    expect_error(&err, scm_scene_add_oscillator(sc, 0, &o, NULL, &err),
+                 SCM_ERR_INVALID_ARGUMENT, "period 1e-300 is not in [0.001, 1e+09]");
+    assert_int_equal(scm_scene_behavior_count(sc), 0);
+    scm_scene_destroy(sc);
+}
+
+/* An anchor thrown to 1e308 sends the mass's state past what doubles hold:
+ * the behaviour stops itself and says why, and the scene steps on (a kiosk
+ * keeps running); turned on again it runs, and the fault is gone. */
+static void a_runaway_behaviour_stops_itself(void **unused)
+{
+    scm_scene *sc;
+    size_t model, point, ms, i;
+    double feet[2], p[2];
+    const char *why;
+    (void)unused;
+    open_trapeze(&sc, &model, &point);
+    expect_ok(scm_scene_add_mass_spring(sc, point, NULL, &ms, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
+    expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    expect_ok(scm_scene_set_anchor(sc, ms, 1e308, -1e308, NULL));
+    for (i = 0; i < 30; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    why = scm_scene_behavior_fault(sc, ms);
+    assert_non_null(why);
+    assert_non_null(strstr(why, "mass-spring stopped at"));
+    assert_non_null(strstr(why, "non-finite"));
+    expect_ok(scm_scene_get_mass(sc, ms, p, NULL, NULL));
+    assert_true(isfinite(p[0]) && isfinite(p[1])); /* where it was, not inf */
+    expect_ok(scm_scene_tug_point_position(sc, point, feet, NULL));
+    assert_true(isfinite(feet[0]) && isfinite(feet[1]));
+    assert_null(scm_scene_behavior_fault(sc, 7));
+    assert_null(scm_scene_behavior_fault(NULL, 0));
+    expect_ok(scm_scene_set_anchor(sc, ms, 30, 45, NULL));
+    expect_ok(scm_scene_enable_behavior(sc, ms, 1, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
+    for (i = 0; i < 30; i++)
+        expect_ok(scm_scene_step(sc, 1.0 / 30, NULL));
+    assert_null(scm_scene_behavior_fault(sc, ms));
     scm_scene_destroy(sc);
 }
 
@@ -1060,6 +1170,9 @@ int main(void)
         cmocka_unit_test(squash_follows_a_host_moved_flight),
         cmocka_unit_test(mass_spring_reenabled_starts_at_rest),
         cmocka_unit_test(behaviour_refusals),
+        cmocka_unit_test(behaviour_bounds_name_the_bad_value),
+        cmocka_unit_test(a_ball_at_rest_is_not_squashed),
+        cmocka_unit_test(a_runaway_behaviour_stops_itself),
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),
         cmocka_unit_test(errors),
