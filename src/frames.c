@@ -524,5 +524,5 @@ scm_status scm_instance_tug_points(scm_instance *inst, scm_tugger *tugger,
         st = scm_tugger_tug(tugger, inst->state, &target, opts, report, err);
     if (st != SCM_OK)
         scm__instance_restore(inst);
-    return st;
+    return scm__within(err, st, fn);
 }

@@ -1053,10 +1053,10 @@ scm_status scm_instance_render(const scm_instance *inst, const scm_graphic *g,
     st = scm_instance_eval(inst, dl->config, P, err);
     if (st == SCM_OK && use_order)
         st = scm_model_discrete(m, scm_instance_state(inst), dl->order, D, err);
-    if (st != SCM_OK)
-        return st;
-    return scm_graphic_render(g, dl->config, P, use_order ? dl->order : NULL,
-                              use_order ? D : 0, dl, err);
+    if (st == SCM_OK)
+        st = scm_graphic_render(g, dl->config, P, use_order ? dl->order : NULL,
+                                use_order ? D : 0, dl, err);
+    return scm__within(err, st, fn);
 }
 
 scm_display_item scm_display_item_init(void)

@@ -627,6 +627,9 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, goal);
+    for (i = 0; i < 2; i++)
+        if (!isfinite(goal[i]))
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: goal[%zu] is %g", fn, i, goal[i]);
     if (n_extra > 0)
         SCM__CHECK_PARAM(err, fn, extra, "extra_locked");
     for (i = 0; i < n_extra; i++)
@@ -636,7 +639,7 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
     st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, NULL, err);
     if (st == SCM_OK)
         st = run_phase(sc, SCM__PHASE_RECORD, sc->time, 0.0, err);
-    return st == SCM_OK ? scm__ok(err) : st;
+    return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
 }
 
 scm_status scm_scene_request_tug(scm_scene *sc, size_t p, const double goal[2],
@@ -769,7 +772,7 @@ scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
         if (st == SCM_OK)
             st = scm__display_list_append(dl, sc->scratch_list, t, m, err);
     }
-    return st == SCM_OK ? scm__ok(err) : st;
+    return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
 }
 
 /* ---- draw order -------------------------------------------------------- */

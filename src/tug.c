@@ -857,5 +857,5 @@ scm_status scm_tugger_tug_params(scm_tugger *t, scm_state *s, const scm_model *m
     target.row_weights = row_weights;
     target.eval = eval_params;
     target.user_data = &p;
-    return scm_tugger_tug(t, s, &target, opts, report, err);
+    return scm__within(err, scm_tugger_tug(t, s, &target, opts, report, err), fn);
 }

@@ -1004,6 +1004,23 @@ static void errors(void **unused)
                  SCM_ERR_INVALID_ARGUMENT, "before models");
     expect_error(&err, scm_scene_tug(b.sc, 9, goal, NULL, 0, NULL, NULL, &err),
                  SCM_ERR_OUT_OF_RANGE, "tug point 9");
+    {
+        /* Refused in the name of the function called, not of the tugger
+         * inside it (once "scm_tugger_tug: goal[0] is nan"). */
+        const double nan_goal[] = {NAN, 0}, inf_goal[] = {0, INFINITY};
+        scm_tug_options o = scm_tug_default_options();
+        expect_error(&err, scm_scene_tug(b.sc, 0, nan_goal, NULL, 0, NULL, NULL, &err),
+                     SCM_ERR_NOT_FINITE, "goal[0] is ");
+        assert_non_null(strstr(err.message, "nan")); /* "nan" or "-nan" */
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: goal[0] is "), err.message);
+        expect_error(&err, scm_scene_tug(b.sc, 0, inf_goal, NULL, 0, NULL, NULL, &err),
+                     SCM_ERR_NOT_FINITE, "goal[1] is inf");
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: "), err.message);
+        o.tolerance = -1;
+        expect_error(&err, scm_scene_tug(b.sc, 0, goal, NULL, 0, &o, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "tolerance -1");
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: "), err.message);
+    }
     expect_error(&err, scm_scene_step(b.sc, 0, &err), SCM_ERR_INVALID_ARGUMENT, "dt 0");
     expect_error(&err, scm_scene_step(b.sc, NAN, &err), SCM_ERR_INVALID_ARGUMENT, "dt");
     expect_error(&err, scm_scene_set_placement(b.sc, 0, INFINITY, 0, 0, &err),

@@ -106,7 +106,10 @@ SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
  * Weights are C-locale numbers ('.' as the decimal point) whatever locale
  * the host set, in both directions.
  * Setting one sets each named factor (symbols not named get 0; factors not
- * named stay) and moves the models; SCM_ERR_INVALID_ARGUMENT names the
+ * named stay) and moves the models. A factor or symbol the scene lacks is
+ * SCM_ERR_UNKNOWN_NAME, weights that are not a point of the factor's
+ * complex SCM_ERR_NOT_IN_COMPLEX, any other bad part (syntax, a weight, a
+ * name given twice) SCM_ERR_INVALID_ARGUMENT; the message names the
  * offending part of the spec. Nothing changes unless all of it is valid. */
 SCM_API scm_status scm_scene_set_spec(scm_scene *scene, const char *spec, scm_error *err);
 /* Writes every factor's state as a spec (weights printed so that they read
