@@ -303,11 +303,19 @@ void *scm__memdup(const scm_allocator *a, const void *src, size_t count, size_t 
 scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
                           const char *fn, scm_error *err)
 {
+    return scm__check_struct(struct_size, min_size, known_size, fn, "def",
+                             "the *_default_def() function", err);
+}
+
+scm_status scm__check_struct(size_t struct_size, size_t min_size, size_t known_size,
+                             const char *fn, const char *what, const char *init,
+                             scm_error *err)
+{
     if (struct_size < min_size || struct_size > known_size)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT,
-                         "%s: def.struct_size is %zu, expected %zu to %zu "
-                         "(initialise it with the *_default_def() function)",
-                         fn, struct_size, min_size, known_size);
+                         "%s: %s.struct_size is %zu, expected %zu to %zu "
+                         "(initialise it with %s)",
+                         fn, what, struct_size, min_size, known_size, init);
     return SCM_OK;
 }
 

@@ -96,6 +96,11 @@ int scm__mul(size_t a, size_t b, size_t *out);
  * defaults. A larger one comes from a newer header and is refused. */
 scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
                           const char *fn, scm_error *err);
+/* The same for any struct that starts with struct_size: the message names
+ * it (`what`: "report") and the function that initialises it. */
+scm_status scm__check_struct(size_t struct_size, size_t min_size, size_t known_size,
+                             const char *fn, const char *what, const char *init,
+                             scm_error *err);
 /* A caller's def or options struct `in` (NULL: none), whose first field is
  * its struct_size, into `out` (known_size bytes, holding the defaults
  * already): the fields an older caller's struct does not reach keep their

@@ -270,12 +270,19 @@ scm_status scm_cairo_write_file(const scm_display_list *dl, scm_image_format for
 {
     static const char fn[] = "scm_cairo_write_file";
     image_job job;
+    scm_render_options o;
+    scm_status st;
     SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, path);
+    /* Read and checked here, before a temporary file exists, and refused
+     * in this function's name. */
+    if ((st = read_options(opts, &o, fn, err)) != SCM_OK)
+        return st;
     job.dl = dl;
     job.format = format;
-    job.opts = opts;
-    return scm__write_file(scm__display_list_allocator(dl), path, image_body, &job, fn, err);
+    job.opts = &o;
+    st = scm__write_file(scm__display_list_allocator(dl), path, image_body, &job, fn, err);
+    return st == SCM_OK ? st : scm__within(err, st, fn);
 }
 
 scm_status scm_cairo_render_rgba(const scm_display_list *dl, const scm_render_options *opts,

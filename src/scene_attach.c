@@ -776,22 +776,20 @@ scm_status scm__scene_tug(scm_scene *sc, size_t p, const double *goal, const siz
 {
     spoint *pt = &sc->points[p];
     schain *ch;
-    scm_tug_options o = opts ? *opts : scm_tug_default_options();
+    scm_tug_options o = scm_tug_default_options();
     scm_tug_target target = scm_tug_target_init();
     size_t locked[SCM_MAX_FACTORS], n_locked = 0, c;
     chain_target ct;
     scm_tugger *tugger;
     scm_state *s;
-    scm_status st = point_chain(sc, pt, &ch, err);
+    /* An older caller's struct is shorter: only as much as it holds is read. */
+    scm_status st = scm__def_read(&o, opts, sizeof o, "scm_scene_tug", err);
+    if (st == SCM_OK)
+        st = point_chain(sc, pt, &ch, err);
     if (st == SCM_OK)
         st = chain_tugger(sc, pt, ch, &tugger, err);
     if (st != SCM_OK)
         return st;
-    if (opts != NULL && opts->struct_size < sizeof o) { /* an older caller's struct */
-        o = scm_tug_default_options();
-        memcpy(&o, opts, opts->struct_size);
-        o.struct_size = sizeof o;
-    }
     for (c = 0; c < ch->n_factors; c++)
         if (!is_free(sc, pt, ch, ch->factor[c], extra, n_extra))
             locked[n_locked++] = c;

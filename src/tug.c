@@ -751,9 +751,10 @@ scm_status scm_tugger_tug(scm_tugger *t, scm_state *s, const scm_tug_target *tar
         st = read_target(&c, target, err);
     if (st != SCM_OK)
         return st;
-    if (report != NULL && report->struct_size < sizeof(size_t))
-        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: report->struct_size is not "
-                         "set (use scm_tug_report_init)", fn);
+    if (report != NULL &&
+        (st = scm__check_struct(report->struct_size, sizeof(size_t), sizeof *report, fn,
+                                "report", "scm_tug_report_init()", err)) != SCM_OK)
+        return st;
 
     scm_state_copy(t->backup, s, NULL);
     fresh = c;

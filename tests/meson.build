@@ -155,10 +155,13 @@ if have_json
     args: [meson.project_source_root() / 'examples'])
   # NULL in every pointer parameter of every public function, the calls
   # written from the headers at build time (null_args.py).
+  # The same file's older-struct-size sweep: every struct_size struct a
+  # function takes, at every size an older header's could have.
   null_cases_h = custom_target('test_null_args_cases.h',
     input: public_headers,
-    output: 'test_null_args_cases.h',
-    command: [find_program('python3'), files('null_args.py'), '@OUTPUT@', '@INPUT@'])
+    output: ['test_null_args_cases.h', 'test_struct_size_cases.h'],
+    command: [find_program('python3'), files('null_args.py'), '@OUTPUT0@', '@OUTPUT1@',
+              '@INPUT@'])
   null_args_exe = executable('test_null_args', 'test_null_args.c', null_cases_h,
     dependencies: [support_dep, cairo_dep])
   test('null-args', null_args_exe, suite: 'unit', timeout: 120,

@@ -7,7 +7,14 @@ else (the fixture `world` of test_null_args.c). A new function is covered
 the day it is declared; a parameter type the script cannot fill stops the
 build, naming the function, so nothing is skipped silently.
 
-    null_args.py OUTPUT HEADER...
+The second output holds the older-struct-size sweep's cases: for every
+parameter that points to a struct starting with struct_size (a *_def,
+*_options, report, batch or polyline struct), one case calls the function
+with a caller's struct of a size the test chooses, and the struct's sizes
+to try: where each member ends (every size an older header's struct can
+have had, the structs growing only at their ends).
+
+    null_args.py OUTPUT SIZES_OUTPUT HEADER...
 """
 import re
 import sys
@@ -40,6 +47,19 @@ OPTIONAL = {
     "scm_scene_add_squash_stretch": {"behavior"},
     "scm_scene_get_mass": {"position", "velocity"},
 }
+
+# Arguments other than the fixture's, where its values (counts of 0, empty
+# names) would make a function refuse the call before it reads the struct
+# the sweep varies: by function, then parameter name.
+ARGS = {
+    "scm_tugger_tug": {"target": "&w->target"},
+    "scm_tugger_tug_params": {"n": "1"},
+    "scm_instance_tug": {"n": "1"},
+    "scm_instance_tug_points": {"n_points": "1"},
+}
+# Structs whose defaults alone are refused (a tug target has no function to
+# evaluate): the fixture's function filling one in.
+FILLS = {"scm_tug_target": "fill_target"}
 
 # Value expressions for the parameters that are not varied, by type.
 VALUES = {
@@ -101,8 +121,10 @@ def is_pointer(ptype):
     return ptype.endswith("*") or ptype.endswith("[]") or ptype == "scm_write_fn"
 
 
-def value(fn, ptype, index, inits, defaults):
+def value(fn, ptype, index, inits, defaults, pname=None):
     """The expression for a parameter that is not NULL in this case."""
+    if pname is not None and pname in ARGS.get(fn, {}):
+        return ARGS[fn][pname]
     if ptype == "scm_error *":
         return "err"
     if ptype in VALUES:
@@ -144,8 +166,102 @@ def case(ret, fn, params, vary, defaults):
     return body
 
 
+def sized_structs(headers):
+    """The structs that start with struct_size: name -> member names."""
+    structs = {}
+    for path in headers:
+        text = re.sub(r"/\*.*?\*/", "", open(path, encoding="utf-8").read(), flags=re.S)
+        for name, body in re.findall(r"typedef struct (scm_\w+)\s*\{(.*?)\}\s*\1\s*;", text,
+                                     flags=re.S):
+            decls = [" ".join(d.split()) for d in body.split(";") if d.strip()]
+            if not decls or decls[0] != "size_t struct_size":
+                continue
+            members = []
+            for d in decls:
+                fnptr = re.search(r"\(\s*\*\s*(\w+)\s*\)", d)
+                if fnptr:
+                    members.append(fnptr.group(1))
+                    continue
+                for part in d.split(","):  # "int width, height"
+                    members.append(re.search(r"(\w+)\s*(\[[^\]]*\])*$", part).group(1))
+            structs[name] = (members, path.endswith("scm_cairo.h"))
+    return structs
+
+
+def size_cases(protos, structs, defaults):
+    """The sweep's cases and its table, as lines of C."""
+    lines, table = [], []
+    used = {p.replace("const ", "").rstrip(" *").strip()
+            for _, _, params, _ in protos for p, _ in params if p.count("*") == 1}
+    for name, (members, cairo) in sorted(structs.items()):
+        if name not in used:  # inside another struct only (a gradient in a path)
+            continue
+        if cairo:
+            lines.append("#if SCM_HAS_CAIRO")
+        ends = ", ".join("offsetof(%s, %s) + sizeof(((%s *)0)->%s)" % (name, m, name, m)
+                         for m in members)
+        init = defaults.get(name)
+        lines.append("static void fill_%s(void *buf, size_t size)" % name)
+        lines.append("{")
+        if name in FILLS:
+            lines.append("    %s d = %s();" % (name, FILLS[name]))
+        elif init:
+            lines.append("    %s d = %s();" % (name, init))
+        else:
+            lines.append("    %s d;" % name)
+            lines.append("    memset(&d, 0, sizeof d);")
+        lines.append("    memcpy(buf, &d, size < sizeof d ? size : sizeof d);")
+        lines.append("}")
+        lines.append("static const size_t ends_%s[] = {%s};" % (name, ends))
+        if cairo:
+            lines.append("#endif")
+    for ret, fn, params, cairo in protos:
+        for i, (ptype, pname) in enumerate(params):
+            base = ptype.replace("const ", "").rstrip(" *").strip()
+            if ptype.count("*") != 1 or base not in structs:
+                continue
+            n = len(table)
+            inits, args = [], []
+            for j, (qtype, qname) in enumerate(params):
+                args.append("(%s)buf" % ptype if j == i else
+                            value(fn, qtype, j, inits, defaults, qname))
+            body = [x for x in inits if not x.startswith("#define")]
+            cleanups = [re.sub(r"#define CLEANUP\d+ ", "", x) for x in inits
+                        if x.startswith("#define")]
+            call = "%s(%s)" % (fn, ", ".join(args))
+            if ret != "scm_status":
+                sys.exit("null_args.py: %s takes a %s but returns no status" % (fn, base))
+            if cairo:
+                lines.append("#if SCM_HAS_CAIRO")
+            lines.append("static scm_status size_case_%d(world *w, scm_error *err, void *buf)" % n)
+            lines.append("{")
+            lines.append("    scm_status st;")
+            lines.append("    (void)w;")
+            lines += ["    " + x for x in body]
+            lines.append("    st = %s;" % call)
+            lines += ["    " + x for x in cleanups]
+            lines.append("    return st;")
+            lines.append("}")
+            if cairo:
+                lines.append("#endif")
+            table.append((cairo, '{"%s", "%s", "%s", sizeof(%s), ends_%s, '
+                          'sizeof ends_%s / sizeof ends_%s[0], fill_%s, %d, size_case_%d}' %
+                          (fn, pname, base, base, base, base, base, base,
+                           int(not ptype.startswith("const ")), n)))
+    lines.append("")
+    lines.append("static const size_case size_cases[] = {")
+    for cairo, row in table:
+        if cairo:
+            lines.append("#if SCM_HAS_CAIRO")
+        lines.append("    " + row + ",")
+        if cairo:
+            lines.append("#endif")
+    lines.append("};")
+    return lines
+
+
 def main():
-    out, headers = sys.argv[1], sys.argv[2:]
+    out, sizes_out, headers = sys.argv[1], sys.argv[2], sys.argv[3:]
     protos = list(prototypes(headers))
     # Initialisers: functions of no arguments returning a struct.
     defaults = {ret: name for ret, name, params, _ in protos
@@ -182,6 +298,10 @@ def main():
     lines.append("};")
     with open(out, "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
+    sizes = ["/* Generated by tests/null_args.py from the public headers: do not edit. */", ""]
+    sizes += size_cases(protos, sized_structs(headers), defaults)
+    with open(sizes_out, "w", encoding="utf-8") as f:
+        f.write("\n".join(sizes) + "\n")
 
 
 if __name__ == "__main__":

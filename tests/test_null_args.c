@@ -3,7 +3,15 @@
  * pointer is refused with a status and a message that names the function
  * and the parameter, the same with a NULL error; an optional one is taken;
  * a query given a NULL object answers 0 or NULL; nothing crashes. The
- * other parameters come from a fixture: the walker sample, loaded. */
+ * other parameters come from a fixture: the walker sample, loaded.
+ *
+ * And every function taking a struct that starts with struct_size (a
+ * *_def, *_options, report, batch or polyline struct), with a caller's
+ * struct of every size an older header's could have had (where each member
+ * ends), in memory of exactly that size: under AddressSanitizer a read or
+ * write past it fails the run. An older size answers as the current one
+ * does (or is refused as too old, naming struct_size); a newer one and a
+ * struct_size below a size_t's are refused, naming struct_size. */
 #include "support.h"
 
 #include <stdlib.h>
@@ -31,6 +39,7 @@ typedef struct world {
     scm_tugger *tugger;
     scm_mesh *mesh;
     scm_mesh_report mesh_report;
+    scm_tug_target target;
     scm_polyline polyline;
 #if SCM_HAS_CAIRO
     cairo_surface_t *surface;
@@ -54,6 +63,17 @@ typedef struct case_result {
     int zero;
 } case_result;
 
+/* One struct parameter of one function, for the older-size sweep. */
+typedef struct size_case {
+    const char *function, *param, *type;
+    size_t size;        /* this header's sizeof */
+    const size_t *ends; /* where each member ends */
+    size_t n_ends;
+    void (*fill)(void *buf, size_t size); /* the defaults, as much as fits */
+    int output;         /* the function writes it (a report, a batch) */
+    scm_status (*call)(struct world *w, scm_error *err, void *buf);
+} size_case;
+
 typedef struct null_case {
     const char *function, *param;
     int index, optional, returns;
@@ -67,6 +87,28 @@ static int sink(void *closure, const unsigned char *data, size_t length)
 }
 
 static const char *examples_dir;
+
+/* A tug target of one row, already at its goal of 0. */
+static scm_status eval_zero(void *user_data, const scm_state *state, double *values,
+                            double *jacobian, size_t rows, size_t cols, scm_error *err)
+{
+    (void)user_data, (void)state, (void)err;
+    memset(values, 0, rows * sizeof *values);
+    if (jacobian != NULL)
+        memset(jacobian, 0, rows * cols * sizeof *jacobian);
+    return SCM_OK;
+}
+
+static const double zero_goal[1] = {0.0};
+
+static scm_tug_target fill_target(void)
+{
+    scm_tug_target t = scm_tug_target_init();
+    t.rows = 1;
+    t.goal = zero_goal;
+    t.eval = eval_zero;
+    return t;
+}
 
 static world *world_open(void)
 {
@@ -88,8 +130,15 @@ static world *world_open(void)
     expect_ok(scm_display_list_create(NULL, &w->display_list, &ok_err_));
     expect_ok(scm_tugger_create(NULL, w->space, 16, &w->tugger, &ok_err_));
     expect_ok(scm_mesh_create(NULL, &w->mesh, &ok_err_));
+    /* Items and batches to read (index 0 of each). Without GLU the fills
+     * cannot be meshed (SCM_ERR_UNSUPPORTED): the mesh stays empty, and
+     * reading a batch of it is refused alike at every struct size. */
+    expect_ok(scm_scene_render(w->scene, w->display_list, &ok_err_));
+    if (SCM_HAS_GLU)
+        expect_ok(scm_mesh_build(w->mesh, w->display_list, NULL, NULL, &ok_err_));
     w->mesh_report.struct_size = sizeof w->mesh_report;
     w->polyline.struct_size = sizeof w->polyline;
+    w->target = fill_target();
     assert_non_null(w->clip);
     assert_non_null(w->graphic);
     for (size_t i = 0; i < 64; i++)
@@ -119,6 +168,7 @@ static void world_close(world *w)
 }
 
 #include "test_null_args_cases.h"
+#include "test_struct_size_cases.h"
 
 /* A refusal of a NULL names the parameter as the header does; a message
  * about another problem (the fixture passes counts of 0, which some
@@ -189,9 +239,105 @@ static void test_every_pointer(void **unused)
     assert_true(n > 300);
 }
 
+/* One call of c with a caller's struct of `alloc` bytes whose struct_size
+ * says `size`, on a fresh fixture; its status, its message in *err. */
+static scm_status sized_call(const size_case *c, size_t alloc, size_t size, scm_error *err)
+{
+    unsigned char *buf = malloc(alloc); /* exactly: ASan sees any byte past it */
+    world *w = world_open();
+    scm_status st;
+    assert_non_null(buf);
+    memset(buf, 0, alloc);
+    c->fill(buf, alloc);
+    memcpy(buf, &size, alloc < sizeof size ? alloc : sizeof size);
+    memset(err, 0, sizeof *err);
+    st = c->call(w, err, buf);
+    if (alloc >= sizeof size) { /* the caller's struct_size is the caller's */
+        size_t after;
+        memcpy(&after, buf, sizeof after);
+        if (after != size)
+            print_error("%s: '%s'.struct_size %zu became %zu\n", c->function, c->param, size,
+                        after);
+        assert_int_equal(after, size);
+    }
+    world_close(w);
+    free(buf);
+    return st;
+}
+
+/* A refusal of the struct's size: invalid, naming the function and
+ * struct_size. */
+static int refused_size(const size_case *c, scm_status st, const scm_error *err,
+                        size_t size)
+{
+    if (st == SCM_ERR_INVALID_ARGUMENT && strstr(err->message, c->function) == err->message &&
+        strstr(err->message, "struct_size") != NULL)
+        return 1;
+    print_error("%s: '%s' (%s) with struct_size %zu: %s \"%s\", not a refusal naming "
+                "struct_size\n", c->function, c->param, c->type, size, scm_status_name(st),
+                err->message);
+    return 0;
+}
+
+static void test_older_struct_sizes(void **unused)
+{
+    (void)unused;
+    size_t n = sizeof size_cases / sizeof size_cases[0], calls = 0, older = 0, too_old = 0,
+           bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        const size_case *c = &size_cases[i];
+        scm_error err, full_err;
+        scm_status full = sized_call(c, c->size, c->size, &full_err), st;
+        calls++;
+        /* A newer header's struct (8 bytes more, zero) is refused: that
+         * also shows the call reached the struct. */
+        st = sized_call(c, c->size + 8, c->size + 8, &err);
+        calls++;
+        if (!refused_size(c, st, &err, c->size + 8))
+            bad++;
+        /* struct_size not set, or too small to be one: refused. */
+        for (size_t size = 0; size < sizeof(size_t); size += sizeof(size_t) - 1) {
+            st = sized_call(c, sizeof(size_t), size, &err);
+            calls++;
+            if (!refused_size(c, st, &err, size))
+                bad++;
+        }
+        /* Every older size: the current answer, its fields' defaults
+         * standing in for the missing ones; or refused as too old. */
+        for (size_t k = 0; k < c->n_ends; k++) {
+            size_t size = c->ends[k];
+            if (size >= c->size || (k > 0 && size == c->ends[k - 1]))
+                continue;
+            st = sized_call(c, size, size, &err);
+            calls++;
+            /* The same status and message: a refusal of today's size for
+             * another reason must not pass for an answer. */
+            if (st == full && strcmp(err.message, full_err.message) == 0) {
+                older++;
+            } else if (st == SCM_ERR_INVALID_ARGUMENT &&
+                       strstr(err.message, "struct_size") != NULL &&
+                       strstr(err.message, c->function) == err.message) {
+                too_old++;
+            } else {
+                print_error("%s: '%s' (%s) of %zu bytes: %s \"%s\", but %s \"%s\" with "
+                            "%zu\n", c->function, c->param, c->type, size,
+                            scm_status_name(st), err.message, scm_status_name(full),
+                            full_err.message, c->size);
+                bad++;
+            }
+        }
+    }
+    print_message("older struct sizes: %zu calls checked over %zu struct parameters: %zu "
+                  "older sizes answered as today's, %zu refused as too old, %zu wrong\n",
+                  calls, n, older, too_old, bad);
+    assert_int_equal(bad, 0);
+    assert_true(n >= 30);
+}
+
 int main(int argc, char **argv)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_every_pointer)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_every_pointer),
+                                       cmocka_unit_test(test_older_struct_sizes)};
     if (argc < 2) {
         fprintf(stderr, "usage: %s EXAMPLES_DIR\n", argv[0]);
         return 2;
