@@ -14,7 +14,8 @@ int main(int argc, char **argv)
     size_t hand;
     char spec[1024];
     if (scm_file_load(NULL, path, &file, &err) != SCM_OK) {
-        fprintf(stderr, "%s\n", err.message); /* scm_file_load: cannot open 'arm.json' */
+        /* scm_file_load: cannot open 'arm.json': ENOENT: no such file or directory */
+        fprintf(stderr, "%s\n", err.message);
         return 1;
     }
     scene = scm_file_scene(file);

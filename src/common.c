@@ -5,6 +5,7 @@
 #define SCM__HAS_USELOCALE 1
 #endif
 
+#include <errno.h>
 #include <locale.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -126,6 +127,65 @@ scm_status scm__within(scm_error *err, scm_status status, const char *fn)
         return status;
     memcpy(copy, err->message, sizeof copy);
     return scm__fail(err, status, "%s: %s", fn, copy);
+}
+
+/* ---- the system's reasons ------------------------------------------- */
+
+typedef struct errno_name {
+    int value;
+    const char *text;
+} errno_name;
+
+const char *scm__errno_text(int e, char buf[SCM__ERRNO_BUF])
+{
+    /* The values files and streams fail with; the ones outside C99 and
+     * POSIX's common core only where the system has them. */
+    static const errno_name names[] = {
+#define SCM__E(sym, text) {sym, #sym ": " text}
+        SCM__E(ENOENT, "no such file or directory"),
+        SCM__E(EACCES, "permission denied"),
+        SCM__E(EPERM, "operation not permitted"),
+        SCM__E(EISDIR, "is a directory"),
+        SCM__E(ENOTDIR, "a part of the path is not a directory"),
+        SCM__E(EEXIST, "file exists"),
+        SCM__E(ENOSPC, "no space left on device"),
+        SCM__E(EROFS, "read-only file system"),
+        SCM__E(EMFILE, "too many open files in this process"),
+        SCM__E(ENFILE, "too many open files in the system"),
+        SCM__E(ENAMETOOLONG, "file name too long"),
+        SCM__E(EIO, "input/output error"),
+        SCM__E(EBUSY, "device or resource busy"),
+        SCM__E(EFBIG, "file too large"),
+        SCM__E(EINVAL, "invalid argument"),
+        SCM__E(ENOMEM, "out of memory"),
+        SCM__E(EXDEV, "on another file system"),
+        SCM__E(EAGAIN, "resource temporarily unavailable"),
+        SCM__E(EINTR, "interrupted"),
+        SCM__E(EBADF, "bad file descriptor"),
+        SCM__E(ENXIO, "no such device or address"),
+        SCM__E(ENODEV, "no such device"),
+        SCM__E(EPIPE, "broken pipe"),
+        SCM__E(ERANGE, "result out of range"),
+#ifdef ELOOP
+        SCM__E(ELOOP, "too many levels of symbolic links"),
+#endif
+#ifdef EDQUOT
+        SCM__E(EDQUOT, "disk quota exceeded"),
+#endif
+#ifdef ETXTBSY
+        SCM__E(ETXTBSY, "text file busy"),
+#endif
+#ifdef EOVERFLOW
+        SCM__E(EOVERFLOW, "value too large"),
+#endif
+#undef SCM__E
+    };
+    size_t i;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (names[i].value == e)
+            return names[i].text;
+    snprintf(buf, SCM__ERRNO_BUF, "errno %d", e);
+    return buf;
 }
 
 /* ---- numbers in text, whatever the locale ------------------------------ */

@@ -23,10 +23,11 @@
 static scm_status write_body(FILE *out, scm__write_body body, void *closure, const char *fn,
                              const char *path, scm_error *err)
 {
+    char eb[SCM__ERRNO_BUF];
     scm_status st = body(closure, out, err);
     if (st == SCM_OK && (fflush(out) != 0 || ferror(out)))
         st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     else if (st == SCM_ERR_IO && err != NULL) { /* the stream failed: name the file */
         char inner[sizeof err->message];
         memcpy(inner, err->message, sizeof inner);
@@ -42,21 +43,23 @@ static scm_status write_body(FILE *out, scm__write_body body, void *closure, con
 static scm_status write_in_place(const char *path, scm__write_body body, void *closure,
                                  const char *fn, scm_error *err)
 {
+    char eb[SCM__ERRNO_BUF];
     FILE *out = fopen(path, "wb");
     scm_status st;
     if (out == NULL)
         return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing: %s", fn, path,
-                         strerror(errno));
+                         scm__errno_text(errno, eb));
     st = write_body(out, body, closure, fn, path, err);
     if (fclose(out) != 0 && st == SCM_OK)
         st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     return st;
 }
 
 scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_body body,
                            void *closure, const char *fn, scm_error *err)
 {
+    char eb[SCM__ERRNO_BUF];
     static unsigned long counter;
     struct stat info;
     int exists = stat(path, &info) == 0, fd = -1, attempt;
@@ -83,7 +86,7 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
     }
     if (fd < 0) {
         st = scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing (a temporary "
-                       "file beside it): %s", fn, path, strerror(errno));
+                       "file beside it): %s", fn, path, scm__errno_text(errno, eb));
         free(target);
         scm__free(a, temp);
         return st;
@@ -93,19 +96,20 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
     out = fdopen(fd, "wb");
     if (out == NULL) {
         close(fd);
-        st = scm__fail(err, SCM_ERR_IO, "%s: cannot write '%s': %s", fn, temp, strerror(errno));
+        st = scm__fail(err, SCM_ERR_IO, "%s: cannot write '%s': %s", fn, temp,
+                       scm__errno_text(errno, eb));
     } else {
         st = write_body(out, body, closure, fn, path, err);
         if (st == SCM_OK && fsync(fileno(out)) != 0 && errno != EINVAL)
             st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                           strerror(errno));
+                           scm__errno_text(errno, eb));
         if (fclose(out) != 0 && st == SCM_OK)
             st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                           strerror(errno));
+                           scm__errno_text(errno, eb));
     }
     if (st == SCM_OK && rename(temp, target ? target : path) != 0)
         st = scm__fail(err, SCM_ERR_IO, "%s: cannot replace '%s': %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     if (st != SCM_OK)
         remove(temp); /* ours; whatever was at path is untouched */
     free(target);

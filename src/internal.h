@@ -54,6 +54,14 @@ scm_status scm__ok(scm_error *err);
  * is prefixed with "fn: " unless it starts so. Returns status. */
 scm_status scm__within(scm_error *err, scm_status status, const char *fn);
 
+/* The system's reason for a failed call, from errno: its symbol and a
+ * fixed English text ("ENOENT: no such file or directory"), the same in
+ * every locale and on every thread (strerror's text is the locale's, and
+ * its buffer may be shared); "errno N", written into buf, for a value the
+ * table lacks. */
+#define SCM__ERRNO_BUF 32
+const char *scm__errno_text(int e, char buf[SCM__ERRNO_BUF]);
+
 /* Fails with SCM_ERR_INVALID_ARGUMENT naming the NULL argument. */
 #define SCM__CHECK_ARG(err, fn, arg) SCM__CHECK_PARAM(err, fn, arg, #arg)
 /* The same for a parameter the source names differently from the header:

@@ -2,6 +2,7 @@
  * Errors name the JSON path and its line and column (io_json_locate.c). */
 #include <math.h>
 #include <stdint.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -2191,8 +2192,8 @@ static scm_status read_whole(FILE *f, const scm_allocator *alloc, size_t limit, 
         n += got;
         if (n > limit) {
             scm__free(alloc, buf);
-            return scm__fail(err, SCM_ERR_LIMIT, "%s: more than the limit %zu bytes", path,
-                             limit);
+            return scm__fail(err, SCM_ERR_LIMIT, "%s: '%s' is more than the limit %zu bytes "
+                             "(scm_file_def.max_bytes)", fn, path, limit);
         }
         if (n == cap) { /* double, but never past the limit's one byte more */
             size_t next = cap > (limit - 1) / 2 ? limit + 1 : 2 * cap;
@@ -2207,8 +2208,11 @@ static scm_status read_whole(FILE *f, const scm_allocator *alloc, size_t limit, 
     if (buf == NULL)
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (ferror(f)) {
+        char eb[SCM__ERRNO_BUF];
+        int e = errno;
         scm__free(alloc, buf);
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s'", fn, path);
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot read '%s': %s", fn, path,
+                         scm__errno_text(e, eb));
     }
     *data = buf;
     *size = n;
@@ -2219,6 +2223,7 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
                          scm_error *err)
 {
     static const char fn[] = "scm_file_load";
+    char eb[SCM__ERRNO_BUF];
     FILE *f;
     char *data = NULL;
     size_t size = 0, limit = scm_file_default_def().max_bytes;
@@ -2235,7 +2240,8 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
          * and a directory or a device has no size to check. */
         struct stat info;
         if (stat(path, &info) != 0)
-            return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);
+            return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s': %s", fn, path,
+                             scm__errno_text(errno, eb));
         if (!S_ISREG(info.st_mode))
             return scm__fail(err, SCM_ERR_IO, "%s: '%s' is not a regular file (a directory, "
                              "pipe or device); give a file, or load a buffer "
@@ -2243,7 +2249,8 @@ scm_status scm_file_load(const scm_file_def *def, const char *path, scm_file **o
     }
     f = fopen(path, "rb");
     if (f == NULL)
-        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s'", fn, path);
+        return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s': %s", fn, path,
+                         scm__errno_text(errno, eb));
     st = read_whole(f, &alloc, limit, &data, &size, fn, path, err);
     fclose(f);
     if (st != SCM_OK)

@@ -389,11 +389,12 @@ static void limits(void **unused)
     deep[200] = '\0';
     expect_error(&err, scm_file_load_buffer(NULL, deep, 200, "deep", &f, &err), SCM_ERR_LIMIT,
                  "deeper than the limit 32");
+    /* The system's reason, by its symbol, the same in every locale. */
     expect_error(&err, scm_file_load(NULL, "/nonexistent/scene.json", &f, &err), SCM_ERR_IO,
-                 "cannot open");
+                 "scm_file_load: cannot open '/nonexistent/scene.json': ENOENT: no such file");
     expect_ok(scm_file_load_buffer(NULL, base, strlen(base), "t", &f, NULL));
     expect_error(&err, scm_file_save(f, "/nonexistent/dir/x.json", &err), SCM_ERR_IO,
-                 "cannot open");
+                 "cannot open", "ENOENT: no such file");
     expect_error(&err, scm_file_clip_index(f, "none", &i, &err), SCM_ERR_UNKNOWN_NAME, "'none'");
     scm_file_destroy(f);
 }

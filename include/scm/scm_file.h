@@ -62,7 +62,10 @@ SCM_API scm_file_def scm_file_default_def(void);
 /* Loads and builds the scene in the file at path, or in len bytes of
  * memory (name is used in messages; NULL: "(buffer)"). path must be a regular file: a FIFO,
  * directory or device is SCM_ERR_IO at once (read a pipe yourself, within
- * your limit, and pass the bytes). SCM_ERR_IO for an unreadable file;
+ * your limit, and pass the bytes). SCM_ERR_IO for an unreadable file,
+ * the message ending with the system's reason, by its errno symbol and a
+ * fixed English text ("ENOENT: no such file or directory": the same in
+ * every locale);
  * SCM_ERR_INVALID_ARGUMENT for a malformed or invalid document, the message
  * as above; SCM_ERR_LIMIT past the def's limits; and the statuses of the
  * building functions (SCM_ERR_INVALID_COMPLEX, ...), their messages

@@ -307,8 +307,9 @@ def test_readme_program_is_the_example_and_says_what_it_shows(scm_tool, examples
     assert f"```c\n{hello}```" in (root / "README.md").read_text()
     exe = pathlib.Path(scm_tool).parents[2] / "examples" / "scm-example-hello"
     p = subprocess.run([exe, "arm.json"], cwd=tmp_path, capture_output=True, text=True)
-    assert p.returncode == 1 and p.stderr == "scm_file_load: cannot open 'arm.json'\n"
-    assert "/* scm_file_load: cannot open 'arm.json' */" in hello
+    said = "scm_file_load: cannot open 'arm.json': ENOENT: no such file or directory"
+    assert p.returncode == 1 and p.stderr == said + "\n"
+    assert f"/* {said} */" in hello
     ok = subprocess.run([exe, examples / "arm.json"], capture_output=True, text=True)
     assert ok.returncode == 0 and "(reached)" in ok.stdout
 
