@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "internal.h"
 
@@ -38,6 +39,25 @@ static scm_status write_body(FILE *out, scm__write_body body, void *closure, con
 
 #ifdef SCM__POSIX_FILES
 
+/* This thread's count of temporary names; its address tells the threads
+ * apart. Per thread, so that threads saving at once share nothing. */
+static SCM__THREAD_LOCAL unsigned long temp_count;
+
+/* A temporary name's suffix: the thread, its count and the clock, mixed
+ * (splitmix64's finaliser) so that the names look random. O_EXCL makes a
+ * clash harmless (the next attempt takes another name); the mix only makes
+ * one rare, between threads and between processes of the same id (a
+ * container's). */
+static unsigned long temp_suffix(unsigned long attempt)
+{
+    unsigned long long x = (unsigned long long)(size_t)&temp_count;
+    x ^= 0x9e3779b97f4a7c15ull * (unsigned long long)++temp_count;
+    x ^= (unsigned long long)time(NULL) << 20 ^ (unsigned long long)clock() ^ attempt;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return (unsigned long)((x ^ (x >> 31)) & 0xffffffffu);
+}
+
 /* Not a regular file (a device, a FIFO, /dev/stdout): written in place, as
  * a stream; nothing is removed on failure. */
 static scm_status write_in_place(const char *path, scm__write_body body, void *closure,
@@ -60,7 +80,6 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
                            void *closure, const char *fn, scm_error *err)
 {
     char eb[SCM__ERRNO_BUF];
-    static unsigned long counter;
     struct stat info;
     int exists = stat(path, &info) == 0, fd = -1, attempt;
     char *target, *temp = NULL;
@@ -78,8 +97,8 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     }
     for (attempt = 0; attempt < 100 && fd < 0; attempt++) {
-        snprintf(temp, len + 64, "%s.tmp-%ld-%lu", target ? target : path, (long)getpid(),
-                 counter++);
+        snprintf(temp, len + 64, "%s.tmp-%ld-%08lx", target ? target : path, (long)getpid(),
+                 temp_suffix((unsigned long)attempt));
         fd = open(temp, O_WRONLY | O_CREAT | O_EXCL, 0666); /* the umask applies */
         if (fd < 0 && errno != EEXIST)
             break;

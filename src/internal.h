@@ -42,6 +42,13 @@
 #define SCM__VECTOR_CLONES
 #endif
 
+/* A variable of each thread's own. */
+#if defined(_MSC_VER)
+#define SCM__THREAD_LOCAL __declspec(thread)
+#else
+#define SCM__THREAD_LOCAL __thread
+#endif
+
 /* ---- errors ------------------------------------------------------------ */
 
 /* Records status and a formatted message in err (if any); returns status. */

@@ -44,6 +44,9 @@ typedef struct loader {
 
 /* ---- jansson's memory (io_json_memory.c) -------------------------------- */
 
+/* jansson's hooks (its memory.c calls them; never set at run time). */
+void *scm__json_block_alloc(size_t size);
+void scm__json_block_free(void *ptr);
 /* Makes a the allocator jansson uses on this thread; returns the one
  * before, for the caller to restore. */
 const scm_allocator *scm__json_use_allocator(const scm_allocator *a);

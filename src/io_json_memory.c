@@ -4,17 +4,13 @@
 
 #include "io_json.h"
 
-/* libscm parses with its own copy of jansson (src/third_party/jansson), so
- * jansson's process-wide hooks are libscm's alone. They allocate from the
+/* libscm parses with its own copy of jansson (src/third_party/jansson),
+ * whose allocator hooks are these two functions from the start (patched
+ * into its memory.c: nothing writes a process-wide pointer, so threads that
+ * load and save at once share nothing). They allocate from the
  * allocator of the file being loaded or saved on this thread, and every
  * block records the allocator that made it, so it is freed by that one
  * whenever it is (a file's tree outlives its load). */
-#if defined(_MSC_VER)
-#define SCM__THREAD_LOCAL __declspec(thread)
-#else
-#define SCM__THREAD_LOCAL __thread
-#endif
-
 static SCM__THREAD_LOCAL const scm_allocator *json_allocator;
 /* Set when an allocation failed since the allocator was set: jansson
  * reports some of those as syntax errors ("string or '}' expected"). */
@@ -27,7 +23,7 @@ typedef union json_block {
     void *align_p;
 } json_block;
 
-static void *json_block_alloc(size_t size)
+void *scm__json_block_alloc(size_t size)
 {
     const scm_allocator *a = json_allocator;
     json_block *b;
@@ -42,7 +38,7 @@ static void *json_block_alloc(size_t size)
     return b + 1;
 }
 
-static void json_block_free(void *p)
+void scm__json_block_free(void *p)
 {
     json_block *b;
     if (p == NULL)
@@ -57,7 +53,6 @@ static void json_block_free(void *p)
 const scm_allocator *scm__json_use_allocator(const scm_allocator *a)
 {
     const scm_allocator *before = json_allocator;
-    json_set_alloc_funcs(json_block_alloc, json_block_free); /* the same every time */
     json_allocator = a;
     json_out_of_memory = 0;
     return before;

@@ -38,9 +38,14 @@ scm_inc_private = []
 if have_json
   # Scene files parse with a private copy of jansson (third_party/jansson):
   # its allocator hooks are libscm's alone, so they can be the caller's.
+  # They are io_json_memory.c's from the start (the copy's memory.c calls
+  # them), so that file is built into the copy: the scm tool links it too.
+  json_memory_lib = static_library('scm_json_memory', 'io_json_memory.c',
+    include_directories: [scm_inc, include_directories('third_party/jansson')],
+    gnu_symbol_visibility: 'hidden',
+    pic: true)
   subdir('third_party/jansson')
-  scm_sources += files('io_json_memory.c', 'io_json_locate.c', 'io_json_read.c',
-                       'io_json_write.c')
+  scm_sources += files('io_json_locate.c', 'io_json_read.c', 'io_json_write.c')
   scm_link_whole += jansson_private_lib
   scm_inc_private += jansson_inc
 endif

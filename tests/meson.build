@@ -51,7 +51,8 @@ threads_dep = dependency('threads', required: false)
 if threads_dep.found() and host_machine.system() != 'windows'
   threads_exe = executable('test_threads', 'test_threads.c',
     dependencies: [support_dep, threads_dep])
-  test('threads', threads_exe, suite: 'threads', timeout: 300)
+  test('threads', threads_exe, suite: 'threads', timeout: 300,
+    args: [meson.project_source_root() / 'examples', meson.current_build_dir()])
   thread_probe = executable('thread_probe', 'thread_probe.c', dependencies: threads_dep)
   test('thread-probe', thread_probe, suite: 'thread-probe', timeout: 10)
 endif

@@ -49,9 +49,10 @@ typedef struct scm_file_def {
  *
  * Every allocation of a load and a save goes through the def's allocator,
  * the JSON tree's included: libscm parses with a private copy of jansson
- * (src/third_party/jansson, linked in with its symbols hidden), so setting
- * that copy's hooks (json_set_alloc_funcs, one per copy) changes nothing
- * for a host that uses jansson itself. During a load or a save the hooks
+ * (src/third_party/jansson, linked in with its symbols hidden), whose
+ * hooks are libscm's own from the start (never set at run time, so threads
+ * loading at once share nothing), and a host that uses jansson itself
+ * keeps its own hooks. During a load or a save the hooks
  * allocate from the file's allocator of that thread (a thread-local
  * "current allocator"), and each block records its allocator, so a file's
  * tree is freed by the allocator that made it, from any thread. Running out

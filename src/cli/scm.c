@@ -222,11 +222,20 @@ static const char *mode_name(scm_param_mode m)
                                               : "conservative";
 }
 
+/* json_dumps' text comes from libscm's jansson hooks (its private copy's
+ * allocator is libscm's from the start), which free() cannot release. */
+static void json_text_free(char *text)
+{
+    json_free_t release;
+    json_get_alloc_funcs(NULL, &release);
+    release(text);
+}
+
 static void print_json(json_t *v)
 {
     char *text = json_dumps(v, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
     puts(text ? text : "null");
-    free(text);
+    json_text_free(text);
     json_decref(v);
 }
 
@@ -320,7 +329,7 @@ static int info(scm_file *f, const options *o)
         printf("factor %s: %zu symbols, simplices %s\n",
                json_string_value(json_object_get(fa, "name")),
                json_array_size(json_object_get(fa, "symbols")), s);
-        free(s);
+        json_text_free(s);
     }
     for (i = 0; i < scm_scene_model_count(sc); i++) {
         json_t *mo = json_array_get(json_object_get(doc, "models"), i);
@@ -334,7 +343,7 @@ static int info(scm_file *f, const options *o)
                    strcmp(mode, "conservative") ? ")" : "");
         }
         printf("\n");
-        free(fs);
+        json_text_free(fs);
     }
     for (i = 0; i < scm_scene_model_count(sc); i++) {
         json_t *a = json_object_get(json_array_get(json_object_get(doc, "models"), i),
