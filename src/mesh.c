@@ -44,6 +44,14 @@ scm_mesh_options scm_mesh_default_options(void)
     return o;
 }
 
+scm_mesh_report scm_mesh_report_init(void)
+{
+    scm_mesh_report r;
+    memset(&r, 0, sizeof r);
+    r.struct_size = sizeof r;
+    return r;
+}
+
 scm_mesh_batch scm_mesh_batch_init(void)
 {
     scm_mesh_batch b;

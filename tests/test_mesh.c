@@ -186,8 +186,9 @@ static size_t compare(const char *name, const scm_display_list *list, int w, int
     scm_mesh_options o = scm_mesh_default_options();
     scm_mesh *m;
     size_t apart;
-    scm_mesh_report r;
-    r.struct_size = sizeof r;
+    scm_mesh_report r = scm_mesh_report_init();
+    assert_int_equal(r.struct_size, sizeof r); /* and nothing else set */
+    assert_int_equal(r.n_vertices + r.n_triangles + r.n_batches + r.n_curves, 0);
     expect_ok(scm_display_list_fit(list, w, h, 8, o.transform, NULL));
     o.tolerance = tolerance;
     expect_ok(scm_mesh_create(NULL, &m, NULL));
@@ -649,10 +650,9 @@ static void limits_are_reported(void **state)
         "\"stroke\": [0, 0, 0, 1], \"width\": 1}}");
     scm_mesh *m;
     scm_mesh_options o = scm_mesh_default_options();
-    scm_mesh_report r;
+    scm_mesh_report r = scm_mesh_report_init();
     scm_error err;
     (void)state;
-    r.struct_size = sizeof r;
     o.tolerance = 1e-4;
     expect_ok(scm_mesh_create(NULL, &m, NULL));
     expect_ok(scm_mesh_build(m, list, &o, &r, NULL));

@@ -90,8 +90,8 @@ typedef struct scm_mesh_options {
 
 SCM_API scm_mesh_options scm_mesh_default_options(void);
 
-/* What a build did (struct_size set by the caller; fields are only
- * appended). */
+/* What a build did (struct_size set by the caller, as
+ * scm_mesh_report_init does; fields are only appended). */
 typedef struct scm_mesh_report {
     size_t struct_size;
     size_t n_vertices, n_triangles, n_batches;
@@ -102,6 +102,9 @@ typedef struct scm_mesh_report {
                                   SCM_MESH_MAX_SEGMENTS: the tolerance was not
                                   met there */
 } scm_mesh_report;
+
+/* A report to pass to scm_mesh_build: struct_size set, everything else 0. */
+SCM_API scm_mesh_report scm_mesh_report_init(void);
 
 /* Builds the mesh of list through opts (NULL: defaults), replacing what the
  * mesh held. report may be NULL. SCM_ERR_INVALID_ARGUMENT names a bad
