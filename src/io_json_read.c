@@ -15,6 +15,7 @@
 #include "complex.h" /* SCM__NONE */
 #include "graphic.h"
 #include "io_json.h"
+#include "scene.h" /* scm__scene_set_file_owned */
 #include "scm_behavior.h"
 
 /* Short local names for the error-location functions every reader calls. */
@@ -2086,6 +2087,8 @@ void scm_file_destroy(scm_file *f)
     scm__free(&a, f->clips);
     scm__free(&a, f->clip_names);
     scm__free(&a, f->behavior_names);
+    if (f->scene != NULL)
+        scm__scene_set_file_owned(f->scene, 0);
     scm_scene_destroy(f->scene);
     json_decref(f->root);
     scm__free(&a, f);
@@ -2156,8 +2159,10 @@ scm_status scm_file_load_buffer(const scm_file_def *def, const char *data, size_
     } else {
         sdef.allocator = &alloc;
         st = scm_scene_create(&sdef, &ld->file->scene, err);
-        if (st == SCM_OK)
+        if (st == SCM_OK) {
+            scm__scene_set_file_owned(ld->file->scene, 1);
             st = load_document(ld);
+        }
         /* An allocation jansson let pass, whatever the document's reading
          * then made of it, is what went wrong. */
         if (scm__json_out_of_memory() && st != SCM_ERR_NO_MEMORY)

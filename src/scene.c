@@ -42,11 +42,15 @@ scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out, scm_error
     return scm__ok(err);
 }
 
+void scm__scene_set_file_owned(scm_scene *sc, int owned) { sc->file_owned = owned; }
+
 void scm_scene_destroy(scm_scene *sc)
 {
     scm_allocator a;
     size_t i;
-    if (sc == NULL)
+    /* A file's scene is the file's to free: destroying it here would leave
+     * the file pointing at freed memory (a host's mistake, refused). */
+    if (sc == NULL || sc->file_owned)
         return;
     a = sc->alloc;
     scm__family_leave(sc);

@@ -50,6 +50,9 @@ scm_status scm__scene_drive_factor(scm_scene *scene, size_t f, const double *den
 const scm_allocator *scm__scene_allocator(const scm_scene *scene);
 /* Factor f's state (one factor), for the recorder. */
 const scm_state *scm__scene_factor_state(const scm_scene *scene, size_t f);
+/* Marks the scene a file's (1), which scm_scene_destroy then leaves alone
+ * (a host's misuse, documented in scm_file.h), or the host's again (0). */
+void scm__scene_set_file_owned(scm_scene *scene, int owned);
 /* Tugs point toward goal with the given extra locks (scene factors), and
  * every driven factor locked; no recording. reached (NULL: not wanted) is
  * where the point is after it, as scm_scene_tug_point_position says. */

@@ -111,6 +111,8 @@ struct scm_scene {
     size_t n_zorders, zorders_cap;
     scm_display_list *scratch_list;
     sfamily *family; /* NULL: the scene's own chains and tuggers */
+    int file_owned;  /* a file's scene (scm_file_scene): only scm_file_destroy
+                        frees it, scm_scene_destroy leaves it */
 };
 
 #define SCM__NONE_MODEL ((size_t)-1)

@@ -429,6 +429,27 @@ static void files_read_whole_and_limited(void **unused)
     remove(path);
 }
 
+/* A host that destroys a file's scene itself, then the file: the scene is
+ * the file's, so the first destroy does nothing (before, the file freed it
+ * a second time: a heap use-after-free under ASan). */
+static void file_scene_is_the_files(void **unused)
+{
+    scm_file *f = load("walker.json");
+    scm_scene *sc = scm_file_scene(f);
+    size_t points = scm_scene_tug_point_count(sc);
+    scm_scene *clone = NULL;
+    (void)unused;
+    assert_true(points > 0);
+    scm_scene_destroy(sc); /* refused: the file's */
+    assert_ptr_equal(scm_file_scene(f), sc);
+    assert_int_equal(scm_scene_tug_point_count(sc), points);
+    expect_ok(scm_scene_step(sc, 0.1, NULL));
+    /* A clone is the host's own, destroyed as any scene. */
+    expect_ok(scm_scene_clone(sc, NULL, &clone, NULL));
+    scm_scene_destroy(clone);
+    scm_file_destroy(f);
+}
+
 static void specs(void **unused)
 {
     scm_file *f = load("s1xs2.json");
@@ -535,6 +556,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(limits),
         cmocka_unit_test(files_read_whole_and_limited),
         cmocka_unit_test(specs),
+        cmocka_unit_test(file_scene_is_the_files),
         cmocka_unit_test(paint_in_files),
     };
     examples = argc > 1 ? argv[1] : "examples";

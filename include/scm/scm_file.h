@@ -78,7 +78,14 @@ SCM_API scm_status scm_file_load_buffer(const scm_file_def *def, const char *dat
                                         scm_error *err);
 SCM_API void scm_file_destroy(scm_file *file);
 
-/* Borrowed: valid while the file lives. */
+/* Borrowed: valid while the file lives, and freed by scm_file_destroy.
+ * scm_scene_destroy on a file's scene does nothing (a host's mistake,
+ * refused: the file would otherwise free it again). Other misuse cannot be
+ * told apart from memory in use without reading freed memory, which is
+ * itself the fault: destroying a file twice, using its scene or clips after
+ * scm_file_destroy, or dropping a clip reference never taken
+ * (scm_clip_destroy on a borrowed clip) are contract violations, reported
+ * by AddressSanitizer or valgrind in a host's debug builds, not by libscm. */
 SCM_API scm_scene *scm_file_scene(const scm_file *file);
 SCM_API size_t scm_file_clip_count(const scm_file *file);
 SCM_API scm_clip *scm_file_clip(const scm_file *file, size_t clip);

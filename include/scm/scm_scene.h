@@ -57,6 +57,8 @@ typedef struct scm_scene_def {
 SCM_API scm_scene_def scm_scene_default_def(void);
 SCM_API scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out,
                                     scm_error *err);
+/* Frees the scene; NULL is fine. A file's scene (scm_file_scene) is the
+ * file's: destroying it here does nothing, scm_file_destroy frees it. */
 SCM_API void scm_scene_destroy(scm_scene *scene);
 /* A new scene that shares scene's complexes, models and graphics (they are
  * only read: reference counted, never copied) and copies everything that
