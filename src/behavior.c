@@ -347,12 +347,12 @@ scm_status scm_scene_add_mass_spring(scm_scene *sc, size_t tug_point,
     b.point = tug_point;
     st = scm_scene_tug_point_position(sc, tug_point, b.pos, err);
     if (st != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     b.anchor[0] = b.ms.anchor_given ? b.ms.anchor[0] : b.pos[0];
     b.anchor[1] = b.ms.anchor_given ? b.ms.anchor[1] : b.pos[1];
     if (b.ms.anchor_point != SCM_SCENE_NONE &&
         (st = scm_scene_tug_point_position(sc, b.ms.anchor_point, b.anchor, err)) != SCM_OK)
-        return st;
+        return scm__within(err, st, fn);
     b.anchor_prev[0] = b.anchor[0];
     b.anchor_prev[1] = b.anchor[1];
     return push_behavior(sc, &b, behavior, NULL, fn, err);

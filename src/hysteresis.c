@@ -521,7 +521,7 @@ scm_status scm_instance_create(const scm_instance_def *def, scm_model *model,
         st = scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     if (st != SCM_OK) {
         scm_instance_destroy(inst);
-        return st;
+        return scm__within(err, st, fn); /* a state's refusal */
     }
     if (start != NULL)
         scm_state_copy(inst->state, start, NULL);

@@ -36,7 +36,7 @@ scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out, scm_error
     st = scm_display_list_create(&alloc, &sc->scratch_list, err);
     if (st != SCM_OK) {
         scm__free(&alloc, sc);
-        return st;
+        return scm__within(err, st, fn);
     }
     *out = sc;
     return scm__ok(err);
@@ -435,7 +435,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         scm__free(&sc->alloc, mo.factor);
         scm_state_destroy(mo.next);
         scm_instance_destroy(mo.inst);
-        return st;
+        return scm__within(err, st, fn); /* a state's or instance's refusal */
     }
     scm__family_leave(sc); /* a new structure: the family's scratch no longer fits */
     mo.model = scm_model_reference(model);

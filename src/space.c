@@ -229,7 +229,7 @@ scm_status scm_space_vertex_index_named(const scm_space *sp, const char *const *
             return scm__fail(err, st, "%s: factor '%s' has no symbol named '%s'", fn,
                              sp->names[i], names[i] ? names[i] : "(NULL)");
     }
-    return scm_space_vertex_index(sp, symbols, n, vertex, err);
+    return scm__within(err, scm_space_vertex_index(sp, symbols, n, vertex, err), fn);
 }
 
 scm_status scm_space_zone_index(const scm_space *sp, const size_t *simplices, size_t n,

@@ -332,9 +332,9 @@ scm_status scm_state_set_vertex_index(scm_state *s, size_t vertex, scm_error *er
     scm_status st;
     SCM__CHECK_PARAM(err, fn, s, "state");
     st = scm_space_vertex_symbols(s->space, vertex, symbols, s->space->n_factors, err);
-    if (st != SCM_OK)
-        return st;
-    return scm_state_set_vertex(s, symbols, s->space->n_factors, err);
+    if (st == SCM_OK)
+        st = scm_state_set_vertex(s, symbols, s->space->n_factors, err);
+    return scm__within(err, st, fn);
 }
 
 /* ---- reading ----------------------------------------------------------- */

@@ -1061,6 +1061,52 @@ static void errors(void **unused)
     scm_scene_destroy(b.sc);
 }
 
+/* A function that makes its parts with other public functions refuses in
+ * its own name when one of them fails (here: out of memory at each
+ * allocation in turn), not in the part's ("scm_state_create: ..."). */
+static void inner_refusals_in_the_callers_name(void **unused)
+{
+    scm_complex *c = make_complex("a b c", "a b|b c");
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    long k;
+    size_t refused = 0;
+    (void)unused;
+    expect_ok(scm_space_create(NULL, 1, &c, NULL, &sp, NULL));
+    expect_ok(scm_model_create(NULL, sp, 2, xy_names, &m, NULL));
+    for (k = 0; k < 64; k++) {
+        test_allocator ta;
+        scm_scene_def sdef = scm_scene_default_def();
+        scm_instance_def idef = scm_instance_default_def();
+        scm_scene *sc = NULL;
+        scm_instance *inst = NULL;
+        scm_error err;
+        scm_status st;
+        test_allocator_init(&ta, k);
+        sdef.allocator = &ta.hooks;
+        st = scm_scene_create(&sdef, &sc, &err);
+        if (st != SCM_OK) {
+            assert_int_equal(st, SCM_ERR_NO_MEMORY);
+            assert_ptr_equal(strstr(err.message, "scm_scene_create: "), err.message);
+            refused++;
+        }
+        scm_scene_destroy(sc);
+        test_allocator_init(&ta, k);
+        idef.allocator = &ta.hooks;
+        st = scm_instance_create(&idef, m, &inst, &err);
+        if (st != SCM_OK) {
+            assert_int_equal(st, SCM_ERR_NO_MEMORY);
+            assert_ptr_equal(strstr(err.message, "scm_instance_create: "), err.message);
+            refused++;
+        }
+        scm_instance_destroy(inst);
+    }
+    assert_true(refused > 4); /* both reached their parts' allocations */
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_complex_destroy(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1080,6 +1126,7 @@ int main(void)
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),
         cmocka_unit_test(errors),
+        cmocka_unit_test(inner_refusals_in_the_callers_name),
     };
     return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
 }
