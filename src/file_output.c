@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "internal.h"
 
@@ -23,10 +24,11 @@
 static scm_status write_body(FILE *out, scm__write_body body, void *closure, const char *fn,
                              const char *path, scm_error *err)
 {
+    char eb[SCM__ERRNO_BUF];
     scm_status st = body(closure, out, err);
     if (st == SCM_OK && (fflush(out) != 0 || ferror(out)))
         st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     else if (st == SCM_ERR_IO && err != NULL) { /* the stream failed: name the file */
         char inner[sizeof err->message];
         memcpy(inner, err->message, sizeof inner);
@@ -37,27 +39,47 @@ static scm_status write_body(FILE *out, scm__write_body body, void *closure, con
 
 #ifdef SCM__POSIX_FILES
 
+/* This thread's count of temporary names; its address tells the threads
+ * apart. Per thread, so that threads saving at once share nothing. */
+static SCM__THREAD_LOCAL unsigned long temp_count;
+
+/* A temporary name's suffix: the thread, its count and the clock, mixed
+ * (splitmix64's finaliser) so that the names look random. O_EXCL makes a
+ * clash harmless (the next attempt takes another name); the mix only makes
+ * one rare, between threads and between processes of the same id (a
+ * container's). */
+static unsigned long temp_suffix(unsigned long attempt)
+{
+    unsigned long long x = (unsigned long long)(size_t)&temp_count;
+    x ^= 0x9e3779b97f4a7c15ull * (unsigned long long)++temp_count;
+    x ^= (unsigned long long)time(NULL) << 20 ^ (unsigned long long)clock() ^ attempt;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return (unsigned long)((x ^ (x >> 31)) & 0xffffffffu);
+}
+
 /* Not a regular file (a device, a FIFO, /dev/stdout): written in place, as
  * a stream; nothing is removed on failure. */
 static scm_status write_in_place(const char *path, scm__write_body body, void *closure,
                                  const char *fn, scm_error *err)
 {
+    char eb[SCM__ERRNO_BUF];
     FILE *out = fopen(path, "wb");
     scm_status st;
     if (out == NULL)
         return scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing: %s", fn, path,
-                         strerror(errno));
+                         scm__errno_text(errno, eb));
     st = write_body(out, body, closure, fn, path, err);
     if (fclose(out) != 0 && st == SCM_OK)
         st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     return st;
 }
 
 scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_body body,
                            void *closure, const char *fn, scm_error *err)
 {
-    static unsigned long counter;
+    char eb[SCM__ERRNO_BUF];
     struct stat info;
     int exists = stat(path, &info) == 0, fd = -1, attempt;
     char *target, *temp = NULL;
@@ -75,15 +97,15 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
         return scm__fail(err, SCM_ERR_NO_MEMORY, "%s: out of memory", fn);
     }
     for (attempt = 0; attempt < 100 && fd < 0; attempt++) {
-        snprintf(temp, len + 64, "%s.tmp-%ld-%lu", target ? target : path, (long)getpid(),
-                 counter++);
+        snprintf(temp, len + 64, "%s.tmp-%ld-%08lx", target ? target : path, (long)getpid(),
+                 temp_suffix((unsigned long)attempt));
         fd = open(temp, O_WRONLY | O_CREAT | O_EXCL, 0666); /* the umask applies */
         if (fd < 0 && errno != EEXIST)
             break;
     }
     if (fd < 0) {
         st = scm__fail(err, SCM_ERR_IO, "%s: cannot open '%s' for writing (a temporary "
-                       "file beside it): %s", fn, path, strerror(errno));
+                       "file beside it): %s", fn, path, scm__errno_text(errno, eb));
         free(target);
         scm__free(a, temp);
         return st;
@@ -93,19 +115,20 @@ scm_status scm__write_file(const scm_allocator *a, const char *path, scm__write_
     out = fdopen(fd, "wb");
     if (out == NULL) {
         close(fd);
-        st = scm__fail(err, SCM_ERR_IO, "%s: cannot write '%s': %s", fn, temp, strerror(errno));
+        st = scm__fail(err, SCM_ERR_IO, "%s: cannot write '%s': %s", fn, temp,
+                       scm__errno_text(errno, eb));
     } else {
         st = write_body(out, body, closure, fn, path, err);
         if (st == SCM_OK && fsync(fileno(out)) != 0 && errno != EINVAL)
             st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                           strerror(errno));
+                           scm__errno_text(errno, eb));
         if (fclose(out) != 0 && st == SCM_OK)
             st = scm__fail(err, SCM_ERR_IO, "%s: writing '%s' failed: %s", fn, path,
-                           strerror(errno));
+                           scm__errno_text(errno, eb));
     }
     if (st == SCM_OK && rename(temp, target ? target : path) != 0)
         st = scm__fail(err, SCM_ERR_IO, "%s: cannot replace '%s': %s", fn, path,
-                       strerror(errno));
+                       scm__errno_text(errno, eb));
     if (st != SCM_OK)
         remove(temp); /* ours; whatever was at path is untouched */
     free(target);

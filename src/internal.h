@@ -42,6 +42,13 @@
 #define SCM__VECTOR_CLONES
 #endif
 
+/* A variable of each thread's own. */
+#if defined(_MSC_VER)
+#define SCM__THREAD_LOCAL __declspec(thread)
+#else
+#define SCM__THREAD_LOCAL __thread
+#endif
+
 /* ---- errors ------------------------------------------------------------ */
 
 /* Records status and a formatted message in err (if any); returns status. */
@@ -53,6 +60,14 @@ scm_status scm__ok(scm_error *err);
 /* A failure a public function fn passes on from another one: the message
  * is prefixed with "fn: " unless it starts so. Returns status. */
 scm_status scm__within(scm_error *err, scm_status status, const char *fn);
+
+/* The system's reason for a failed call, from errno: its symbol and a
+ * fixed English text ("ENOENT: no such file or directory"), the same in
+ * every locale and on every thread (strerror's text is the locale's, and
+ * its buffer may be shared); "errno N", written into buf, for a value the
+ * table lacks. */
+#define SCM__ERRNO_BUF 32
+const char *scm__errno_text(int e, char buf[SCM__ERRNO_BUF]);
 
 /* Fails with SCM_ERR_INVALID_ARGUMENT naming the NULL argument. */
 #define SCM__CHECK_ARG(err, fn, arg) SCM__CHECK_PARAM(err, fn, arg, #arg)
@@ -96,6 +111,11 @@ int scm__mul(size_t a, size_t b, size_t *out);
  * defaults. A larger one comes from a newer header and is refused. */
 scm_status scm__check_def(size_t struct_size, size_t min_size, size_t known_size,
                           const char *fn, scm_error *err);
+/* The same for any struct that starts with struct_size: the message names
+ * it (`what`: "report") and the function that initialises it. */
+scm_status scm__check_struct(size_t struct_size, size_t min_size, size_t known_size,
+                             const char *fn, const char *what, const char *init,
+                             scm_error *err);
 /* A caller's def or options struct `in` (NULL: none), whose first field is
  * its struct_size, into `out` (known_size bytes, holding the defaults
  * already): the fields an older caller's struct does not reach keep their

@@ -36,17 +36,21 @@ scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out, scm_error
     st = scm_display_list_create(&alloc, &sc->scratch_list, err);
     if (st != SCM_OK) {
         scm__free(&alloc, sc);
-        return st;
+        return scm__within(err, st, fn);
     }
     *out = sc;
     return scm__ok(err);
 }
 
+void scm__scene_set_file_owned(scm_scene *sc, int owned) { sc->file_owned = owned; }
+
 void scm_scene_destroy(scm_scene *sc)
 {
     scm_allocator a;
     size_t i;
-    if (sc == NULL)
+    /* A file's scene is the file's to free: destroying it here would leave
+     * the file pointing at freed memory (a host's mistake, refused). */
+    if (sc == NULL || sc->file_owned)
         return;
     a = sc->alloc;
     scm__family_leave(sc);
@@ -431,7 +435,7 @@ scm_status scm_scene_add_model(scm_scene *sc, const char *name, scm_model *model
         scm__free(&sc->alloc, mo.factor);
         scm_state_destroy(mo.next);
         scm_instance_destroy(mo.inst);
-        return st;
+        return scm__within(err, st, fn); /* a state's or instance's refusal */
     }
     scm__family_leave(sc); /* a new structure: the family's scratch no longer fits */
     mo.model = scm_model_reference(model);
@@ -613,6 +617,9 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
     if (st != SCM_OK)
         return st;
     SCM__CHECK_ARG(err, fn, goal);
+    for (i = 0; i < 2; i++)
+        if (!isfinite(goal[i]))
+            return scm__fail(err, SCM_ERR_NOT_FINITE, "%s: goal[%zu] is %g", fn, i, goal[i]);
     if (n_extra > 0)
         SCM__CHECK_PARAM(err, fn, extra, "extra_locked");
     for (i = 0; i < n_extra; i++)
@@ -622,7 +629,7 @@ scm_status scm_scene_tug(scm_scene *sc, size_t p, const double goal[2],
     st = scm__scene_tug(sc, p, goal, extra, n_extra, opts, report, NULL, err);
     if (st == SCM_OK)
         st = run_phase(sc, SCM__PHASE_RECORD, sc->time, 0.0, err);
-    return st == SCM_OK ? scm__ok(err) : st;
+    return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
 }
 
 scm_status scm_scene_request_tug(scm_scene *sc, size_t p, const double goal[2],
@@ -755,7 +762,7 @@ scm_status scm_scene_render(scm_scene *sc, scm_display_list *dl, scm_error *err)
         if (st == SCM_OK)
             st = scm__display_list_append(dl, sc->scratch_list, t, m, err);
     }
-    return st == SCM_OK ? scm__ok(err) : st;
+    return st == SCM_OK ? scm__ok(err) : scm__within(err, st, fn);
 }
 
 /* ---- draw order -------------------------------------------------------- */

@@ -51,7 +51,8 @@ threads_dep = dependency('threads', required: false)
 if threads_dep.found() and host_machine.system() != 'windows'
   threads_exe = executable('test_threads', 'test_threads.c',
     dependencies: [support_dep, threads_dep])
-  test('threads', threads_exe, suite: 'threads', timeout: 300)
+  test('threads', threads_exe, suite: 'threads', timeout: 300,
+    args: [meson.project_source_root() / 'examples', meson.current_build_dir()])
   thread_probe = executable('thread_probe', 'thread_probe.c', dependencies: threads_dep)
   test('thread-probe', thread_probe, suite: 'thread-probe', timeout: 10)
 endif
@@ -155,10 +156,13 @@ if have_json
     args: [meson.project_source_root() / 'examples'])
   # NULL in every pointer parameter of every public function, the calls
   # written from the headers at build time (null_args.py).
+  # The same file's older-struct-size sweep: every struct_size struct a
+  # function takes, at every size an older header's could have.
   null_cases_h = custom_target('test_null_args_cases.h',
     input: public_headers,
-    output: 'test_null_args_cases.h',
-    command: [find_program('python3'), files('null_args.py'), '@OUTPUT@', '@INPUT@'])
+    output: ['test_null_args_cases.h', 'test_struct_size_cases.h'],
+    command: [find_program('python3'), files('null_args.py'), '@OUTPUT0@', '@OUTPUT1@',
+              '@INPUT@'])
   null_args_exe = executable('test_null_args', 'test_null_args.c', null_cases_h,
     dependencies: [support_dep, cairo_dep])
   test('null-args', null_args_exe, suite: 'unit', timeout: 120,

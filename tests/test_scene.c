@@ -1114,6 +1114,23 @@ static void errors(void **unused)
                  SCM_ERR_INVALID_ARGUMENT, "before models");
     expect_error(&err, scm_scene_tug(b.sc, 9, goal, NULL, 0, NULL, NULL, &err),
                  SCM_ERR_OUT_OF_RANGE, "tug point 9");
+    {
+        /* Refused in the name of the function called, not of the tugger
+         * inside it (once "scm_tugger_tug: goal[0] is nan"). */
+        const double nan_goal[] = {NAN, 0}, inf_goal[] = {0, INFINITY};
+        scm_tug_options o = scm_tug_default_options();
+        expect_error(&err, scm_scene_tug(b.sc, 0, nan_goal, NULL, 0, NULL, NULL, &err),
+                     SCM_ERR_NOT_FINITE, "goal[0] is ");
+        assert_non_null(strstr(err.message, "nan")); /* "nan" or "-nan" */
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: goal[0] is "), err.message);
+        expect_error(&err, scm_scene_tug(b.sc, 0, inf_goal, NULL, 0, NULL, NULL, &err),
+                     SCM_ERR_NOT_FINITE, "goal[1] is inf");
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: "), err.message);
+        o.tolerance = -1;
+        expect_error(&err, scm_scene_tug(b.sc, 0, goal, NULL, 0, &o, NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "tolerance -1");
+        assert_ptr_equal(strstr(err.message, "scm_scene_tug: "), err.message);
+    }
     expect_error(&err, scm_scene_step(b.sc, 0, &err), SCM_ERR_INVALID_ARGUMENT, "dt 0");
     expect_error(&err, scm_scene_step(b.sc, NAN, &err), SCM_ERR_INVALID_ARGUMENT, "dt");
     expect_error(&err, scm_scene_set_placement(b.sc, 0, INFINITY, 0, 0, &err),
@@ -1154,6 +1171,52 @@ static void errors(void **unused)
     scm_scene_destroy(b.sc);
 }
 
+/* A function that makes its parts with other public functions refuses in
+ * its own name when one of them fails (here: out of memory at each
+ * allocation in turn), not in the part's ("scm_state_create: ..."). */
+static void inner_refusals_in_the_callers_name(void **unused)
+{
+    scm_complex *c = make_complex("a b c", "a b|b c");
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    long k;
+    size_t refused = 0;
+    (void)unused;
+    expect_ok(scm_space_create(NULL, 1, &c, NULL, &sp, NULL));
+    expect_ok(scm_model_create(NULL, sp, 2, xy_names, &m, NULL));
+    for (k = 0; k < 64; k++) {
+        test_allocator ta;
+        scm_scene_def sdef = scm_scene_default_def();
+        scm_instance_def idef = scm_instance_default_def();
+        scm_scene *sc = NULL;
+        scm_instance *inst = NULL;
+        scm_error err;
+        scm_status st;
+        test_allocator_init(&ta, k);
+        sdef.allocator = &ta.hooks;
+        st = scm_scene_create(&sdef, &sc, &err);
+        if (st != SCM_OK) {
+            assert_int_equal(st, SCM_ERR_NO_MEMORY);
+            assert_ptr_equal(strstr(err.message, "scm_scene_create: "), err.message);
+            refused++;
+        }
+        scm_scene_destroy(sc);
+        test_allocator_init(&ta, k);
+        idef.allocator = &ta.hooks;
+        st = scm_instance_create(&idef, m, &inst, &err);
+        if (st != SCM_OK) {
+            assert_int_equal(st, SCM_ERR_NO_MEMORY);
+            assert_ptr_equal(strstr(err.message, "scm_instance_create: "), err.message);
+            refused++;
+        }
+        scm_instance_destroy(inst);
+    }
+    assert_true(refused > 4); /* both reached their parts' allocations */
+    scm_model_destroy(m);
+    scm_space_destroy(sp);
+    scm_complex_destroy(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1176,6 +1239,7 @@ int main(void)
         cmocka_unit_test(hybrid_driving_and_tugging),
         cmocka_unit_test(determinism),
         cmocka_unit_test(errors),
+        cmocka_unit_test(inner_refusals_in_the_callers_name),
     };
     return cmocka_run_group_tests_name("scene", tests, NULL, NULL);
 }

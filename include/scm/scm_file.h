@@ -49,9 +49,10 @@ typedef struct scm_file_def {
  *
  * Every allocation of a load and a save goes through the def's allocator,
  * the JSON tree's included: libscm parses with a private copy of jansson
- * (src/third_party/jansson, linked in with its symbols hidden), so setting
- * that copy's hooks (json_set_alloc_funcs, one per copy) changes nothing
- * for a host that uses jansson itself. During a load or a save the hooks
+ * (src/third_party/jansson, linked in with its symbols hidden), whose
+ * hooks are libscm's own from the start (never set at run time, so threads
+ * loading at once share nothing), and a host that uses jansson itself
+ * keeps its own hooks. During a load or a save the hooks
  * allocate from the file's allocator of that thread (a thread-local
  * "current allocator"), and each block records its allocator, so a file's
  * tree is freed by the allocator that made it, from any thread. Running out
@@ -62,7 +63,10 @@ SCM_API scm_file_def scm_file_default_def(void);
 /* Loads and builds the scene in the file at path, or in len bytes of
  * memory (name is used in messages; NULL: "(buffer)"). path must be a regular file: a FIFO,
  * directory or device is SCM_ERR_IO at once (read a pipe yourself, within
- * your limit, and pass the bytes). SCM_ERR_IO for an unreadable file;
+ * your limit, and pass the bytes). SCM_ERR_IO for an unreadable file,
+ * the message ending with the system's reason, by its errno symbol and a
+ * fixed English text ("ENOENT: no such file or directory": the same in
+ * every locale);
  * SCM_ERR_INVALID_ARGUMENT for a malformed or invalid document, the message
  * as above; SCM_ERR_LIMIT past the def's limits; and the statuses of the
  * building functions (SCM_ERR_INVALID_COMPLEX, ...), their messages
@@ -74,7 +78,14 @@ SCM_API scm_status scm_file_load_buffer(const scm_file_def *def, const char *dat
                                         scm_error *err);
 SCM_API void scm_file_destroy(scm_file *file);
 
-/* Borrowed: valid while the file lives. */
+/* Borrowed: valid while the file lives, and freed by scm_file_destroy.
+ * scm_scene_destroy on a file's scene does nothing (a host's mistake,
+ * refused: the file would otherwise free it again). Other misuse cannot be
+ * told apart from memory in use without reading freed memory, which is
+ * itself the fault: destroying a file twice, using its scene or clips after
+ * scm_file_destroy, or dropping a clip reference never taken
+ * (scm_clip_destroy on a borrowed clip) are contract violations, reported
+ * by AddressSanitizer or valgrind in a host's debug builds, not by libscm. */
 SCM_API scm_scene *scm_file_scene(const scm_file *file);
 SCM_API size_t scm_file_clip_count(const scm_file *file);
 SCM_API scm_clip *scm_file_clip(const scm_file *file, size_t clip);

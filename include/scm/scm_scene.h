@@ -57,6 +57,8 @@ typedef struct scm_scene_def {
 SCM_API scm_scene_def scm_scene_default_def(void);
 SCM_API scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out,
                                     scm_error *err);
+/* Frees the scene; NULL is fine. A file's scene (scm_file_scene) is the
+ * file's: destroying it here does nothing, scm_file_destroy frees it. */
 SCM_API void scm_scene_destroy(scm_scene *scene);
 /* A new scene that shares scene's complexes, models and graphics (they are
  * only read: reference counted, never copied) and copies everything that
@@ -106,7 +108,10 @@ SCM_API scm_status scm_scene_get_factor(const scm_scene *scene, size_t factor,
  * Weights are C-locale numbers ('.' as the decimal point) whatever locale
  * the host set, in both directions.
  * Setting one sets each named factor (symbols not named get 0; factors not
- * named stay) and moves the models; SCM_ERR_INVALID_ARGUMENT names the
+ * named stay) and moves the models. A factor or symbol the scene lacks is
+ * SCM_ERR_UNKNOWN_NAME, weights that are not a point of the factor's
+ * complex SCM_ERR_NOT_IN_COMPLEX, any other bad part (syntax, a weight, a
+ * name given twice) SCM_ERR_INVALID_ARGUMENT; the message names the
  * offending part of the spec. Nothing changes unless all of it is valid. */
 SCM_API scm_status scm_scene_set_spec(scm_scene *scene, const char *spec, scm_error *err);
 /* Writes every factor's state as a spec (weights printed so that they read
