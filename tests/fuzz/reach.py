@@ -9,7 +9,12 @@ file's static function ("tug.c:solve"); one without matches a function of
 that name in any file. Prints "functions reached k/n" (and the names
 missing) and how many of the library's functions in the binary were entered;
 exits 1 when a listed function was entered zero times or is not in the
-binary at all (a renamed function must be renamed in the list too)."""
+binary at all (a renamed function must be renamed in the list too).
+
+A line "> NAME" in LIST names the function that marks an input as past
+the target's first stage (loaded, accepted, built), entered once by each
+such input: reach.py prints how many of the inputs reached it, a figure,
+not a verdict."""
 import json
 import os
 import sys
@@ -43,13 +48,17 @@ def counts_by_name(export):
 
 
 def wanted(path):
+    """The listed names, and the name of the first-stage mark (or None)."""
     names = []
+    mark = None
     with open(path, encoding="utf-8") as f:
         for line in f:
             line = line.split("#", 1)[0].strip()
-            if line:
+            if line.startswith(">"):
+                mark = line[1:].strip()
+            elif line:
                 names.append(line)
-    return names
+    return names, mark
 
 
 def main(argv):
@@ -59,7 +68,7 @@ def main(argv):
     target, export_path, list_path = argv[1:]
     with open(export_path, encoding="utf-8") as f:
         counts, library, entered = counts_by_name(json.load(f))
-    names = wanted(list_path)
+    names, mark = wanted(list_path)
     missing = [n for n in names if counts.get(n, 0) == 0]
     absent = [n for n in missing if n not in counts]
     line = "fuzz %-5s functions reached %d/%d" % (target, len(names) - len(missing), len(names))
@@ -69,6 +78,9 @@ def main(argv):
     print(line)
     print("fuzz %-5s library functions entered: %d of the %d in the binary"
           % (target, entered, library))
+    if mark:
+        print("fuzz %-5s inputs reaching %s: %d of %d"
+              % (target, mark, counts.get(mark, 0), counts.get("LLVMFuzzerTestOneInput", 0)))
     return 1 if missing or not names else 0
 
 
