@@ -84,6 +84,41 @@ static void exercise(scm_file *f)
 
 int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size);
 
+#ifdef SCM_FUZZ_LIBFUZZER
+size_t LLVMFuzzerMutate(unsigned char *data, size_t size, size_t max_size);
+size_t LLVMFuzzerCustomMutator(unsigned char *data, size_t size, size_t max_size,
+                               unsigned int seed);
+
+/* Byte mutations of a scene almost always break its JSON or its structure
+ * (lengths follow from the complexes), so nearly every input stopped in
+ * the loader. Half the mutations here change only digits, one to three of
+ * them: the document mostly stays a scene, with other numbers, and goes on
+ * to be tugged, stepped and rendered. The other half are libFuzzer's own. */
+size_t LLVMFuzzerCustomMutator(unsigned char *data, size_t size, size_t max_size,
+                               unsigned int seed)
+{
+    size_t digits = 0, i, k, changes = 1 + (seed >> 1) % 3;
+    unsigned long rng = seed;
+    if (seed % 2 == 0)
+        return LLVMFuzzerMutate(data, size, max_size);
+    for (i = 0; i < size; i++)
+        digits += data[i] >= '0' && data[i] <= '9';
+    if (digits == 0)
+        return LLVMFuzzerMutate(data, size, max_size);
+    for (k = 0; k < changes; k++) {
+        size_t pick, seen = 0;
+        rng = rng * 6364136223846793005ul + 1442695040888963407ul;
+        pick = (size_t)(rng >> 33) % digits;
+        for (i = 0; i < size; i++)
+            if (data[i] >= '0' && data[i] <= '9' && seen++ == pick) {
+                data[i] = (unsigned char)('0' + (rng >> 20) % 10);
+                break;
+            }
+    }
+    return size;
+}
+#endif
+
 int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     scm_file_def def = scm_file_default_def();

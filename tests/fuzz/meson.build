@@ -10,6 +10,8 @@ foreach target : ['load', 'spec', 'api']
   executable('fuzz_' + target, 'fuzz_' + target + '.c',
     target == 'spec' ? [cartoon_json_h] : [],
     dependencies: fuzz_dep,
-    c_args: cc.get_supported_arguments('-Wno-overlength-strings'), # the embedded sample
+    # -Wno-overlength-strings: the embedded sample; SCM_FUZZ_LIBFUZZER: what
+    # only a libFuzzer build has (fuzz_load's mutator)
+    c_args: cc.get_supported_arguments('-Wno-overlength-strings') + ['-DSCM_FUZZ_LIBFUZZER'],
     link_args: '-fsanitize=fuzzer')
 endforeach
