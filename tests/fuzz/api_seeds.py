@@ -7,7 +7,7 @@ import os
 import sys
 
 OPS = {"weights": 0, "tug": 1, "itug": 2, "move": 3, "ieval": 4, "jacobian": 5,
-       "eval": 6, "zone": 7, "vertex": 8, "actual": 9}
+       "eval": 6, "zone": 7, "vertex": 8, "actual": 9, "discrete": 10, "state": 11}
 NAN = 255
 
 
@@ -26,8 +26,8 @@ def complex_(n, simplices):
     return out
 
 
-def header(factors, n_params, configs, modes, salt=5):
-    out = [len(factors) - 1, n_params - 1]
+def header(factors, n_params, configs, modes, salt=5, discrete=0):
+    out = [len(factors) - 1, n_params - 1 + 3 * discrete]
     for n, simplices in factors:
         out += complex_(n, simplices)
     out.append(salt)
@@ -57,6 +57,13 @@ def differences(n):
 # option bytes: bit 0 options given, 1 damping, 2 internal SVD, 3 a locked
 # factor (bits 5-7 choose it), 4 few iterations and no restarts
 DEFAULTS, DAMPED, INTERNAL, LOCK0, LOCK1, FEW = 1, 3, 5, 9, 9 | 32, 17
+# after zone data: keep it, or (a multiple of 4) clear it again
+KEEP, CLEAR = 1, 0
+# discrete values (then one byte an integer, read in every case): the
+# zone's own, the default, cleared
+ZONE_VALUE, DEFAULT_VALUE, CLEARED = 0, 1, 2
+# state setters: a vertex, one simplex's weights, all dense weights, a clone
+VERTEX, SIMPLEX, DENSE, CLONE = 0, 1, 2, 3
 
 SEEDS = {
     # one triangle, two parameters (conservative, semi-conservative)
@@ -65,7 +72,7 @@ SEEDS = {
     + op("tug", goal=(2.5, 1.5, 0), extra=[DEFAULTS])
     + op("itug", goal=(1, 2, 0), extra=[0])
     + op("ieval") + op("eval") + op("jacobian")
-    + op("zone", extra=[1, num(1), num(2), num(3)])
+    + op("zone", extra=[1, num(1), num(2), num(3), KEEP])
     + op("itug", goal=(3, 0.5, 0), extra=[INTERNAL])
     + op("weights", extra=[1, 2, 1])
     + op("vertex", goal=(1, 1, 1), extra=[1])
@@ -80,7 +87,7 @@ SEEDS = {
     + op("tug", factor=1, goal=(6, -2, 3), extra=[DEFAULTS])
     + op("itug", factor=1, goal=(-4, 5, 1), extra=[DAMPED])
     + op("move", factor=1, extra=[3, 0]) + op("ieval")
-    + op("zone", extra=[2] + differences(6))
+    + op("zone", extra=[2] + differences(6) + [KEEP])
     + op("itug", factor=1, goal=(2, 2, 2), extra=[LOCK0])
     + op("itug", factor=0, goal=(-3, 3, -3), extra=[LOCK1])
     + op("jacobian") + op("eval") + op("ieval")
@@ -91,6 +98,20 @@ SEEDS = {
     + op("tug", goal=(-7, 0, 0), extra=[DAMPED])
     + op("itug", goal=(5, 0, 0), extra=[FEW])
     + op("move", factor=2, extra=[2, 0]) + op("jacobian") + op("eval"),
+    # a triangle times a segment, two integers per zone, a semi- and a
+    # non-conservative parameter: discrete values set, defaulted and
+    # cleared; the state by each setter; zone data set, then cleared
+    "discrete.bin": header([(3, [[0, 1, 2]]), (2, [[0, 1]])], 2, [0, 1, 2, 3, 4, 5, 6, 7],
+                           [1, 2], salt=7, discrete=2)
+    + op("discrete", extra=[ZONE_VALUE, 130, 120])
+    + op("discrete", extra=[DEFAULT_VALUE, 128, 129])
+    + op("state", extra=[VERTEX, 3]) + op("discrete", extra=[CLEARED, 0, 0])
+    + op("state", extra=[SIMPLEX, 0, 1, 2, 1])
+    + op("state", extra=[DENSE, 4, 0, 0, 2, 2])
+    + op("state", extra=[CLONE])
+    + op("zone", extra=[0] + [num(v) for v in (0, 1, 2, 3, 4, 5)] + [CLEAR])
+    + op("zone", extra=[1] + differences(6) + [KEEP])
+    + op("itug", goal=(3, 1, 0), extra=[DEFAULTS]) + op("ieval"),
     # refusals: a NaN configuration, an unknown mode, a locked factor out
     # of range, weights off the complex, a NaN goal
     "nan.bin": header([(3, [[0, 1], [1, 2]])], 1, [NAN, 0, 0], [3])

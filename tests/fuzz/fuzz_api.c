@@ -2,14 +2,15 @@
  * a space, a model (some parameters hysteretic), a state, an instance and a
  * tugger, then set weights, tug (with options), tug the instance, move it,
  * evaluate the model and the instance, take Jacobians, give zones
- * hysteresis data, change vertices and actual values -- with the state
- * invariants checked after every call, whatever it returned.
+ * hysteresis data and discrete values and read them back, change vertices
+ * and actual values, set the state by each setter and locate it -- with the
+ * state invariants checked after every call, whatever it returned.
  * tests/fuzz/reach/api.txt lists what its corpus must reach. */
 #include "fuzz_common.h"
 
 #include <scm/scm_hysteresis.h>
 
-enum { MAX_FACTORS = 3, MAX_PARAMS = 3, MAX_STEPS = 64, MAX_CORNERS = 64 };
+enum { MAX_FACTORS = 3, MAX_PARAMS = 3, MAX_STEPS = 64, MAX_CORNERS = 64, MAX_DISCRETE = 2 };
 
 typedef struct reader {
     const unsigned char *p;
@@ -113,17 +114,94 @@ static void zone_data(reader *r, scm_model *model, const scm_instance *inst, siz
     const scm_state *s = scm_instance_state(inst);
     size_t zone = scm_state_zone(s);
     size_t n = scm_space_zone_corner_count(scm_model_space(model), zone), i;
-    double values[MAX_CORNERS * MAX_CORNERS];
+    double values[MAX_CORNERS * MAX_CORNERS], back[MAX_CORNERS * MAX_CORNERS];
+    int own = -1;
     if (n == 0 || n > MAX_CORNERS)
         return;
     if (scm_model_param_mode(model, param) == SCM_PARAM_NON_CONSERVATIVE) {
         for (i = 0; i < n * n; i++)
             values[i] = i % (n + 1) == 0 && next(r) % 8 != 0 ? 0.0 : number(r);
-        scm_model_set_zone_differences(model, param, zone, values, n * n, NULL);
+        if (scm_model_set_zone_differences(model, param, zone, values, n * n, NULL) ==
+            SCM_OK) {
+            FUZZ_ASSERT(scm_model_get_zone_differences(model, param, zone, back, n * n, &own,
+                                                       NULL) == SCM_OK && own == 1);
+            FUZZ_ASSERT(memcmp(values, back, n * n * sizeof *back) == 0);
+        }
     } else {
         for (i = 0; i < n; i++)
             values[i] = number(r);
-        scm_model_set_zone_relative(model, param, zone, values, n, NULL);
+        if (scm_model_set_zone_relative(model, param, zone, values, n, NULL) == SCM_OK) {
+            FUZZ_ASSERT(scm_model_get_zone_relative(model, param, zone, back, n, &own, NULL) ==
+                            SCM_OK && own == 1);
+            FUZZ_ASSERT(memcmp(values, back, n * sizeof *back) == 0);
+        }
+    }
+    if (next(r) % 4 == 0) { /* dropped again: the zone falls back */
+        size_t count = 0;
+        scm_model_clear_zone_data(model, param, zone, NULL);
+        FUZZ_ASSERT(scm_model_data_zones(model, param, NULL, 0, &count, NULL) == SCM_OK);
+        if (scm_model_param_mode(model, param) == SCM_PARAM_SEMI_CONSERVATIVE)
+            FUZZ_ASSERT(scm_model_get_zone_relative(model, param, zone, back, n, &own, NULL) ==
+                            SCM_OK && own == 0);
+    }
+}
+
+/* A discrete value for the state's zone, or the default; what the zone
+ * then reads is what was set (or, cleared, the default). */
+static void discrete(reader *r, scm_model *model, const scm_state *state)
+{
+    size_t d = scm_model_discrete_count(model), zone = scm_state_zone(state), i;
+    int32_t values[MAX_DISCRETE], back[MAX_DISCRETE], dflt[MAX_DISCRETE];
+    unsigned how = next(r) % 3;
+    for (i = 0; i < d; i++)
+        values[i] = (int32_t)next(r) - 128;
+    if (how == 0 && scm_model_set_zone_discrete(model, zone, values, d, NULL) == SCM_OK) {
+        FUZZ_ASSERT(scm_model_discrete(model, state, back, d, NULL) == SCM_OK);
+        FUZZ_ASSERT(d == 0 || memcmp(values, back, d * sizeof *back) == 0);
+    } else if (how == 1) {
+        scm_model_set_discrete_default(model, values, d, NULL);
+    } else if (scm_model_clear_zone_discrete(model, zone, NULL) == SCM_OK && d > 0) {
+        FUZZ_ASSERT(scm_model_zone_discrete(model, zone, back, d, NULL) == SCM_OK);
+        FUZZ_ASSERT(scm_model_zone_discrete(model, (size_t)-1, dflt, d, NULL) != SCM_OK);
+    }
+}
+
+/* The state set by one of its other setters; a state that took it is a
+ * point of each complex, which locate finds. */
+static void set_state(reader *r, scm_state *state, scm_complex *const *factors, size_t k,
+                      size_t f)
+{
+    scm_space *space = scm_state_space(state);
+    size_t n = scm_space_symbol_count(space), i, simplex;
+    double dense[MAX_FACTORS * 6], w[6];
+    scm_state *copy = NULL;
+    switch (next(r) % 4) {
+    case 0:
+        scm_state_set_vertex_index(state, next(r) % (scm_space_vertex_count(space) + 1), NULL);
+        break;
+    case 1: { /* weights in one simplex, given in its symbol order */
+        size_t s = next(r) % (scm_complex_simplex_count(factors[f]) + 1); /* +1: refused */
+        size_t m = s < scm_complex_simplex_count(factors[f]) ? scm_complex_simplex_size(factors[f], s) : 1;
+        for (i = 0; i < m; i++)
+            w[i] = (double)(next(r) % 5) / 4.0;
+        scm_state_set_factor(state, f, s, w, m, NULL);
+        break;
+    }
+    case 2:
+        for (i = 0; i < n; i++)
+            dense[i] = (double)(next(r) % 3) / 2.0;
+        scm_state_set_weights(state, dense, n, NULL);
+        break;
+    default: /* a clone reads the same */
+        FUZZ_ASSERT(scm_state_clone(state, &copy, NULL) == SCM_OK);
+        FUZZ_ASSERT(scm_state_get_weights(copy, dense, n, NULL) == SCM_OK);
+        scm_state_destroy(copy);
+        break;
+    }
+    for (i = 0; i < k; i++) {
+        size_t m = scm_complex_symbol_count(factors[i]);
+        FUZZ_ASSERT(scm_state_factor_weights(state, i, w, m, NULL) == SCM_OK);
+        FUZZ_ASSERT(scm_complex_locate(factors[i], w, m, 1e-9, &simplex, NULL) == SCM_OK);
     }
 }
 
@@ -163,7 +241,10 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     static const char *const param_names[MAX_PARAMS] = {"x", "y", "z"};
     reader r = {data, size};
-    size_t k = 1 + next(&r) % MAX_FACTORS, f, i, n_params = 1 + next(&r) % MAX_PARAMS;
+    size_t k = 1 + next(&r) % MAX_FACTORS, f, i;
+    unsigned shape = next(&r); /* parameters, and (above 2) integers per zone */
+    size_t n_params = 1 + shape % MAX_PARAMS;
+    scm_model_def mdef = scm_model_default_def();
     scm_complex *factors[MAX_FACTORS] = {NULL, NULL, NULL};
     scm_space *space = NULL;
     scm_model *model = NULL;
@@ -172,11 +253,12 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     scm_tugger *tugger = NULL;
     double *configs = NULL, weights[6], out[MAX_PARAMS];
     size_t vertices, steps = 0;
+    mdef.discrete_count = (shape / MAX_PARAMS) % (MAX_DISCRETE + 1);
     for (f = 0; f < k; f++)
         if ((factors[f] = complex_from(&r)) == NULL)
             goto done;
     if (scm_space_create(NULL, k, factors, NULL, &space, NULL) != SCM_OK ||
-        scm_model_create(NULL, space, n_params, param_names, &model, NULL) != SCM_OK)
+        scm_model_create(&mdef, space, n_params, param_names, &model, NULL) != SCM_OK)
         goto done;
     vertices = scm_space_vertex_count(space);
     configs = configs_from(&r, vertices * n_params);
@@ -188,7 +270,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     FUZZ_ASSERT(scm_instance_create(NULL, model, &inst, NULL) == SCM_OK);
     FUZZ_ASSERT(scm_tugger_create(NULL, space, MAX_PARAMS, &tugger, NULL) == SCM_OK);
     while (r.left > 0 && steps++ < MAX_STEPS) {
-        unsigned op = next(&r) % 10;
+        unsigned op = next(&r) % 12;
         size_t params[MAX_PARAMS] = {0, 1, 2}, locked = 0;
         double goal[MAX_PARAMS], row_weights[MAX_PARAMS];
         scm_tug_options o;
@@ -250,11 +332,17 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
             scm_model_set_vertex(model, symbols, k, goal, n_params, NULL);
             break;
         }
-        default: /* actual values: set (refused for a conservative one) or reset */
+        case 9: /* actual values: set (refused for a conservative one) or reset */
             if (goal[1] > 0)
                 scm_instance_set_actual(inst, next(&r) % n_params, goal[2], NULL);
             else
                 scm_instance_reset_actual(inst, NULL);
+            break;
+        case 10:
+            discrete(&r, model, state);
+            break;
+        default:
+            set_state(&r, state, factors, k, f);
             break;
         }
         check(state, inst);
