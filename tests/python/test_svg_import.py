@@ -104,7 +104,7 @@ def test_mapping_file(tmp_path):
 INKSCAPE_DATA = DATA / "inkscape"  # written by Inkscape itself (make.sh)
 
 
-def render_and_compare(tmp_path, scm_tool, svg, label, size):
+def render_and_compare(tmp_path, scm_tool, svg, label, size, drawn=0.02):
     out = tmp_path / "scene.json"
     p = importer(svg, "-o", out)
     assert p.returncode == 0, p.stderr
@@ -118,7 +118,7 @@ def render_and_compare(tmp_path, scm_tool, svg, label, size):
     assert ours.shape == theirs.shape
     differing = (np.abs(ours - theirs).max(axis=2) > 0.1).mean()
     assert differing < 0.01, f"{svg.name} {label}: {differing:.2%} of the pixels differ"
-    assert (np.abs(ours - 1).max(axis=2) > 0.1).mean() > 0.02  # something was drawn
+    assert (np.abs(ours - 1).max(axis=2) > 0.1).mean() > drawn  # something was drawn
     return json.loads(out.read_text())
 
 
@@ -271,3 +271,137 @@ def test_watch_imports_again_on_change(tmp_path):
         _, err = proc.communicate(timeout=10)
     assert proc.returncode == 0
     assert "not a readable SVG" in err and "Traceback" not in err
+
+
+# Every shape under every kind of transform, in two layers that differ only
+# by it (a rotation, then a rotation with a skew), must land where cairosvg
+# draws it, and the two layers must stay two configurations.
+SHAPES = {
+    "rect": '<rect x="-25" y="-15" width="50" height="30" {a}/>',
+    "rounded": '<rect x="-25" y="-15" width="50" height="30" rx="8" ry="5" {a}/>',
+    "circle": '<circle cx="12" cy="4" r="18" {a}/>',
+    "ellipse": '<ellipse cx="4" cy="2" rx="28" ry="12" {a}/>',
+    "line": '<line x1="-28" y1="-6" x2="26" y2="10" {a}/>',
+    "polyline": '<polyline points="-26,-14 24,-10 -20,4 22,16" {a}/>',
+    "polygon": '<polygon points="-26,-14 24,-10 10,16 -22,12" {a}/>',
+    "path": '<path d="M -24,0 A 24 12 0 0 1 24,0 Q 10,22 0,18 T -24,0 Z" {a}/>',
+}
+PAINT = 'style="fill:#3a7fd4;stroke:#222222;stroke-width:4;stroke-linejoin:round"'
+TURNS = {"a": "rotate(30)", "b": "rotate(60) skewX(15)"}
+
+
+def transformed_svg(shape, placement, turn):
+    """Two layers, a and b, drawing `shape` with each layer's turn applied
+    the `placement` way: on the element, an enclosing group, the layer, a
+    use clone, nested all of those, or in a drawing in mm with a viewBox."""
+    head = ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
+            'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" {size}>')
+    size = 'width="200" height="120" viewBox="0 0 200 120"'
+    defs, layers = "", []
+    for label in ("a", "b"):
+        t = turn[label]
+        el = SHAPES[shape]
+        layer = f'<g inkscape:groupmode="layer" inkscape:label="{label}" id="layer-{label}"'
+        if placement == "element":
+            body = el.format(a=f'id="s{label}" {PAINT} transform="translate(100,60) {t}"')
+        elif placement == "group":
+            body = (f'<g transform="translate(100,60) {t}">' +
+                    el.format(a=f'id="s{label}" {PAINT}') + "</g>")
+        elif placement == "layer":
+            layer += f' transform="translate(100,60) {t}"'
+            body = el.format(a=f'id="s{label}" {PAINT}')
+        elif placement == "use":
+            defs = "<defs>" + el.format(a=f'id="def" {PAINT}') + "</defs>"
+            body = (f'<use id="s{label}" xlink:href="#def" x="6" y="-4" '
+                    f'transform="translate(94,64) {t}"/>')
+        elif placement == "nested":  # a layer's, a group's, a use's and the definition's own
+            defs = ("<defs>" + el.format(a=f'id="def" {PAINT} transform="scale(1.2)"') +
+                    "</defs>")
+            layer += ' transform="translate(145,100) rotate(10)"'
+            body = (f'<g transform="translate(-50,-30) {t}"><g transform="rotate(-10)">'
+                    f'<use id="s{label}" xlink:href="#def" x="3" y="2"/></g></g>')
+        else:  # "units": mm, half the user units of px
+            size = 'width="52.916667mm" height="31.75mm" viewBox="0 0 100 60"'
+            layer += f' transform="translate(50,30) {t} scale(0.5)"'
+            body = el.format(a=f'id="s{label}" {PAINT}')
+        layers.append(layer + ">" + body + "</g>")
+    return head.format(size=size) + defs + "".join(layers) + "</svg>"
+
+
+@pytest.mark.parametrize("placement", ["element", "group", "layer", "use", "nested", "units"])
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+def test_every_shape_lands_where_cairosvg_draws_it(tmp_path, scm_tool, shape, placement):
+    svg = tmp_path / f"{shape}-{placement}.svg"
+    svg.write_text(transformed_svg(shape, placement, TURNS))
+    for label in TURNS:  # a line covers less of the picture
+        scene = render_and_compare(tmp_path, scm_tool, svg, label, (200, 120),
+                                   0.005 if shape == "line" else 0.02)
+    model = scene["models"][0]
+    assert len(model["graphic"]["items"]) == 1
+    assert model["vertices"][0] != model["vertices"][1]  # two configurations
+
+
+def layered_svg(layers, defs=""):
+    """A drawing of Inkscape layers: [(label, body)]."""
+    return ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
+            'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="200" '
+            f'height="120">{defs}' +
+            "".join(f'<g inkscape:groupmode="layer" inkscape:label="{label}">{body}</g>'
+                    for label, body in layers) + "</svg>")
+
+
+PARTS = {"stem": "M 10,100 C 12,70 14,50 12,30", "bloom": "M 0,30 L 24,30 L 12,10 Z",
+         "leaf": "M 12,60 C 30,50 40,55 44,60 Z"}
+
+
+def unlabelled_layer(ids, missing=None):
+    """The parts as Inkscape's Duplicate Layer leaves them: renamed ids."""
+    return "".join(f'<path id="{i}" d="{d}" style="fill:#3a7;stroke:#000"/>'
+                   for i, (part, d) in zip(ids, PARTS.items()) if part != missing)
+
+
+@pytest.mark.parametrize("missing", ["bloom", "leaf"])
+def test_a_layer_lacking_a_part_is_told_by_its_count(tmp_path, missing):
+    ids = {"upright": ["stem", "bloom", "leaf"], "bent-left": ["path1", "path2", "path3"],
+           "bent-right": ["path4", "path5", "path6"]}
+    layers = [(label, unlabelled_layer(i, missing if label == "bent-right" else None))
+              for label, i in ids.items()]
+    svg = tmp_path / "flower.svg"
+    svg.write_text(layered_svg(layers))
+    p = importer(svg, "-o", tmp_path / "x.json")
+    assert p.returncode == 1 and "Error" not in p.stderr, p.stderr
+    kept = [i for i, part in zip(ids["bent-right"], PARTS) if part != missing]
+    assert (f"layer 'bent-right' has 2 paths ({', '.join(repr(k) for k in kept)}), layer "
+            "'upright' has 3 paths ('stem', 'bloom', 'leaf')") in p.stderr
+    assert not (tmp_path / "x.json").exists()
+
+
+def test_labelled_parts_lacking_are_named_with_the_counts(tmp_path):
+    body = '<path inkscape:label="{0}" d="{1}"/>'
+    full = "".join(body.format(k, d) for k, d in PARTS.items())
+    svg = tmp_path / "flower.svg"
+    svg.write_text(layered_svg([("a", full), ("b", full), ("c", body.format("stem",
+                                                                           PARTS["stem"]))]))
+    p = importer(svg, "-o", tmp_path / "x.json")
+    assert p.returncode == 1
+    assert ("layer 'c' has 1 path ('stem'), layer 'a' has 3 paths ('stem', 'bloom', 'leaf'): "
+            "it lacks 'bloom', 'leaf'") in p.stderr
+
+
+def test_two_clones_of_one_definition_are_two_parts(tmp_path, scm_tool):
+    defs = '<defs><circle id="eye" cx="0" cy="0" r="12" style="fill:#000"/></defs>'
+
+    def eyes(dx):
+        return (f'<use xlink:href="#eye" inkscape:label="left eye" x="{60 + dx}" y="50"/>'
+                f'<use xlink:href="#eye" id="right-eye" x="{120 + dx}" y="50"/>')
+    svg = tmp_path / "eyes.svg"
+    svg.write_text(layered_svg([("ahead", eyes(0)), ("aside", eyes(10))], defs))
+    out = tmp_path / "eyes.json"
+    p = importer(svg, "-o", out)
+    assert p.returncode == 0, p.stderr
+    scene = json.loads(out.read_text())
+    assert {t["name"] for t in scene["tug_points"]} == {"left_eye", "right-eye"}
+    params = scene["models"][0]["parameters"]
+    assert "left_eye.p0.x" in params and "right-eye.p0.x" in params
+    for label in ("ahead", "aside"):
+        render_and_compare(tmp_path, scm_tool, svg, label, (200, 120))

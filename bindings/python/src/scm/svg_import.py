@@ -15,9 +15,13 @@ What comes through
   corners too), line, polyline, polygon, and use clones (with their
   transforms). Lines, quadratic curves and arcs become cubic curves (arcs
   cut by svgelements into pieces of at most 30 degrees: within 3e-6 of the
-  radius for a circle). Transforms of layers and groups are
-  applied; coordinates are SVG user units after the viewBox (px, 96 to the
-  inch: a drawing in mm comes out scaled to px). Paint: fill and stroke
+  radius for a circle). Every transform is applied to every shape --
+  its own, its groups', its layer's, a clone's (with the clone's x and y)
+  and the viewBox's, rotations and skews too -- so each lands where an SVG
+  renderer draws it; coordinates are SVG user units after the viewBox (px,
+  96 to the inch: a drawing in mm comes out scaled to px). A stroke's width
+  is scaled by the square root of the transforms' determinant (exact for
+  rotations and uniform scales: libscm's pen is round). Paint: fill and stroke
   colours with their opacities, element and group opacity (multiplied into
   each path's; overlapping paths of a half-transparent group are not
   composited as one, and an element whose opacity equals its group's counts
@@ -33,10 +37,14 @@ What comes through
 Which path is which across layers
   By inkscape:label (Object > Object Properties > Label), else by id, else --
   when every layer has the same number of unlabelled paths, as after
-  Inkscape's "Duplicate Layer", which renames ids -- by order. A path missing
-  from a layer, or one too many, is named; so is a segment that differs
-  (each layer must draw the same path with the same segments: move the
-  points, do not add any). Parameter names come from the labels or ids.
+  Inkscape's "Duplicate Layer", which renames ids -- by order. A clone
+  (use) is named by its own label or id, so two clones of one definition
+  are two parts (a clone of a group: CLONE/PART). A layer with another
+  number of paths than the first is refused with both counts and the paths
+  each has; a labelled path missing from a layer, or one too many, is
+  named; so is a segment that differs (each layer must draw the same path
+  with the same segments: move the points, do not add any). Parameter
+  names come from the labels or ids.
 
 Tug points
   An element labelled "tug:NAME" (a small circle, say) is not drawn: its
@@ -152,17 +160,23 @@ def _unsupported(el):
 
 
 def _walk(el, twin, opacity, parent_opacity, parent_label, out, skipped):
-    """The drawable shapes under el in document order, with their opacity,
-    their own label (svgelements copies a group's label into its children
-    too: a child's equal to its parent's is not its own) and their twin in
-    the parse that keeps transforms (for gradients)."""
+    """The drawable shapes under el in document order, as (shape, opacity,
+    own label, key, twin): their opacity; their own label (svgelements
+    copies a group's label into its children too: a child's equal to its
+    parent's is not its own); the key that names them across layers (the
+    label, else the id; under a use clone, the use's: two clones of one
+    definition are two parts); their twin in the parse that keeps
+    transforms (for gradients)."""
     for child, child_twin in zip(el, twin):
         label = _label(child)
         label = None if label == parent_label else label
         if isinstance(child, (S.Group, S.Use)) and not isinstance(child, S.Shape):
             mine = _own_opacity(child, parent_opacity)
+            inner = out if not isinstance(child, S.Use) else []
             _walk(child, child_twin, opacity * mine,
-                  float(child.values.get("opacity", 1.0) or 1.0), _label(child), out, skipped)
+                  float(child.values.get("opacity", 1.0) or 1.0), _label(child), inner, skipped)
+            if isinstance(child, S.Use):
+                out += _named_by_use(inner, label, child.id)
             continue
         if not isinstance(child, (S.Shape, S.Text, S.Image)):
             continue
@@ -170,7 +184,21 @@ def _walk(el, twin, opacity, parent_opacity, parent_label, out, skipped):
         if why:
             skipped.append((child, why))
             continue
-        out.append((child, opacity * _own_opacity(child, parent_opacity), label, child_twin))
+        out.append((child, opacity * _own_opacity(child, parent_opacity), label,
+                    label or child.id, child_twin))
+
+
+def _named_by_use(inner, label, uid):
+    """The shapes a use clone draws, named by the use's label or id: the use
+    itself when it draws one shape, else USE/SHAPE."""
+    own = label or uid
+    if not own:
+        return inner
+    if len(inner) == 1:
+        el, opacity, lab, key, twin = inner[0]
+        return [(el, opacity, label or lab, own, twin)]
+    return [(el, opacity, f"{label}/{lab or key or k}" if label else lab,
+             f"{own}/{key or k}", twin) for k, (el, opacity, lab, key, twin) in enumerate(inner)]
 
 
 def _layers(paths, skip_unsupported):
@@ -190,7 +218,7 @@ def _layers(paths, skip_unsupported):
                 shapes, bad = [], []
                 _walk(el, el_twin, _own_opacity(el, 1.0),
                       float(el.values.get("opacity", 1.0) or 1.0), _label(el), shapes, bad)
-                shapes = [(e, o, lab, tw, gradients[path]) for e, o, lab, tw in shapes]
+                shapes = [entry + (gradients[path],) for entry in shapes]
                 skipped += [(label, e, why) for e, why in bad]
                 layers.append((label, shapes))
     if not layers:
@@ -210,8 +238,16 @@ def _cubic(a, b):
     return [a + (b - a) * (1 / 3), a + (b - a) * (2 / 3), b]
 
 
-def _canonical(path):
-    """(ops, points) with every drawing segment a cubic."""
+def _canonical(twin):
+    """(ops, points) with every drawing segment a cubic, from the shape as
+    parsed without reifying: its segments in its own coordinates and the
+    matrix that places them (the viewBox's, the layers', the groups', the
+    clones' and its own). Arcs become cubics before the matrix is applied:
+    an affine map takes a cubic to a cubic exactly, while svgelements'
+    transformed arcs are wrong under a skew."""
+    path = S.Path(twin)
+    matrix = S.Matrix(path.transform)
+    path.transform = S.Matrix()
     ops, pts = [], []
     for seg in path:
         if isinstance(seg, S.Move):
@@ -235,6 +271,7 @@ def _canonical(path):
             for c in seg.as_cubic_curves():
                 ops.append("C")
                 pts.extend([c.control1, c.control2, c.end])
+    pts = [matrix.point_in_matrix_space(p) for p in pts]
     return ops, [(float(p.x), float(p.y)) for p in pts]
 
 
@@ -363,16 +400,18 @@ def _gradient(gradients, gid, twin, where):
 def _describe(label, shapes):
     """A layer's paths (key -> description) and tug points (name -> xy)."""
     paths, tugs, order = {}, {}, []
-    for index, (el, opacity, name, twin, gradients) in enumerate(shapes):
+    for index, (el, opacity, name, key, twin, gradients) in enumerate(shapes):
         if name and name.startswith("tug:"):
-            x0, y0, x1, y1 = el.bbox() or (0, 0, 0, 0)
-            tugs[_name(name[4:])] = ((x0 + x1) / 2, (y0 + y1) / 2)
+            # The centre of its own box, placed: exact for a circle under
+            # any transform (an affine map keeps a centre of symmetry).
+            x0, y0, x1, y1 = twin.bbox(transformed=False) or (0, 0, 0, 0)
+            c = S.Matrix(twin.transform).point_in_matrix_space(((x0 + x1) / 2, (y0 + y1) / 2))
+            tugs[_name(name[4:])] = (float(c.x), float(c.y))
             continue
-        path = S.Path(el) if not isinstance(el, S.Path) else el
-        ops, points = _canonical(path)
+        ops, points = _canonical(twin)
         if not ops:
             continue
-        key = name or el.id or f"#{index}"
+        key = key or f"#{index}"
         if key in paths:
             raise ImportError_(f"layer '{label}': two paths are called '{key}' (labels and "
                                "ids name paths across layers: make them unique)")
@@ -389,30 +428,54 @@ def _describe(label, shapes):
     return [(k, paths[k]) for k in order], tugs
 
 
+def _parts(keys):
+    """A layer's parts as the artist reads them: how many, and which."""
+    shown = ", ".join(f"'{k}'" for k in keys[:12])
+    more = f" and {len(keys) - 12} more" if len(keys) > 12 else ""
+    return f"{len(keys)} path{'s' if len(keys) != 1 else ''} ({shown}{more})"
+
+
+def _difference(first_label, first_keys, keys):
+    """What one layer lacks and has that the first layer has and lacks."""
+    missing = [k for k in first_keys if k not in keys]
+    extra = [k for k in keys if k not in first_keys]
+    parts = []
+    if missing:
+        parts.append("lacks " + ", ".join(f"'{k}'" for k in missing))
+    if extra:
+        parts.append("has " + ", ".join(f"'{k}'" for k in extra) +
+                     f", which layer '{first_label}' lacks")
+    return "; ".join(parts)
+
+
 def _match(described):
-    """The layers' paths in one order: by label or id where the layers agree,
-    else by order (Inkscape renames ids when it duplicates a layer)."""
+    """The layers' paths in one order: by label or id where a layer's names
+    are the first layer's, else by order (Inkscape renames ids when it
+    duplicates a layer) -- which needs the same number of paths in every
+    layer, and no labels that differ."""
     first_label, first, _ = described[0]
     first_keys = [k for k, _ in first]
     for label, paths, _ in described[1:]:
         keys = [k for k, _ in paths]
+        if len(keys) != len(first_keys):
+            labelled = any(p["labelled"] for _, p in first + paths)
+            detail = _difference(first_label, first_keys, keys) if labelled else ""
+            raise ImportError_(f"layer '{label}' has {_parts(keys)}, layer '{first_label}' has "
+                               f"{_parts(first_keys)}" + (f": it {detail}" if detail else "") +
+                               " (every layer draws the same parts; paths are matched by "
+                               "label, then id, then order)")
+    layers = [[p for _, p in first]]
+    for label, paths, _ in described[1:]:
+        keys = [k for k, _ in paths]
         if set(keys) == set(first_keys):
+            by_key = dict(paths)
+            layers.append([by_key[k] for k in first_keys])
             continue
-        labelled = any(p["labelled"] for _, p in first) or any(p["labelled"] for _, p in paths)
-        if labelled or len(keys) != len(first_keys):
-            missing = [k for k in first_keys if k not in keys]
-            extra = [k for k in keys if k not in first_keys]
-            parts = []
-            if missing:
-                parts.append("lacks " + ", ".join(f"'{k}'" for k in missing))
-            if extra:
-                parts.append("has " + ", ".join(f"'{k}'" for k in extra) +
-                             f", which layer '{first_label}' lacks")
-            raise ImportError_(f"layer '{label}' " + "; ".join(parts) + " (paths are matched "
-                               "by label, then id, then order)")
-        return [[p for _, p in paths] for _, paths, _ in described], [k for k, _ in first]
-    by_key = [dict(paths) for _, paths, _ in described]
-    return [[layer[k] for k in first_keys] for layer in by_key], first_keys
+        if any(p["labelled"] for _, p in first + paths):
+            raise ImportError_(f"layer '{label}' {_difference(first_label, first_keys, keys)} "
+                               "(paths are matched by label, then id, then order)")
+        layers.append([p for _, p in paths])
+    return layers, first_keys
 
 
 def _check_structure(labels, layers):
