@@ -405,3 +405,103 @@ def test_two_clones_of_one_definition_are_two_parts(tmp_path, scm_tool):
     assert "left_eye.p0.x" in params and "right-eye.p0.x" in params
     for label in ("ahead", "aside"):
         render_and_compare(tmp_path, scm_tool, svg, label, (200, 120))
+
+
+# ---- limits and hostile drawings (issue 31 items 5 and 6) -----------------
+
+import hostile_svgs  # noqa: E402  (beside this file)
+
+REFUSALS = {  # what each hostile drawing's one line says
+    "doubled uses": "g 'g15' expands to 131069 elements (clones expanded), more than the "
+                    "limit 65536 (--max-elements raises it)",
+    "use chain": "use 'u17' nests clones 17 deep, more than the limit 16 (--max-clone-depth",
+    "long path": "path 'long' has 200001 segments, more than the limit 4096 (--max-segments",
+    "self use": "use 'me' clones itself",
+    "deep groups": "an unnamed g in layer 'a' is nested 65 deep (counting through clones), more than the "
+                   "limit 64 (--max-depth",
+    "tiny arc": "path 'arc': its path data cannot be computed",
+    "huge scale": "layer 'a': big.p0.x is nan, not a finite number",
+    "nan path": "path 'nan': its path data has 'NaN L 20' at character 11",
+    "long dashes": "layer 'a', path 'dashed': its dash array has 100000 entries, libscm draws "
+                   "at most 16",
+}
+
+
+@pytest.mark.parametrize("case", sorted(REFUSALS))
+def test_hostile_drawings_are_refused_in_a_line(tmp_path, case):
+    svg = tmp_path / "hostile.svg"
+    svg.write_text(hostile_svgs.HOSTILE[case]())
+    out = tmp_path / "x.json"
+    p = importer(svg, "-o", out)
+    assert p.returncode == 1, p.stderr
+    assert REFUSALS[case] in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and "Error" not in p.stderr
+    assert not out.exists()
+
+
+def test_hostile_drawings_are_refused_quickly_in_little_memory(tmp_path):
+    """Each under a second of CPU and 100 MB (svg_import_limits.py prints
+    the figures); a loaded machine stretches wall time, not CPU time."""
+    import svg_import_limits
+    for case, (code, cpu, mb, _) in svg_import_limits.measure(tmp_path).items():
+        assert code == 1 and cpu < 1.0 and mb < 100, (case, code, cpu, mb)
+
+
+def limit_svg(tmp_path, body, defs=""):
+    svg = tmp_path / "limits.svg"
+    svg.write_text(layered_svg([("a", body)], defs))
+    return svg
+
+
+@pytest.mark.parametrize("option,value,body,said", [
+    ("--max-elements", 6, "<g>" + '<circle cx="5" cy="5" r="4"/>' * 6 + "</g>",
+     "an unnamed g in layer 'a' expands to 7 elements (clones expanded), more than the limit 6"),
+    ("--max-depth", 4, "<g><g><g><circle id='deep' cx='5' cy='5' r='4'/></g></g></g>",
+     "an unnamed g in layer 'a' is nested 5 deep (counting through clones), more than the "
+     "limit 4"),
+    ("--max-clone-depth", 1, '<circle id="c0" cx="5" cy="5" r="4"/><use id="c1" '
+     'xlink:href="#c0" x="9"/><use id="c2" xlink:href="#c1" x="9"/>',
+     "use 'c2' nests clones 2 deep, more than the limit 1"),
+    ("--max-segments", 3, '<path id="zig" d="M 0,0 L 10,10 20,0 30,10"/>',
+     "path 'zig' has 4 segments, more than the limit 3"),
+    ("--max-segments", 5, '<path id="arc" d="M 0,0 A 10 10 0 1 1 0.1,0"/>',  # once cubics
+     "layer 'a', path 'arc' has 13 segments as cubics, more than the limit 5"),
+    ("--max-points", 9, '<path id="p" d="M 0,0 L 10,10 L 20,0 L 30,10 Z"/>',
+     "path 'p' draws about 15 points (clones expanded), more than the limit 9"),
+])
+def test_each_limit_refuses_and_its_option_raises_it(tmp_path, option, value, body, said):
+    svg = limit_svg(tmp_path, body)
+    out = tmp_path / "x.json"
+    p = importer(svg, "-o", out, option, value)
+    assert p.returncode == 1 and said in p.stderr and f"({option} raises it)" in p.stderr, \
+        p.stderr
+    assert not out.exists()
+    p = importer(svg, "-o", out, option, 1000)
+    assert p.returncode == 0, p.stderr
+
+
+def test_the_byte_limit_holds_for_the_drawing_and_the_scene(tmp_path):
+    svg = DATA / "blob.svg"
+    size = svg.stat().st_size
+    out = tmp_path / "x.json"
+    p = importer(svg, "-o", out, "--max-bytes", size - 1)
+    assert p.returncode == 1 and f"the file has {size} bytes, more than the limit" in p.stderr
+    p = importer(svg, "-o", out, "--max-bytes", size)  # read, but the scene is larger
+    assert p.returncode == 1 and "the scene would be" in p.stderr and "--max-bytes" in p.stderr
+    assert not out.exists()
+    assert importer(svg, "-o", out, "--max-bytes", 10 * size).returncode == 0
+
+
+def test_limits_take_positive_numbers_and_segments_stay_the_readers(tmp_path):
+    out = tmp_path / "x.json"
+    for bad in ("0", "-3", "many"):
+        p = importer(DATA / "blob.svg", "-o", out, "--max-elements", bad)
+        assert p.returncode == 2 and "positive whole number" in p.stderr
+    p = importer(DATA / "blob.svg", "-o", out, "--max-segments", 5000)
+    assert p.returncode == 2 and "at most 4096" in p.stderr
+
+
+def test_a_mapping_file_with_nan_is_refused(tmp_path):
+    (tmp_path / "map.json").write_text('{"factors": [], "layers": {}, "model": NaN}')
+    p = importer(DATA / "blob.svg", "-o", tmp_path / "x.json", "--map", tmp_path / "map.json")
+    assert p.returncode == 1 and "NaN, which is no number JSON allows" in p.stderr

@@ -1,7 +1,7 @@
 """scm-import-svg: artists' drawings (Inkscape layers) into libscm scene files.
 
 usage: scm-import-svg DRAWING.svg [MORE.svg ...] -o SCENE.json [--map MAP.json]
-                      [--skip-unsupported] [--watch]
+                      [--skip-unsupported] [--watch] [--max-LIMIT N ...]
        scm-import-svg --map SCENE-MAP.json -o SCENE.json   (a whole scene)
 
 Each Inkscape layer (a top-level group with inkscape:groupmode="layer",
@@ -81,6 +81,27 @@ named MODEL.POINT), a draw order, clips and behaviours are copied:
                  "attach": {"parent": "body", "point": "neck"}}]}
   Then: scm-import-svg --map scene-map.json -o scene.json
 
+Limits (each the library's own where it has one; checked on the document's
+tree before anything is expanded, so a small file of clones of clones is
+refused at once; a refusal names the element, the figure and the option
+that raises it, and exits 1)
+  --max-bytes N        each drawing read and the scene written: 64 MiB, the
+                       scene reader's default (scm_file_def.max_bytes)
+  --max-depth N        elements nested, counting through clones: 64
+  --max-clone-depth N  clones of clones of ...: 16 (libscm graphics nest 16 deep)
+  --max-elements N     elements of a drawing, every clone expanded: 65536
+  --max-segments N     segments of a path, counted from its data before it is
+                       parsed and again as cubics (an arc is up to 12, a Z
+                       two): 4096, the scene reader's fixed limit, which no
+                       option raises (a larger N is a usage error)
+  --max-points N       points of a drawing's paths, clones expanded: 524288
+                       (each two parameters; the reader takes 2^20 an array)
+  Refused too, by element: a clone of itself, path data or points that are
+  no numbers (NaN, inf), numbers no float computes with (an arc of radius
+  1e-300, a scale of 1e300 twice: nothing that is not finite is written), a
+  dash array longer than libscm's 16 (an odd list counts twice), a mapping
+  file with NaN or Infinity.
+
 --watch imports again whenever a drawing or the mapping changes (with
 scm-view, which reloads the scene, a live authoring loop); Ctrl-C ends it.
 
@@ -89,6 +110,7 @@ says where), 2 usage, 3 a file that cannot be read or written.
 """
 import argparse
 import json
+import math
 import os
 import re
 import sys
@@ -99,6 +121,7 @@ import svgelements as S
 
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
 EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
+MAX_DASHES = 16  # SCM_MAX_DASHES
 JOINS = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round": "round",
          "bevel": "bevel"}
 CAPS = {"butt": "butt", "round": "round", "square": "square"}
@@ -135,6 +158,147 @@ def _what(el):
     kind = type(el).__name__.lower()
     name = _label(el) or el.id
     return f"{kind} '{name}'" if name else f"an unnamed {kind}"
+
+
+# ---- limits ----------------------------------------------------------------
+
+# The importer's limits, each the library's own where it has one, checked on
+# the document's tree before svgelements expands anything: a small file of
+# clones of clones must not take the machine. Each has an option to raise it.
+LIMITS = {
+    "bytes": 64 << 20,     # each drawing read and the scene written (scm_file_def)
+    "depth": 64,           # elements nested, through clones (SCM_MAX_FRAME_DEPTH)
+    "clone_depth": 16,     # clones of clones (graphics nest at most 16 deep)
+    "elements": 1 << 16,   # elements of a drawing, every clone expanded
+    "segments": 4096,      # segments of a path (the scene reader's own, fixed)
+    "points": 1 << 19,     # points of a drawing's paths, clones expanded: each two
+                           # parameters, and the reader takes 2^20 entries an array
+}
+OPTION = {"bytes": "--max-bytes", "depth": "--max-depth", "clone_depth": "--max-clone-depth",
+          "elements": "--max-elements", "segments": "--max-segments",
+          "points": "--max-points"}
+SEGMENTS_FIXED = 4096  # io_json_read.c's MAX_SEG: no option can raise it
+PATH_CHARS = re.compile(r"[^0-9eE.+\-\s,MmZzLlHhVvCcSsQqTtAa]")
+POINT_CHARS = re.compile(r"[^0-9eE.+\-\s,]")
+ARITY = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7}
+LOCAL = re.compile(r"^\{[^}]*\}")
+XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+
+
+def _refuse_limit(where, what, amount, key, limits, unit):
+    raise ImportError_(f"{where}: {what} {amount} {unit}, more than the limit {limits[key]} "
+                       f"({OPTION[key]} raises it)")
+
+
+def _node_name(node, ancestors=()):
+    """An element of the document's tree as the artist knows it; an unnamed
+    one by the nearest named element around it too."""
+    tag = LOCAL.sub("", str(node.tag))
+    tag = "layer" if node.get(INKSCAPE + "groupmode") == "layer" else tag
+    name = node.get(INKSCAPE + "label") or node.get("id")
+    if name:
+        return f"{tag} '{name}'"
+    named = [a for a in ancestors if a.get(INKSCAPE + "label") or a.get("id")]
+    return f"an unnamed {tag}" + (f" in {_node_name(named[-1])}" if named else "")
+
+
+def _own_segments(node, tag, where):
+    """The segments an element draws by itself (a path's counted from its
+    data without parsing it), after refusing data that is no number."""
+    if tag == "path":
+        d = node.get("d") or ""
+        bad = PATH_CHARS.search(d)
+        if bad:
+            raise ImportError_(f"{where}: its path data has '{d[bad.start():bad.start() + 8]}' "
+                               f"at character {bad.start()}, which is no number or command")
+        # At least a segment a command, and a segment takes at most as many
+        # numbers as the widest command present, each number at least one
+        # token: a bound from below in a few passes of str's own methods
+        # (the exact count is checked again after parsing).
+        counts = {c: d.count(c) for c in "MmZzLlHhVvCcSsQqTtAa"}
+        commands = sum(counts.values())
+        widest = max([ARITY.get(c.lower(), 0) for c, n in counts.items() if n] + [1])
+        tokens = len(d.replace(",", " ").split())
+        return max(commands, (tokens - commands) // widest)
+    if tag in ("polyline", "polygon"):
+        points = node.get("points") or ""
+        bad = POINT_CHARS.search(points)
+        if bad:
+            raise ImportError_(f"{where}: its points have "
+                               f"'{points[bad.start():bad.start() + 8]}' at character "
+                               f"{bad.start()}, which is no number")
+        return len(points.replace(",", " ").split()) // 2 + (tag == "polygon")
+    return {"rect": 10, "circle": 5, "ellipse": 5, "line": 1}.get(tag, 0)
+
+
+def _check_tree(name, root, limits):
+    """Refuses a drawing past a limit, naming the element, before anything
+    is expanded: one walk over the tree, each element once (a clone's
+    definition is summed, not walked again), without recursion. A clone
+    of something that contains it is refused too."""
+    ids = {node.get("id"): node for node in root.iter() if node.get("id")}
+
+    def kids(node):
+        out = list(node)
+        if LOCAL.sub("", str(node.tag)) == "use":
+            ref = node.get(XLINK_HREF) or node.get("href") or ""
+            if ref.startswith("#") and ref[1:] in ids:
+                out.append(ids[ref[1:]])
+        return out
+    done, on_path = {}, set()  # id(node) -> (elements, clone depth, segments)
+    stack = [(root, iter(kids(root)))]
+    on_path.add(id(root))
+    while stack:
+        node, pending = stack[-1]
+        child = next(pending, None)
+        if child is not None:
+            if id(child) in done:
+                continue
+            if id(child) in on_path:
+                what = "itself" if child is node else f"{_node_name(child)}, which contains it"
+                raise ImportError_(f"{name}: {_node_name(node)} clones {what} (a clone of "
+                                   "itself cannot be drawn)")
+            if len(stack) >= limits["depth"]:
+                _refuse_limit(name, f"{_node_name(child, [a for a, _ in stack])} is nested",
+                              len(stack) + 1, "depth",
+                              limits, "deep (counting through clones)")
+            on_path.add(id(child))
+            stack.append((child, iter(kids(child))))
+            continue
+        stack.pop()
+        on_path.discard(id(node))
+        named = _node_name(node, [a for a, _ in stack])
+        where = f"{name}: {named}"
+        tag = LOCAL.sub("", str(node.tag))
+        own = _own_segments(node, tag, where)
+        if own > limits["segments"]:
+            _refuse_limit(name, f"{named} has", own, "segments", limits, "segments")
+        parts = [done[id(k)] for k in kids(node)]
+        elements = 1 + sum(p[0] for p in parts)
+        clones = max([p[1] for p in parts] + [0]) + (tag == "use")
+        segments = own + sum(p[2] for p in parts)
+        if elements > limits["elements"]:
+            _refuse_limit(name, f"{named} expands to", elements, "elements", limits,
+                          "elements (clones expanded)")
+        if clones > limits["clone_depth"]:
+            _refuse_limit(name, f"{named} nests clones", clones, "clone_depth",
+                          limits, "deep")
+        if 3 * segments > limits["points"]:
+            _refuse_limit(name, f"{named} draws about", 3 * segments, "points",
+                          limits, "points (clones expanded)")
+        if tag == "path" and "a" in (node.get("d") or "").lower():
+            _check_arcs(where, node.get("d"))
+        done[id(node)] = (elements, clones, segments)
+
+
+def _check_arcs(where, d):
+    """Arcs whose radii svgelements cannot compute with (a radius of 1e-300:
+    its square is 0), refused by name before the whole drawing is parsed."""
+    try:
+        S.Path(d)
+    except (ArithmeticError, ValueError) as e:
+        raise ImportError_(f"{where}: its path data cannot be computed ({e}): an arc's radius "
+                           "too small or too large? (0 draws a straight line)") from None
 
 
 # ---- reading the layers --------------------------------------------------
@@ -201,17 +365,30 @@ def _named_by_use(inner, label, uid):
              f"{own}/{key or k}", twin) for k, (el, opacity, lab, key, twin) in enumerate(inner)]
 
 
-def _layers(paths, skip_unsupported):
+def _read(path, limits):
+    """A drawing parsed twice by svgelements (shapes reified, and not: the
+    geometry and gradients), once its tree passed the limits."""
+    try:
+        size = os.path.getsize(path)
+        if size > limits["bytes"]:
+            _refuse_limit(path, "the file has", size, "bytes", limits, "bytes")
+        root = ET.parse(path).getroot()
+        _check_tree(path, root, limits)
+        svg = S.SVG.parse(path, reify=True, parse_display_none=True)
+        twin = S.SVG.parse(path, reify=False, parse_display_none=True)
+    except (ET.ParseError, ValueError) as e:
+        raise ImportError_(f"{path}: not a readable SVG ({e})") from None
+    except ArithmeticError as e:  # past the checks: said, if not by element
+        raise ImportError_(f"{path}: its numbers cannot be computed ({e})") from None
+    except OSError as e:
+        raise ReadError(f"cannot read {path}: {e.strerror or e}") from None
+    return svg, twin, _gradient_elements(root)
+
+
+def _layers(paths, skip_unsupported, limits):
     layers, skipped, gradients = [], [], {}
     for path in paths:
-        try:
-            svg = S.SVG.parse(path, reify=True, parse_display_none=True)
-            twin = S.SVG.parse(path, reify=False, parse_display_none=True)
-            gradients[path] = _gradient_elements(ET.parse(path).getroot())
-        except (ET.ParseError, ValueError) as e:
-            raise ImportError_(f"{path}: not a readable SVG ({e})") from None
-        except OSError as e:
-            raise ReadError(f"cannot read {path}: {e.strerror or e}") from None
+        svg, twin, gradients[path] = _read(path, limits)
         for el, el_twin in zip(svg, twin):
             if isinstance(el, S.Group) and el.values.get(INKSCAPE + "groupmode") == "layer":
                 label = _label(el) or el.id or f"layer{len(layers)}"
@@ -288,7 +465,7 @@ def _number(value, default):
         return default
 
 
-def _paint(el):
+def _paint(el, where):
     """What a shape's style says, in absolute units (dashes scaled like the
     width by the transforms applied)."""
     width = getattr(el, "implicit_stroke_width", None)
@@ -298,8 +475,11 @@ def _paint(el):
     raw_width = _number(el.values.get("stroke-width", 1), 1.0)
     scale = width / raw_width if raw_width > 0 and width > 0 else 1.0
     dashes = str(el.values.get("stroke-dasharray") or "none")
-    dash_list = [] if dashes == "none" else \
-        [_number(d, 0.0) * scale for d in re.split(r"[\s,]+", dashes.strip()) if d]
+    entries = [] if dashes == "none" else [d for d in re.split(r"[\s,]+", dashes.strip()) if d]
+    if len(entries) * (1 + len(entries) % 2) > MAX_DASHES:  # an odd list counts twice
+        raise ImportError_(f"{where}: its dash array has {len(entries)} entries, libscm draws "
+                           f"at most {MAX_DASHES} (an odd list counts twice)")
+    dash_list = [_number(d, 0.0) * scale for d in entries]
     if len(dash_list) % 2:  # SVG repeats an odd list
         dash_list *= 2
     if dash_list and not any(dash_list):
@@ -397,35 +577,53 @@ def _gradient(gradients, gid, twin, where):
             "stops": out_stops}
 
 
-def _describe(label, shapes):
+def _describe(label, shapes, limits):
     """A layer's paths (key -> description) and tug points (name -> xy)."""
-    paths, tugs, order = {}, {}, []
+    paths, tugs, order, n_points = {}, {}, [], 0
     for index, (el, opacity, name, key, twin, gradients) in enumerate(shapes):
-        if name and name.startswith("tug:"):
-            # The centre of its own box, placed: exact for a circle under
-            # any transform (an affine map keeps a centre of symmetry).
-            x0, y0, x1, y1 = twin.bbox(transformed=False) or (0, 0, 0, 0)
-            c = S.Matrix(twin.transform).point_in_matrix_space(((x0 + x1) / 2, (y0 + y1) / 2))
-            tugs[_name(name[4:])] = (float(c.x), float(c.y))
-            continue
-        ops, points = _canonical(twin)
-        if not ops:
-            continue
-        key = key or f"#{index}"
-        if key in paths:
-            raise ImportError_(f"layer '{label}': two paths are called '{key}' (labels and "
-                               "ids name paths across layers: make them unique)")
-        paint = _paint(el)
-        for which in ("fill", "stroke"):  # url(#id): a gradient of the document
-            ref = re.match(r"url\(#([^)]+)\)", str(el.values.get(which) or ""))
-            if ref:
-                paint[which + "_gradient"] = _gradient(gradients, ref.group(1), twin,
-                                                       f"layer '{label}', {_what(el)}")
-                paint[which] = [0.0, 0.0, 0.0, 1.0]
-        paths[key] = dict(key=key, ops=ops, points=points, opacity=opacity,
-                          labelled=bool(name), **paint)
-        order.append(key)
+        kind = type(el).__name__.lower()
+        where = f"layer '{label}', " + (f"{kind} '{key}'" if key else f"an unnamed {kind}")
+        try:
+            n_points += _describe_one(where, index, el, opacity, name, key, twin, gradients,
+                                      paths, tugs, order, limits)
+        except (ArithmeticError, ValueError) as e:  # numbers past what floats hold
+            raise ImportError_(f"{where}: its numbers cannot be computed ({e})") from None
+        if n_points > limits["points"]:
+            _refuse_limit(f"layer '{label}'", "draws", n_points, "points", limits,
+                          f"points (at {where})")
     return [(k, paths[k]) for k in order], tugs
+
+
+def _describe_one(where, index, el, opacity, name, key, twin, gradients, paths, tugs, order,
+                  limits):
+    """One shape of a layer into paths or tugs; the points it added."""
+    if name and name.startswith("tug:"):
+        # The centre of its own box, placed: exact for a circle under
+        # any transform (an affine map keeps a centre of symmetry).
+        x0, y0, x1, y1 = twin.bbox(transformed=False) or (0, 0, 0, 0)
+        c = S.Matrix(twin.transform).point_in_matrix_space(((x0 + x1) / 2, (y0 + y1) / 2))
+        tugs[_name(name[4:])] = (float(c.x), float(c.y))
+        return 0
+    ops, points = _canonical(twin)
+    if not ops:
+        return 0
+    if len(ops) > limits["segments"]:  # arcs become up to 12 cubics, Z two segments
+        raise ImportError_(f"{where} has {len(ops)} segments as cubics, more than the limit "
+                           f"{limits['segments']} ({OPTION['segments']} raises it)")
+    key = key or f"#{index}"
+    if key in paths:
+        raise ImportError_(f"{where}: two paths are called '{key}' (labels and "
+                           "ids name paths across layers: make them unique)")
+    paint = _paint(el, where)
+    for which in ("fill", "stroke"):  # url(#id): a gradient of the document
+        ref = re.match(r"url\(#([^)]+)\)", str(el.values.get(which) or ""))
+        if ref:
+            paint[which + "_gradient"] = _gradient(gradients, ref.group(1), twin, where)
+            paint[which] = [0.0, 0.0, 0.0, 1.0]
+    paths[key] = dict(key=key, ops=ops, points=points, opacity=opacity,
+                      labelled=bool(name), **paint)
+    order.append(key)
+    return len(points)
 
 
 def _parts(keys):
@@ -541,12 +739,17 @@ def _space(labels, mapping):
 
 class _Params:
     """Parameters with a value per layer; a number the same in every layer
-    stays a constant of the graphic."""
+    stays a constant of the graphic. Nothing that is not finite passes."""
 
-    def __init__(self, n_layers):
-        self.names, self.values = [], [[] for _ in range(n_layers)]
+    def __init__(self, labels):
+        self.labels = labels
+        self.names, self.values = [], [[] for _ in labels]
 
     def add(self, name, per_layer):
+        for label, v in zip(self.labels, per_layer):
+            if not math.isfinite(v):
+                raise ImportError_(f"layer '{label}': {name} is {v}, not a finite number (a "
+                                   "transform, coordinate, width or colour out of range)")
         if max(per_layer) - min(per_layer) < 1e-12:
             return round(per_layer[0], 9)
         self.names.append(name)
@@ -579,16 +782,18 @@ def _paint_item(params, name, per, which, key, labels):
     return out
 
 
-def build_model(paths, mapping=None, skip_unsupported=False, name="drawing"):
+def build_model(paths, mapping=None, skip_unsupported=False, name="drawing", limits=None):
     """One model from the drawings at paths: (its factors, the model (a dict
-    of the scene file's), what was skipped: [(layer, element, why)])."""
-    raw, skipped = _layers(paths, skip_unsupported)
-    described = [(label,) + _describe(label, shapes) for label, shapes in raw]
+    of the scene file's), what was skipped: [(layer, element, why)]).
+    limits: LIMITS, or some of them raised."""
+    limits = dict(LIMITS, **(limits or {}))
+    raw, skipped = _layers(paths, skip_unsupported, limits)
+    described = [(label,) + _describe(label, shapes, limits) for label, shapes in raw]
     labels = [d[0] for d in described]
     layers, keys = _match([(label, paths, tugs) for label, paths, tugs in described])
     _check_structure(labels, layers)
     factors, order = _space(labels, mapping)
-    params = _Params(len(layers))
+    params = _Params(labels)
     items, tugs = [], []
     for i, key in enumerate(keys):
         items.append({"path": _path_item(params, _name(key), [layer[i] for layer in layers],
@@ -639,21 +844,21 @@ def _path_item(params, name, per, key, labels):
     return item
 
 
-def build_scene(paths, mapping=None, skip_unsupported=False, base="."):
+def build_scene(paths, mapping=None, skip_unsupported=False, base=".", limits=None):
     """The scene (a dict, the JSON document) and what was skipped. With a
     mapping that lists "models", each model comes from its own drawings
     (paths relative to `base`, the mapping file's folder) over the scene
     factors it names; else one model from the drawings at paths."""
     if isinstance(mapping, dict) and "models" in mapping:
-        return _whole_scene(mapping, skip_unsupported, base)
+        return _whole_scene(mapping, skip_unsupported, base, limits)
     name = mapping.get("model", "drawing") if isinstance(mapping, dict) else "drawing"
-    factors, model, skipped = build_model(paths, mapping, skip_unsupported, name)
+    factors, model, skipped = build_model(paths, mapping, skip_unsupported, name, limits)
     return {"format": "scm-scene", "version": 1, "factors": factors, "models": [model],
             "tug_points": [{"name": t["name"], "model": name, "point": t["name"]}
                            for t in model["graphic"]["tug_points"]]}, skipped
 
 
-def _whole_scene(mapping, skip_unsupported, base):
+def _whole_scene(mapping, skip_unsupported, base, limits):
     """Several models sharing the mapping's factors: each from its drawings,
     with its placement and attachment; the scene's tug points, draw order
     and behaviours as the mapping gives them (by default every model's tug
@@ -673,7 +878,8 @@ def _whole_scene(mapping, skip_unsupported, base):
         try:
             _, model, bad = build_model([os.path.join(base, p) for p in svgs],
                                         {"factors": [factors[f] for f in m["factors"]],
-                                         "layers": m["layers"]}, skip_unsupported, name)
+                                         "layers": m["layers"]}, skip_unsupported, name,
+                                        limits)
         except ImportError_ as e:
             raise ImportError_(f"model '{name}': {e}") from None
         for key in ("placement", "attach"):
@@ -693,13 +899,19 @@ def _whole_scene(mapping, skip_unsupported, base):
 
 # ---- the command ----------------------------------------------------------
 
-def _write(path, scene):
-    """Atomically: a temporary file beside it, renamed over it."""
+def _write(path, scene, limits):
+    """Atomically: a temporary file beside it, renamed over it; nothing past
+    the byte limit, nothing that is not a finite number."""
+    try:
+        text = json.dumps(scene, indent=1, allow_nan=False) + "\n"  # ASCII: bytes = chars
+    except ValueError as e:  # the checks above let no NaN through: a last guard
+        raise ImportError_(f"{path}: the scene would hold a number JSON cannot ({e})") from None
+    if len(text) > limits["bytes"]:
+        _refuse_limit(path, "the scene would be", len(text), "bytes", limits, "bytes")
     temp = f"{path}.tmp-{os.getpid()}"
     try:
         with open(temp, "w") as f:
-            json.dump(scene, f, indent=1)
-            f.write("\n")
+            f.write(text)
         os.replace(temp, path)
     except OSError as e:
         try:
@@ -709,6 +921,14 @@ def _write(path, scene):
         raise ReadError(f"cannot write {path}: {e.strerror or e}") from None
 
 
+def _no_constant(name):
+    raise ImportError_(f"the mapping file has {name}, which is no number JSON allows")
+
+
+def _limits(args):
+    return {key: getattr(args, "max_" + key) for key in LIMITS}
+
+
 def _run(args):
     """One import; returns the exit code, having said what happened."""
     try:
@@ -716,17 +936,18 @@ def _run(args):
         if args.map:
             try:
                 with open(args.map) as f:
-                    mapping = json.load(f)
+                    mapping = json.load(f, parse_constant=_no_constant)
             except json.JSONDecodeError as e:
                 raise ImportError_(f"{args.map}:{e.lineno}:{e.colno}: {e.msg}") from None
             except OSError as e:
                 raise ReadError(f"cannot read {args.map}: {e.strerror or e}") from None
         if not args.drawings and not (isinstance(mapping, dict) and "models" in mapping):
             raise Usage("give the drawings, or a mapping file that lists \"models\"")
+        limits = _limits(args)
         scene, skipped = build_scene(args.drawings, mapping, args.skip_unsupported,
                                      os.path.dirname(os.path.abspath(args.map)) if args.map
-                                     else ".")
-        _write(args.output, scene)
+                                     else ".", limits)
+        _write(args.output, scene, limits)
     except Usage as e:
         print(f"scm-import-svg: {e}", file=sys.stderr)
         return EXIT_USAGE
@@ -763,6 +984,16 @@ def _stamp(args):
     return [os.path.getmtime(f) if os.path.exists(f) else None for f in files]
 
 
+def _positive(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a positive whole number")
+    return value
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="scm-import-svg",
                                      formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -775,10 +1006,17 @@ def main(argv=None):
                         help="leave out what cannot be drawn (listed) instead of refusing")
     parser.add_argument("--watch", action="store_true",
                         help="import again whenever a drawing or the mapping changes")
+    for key, default in LIMITS.items():
+        parser.add_argument(OPTION[key], dest="max_" + key, type=_positive, default=default,
+                            metavar="N", help=f"limit (default {default}; see Limits)")
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:
         return EXIT_USAGE if e.code else 0
+    if args.max_segments > SEGMENTS_FIXED:
+        print(f"scm-import-svg: --max-segments {args.max_segments}: at most {SEGMENTS_FIXED}, "
+              "the scene reader's own limit", file=sys.stderr)
+        return EXIT_USAGE
     status = _run(args)
     if not args.watch:
         return status
