@@ -242,35 +242,94 @@ def test_a_whole_scene_from_one_mapping(tmp_path, scm_tool):
     assert importer("-o", out).returncode == 2  # neither drawings nor a scene mapping
 
 
+class Lines:
+    """A child's output read line by line as it comes; next_matching waits
+    for the line it expects (a guard against a hang only: a minute)."""
+
+    def __init__(self, stream):
+        import queue
+        import threading
+        self.queue = queue.Queue()
+        threading.Thread(target=self._pump, args=(stream,), daemon=True).start()
+
+    def _pump(self, stream):
+        for line in stream:
+            self.queue.put(line)
+        self.queue.put(None)
+
+    def next_matching(self, text):
+        import queue
+        while True:
+            try:
+                line = self.queue.get(timeout=60)
+            except queue.Empty:
+                pytest.fail(f"no line with {text!r} in a minute")
+            assert line is not None, f"the output ended before a line with {text!r}"
+            if text in line:
+                return line
+
+
 def test_watch_imports_again_on_change(tmp_path):
     import signal
-    import time
     svg = tmp_path / "blob.svg"
     svg.write_text((DATA / "blob.svg").read_text())
     out = tmp_path / "blob.json"
     proc = subprocess.Popen([sys.executable, str(IMPORTER), svg, "-o", out, "--watch"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    said, errors = Lines(proc.stdout), Lines(proc.stderr)
     try:
-        for _ in range(100):
-            if out.exists():
-                break
-            time.sleep(0.05)
+        said.next_matching("tug points")  # the first import
         first = out.read_text()
-        time.sleep(1.1)  # a new modification time
         svg.write_text(svg.read_text().replace("#d4553a", "#00aa00"))
-        for _ in range(60):
-            time.sleep(0.1)
-            if out.read_text() != first:
-                break
-        assert out.read_text() != first  # imported again
+        said.next_matching("tug points")  # imported again
+        assert out.read_text() != first
         svg.write_text("<svg><g")  # a broken save: said, and the watch goes on
-        time.sleep(1.2)
+        assert "Traceback" not in errors.next_matching("not a readable SVG")
         assert proc.poll() is None
+        svg.write_text((DATA / "blob.svg").read_text())
+        said.next_matching("tug points")
+        assert out.read_text() == first
     finally:
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=10)
+        proc.wait(timeout=60)
     assert proc.returncode == 0
-    assert "not a readable SVG" in err and "Traceback" not in err
+
+
+def watch_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("svg_import_under_test", IMPORTER)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_watch_waits_for_a_file_to_settle_and_retries_a_half_written_one():
+    """The files' stamps as a scripted editor leaves them: a change (A to
+    B), another before it settles (C), read while it is being written
+    again (the read fails, the stamp moves to D: not said), then D settles
+    and reads whole."""
+    m = watch_module()
+    script = iter(["B", "B", "C", "C", "C", "C",   # settled at C: read
+                   "D",                                 # changed under the read
+                   "D", "D", "D", "D",                  # settled: read again
+                   "D"])                                # unchanged after it
+    state = {"now": None}
+
+    def stamp(args):
+        try:
+            state["now"] = next(script)
+        except StopIteration:
+            raise KeyboardInterrupt from None  # the script ran out: Ctrl-C
+        return state["now"]
+    reads, said = [], []
+
+    def attempt(args):
+        reads.append(state["now"])
+        return (1, [("err", "not a readable SVG")]) if len(reads) == 1 else \
+            (0, [("out", "tug points")])
+    with pytest.raises(KeyboardInterrupt):
+        m._watch(None, "A", stamp=stamp, attempt=attempt, sleep=lambda s: None, say=said.extend)
+    assert reads == ["C", "D"] and said == [("out", "tug points")]
 
 
 # Every shape under every kind of transform, in two layers that differ only

@@ -103,7 +103,10 @@ that raises it, and exits 1)
   file with NaN or Infinity.
 
 --watch imports again whenever a drawing or the mapping changes (with
-scm-view, which reloads the scene, a live authoring loop); Ctrl-C ends it.
+scm-view, which reloads the scene, a live authoring loop), once the files
+have not changed for 0.3 s (an editor may save in several writes); an
+import that fails while a file changes under it is tried again, not
+reported. Ctrl-C ends it.
 
 Exit codes: 0 written, 1 refused (the drawing or the mapping: the message
 says where), 2 usage, 3 a file that cannot be read or written.
@@ -929,8 +932,8 @@ def _limits(args):
     return {key: getattr(args, "max_" + key) for key in LIMITS}
 
 
-def _run(args):
-    """One import; returns the exit code, having said what happened."""
+def _attempt(args):
+    """One import: (its exit code, what to say: [(stream, line)])."""
     try:
         mapping = None
         if args.map:
@@ -949,28 +952,40 @@ def _run(args):
                                      else ".", limits)
         _write(args.output, scene, limits)
     except Usage as e:
-        print(f"scm-import-svg: {e}", file=sys.stderr)
-        return EXIT_USAGE
+        return EXIT_USAGE, [(sys.stderr, f"scm-import-svg: {e}")]
     except ImportError_ as e:
-        print(f"scm-import-svg: {e}", file=sys.stderr)
-        return EXIT_REFUSED
+        return EXIT_REFUSED, [(sys.stderr, f"scm-import-svg: {e}")]
     except ReadError as e:
-        print(f"scm-import-svg: {e}", file=sys.stderr)
-        return EXIT_IO
+        return EXIT_IO, [(sys.stderr, f"scm-import-svg: {e}")]
     except Exception as e:  # noqa: BLE001 -- never a traceback for an artist
-        print(f"scm-import-svg: cannot import {', '.join(args.drawings)}: "
-              f"{type(e).__name__}: {e}", file=sys.stderr)
-        return EXIT_REFUSED
-    for layer, what, why in skipped:
-        print(f"scm-import-svg: skipped {what} in layer '{layer}' ({why})", file=sys.stderr)
+        return EXIT_REFUSED, [(sys.stderr, f"scm-import-svg: cannot import "
+                               f"{', '.join(args.drawings)}: {type(e).__name__}: {e}")]
+    said = [(sys.stderr, f"scm-import-svg: skipped {what} in layer '{layer}' ({why})")
+            for layer, what, why in skipped]
     for model in scene["models"]:
-        print(f"{args.output}: model {model['name']}: {len(model['vertices'])} configurations, "
-              f"{len(model['parameters'])} parameters, {len(model['graphic']['items'])} paths")
-    print(f"{args.output}: tug points {', '.join(t['name'] for t in scene['tug_points'])}")
-    return 0
+        said.append((sys.stdout, f"{args.output}: model {model['name']}: "
+                     f"{len(model['vertices'])} configurations, {len(model['parameters'])} "
+                     f"parameters, {len(model['graphic']['items'])} paths"))
+    said.append((sys.stdout, f"{args.output}: tug points "
+                 f"{', '.join(t['name'] for t in scene['tug_points'])}"))
+    return 0, said
+
+
+def _say(said):
+    for stream, line in said:
+        print(line, file=stream, flush=True)  # flushed: a watcher's reader waits for it
+
+
+def _run(args):
+    """One import; returns the exit code, having said what happened."""
+    code, said = _attempt(args)
+    _say(said)
+    return code
 
 
 def _stamp(args):
+    """What a change of the watched files changes: each one's modification
+    time to the nanosecond, size and inode (a save by renaming)."""
     files = list(args.drawings) + ([args.map] if args.map else [])
     try:
         with open(args.map) as f:  # a whole scene's drawings too
@@ -981,7 +996,42 @@ def _stamp(args):
                                                           else [svgs])]
     except (OSError, TypeError, ValueError, AttributeError):
         pass
-    return [os.path.getmtime(f) if os.path.exists(f) else None for f in files]
+    stamps = []
+    for name in files:
+        try:
+            st = os.stat(name)
+            stamps.append((name, st.st_mtime_ns, st.st_size, st.st_ino))
+        except (OSError, TypeError, ValueError):
+            stamps.append((name, None))
+    return stamps
+
+
+WATCH_POLL = 0.1    # seconds between looks at the files
+WATCH_SETTLE = 3    # looks in a row without a change before a file is read
+
+
+def _watch(args, seen, stamp=_stamp, attempt=_attempt, sleep=time.sleep, say=_say):
+    """Imports again whenever the files change, once they have settled (an
+    editor may write a file in several steps); an import that fails while
+    the files changed under it is not said but tried again once they
+    settle. seen: the stamps the last import read (taken before it, so that
+    a save during it counts). Ends at Ctrl-C (KeyboardInterrupt)."""
+    while True:
+        sleep(WATCH_POLL)
+        now = stamp(args)
+        if now == seen:
+            continue
+        quiet = 0
+        while quiet < WATCH_SETTLE:
+            sleep(WATCH_POLL)
+            later = stamp(args)
+            quiet = quiet + 1 if later == now else 0
+            now = later
+        code, said = attempt(args)
+        seen = now
+        if code != 0 and stamp(args) != now:
+            continue  # read while still being written: the next round reads it whole
+        say(said)
 
 
 def _positive(text):
@@ -1017,17 +1067,12 @@ def main(argv=None):
         print(f"scm-import-svg: --max-segments {args.max_segments}: at most {SEGMENTS_FIXED}, "
               "the scene reader's own limit", file=sys.stderr)
         return EXIT_USAGE
+    seen = _stamp(args) if args.watch else None  # before the import: a save during it counts
     status = _run(args)
     if not args.watch:
         return status
-    seen = _stamp(args)
     try:
-        while True:
-            time.sleep(0.5)
-            now = _stamp(args)
-            if now != seen:
-                seen = now
-                _run(args)
+        _watch(args, seen)
     except KeyboardInterrupt:
         return 0
 
