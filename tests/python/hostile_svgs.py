@@ -61,6 +61,14 @@ def long_dashes(n=100000):
                         f'stroke-dasharray:{dashes}"/>') + "</svg>"
 
 
+def backtracking_transform():
+    """A long transform argument that fails: a pattern that backtracks
+    would take years (the fuzz target found one in the importer)."""
+    return HEAD + layer(f'<path id="turned" transform="rotate({"1" * 40}x)" d="M 0,0 L 1,1"/>') \
+        + "</svg>"
+
+
 HOSTILE = {"doubled uses": doubled_uses, "use chain": use_chain, "long path": long_path,
            "self use": self_use, "deep groups": deep_groups, "tiny arc": tiny_arc,
-           "huge scale": huge_scale, "nan path": nan_path, "long dashes": long_dashes}
+           "huge scale": huge_scale, "nan path": nan_path, "long dashes": long_dashes,
+           "backtracking": backtracking_transform}

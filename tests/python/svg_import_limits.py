@@ -64,7 +64,8 @@ def main():
             ok = code == 1 and cpu < CPU_SECONDS and mb < MEGABYTES
             failed += not ok
             print(f"svg-import {case:13s} {size:8d} bytes: exit {code}, {cpu:.2f} s CPU, "
-                  f"{mb:.0f} MB{'' if ok else '  TOO MUCH'}: {err.strip()[:100]}")
+                  f"{mb:.0f} MB{'' if ok else '  TOO MUCH'}: "
+                  f"{err.strip().replace(folder + '/', '')[:110]}")
     print(f"svg-import limits: {len(hostile_svgs.HOSTILE) - failed} passed, {failed} failed "
           f"(each refusal under {CPU_SECONDS:g} s CPU and {MEGABYTES} MB)")
     return 1 if failed else 0

@@ -483,6 +483,8 @@ REFUSALS = {  # what each hostile drawing's one line says
     "nan path": "path 'nan': its path data has 'NaN L 20' at character 11",
     "long dashes": "layer 'a', path 'dashed': its dash array has 100000 entries, libscm draws "
                    "at most 16",
+    "backtracking": "path 'turned': its transform has 'rotate(11111111111111111', which is "
+                    "no transform of numbers",
 }
 
 
@@ -564,3 +566,33 @@ def test_a_mapping_file_with_nan_is_refused(tmp_path):
     (tmp_path / "map.json").write_text('{"factors": [], "layers": {}, "model": NaN}')
     p = importer(DATA / "blob.svg", "-o", tmp_path / "x.json", "--map", tmp_path / "map.json")
     assert p.returncode == 1 and "NaN, which is no number JSON allows" in p.stderr
+
+
+def test_random_drawings_import_whole_or_are_refused_in_a_line():
+    """The fuzz target's property (fuzz_svg_import.py, a minute in
+    scripts/test) on a few dozen random drawings and command lines."""
+    import tempfile
+    from hypothesis import HealthCheck, given, settings
+    import fuzz_svg_import as fuzz
+    module = fuzz.load_importer()
+
+    @settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(fuzz.drawings(), fuzz.OPTIONS)
+    def one(text, options):
+        with tempfile.TemporaryDirectory() as folder:
+            fuzz.check(module, text, folder, options)
+    one()
+
+
+@pytest.mark.parametrize("name,options,said", [
+    ("rotate-nan", [], "circle: its transform has 'rotate(NaN)', which is no transform"),
+    ("infinite-length", [], "rect 'tug:eye': its y is 'inf', which is no finite length"),
+    ("numpy-warning", ["--max-segments", "8"], "path 'a b' has 14 segments as cubics"),
+])
+def test_what_the_fuzz_target_found_is_refused_in_a_line(tmp_path, name, options, said):
+    """Drawings the fuzz target made (tests/python/data/fuzz): svgelements
+    raised IndexError on the first two; numpy warned on stderr before the
+    third's refusal."""
+    p = importer(DATA / "fuzz" / f"{name}.svg", "-o", tmp_path / "x.json", *options)
+    assert p.returncode == 1 and said in p.stderr, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr

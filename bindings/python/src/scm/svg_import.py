@@ -97,7 +97,10 @@ that raises it, and exits 1)
   --max-points N       points of a drawing's paths, clones expanded: 524288
                        (each two parameters; the reader takes 2^20 an array)
   Refused too, by element: a clone of itself, path data or points that are
-  no numbers (NaN, inf), numbers no float computes with (an arc of radius
+  no numbers (NaN, inf), a path that does not start with a move, a
+  transform that is not matrix/translate/scale/rotate/skewX/skewY of the
+  right count of numbers, a length (x, y, width, r, ...) that is no finite
+  number, numbers no float computes with (an arc of radius
   1e-300, a scale of 1e300 twice: nothing that is not finite is written), a
   dash array longer than libscm's 16 (an odd list counts twice), a mapping
   file with NaN or Infinity.
@@ -112,6 +115,7 @@ Exit codes: 0 written, 1 refused (the drawing or the mapping: the message
 says where), 2 usage, 3 a file that cannot be read or written.
 """
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -121,6 +125,16 @@ import time
 import xml.etree.ElementTree as ET
 
 import svgelements as S
+
+
+def _quiet_numbers():
+    """numpy silent about overflows (svgelements computes with numpy when
+    it is there; without it, nothing warns)."""
+    try:
+        import numpy
+    except ImportError:
+        return contextlib.nullcontext()
+    return numpy.errstate(all="ignore")
 
 INKSCAPE = "{http://www.inkscape.org/namespaces/inkscape}"
 EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
@@ -183,6 +197,14 @@ OPTION = {"bytes": "--max-bytes", "depth": "--max-depth", "clone_depth": "--max-
 SEGMENTS_FIXED = 4096  # io_json_read.c's MAX_SEG: no option can raise it
 PATH_CHARS = re.compile(r"[^0-9eE.+\-\s,MmZzLlHhVvCcSsQqTtAa]")
 POINT_CHARS = re.compile(r"[^0-9eE.+\-\s,]")
+# Linear expressions only: a transform's arguments are taken between its
+# parentheses and counted as numbers, then what is left must be separators
+# (a pattern of numbers with optional separators between them backtracks
+# exponentially on a long argument that fails, as the fuzz target found).
+NUM = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+TRANSFORM = re.compile(r"\s*(matrix|translate|scale|rotate|skewX|skewY)\s*\(([^()]*)\)\s*,?")
+TRANSFORM_ARGS = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3),
+                  "skewX": (1,), "skewY": (1,)}
 ARITY = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7}
 LOCAL = re.compile(r"^\{[^}]*\}")
 XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
@@ -205,6 +227,41 @@ def _node_name(node, ancestors=()):
     return f"an unnamed {tag}" + (f" in {_node_name(named[-1])}" if named else "")
 
 
+def _check_transforms(node, where):
+    """Transforms of numbers only, each with its count of them (svgelements
+    fails on rotate(NaN) or rotate())."""
+    for attr in ("transform", "gradientTransform", "patternTransform"):
+        text = node.get(attr)
+        if text is None:
+            continue
+        at = 0
+        while at < len(text) and not text[at:].isspace():
+            m = TRANSFORM.match(text, at)
+            count = len(NUM.findall(m.group(2))) if m else -1
+            if not m or count not in TRANSFORM_ARGS[m.group(1)] or \
+                    NUM.sub("", m.group(2)).strip(" \t\r\n,"):
+                raise ImportError_(f"{where}: its {attr} has '{text[at:at + 24].strip()}', "
+                                   "which is no transform of numbers (matrix, translate, "
+                                   "scale, rotate, skewX, skewY)")
+            at = m.end()
+
+
+LENGTH = re.compile(r"\s*(" + NUM.pattern + r")\s*(px|mm|cm|in|pt|pc|em|ex|%)?\s*")
+GEOMETRY = ("x", "y", "width", "height", "cx", "cy", "r", "rx", "ry", "x1", "y1", "x2", "y2")
+
+
+def _check_lengths(node, where):
+    """Geometry attributes that are finite lengths (svgelements fails on a
+    clone at x="1e999" or x="")."""
+    for attr in GEOMETRY:
+        text = node.get(attr)
+        if text is None or text == "auto":
+            continue
+        m = LENGTH.fullmatch(text)
+        if not m or not math.isfinite(float(m.group(1))):
+            raise ImportError_(f"{where}: its {attr} is '{text[:24]}', which is no finite length")
+
+
 def _own_segments(node, tag, where):
     """The segments an element draws by itself (a path's counted from its
     data without parsing it), after refusing data that is no number."""
@@ -214,6 +271,9 @@ def _own_segments(node, tag, where):
         if bad:
             raise ImportError_(f"{where}: its path data has '{d[bad.start():bad.start() + 8]}' "
                                f"at character {bad.start()}, which is no number or command")
+        if d.strip() and d.strip()[0] not in "Mm":
+            raise ImportError_(f"{where}: its path data starts with '{d.strip()[:8]}', not "
+                               "with a move (M)")
         # At least a segment a command, and a segment takes at most as many
         # numbers as the widest command present, each number at least one
         # token: a bound from below in a few passes of str's own methods
@@ -273,6 +333,8 @@ def _check_tree(name, root, limits):
         named = _node_name(node, [a for a, _ in stack])
         where = f"{name}: {named}"
         tag = LOCAL.sub("", str(node.tag))
+        _check_transforms(node, where)
+        _check_lengths(node, where)
         own = _own_segments(node, tag, where)
         if own > limits["segments"]:
             _refuse_limit(name, f"{named} has", own, "segments", limits, "segments")
@@ -790,8 +852,11 @@ def build_model(paths, mapping=None, skip_unsupported=False, name="drawing", lim
     of the scene file's), what was skipped: [(layer, element, why)]).
     limits: LIMITS, or some of them raised."""
     limits = dict(LIMITS, **(limits or {}))
-    raw, skipped = _layers(paths, skip_unsupported, limits)
-    described = [(label,) + _describe(label, shapes, limits) for label, shapes in raw]
+    # A number past what floats hold is refused by name (_Params.add):
+    # numpy's warnings about it on the way would be lines nobody asked for.
+    with _quiet_numbers():
+        raw, skipped = _layers(paths, skip_unsupported, limits)
+        described = [(label,) + _describe(label, shapes, limits) for label, shapes in raw]
     labels = [d[0] for d in described]
     layers, keys = _match([(label, paths, tugs) for label, paths, tugs in described])
     _check_structure(labels, layers)
