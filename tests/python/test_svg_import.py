@@ -596,3 +596,15 @@ def test_what_the_fuzz_target_found_is_refused_in_a_line(tmp_path, name, options
     p = importer(DATA / "fuzz" / f"{name}.svg", "-o", tmp_path / "x.json", *options)
     assert p.returncode == 1 and said in p.stderr, p.stderr
     assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_a_skipped_text_is_named_by_its_own_id_and_its_x_list_is_no_length(tmp_path):
+    """A tspan's x lists a length a character: not a length to refuse; the
+    skipped text is named by its id, not by its layer's label (which
+    svgelements copies into it)."""
+    svg = limit_svg(tmp_path, '<text id="title" x="10" y="20"><tspan x="10 16 22" y="20">abc'
+                              '</tspan></text><rect id="r" x="1" y="2" width="30" height="20"/>')
+    p = importer(svg, "-o", tmp_path / "x.json", "--skip-unsupported")
+    assert p.returncode == 0, p.stderr
+    assert "skipped text 'title' in layer 'a' (text)" in p.stderr
+    assert "text 'a'" not in p.stderr  # (svgelements gives the tspan as a text of its own)

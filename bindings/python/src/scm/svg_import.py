@@ -170,10 +170,12 @@ def _label(el):
     return el.values.get(INKSCAPE + "label") or el.values.get("inkscape:label")
 
 
-def _what(el):
-    """An element as the artist knows it: its label, else its id."""
+def _what(el, name=""):
+    """An element as the artist knows it: by name, its own label or id as
+    _walk found them (None: it has neither; svgelements copies a group's
+    label into its children), else by its label, else its id."""
     kind = type(el).__name__.lower()
-    name = _label(el) or el.id
+    name = (_label(el) or el.id) if name == "" else name
     return f"{kind} '{name}'" if name else f"an unnamed {kind}"
 
 
@@ -248,6 +250,9 @@ def _check_transforms(node, where):
 
 LENGTH = re.compile(r"\s*(" + NUM.pattern + r")\s*(px|mm|cm|in|pt|pc|em|ex|%)?\s*")
 GEOMETRY = ("x", "y", "width", "height", "cx", "cy", "r", "rx", "ry", "x1", "y1", "x2", "y2")
+# Where those are single lengths (a text's x may list one a character).
+SINGLE_LENGTHS = {"svg", "rect", "circle", "ellipse", "line", "use", "image", "symbol",
+                  "linearGradient", "radialGradient"}
 
 
 def _check_lengths(node, where):
@@ -334,7 +339,8 @@ def _check_tree(name, root, limits):
         where = f"{name}: {named}"
         tag = LOCAL.sub("", str(node.tag))
         _check_transforms(node, where)
-        _check_lengths(node, where)
+        if tag in SINGLE_LENGTHS:
+            _check_lengths(node, where)
         own = _own_segments(node, tag, where)
         if own > limits["segments"]:
             _refuse_limit(name, f"{named} has", own, "segments", limits, "segments")
@@ -411,7 +417,7 @@ def _walk(el, twin, opacity, parent_opacity, parent_label, out, skipped):
             continue
         why = _unsupported(child)
         if why:
-            skipped.append((child, why))
+            skipped.append((child, why, label or child.id))
             continue
         out.append((child, opacity * _own_opacity(child, parent_opacity), label,
                     label or child.id, child_twin))
@@ -461,14 +467,14 @@ def _layers(paths, skip_unsupported, limits):
                 _walk(el, el_twin, _own_opacity(el, 1.0),
                       float(el.values.get("opacity", 1.0) or 1.0), _label(el), shapes, bad)
                 shapes = [entry + (gradients[path],) for entry in shapes]
-                skipped += [(label, e, why) for e, why in bad]
+                skipped += [(label, _what(e, name), why) for e, why, name in bad]
                 layers.append((label, shapes))
     if not layers:
         raise ImportError_("no Inkscape layers (groups with inkscape:groupmode=\"layer\")")
     if skipped and not skip_unsupported:
-        label, el, why = skipped[0]
+        label, what, why = skipped[0]
         more = f" (and {len(skipped) - 1} more)" if len(skipped) > 1 else ""
-        raise ImportError_(f"layer '{label}': {_what(el)} ({why}) cannot be drawn by libscm"
+        raise ImportError_(f"layer '{label}': {what} ({why}) cannot be drawn by libscm"
                            f"{more}: {FIX[why]}, or pass --skip-unsupported")
     return layers, skipped
 
@@ -885,7 +891,7 @@ def build_model(paths, mapping=None, skip_unsupported=False, name="drawing", lim
     model = {"name": name, "factors": [f["name"] for f in factors],
              "parameters": params.names, "vertices": [params.values[li] for li in order],
              "graphic": {"items": items, "tug_points": tugs}}
-    return factors, model, [(layer, _what(el), why) for layer, el, why in skipped]
+    return factors, model, skipped
 
 
 def _path_item(params, name, per, key, labels):
