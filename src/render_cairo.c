@@ -302,8 +302,17 @@ scm_status scm_cairo_write_file(const scm_display_list *dl, scm_image_format for
 {
     static const char fn[] = "scm_cairo_write_file";
     image_job job;
+    scm_render_options o;
+    scm_status st;
     SCM__CHECK_PARAM(err, fn, dl, "list");
     SCM__CHECK_ARG(err, fn, path);
+    /* Every option is checked before the temporary file is made: a refused
+     * one is the option's error, wherever path points, and leaves nothing. */
+    if ((st = read_options(opts, &o, fn, err)) != SCM_OK)
+        return st;
+    if (format != SCM_FORMAT_PNG && format != SCM_FORMAT_SVG && format != SCM_FORMAT_PDF)
+        return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: unknown image format %d", fn,
+                         (int)format);
     job.dl = dl;
     job.format = format;
     job.opts = opts;

@@ -9,6 +9,8 @@
  * them before committing). */
 #include "support.h"
 
+#include <dirent.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -200,6 +202,55 @@ static void streams_fit_and_errors(void **unused)
     scene_free(&s);
 }
 
+/* How many entries of output_dir begin with prefix. */
+static int entries_starting(const char *prefix)
+{
+    DIR *d = opendir(output_dir);
+    struct dirent *e;
+    int n = 0;
+    assert_non_null(d);
+    while ((e = readdir(d)) != NULL)
+        n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    closedir(d);
+    return n;
+}
+
+/* A refused option or format is the option's error before any file is
+ * touched: where the folder cannot hold a temporary file (it does not
+ * exist: independent of permissions, root included) it was an I/O error,
+ * and where it can, nothing is left beside the target. */
+static void write_file_checks_options_first(void **unused)
+{
+    scene s;
+    scm_display_list *dl;
+    scm_render_options bad_size = scm_render_default_options(),
+                       bad_margin = scm_render_default_options();
+    char beside[1024];
+    const char *paths[2];
+    int i;
+    scm_error err;
+    (void)unused;
+    bad_size.width = 0;
+    bad_margin.margin = 200;
+    snprintf(beside, sizeof beside, "%s/refused-option.png", output_dir);
+    paths[0] = "/nonexistent/dir/x.png";
+    paths[1] = beside;
+    scene_build(6, &s);
+    dl = render(&s);
+    for (i = 0; i < 2; i++) {
+        expect_error(&err, scm_cairo_write_file(dl, SCM_FORMAT_PNG, paths[i], &bad_size, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_cairo_write_file: size 0 x 256");
+        expect_error(&err, scm_cairo_write_file(dl, SCM_FORMAT_SVG, paths[i], &bad_margin,
+                                                &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_cairo_write_file: margin 200");
+        expect_error(&err, scm_cairo_write_file(dl, (scm_image_format)7, paths[i], NULL, &err),
+                     SCM_ERR_INVALID_ARGUMENT, "scm_cairo_write_file: unknown image format 7");
+    }
+    assert_int_equal(entries_starting("refused-option.png"), 0);
+    scm_display_list_destroy(dl);
+    scene_free(&s);
+}
+
 /* A list of one stroked line from (x0, y0) to (x1, y1). */
 static scm_display_list *line_list(double x0, double y0, double x1, double y1)
 {
@@ -274,6 +325,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(scenes_match_their_references),
         cmocka_unit_test(z_order_switches_at_the_zone_boundary),
         cmocka_unit_test(streams_fit_and_errors),
+        cmocka_unit_test(write_file_checks_options_first),
         cmocka_unit_test(undrawable_lists_are_refused_not_io),
     };
     reference_dir = argc > 1 ? argv[1] : "tests/reference";

@@ -58,7 +58,10 @@ SCM_API scm_render_options scm_render_default_options(void);
  * SCM_ERR_IO when fn or the file fails; SCM_ERR_LIMIT when the list's
  * bounds are too large or too small to fit the view (a fitted scale that
  * underflows); SCM_ERR_INVALID_ARGUMENT for a given view that cannot be
- * inverted. The same for scm_cairo_render_rgba. */
+ * inverted. The same for scm_cairo_render_rgba. scm_cairo_write_file
+ * checks the format and every option before it makes its temporary file:
+ * a refused one is SCM_ERR_INVALID_ARGUMENT naming it, whatever path is,
+ * and nothing is created. */
 SCM_API scm_status scm_cairo_write(const scm_display_list *list, scm_image_format format,
                                    const scm_render_options *opts, scm_write_fn fn,
                                    void *closure, scm_error *err);
