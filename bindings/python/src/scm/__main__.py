@@ -1,11 +1,13 @@
 """python -m scm: the scm command (src/cli/scm.c) over the Python bindings,
 with the same commands, options, output and exit codes."""
 import argparse
+import errno
 import json
 import math
 import os
 import re
 import shutil
+import stat
 import subprocess
 import sys
 
@@ -311,6 +313,8 @@ def _drag(sc, args, start, options, each):
 def tug(f, args):
     if args.point is None or args.to is None:
         raise Usage("tug needs --point NAME and --to X,Y")
+    if args.output and args.output.rsplit(".", 1)[-1] not in ("png", "svg", "pdf"):
+        raise Usage("-o takes a .png, .svg or .pdf file")  # before --animate writes
     sc = f.scene
     start = sc.tug_point_position(args.point)
     to, moves = args.to_xy, args.moves
@@ -429,20 +433,82 @@ def _frame_svg(svg, frame, fps):
             f"{body}</g>\n")
 
 
+class _Output:
+    """Where an atomic write of out lands, as scm_cairo_write_file and the
+    C tool's sink do it: a temporary beside the target (ending as it does:
+    ffmpeg takes the format from the extension), renamed over it when
+    complete; through a symbolic link the file it points to is replaced
+    (the link stays) and keeps its permissions. What is not a regular file
+    (a device, a FIFO) is written in place."""
+
+    def __init__(self, out):
+        try:
+            info = os.stat(out)
+        except OSError:
+            info = None
+        self.out = out
+        self.in_place = info is not None and not stat.S_ISREG(info.st_mode)
+        regular = info is not None and not self.in_place
+        self.mode = stat.S_IMODE(info.st_mode) if regular else None
+        self.target = os.path.realpath(out) if regular else out
+        root, ext = os.path.splitext(self.target)
+        self.path = self.target if self.in_place else f"{root}.tmp-{os.getpid()}{ext}"
+
+    def commit(self):
+        """The finished file in place of the target."""
+        if self.path == self.target:
+            return
+        try:
+            if self.mode is not None:
+                os.chmod(self.path, self.mode)
+            os.replace(self.path, self.target)
+        except OSError:
+            self.discard()
+            raise
+
+    def discard(self):
+        """What a failed write left is removed; the target is untouched."""
+        if self.path != self.target:
+            try:
+                os.remove(self.path)
+            except FileNotFoundError:
+                pass
+
+
+def _write_text(output, text):
+    """text into output.path, flushed to the disk (a full disk fails here,
+    not later); the temporary is removed when that fails."""
+    try:
+        with open(output.path, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            if not output.in_place:
+                os.fsync(fh.fileno())
+    except OSError:
+        output.discard()
+        raise
+
+
 class _Frames:
     """Where an animation's frames go (as the C tool's sink): a folder of
-    PNGs, an animated SVG (replaced atomically when complete) or a video
-    through ffmpeg."""
+    PNGs (each replaced atomically), an animated SVG or a video through
+    ffmpeg (both written beside the target, replaced when complete)."""
 
     def __init__(self, out, o, fps, seconds, loop):
         self.out, self.o, self.fps, self.written = out, o, fps, 0
         self.folder = "." not in os.path.basename(out)
-        self.video = self.svg = None
+        self.video = self.svg = self.output = None
         self.made_folder = False
         if self.folder:
-            self.made_folder = not os.path.isdir(out)
-            os.makedirs(out, exist_ok=True)
+            # One folder, as the C tool's mkdir: a missing parent is a
+            # failed write (exit 3), not a tree made on the way.
+            try:
+                os.mkdir(out)
+                self.made_folder = True
+            except FileExistsError:
+                pass
         elif out.rsplit(".", 1)[-1] == "svg":
+            self.output = _Output(out)
             begin = "0s;all.end" if loop else "0s"
             self.svg = [f'<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
                         f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{o["width"]}" '
@@ -452,10 +518,13 @@ class _Frames:
             if shutil.which("ffmpeg") is None:
                 raise _Refused(f"scm: writing {out} needs ffmpeg, which is not installed "
                                "(write a folder of PNG frames or an .svg instead)")
+            self.output = _Output(out)
+            # An argument vector, no shell; "file:" so that no name is read
+            # as an option ("-x.mp4") or another protocol ("pipe:x.mp4").
             self.video = subprocess.Popen(
                 ["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgba",
-                 "-s", f"{o['width']}x{o['height']}", "-r", f"{fps:g}", "-i", "-",
-                 "-pix_fmt", "yuv420p", out], stdin=subprocess.PIPE)
+                 "-s", f"{o['width']}x{o['height']}", "-r", f"{fps:g}", "-i", "pipe:0",
+                 "-pix_fmt", "yuv420p", f"file:{self.output.path}"], stdin=subprocess.PIPE)
 
     def write(self, dl, i):
         if self.folder:
@@ -473,18 +542,32 @@ class _Frames:
                 os.remove(os.path.join(self.out, f"frame-{i:05d}.png"))
             if self.made_folder:
                 os.rmdir(self.out)
+        elif self.video is not None:
+            self.video.kill()
+            self.video.wait()
+            self.output.discard()
 
     def close(self):
-        if self.video is not None:
-            self.video.stdin.close()
-            if self.video.wait() != 0:
-                print(f"scm: ffmpeg failed writing {self.out}", file=sys.stderr)
-                return EXIT_IO
-        elif self.svg is not None:
-            temp = f"{self.out}.tmp-{os.getpid()}"
-            with open(temp, "w") as fh:
-                fh.write("".join(self.svg) + "</svg>\n")
-            os.replace(temp, self.out)
+        """0, or an exit status (said); a failure removes what was written."""
+        try:
+            if self.video is not None:
+                try:
+                    self.video.stdin.close()
+                finally:
+                    code = self.video.wait()
+                if code != 0:
+                    print(f"scm: ffmpeg failed writing {self.out}", file=sys.stderr)
+                    self.output.discard()
+                    return EXIT_IO
+            elif self.svg is not None:
+                _write_text(self.output, "".join(self.svg) + "</svg>\n")
+            if self.output is not None:
+                self.output.commit()
+        except OSError as e:
+            if self.output is not None:
+                self.output.discard()
+            print(f"scm: cannot write {self.out}: {e.strerror}", file=sys.stderr)
+            return EXIT_IO
         return 0
 
 
@@ -538,7 +621,78 @@ def animate(f, args):
     return 0
 
 
+class _WatchedStdout:
+    """stdout, remembering its first failed write: argparse's --help
+    swallows the OSError, and a print that fails mid-run is the same
+    failure as the flush at the end (one message, exit 3)."""
+
+    def __init__(self, stream):
+        self.stream, self.error = stream, None
+
+    def write(self, text):
+        try:
+            return self.stream.write(text)
+        except OSError as e:
+            self.error = self.error or e
+            raise
+
+    def flush(self):
+        try:
+            self.stream.flush()
+        except OSError as e:
+            self.error = self.error or e
+            raise
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+class _ClosedStdout:
+    """What sys.stdout is None stands for: every write fails."""
+
+    def write(self, text):
+        raise OSError(errno.EBADF, os.strerror(errno.EBADF))
+
+    def flush(self):
+        pass
+
+
 def main(argv=None):
+    real = sys.stdout
+    # Python's stdout is None when fd 1 was closed: what is printed there is
+    # a failed write too, as the C tool's EBADF.
+    sys.stdout = watched = _WatchedStdout(real if real is not None else _ClosedStdout())
+    try:
+        status = _run(argv)
+        try:
+            watched.flush()
+        except OSError:
+            pass  # watched.error has it
+    finally:
+        sys.stdout = real
+    return _finish_output(status, watched.error)
+
+
+def _finish_output(status, error):
+    """What did not reach stdout (a full disk, a closed file) is a failed
+    write, not a success (as the C tool): status, or EXIT_IO (said) when it
+    was 0."""
+    if error is None:
+        return status
+    print(f"scm: writing the output failed: {error.strerror}", file=sys.stderr)
+    try:
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except OSError:
+        # What is still buffered cannot go anywhere: without this, Python's
+        # own flush at exit fails again and changes the exit code to 120.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    return status or EXIT_IO
+
+
+def _run(argv):
     parser = _parser()
     try:
         args = parser.parse_args(argv)
@@ -581,7 +735,8 @@ def main(argv=None):
         print(f"scm: {e}", file=sys.stderr)
         return EXIT_REFUSED
     except OSError as e:
-        print(f"scm: {e}", file=sys.stderr)
+        if e is not getattr(sys.stdout, "error", None):  # stdout's: said at the end
+            print(f"scm: {e}", file=sys.stderr)
         return EXIT_IO
 
 
