@@ -574,6 +574,13 @@ static const char *extension(const char *path)
     return dot ? dot + 1 : "";
 }
 
+/* Whether path names a picture render_to writes (.png, .svg, .pdf). */
+static int is_picture_name(const char *path)
+{
+    const char *ext = extension(path);
+    return strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0 || strcmp(ext, "pdf") == 0;
+}
+
 /* A path of constants into g: n points, stroked (or filled) in rgba. */
 static scm_status add_marker(scm_graphic *g, const scm_path_op *ops, size_t n_ops,
                              const double *xy, size_t n, const double rgba[4], double width,
@@ -767,6 +774,8 @@ static int tug(scm_file *f, const options *o)
     int status;
     if (o->point == NULL || !o->have_to)
         return usage("tug needs --point NAME and --to X,Y");
+    if (o->out != NULL && !is_picture_name(o->out)) /* refused before --animate writes */
+        return usage("-o takes a .png, .svg or .pdf file");
     if (o->max_iterations > 0)
         opts.max_iterations = (size_t)o->max_iterations;
     if (scm_scene_tug_point_index(sc, o->point, &point, &err) != SCM_OK ||

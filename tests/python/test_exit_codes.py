@@ -90,6 +90,8 @@ def test_scm_1_refused(scm_tool, examples, tmp_path, huge):
     ["render", "EX/arm.json", "-o", "x.bmp"], ["render", "EX/arm.json", "--size", "0x5"],
     ["tug", "EX/arm.json", "--to", "1,2"], ["tug", "EX/arm.json", "--point", "hand"],
     ["tug", "EX/arm.json", "--point", "hand", "--to", "1,2", "--steps", "0"],
+    ["tug", "EX/fern.json", "--point", "tip", "--to", "40,-170", "--animate", "drag.svg",
+     "-o", "x.bmp"],  # refused before the drag's animation is written
     ["animate", "EX/walker.json", "--clip", "stroll", "--seconds", "1", "--fps", "4"],
     ["animate", "EX/walker.json", "--clip", "stroll", "--seconds", "3600", "--fps", "240",
      "-o", "x"],
