@@ -5,8 +5,6 @@
 #include "internal.h"
 #include "scm_complex.h"
 
-#define SCM__NONE ((size_t)-1)
-
 struct scm_complex {
     scm__refcount refs;
     scm_allocator alloc;

@@ -4,7 +4,6 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "complex.h" /* SCM__NONE */
 #include "graphic.h"
 
 #define FN_PATH "scm_graphic_add_path"

@@ -49,6 +49,9 @@
 #define SCM__THREAD_LOCAL __thread
 #endif
 
+/* "No such index": a size_t that names nothing (a search's miss). */
+#define SCM__NONE ((size_t)-1)
+
 /* ---- errors ------------------------------------------------------------ */
 
 /* Records status and a formatted message in err (if any); returns status. */
