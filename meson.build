@@ -46,7 +46,7 @@ glu_dep = dependency('glu', required: get_option('glu'))
 have_json = get_option('json').allowed()
 lapacke_dep = dependency('lapacke', required: get_option('lapacke'))
 if lapacke_dep.found()
-  # Debian's lapacke.pc names only -llapacke; dgesdd itself lives in liblapack.
+  # Debian's lapacke.pc names only -llapacke; dgesvd itself lives in liblapack.
   lapack_dep = dependency('lapack', required: false)
   if not lapack_dep.found()
     lapack_dep = cc.find_library('lapack', required: get_option('lapacke'))

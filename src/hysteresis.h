@@ -1,4 +1,6 @@
-/* hysteresis.h: the instance's layout, shared with image-space tugging. */
+/* hysteresis.h: the instance's layout, shared by hysteresis.c with
+ * image-space tugging (graphic_frames.c) and the scene (scene_attach.c,
+ * scene_clone.c). */
 #ifndef SCM_HYSTERESIS_INTERNAL_H
 #define SCM_HYSTERESIS_INTERNAL_H
 

@@ -1,4 +1,5 @@
-/* model.h: the model's layout and zone kernels, shared with tugging. */
+/* model.h: the model's layout and zone kernels, shared by model.c and
+ * model_block.c with tugging (tug.h) and instances (hysteresis.h). */
 #ifndef SCM_MODEL_INTERNAL_H
 #define SCM_MODEL_INTERNAL_H
 

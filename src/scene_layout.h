@@ -1,5 +1,5 @@
 /* scene_layout.h: the scene's layout, for the scene's own files (scene.c,
- * scene_attach.c); drivers see only scene.h. */
+ * scene_attach.c, scene_clone.c); drivers see only scene.h. */
 #ifndef SCM_SCENE_LAYOUT_H
 #define SCM_SCENE_LAYOUT_H
 

@@ -1,4 +1,5 @@
-/* space.h: the state space's layout, shared with state and model. */
+/* space.h: the state space's layout, shared with state (state.h) and the
+ * model's blocks (model_block.c). */
 #ifndef SCM_SPACE_INTERNAL_H
 #define SCM_SPACE_INTERNAL_H
 

@@ -1,4 +1,5 @@
-/* state.h: the state's layout, shared with model (and later tugging). */
+/* state.h: the state's layout, shared by state.c, the model (model.h, and
+ * through it tugging) and the scene (scene.c, scene_attach.c, scene_clone.c). */
 #ifndef SCM_STATE_INTERNAL_H
 #define SCM_STATE_INTERNAL_H
 

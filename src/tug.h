@@ -1,5 +1,7 @@
 /* tug.h: the tugger's layout and the one-zone step, shared by tug.c (the
- * call, zone transitions) and tug_step.c (the step within a zone). */
+ * call, zone transitions), tug_step.c (the step within a zone) and
+ * tug_zone.c (the zone block), and used by hysteresis.c, graphic_frames.c
+ * (image-space tugging) and scene_attach.c. */
 #ifndef SCM_TUG_INTERNAL_H
 #define SCM_TUG_INTERNAL_H
 
