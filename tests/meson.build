@@ -212,3 +212,11 @@ if have_json
     subdir('fuzz')
   endif
 endif
+
+# The module tables of docs/design.md and the README name every source file
+# and benchmark (check_docs_tables.py says which tables and why).
+docs_python = find_program('python3', required: false)
+if docs_python.found()
+  test('docs-tables', docs_python, suite: 'docs',
+    args: [files('check_docs_tables.py'), meson.project_source_root()])
+endif
