@@ -45,7 +45,11 @@ if have_json
     gnu_symbol_visibility: 'hidden',
     pic: true)
   subdir('third_party/jansson')
-  scm_sources += files('io_json_locate.c', 'io_json_read.c', 'io_json_write.c')
+  scm_sources += files('io_json_locate.c', 'io_json_read.c', 'io_json_read_behaviors.c',
+                       'io_json_read_clips.c', 'io_json_read_draw_order.c',
+                       'io_json_read_factors.c', 'io_json_read_graphics.c',
+                       'io_json_read_models.c', 'io_json_read_tug_points.c',
+                       'io_json_read_values.c', 'io_json_write.c')
   scm_link_whole += jansson_private_lib
   scm_inc_private += jansson_inc
 endif
