@@ -582,16 +582,23 @@ scm_status scm_graphic_add_tug_frame(scm_graphic *g, const char *name, size_t fr
     return add_tug(g, name, GTUG_FRAME, frame, 0, point, fn, err);
 }
 
+const scm_graphic *scm__graphic_item_child(const scm_graphic *g, size_t item)
+{
+    if (g == NULL || item >= g->n_items || g->items[item].kind != GITEM_INSTANCE)
+        return NULL;
+    return g->instances[g->items[item].index].child;
+}
+
 scm_status scm_graphic_add_tug_nested(scm_graphic *g, const char *name, size_t item,
                                       size_t child_point, size_t *point, scm_error *err)
 {
     static const char fn[] = "scm_graphic_add_tug_nested";
     const scm_graphic *child;
     SCM__CHECK_PARAM(err, fn, g, "graphic");
-    if (item >= g->n_items || g->items[item].kind != GITEM_INSTANCE)
+    child = scm__graphic_item_child(g, item);
+    if (child == NULL)
         return scm__fail(err, SCM_ERR_INVALID_ARGUMENT, "%s: item %zu is not a nested "
                          "instance", fn, item);
-    child = g->instances[g->items[item].index].child;
     if (child_point >= child->n_tugs)
         return scm__fail(err, SCM_ERR_OUT_OF_RANGE, "%s: the child has %zu tug points, not "
                          "%zu", fn, child->n_tugs, child_point + 1);

@@ -150,6 +150,11 @@ scm_status scm__sparse_frame_world(const scm_graphic *g, size_t frame, const gva
 scm_status scm__sparse_tug_point(const scm_graphic *g, size_t point, const gvalues *values,
                                  scm__sparse_tf *st, scm__sparse_point *out, scm_error *err);
 
+/* The graphic that item `item` of g instantiates, or NULL when g has no
+ * such item or it is no instance (a path or a group): what nested tug
+ * points and the scene file's reader look into. */
+const scm_graphic *scm__graphic_item_child(const scm_graphic *g, size_t item);
+
 /* The allocator the list was made with (for work done on its behalf). */
 const scm_allocator *scm__display_list_allocator(const scm_display_list *dl);
 

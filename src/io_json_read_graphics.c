@@ -454,12 +454,13 @@ static scm_status load_graphic_tug(loader *ld, gbuild *gb, json_t *obj)
     } else if (json_object_get(obj, "item")) {
         size_t item, child_point;
         const char *child_name;
+        const scm_graphic *child;
         MEMBER(ld, obj, "item", get_index(ld, v_, &item));
         MEMBER(ld, obj, "point", get_string(ld, v_, &child_name));
         /* The child's tug point by name, in the item's own graphic. */
-        if (item >= gb->g->n_items || gb->g->items[item].kind != GITEM_INSTANCE ||
-            scm_graphic_tug_point_index(gb->g->instances[gb->g->items[item].index].child,
-                                        child_name, &child_point, NULL) != SCM_OK)
+        child = scm__graphic_item_child(gb->g, item);
+        if (child == NULL ||
+            scm_graphic_tug_point_index(child, child_name, &child_point, NULL) != SCM_OK)
             return fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "item %zu is no instance with a tug "
                            "point '%s'", item, child_name);
         st = scm_graphic_add_tug_nested(gb->g, name, item, child_point, NULL, ld->err);
