@@ -439,31 +439,13 @@ static scm_status load_attach(loader *ld, size_t model, json_t *obj)
     return st;
 }
 
-scm_status load_model(loader *ld, json_t *obj)
+/* A model's factors by name, as their complexes. */
+static scm_status model_complexes(loader *ld, const char *const *factor_names, size_t k,
+                                  scm_complex **complexes)
 {
-    static const char *const allowed[] = {"name",      "factors",    "parameters", "vertices",
-                                          "discrete",  "hysteresis", "graphic",    "placement",
-                                          "actual",    "attach",     NULL};
-    static const char *const required[] = {"name", "factors", "parameters", "vertices", NULL};
-    static const char *const modes[] = {"conservative", "semi-conservative",
-                                        "non-conservative", NULL};
     scm_scene *sc = ld->file->scene;
-    const char *name, *factor_names[SCM_MAX_FACTORS];
-    scm_complex *complexes[SCM_MAX_FACTORS];
-    json_t *params = json_object_get(obj, "parameters"), *names = NULL;
-    json_t *vertices = json_object_get(obj, "vertices");
-    scm_space *sp = NULL;
-    scm_model *m = NULL;
-    scm_graphic *g = NULL;
-    scm_model_def mdef = scm_model_default_def();
-    scm_space_def sdef = scm_space_default_def();
-    size_t k, P, V, i, index;
-    double *configs = NULL;
-    scm_status st = check_object(ld, obj, allowed, required);
-    if (st != SCM_OK)
-        return st;
-    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
-    MEMBER(ld, obj, "factors", get_names(ld, v_, factor_names, SCM_MAX_FACTORS, &k));
+    size_t i;
+    scm_status st;
     for (i = 0; i < k; i++) {
         size_t f;
         if (scm_scene_factor_index(sc, factor_names[i], &f, NULL) != SCM_OK) {
@@ -475,10 +457,14 @@ scm_status load_model(loader *ld, json_t *obj)
         }
         complexes[i] = scm_scene_factor_complex(sc, f);
     }
-    MEMBER(ld, obj, "parameters", get_array(ld, v_, &P));
-    names = json_array();
-    if (names == NULL)
-        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    return SCM_OK;
+}
+
+/* The P parameters' names into the array names. */
+static scm_status parameter_names(loader *ld, json_t *params, size_t P, json_t *names)
+{
+    size_t i;
+    scm_status st = SCM_OK;
     for (i = 0; i < P; i++) { /* "x" or {"name": "x", "mode": ...} */
         json_t *p = json_array_get(params, i);
         size_t old = enter_key(ld, "parameters"), old2 = enter_index(ld, i);
@@ -497,39 +483,55 @@ scm_status load_model(loader *ld, json_t *obj)
         leave(ld, old2);
         leave(ld, old);
         if (st != SCM_OK)
-            goto done;
+            return st;
     }
-    sdef.allocator = mdef.allocator = &ld->file->alloc;
-    st = scm_space_create(&sdef, k, complexes, factor_names, &sp, ld->err);
+    return SCM_OK;
+}
+
+/* "discrete": {"count": n}'s count into the def, when present. */
+static scm_status discrete_count(loader *ld, json_t *obj, scm_model_def *mdef)
+{
+    json_t *c = json_object_get(json_object_get(obj, "discrete"), "count");
+    size_t old = enter_key(ld, "discrete"), old2 = enter_key(ld, "count");
+    scm_status st;
+    if (c == NULL)
+        st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing field 'count'");
+    else
+        st = get_index(ld, c, &mdef->discrete_count);
+    if (st == SCM_OK && mdef->discrete_count > 1024)
+        st = fail_at(ld, SCM_ERR_LIMIT, "more than 1024 values");
+    leave(ld, old2);
+    leave(ld, old);
+    return st;
+}
+
+/* The model on sp with the parameters named in names. */
+static scm_status create_model(loader *ld, const scm_model_def *mdef, scm_space *sp,
+                               size_t P, json_t *names, scm_model **m)
+{
+    const char **pnames = scm__calloc(&ld->file->alloc, P ? P : 1, sizeof *pnames);
+    size_t i;
+    scm_status st;
+    for (i = 0; pnames && i < P; i++)
+        pnames[i] = json_string_value(json_array_get(names, i));
+    st = pnames ? scm_model_create(mdef, sp, P, pnames, m, ld->err)
+                : scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    scm__free(&ld->file->alloc, pnames);
     if (st != SCM_OK) {
+        size_t old = enter_key(ld, "parameters");
         st = passed_on(ld, st);
-        goto done;
-    }
-    if (json_object_get(obj, "discrete")) {
-        json_t *c = json_object_get(json_object_get(obj, "discrete"), "count");
-        size_t old = enter_key(ld, "discrete"), old2 = enter_key(ld, "count");
-        if (c == NULL)
-            st = fail_at(ld, SCM_ERR_INVALID_ARGUMENT, "missing field 'count'");
-        else
-            st = get_index(ld, c, &mdef.discrete_count);
-        if (st == SCM_OK && mdef.discrete_count > 1024)
-            st = fail_at(ld, SCM_ERR_LIMIT, "more than 1024 values");
-        leave(ld, old2);
         leave(ld, old);
     }
-    if (st == SCM_OK) {
-        const char **pnames = scm__calloc(&ld->file->alloc, P ? P : 1, sizeof *pnames);
-        for (i = 0; pnames && i < P; i++)
-            pnames[i] = json_string_value(json_array_get(names, i));
-        st = pnames ? scm_model_create(&mdef, sp, P, pnames, &m, ld->err)
-                    : scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
-        scm__free(&ld->file->alloc, pnames);
-        if (st != SCM_OK) {
-            size_t old = enter_key(ld, "parameters");
-            st = passed_on(ld, st);
-            leave(ld, old);
-        }
-    }
+    return st;
+}
+
+/* The modes of parameters given as {"name", "mode"}. */
+static scm_status parameter_modes(loader *ld, json_t *params, size_t P, scm_model *m)
+{
+    static const char *const modes[] = {"conservative", "semi-conservative",
+                                        "non-conservative", NULL};
+    size_t i;
+    scm_status st = SCM_OK;
     for (i = 0; i < P && st == SCM_OK; i++) { /* modes */
         json_t *p = json_array_get(params, i);
         if (json_is_object(p)) {
@@ -544,54 +546,55 @@ scm_status load_model(loader *ld, json_t *obj)
             leave(ld, old);
         }
     }
-    if (st != SCM_OK)
-        goto done;
-    V = scm_space_vertex_count(sp);
-    {
-        size_t old = enter_key(ld, "vertices");
-        configs = scm__calloc(&ld->file->alloc, V * P + 1, sizeof(double));
-        if (configs == NULL)
-            st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
-        else
-            st = load_vertices(ld, sp, vertices, P, configs);
-        leave(ld, old);
-    }
+    return st;
+}
+
+/* "vertices": every vertex's P parameter values, set on the model. */
+static scm_status model_vertices(loader *ld, const scm_space *sp, json_t *vertices, size_t P,
+                                 scm_model *m)
+{
+    size_t V = scm_space_vertex_count(sp);
+    double *configs;
+    scm_status st;
+    size_t old = enter_key(ld, "vertices");
+    configs = scm__calloc(&ld->file->alloc, V * P + 1, sizeof(double));
+    if (configs == NULL)
+        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    else
+        st = load_vertices(ld, sp, vertices, P, configs);
+    leave(ld, old);
     if (st == SCM_OK && (st = scm_model_set_vertices(m, configs, V * P, ld->err)))
         st = passed_on(ld, st);
-    if (st == SCM_OK && json_object_get(obj, "discrete")) {
-        size_t old = enter_key(ld, "discrete");
-        st = load_discrete(ld, m, json_object_get(obj, "discrete"));
-        leave(ld, old);
+    scm__free(&ld->file->alloc, configs);
+    return st;
+}
+
+/* "hysteresis": the list of hysteresis entries, each once. */
+static scm_status model_hysteresis(loader *ld, scm_model *m, json_t *h)
+{
+    size_t n, i, old = enter_key(ld, "hysteresis");
+    scm_status st = get_array(ld, h, &n);
+    for (i = 0; i < n && st == SCM_OK; i++) {
+        size_t o = enter_index(ld, i);
+        st = load_hysteresis(ld, m, json_array_get(h, i));
+        if (st == SCM_OK)
+            st = hysteresis_once(ld, m, h, i);
+        leave(ld, o);
     }
-    if (st == SCM_OK && json_object_get(obj, "hysteresis")) {
-        json_t *h = json_object_get(obj, "hysteresis");
-        size_t n, old = enter_key(ld, "hysteresis");
-        st = get_array(ld, h, &n);
-        for (i = 0; i < n && st == SCM_OK; i++) {
-            size_t o = enter_index(ld, i);
-            st = load_hysteresis(ld, m, json_array_get(h, i));
-            if (st == SCM_OK)
-                st = hysteresis_once(ld, m, h, i);
-            leave(ld, o);
-        }
-        leave(ld, old);
-    }
-    if (st == SCM_OK && json_object_get(obj, "graphic")) {
-        size_t old = enter_key(ld, "graphic");
-        st = load_graphic(ld, json_object_get(obj, "graphic"), names, &g);
-        leave(ld, old);
-    }
-    if (st == SCM_OK) {
-        st = scm_scene_add_model(sc, name, m, factor_names, k, g, &index, ld->err);
-        if (st != SCM_OK)
-            st = passed_on(ld, st);
-    }
-    if (st == SCM_OK && json_object_get(obj, "placement")) {
+    leave(ld, old);
+    return st;
+}
+
+/* What a model in the scene may have besides: placement, actual, attach. */
+static scm_status model_in_scene(loader *ld, json_t *obj, size_t index)
+{
+    scm_status st = SCM_OK;
+    if (json_object_get(obj, "placement")) {
         double pl[3];
         size_t old = enter_key(ld, "placement");
         st = get_numbers(ld, json_object_get(obj, "placement"), pl, 3);
         if (st == SCM_OK)
-            scm_scene_set_placement(sc, index, pl[0], pl[1], pl[2], NULL);
+            scm_scene_set_placement(ld->file->scene, index, pl[0], pl[1], pl[2], NULL);
         leave(ld, old);
     }
     if (st == SCM_OK && json_object_get(obj, "actual")) {
@@ -604,8 +607,72 @@ scm_status load_model(loader *ld, json_t *obj)
         st = load_attach(ld, index, json_object_get(obj, "attach"));
         leave(ld, old);
     }
+    return st;
+}
+
+scm_status load_model(loader *ld, json_t *obj)
+{
+    static const char *const allowed[] = {"name",      "factors",    "parameters", "vertices",
+                                          "discrete",  "hysteresis", "graphic",    "placement",
+                                          "actual",    "attach",     NULL};
+    static const char *const required[] = {"name", "factors", "parameters", "vertices", NULL};
+    scm_scene *sc = ld->file->scene;
+    const char *name, *factor_names[SCM_MAX_FACTORS];
+    scm_complex *complexes[SCM_MAX_FACTORS];
+    json_t *params = json_object_get(obj, "parameters"), *names = NULL;
+    scm_space *sp = NULL;
+    scm_model *m = NULL;
+    scm_graphic *g = NULL;
+    scm_model_def mdef = scm_model_default_def();
+    scm_space_def sdef = scm_space_default_def();
+    size_t k, P, index;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (st != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "name", get_string(ld, v_, &name));
+    MEMBER(ld, obj, "factors", get_names(ld, v_, factor_names, SCM_MAX_FACTORS, &k));
+    if ((st = model_complexes(ld, factor_names, k, complexes)) != SCM_OK)
+        return st;
+    MEMBER(ld, obj, "parameters", get_array(ld, v_, &P));
+    names = json_array();
+    if (names == NULL)
+        return scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    if ((st = parameter_names(ld, params, P, names)) != SCM_OK)
+        goto done;
+    sdef.allocator = mdef.allocator = &ld->file->alloc;
+    st = scm_space_create(&sdef, k, complexes, factor_names, &sp, ld->err);
+    if (st != SCM_OK) {
+        st = passed_on(ld, st);
+        goto done;
+    }
+    if (json_object_get(obj, "discrete"))
+        st = discrete_count(ld, obj, &mdef);
+    if (st == SCM_OK)
+        st = create_model(ld, &mdef, sp, P, names, &m);
+    if (st == SCM_OK)
+        st = parameter_modes(ld, params, P, m);
+    if (st == SCM_OK)
+        st = model_vertices(ld, sp, json_object_get(obj, "vertices"), P, m);
+    if (st == SCM_OK && json_object_get(obj, "discrete")) {
+        size_t old = enter_key(ld, "discrete");
+        st = load_discrete(ld, m, json_object_get(obj, "discrete"));
+        leave(ld, old);
+    }
+    if (st == SCM_OK && json_object_get(obj, "hysteresis"))
+        st = model_hysteresis(ld, m, json_object_get(obj, "hysteresis"));
+    if (st == SCM_OK && json_object_get(obj, "graphic")) {
+        size_t old = enter_key(ld, "graphic");
+        st = load_graphic(ld, json_object_get(obj, "graphic"), names, &g);
+        leave(ld, old);
+    }
+    if (st == SCM_OK) {
+        st = scm_scene_add_model(sc, name, m, factor_names, k, g, &index, ld->err);
+        if (st != SCM_OK)
+            st = passed_on(ld, st);
+    }
+    if (st == SCM_OK)
+        st = model_in_scene(ld, obj, index);
 done:
-    scm__free(&ld->file->alloc, configs);
     scm_graphic_destroy(g);
     scm_model_destroy(m);
     scm_space_destroy(sp);
