@@ -224,29 +224,8 @@ static scm_status get_paint(loader *ld, const gbuild *gb, json_t *v, scm_binding
     return get_bindings(ld, gb, v, rgba, 4);
 }
 
-static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
-{
-    static const char *const allowed[] = {"ops",  "points", "frame", "frames",  "fill",
-                                          "stroke", "width", "join",  "cap", "opacity",
-                                          "fill_rule", "miter_limit", "dashes", "dash_offset",
-                                          NULL};
-    static const char *const rules[] = {"nonzero", "evenodd", NULL};
-    scm_gradient_def fill_g, stroke_g;
-    scm_binding dashes[SCM_MAX_DASHES];
-    static const char *const required[] = {"ops", "points", NULL};
-    static const char *const joins[] = {"miter", "round", "bevel", NULL};
-    static const char *const caps[] = {"butt", "round", "square", NULL};
-    enum { MAX_SEG = 4096 };
-    scm_path_op *ops = scm__calloc(&ld->file->alloc, MAX_SEG, sizeof *ops);
-    scm_binding *pts = scm__calloc(&ld->file->alloc, 6 * MAX_SEG, sizeof *pts);
-    size_t *frames = scm__calloc(&ld->file->alloc, 3 * MAX_SEG, sizeof *frames);
-    scm_path_def d = scm_path_def_init();
-    size_t n_ops = 0, n_points = 0, i, got = 0;
-    int e = 0; /* copied out even after an earlier member failed (then unused) */
-    json_t *points = json_object_get(obj, "points");
-    scm_status st = check_object(ld, obj, allowed, required);
-    if (ops == NULL || pts == NULL || frames == NULL)
-        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+/* A path's segments at most, and its members read while st is SCM_OK. */
+enum { MAX_SEG = 4096 };
 #define TRY(call)                                                                 \
     do {                                                                          \
         if (st == SCM_OK)                                                         \
@@ -261,22 +240,39 @@ static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
             leave(ld, old_);                                                      \
         }                                                                         \
     } while (0)
-    TRY_MEMBER("ops", parse_ops(ld, v_, ops, MAX_SEG, &n_ops, &n_points));
+
+/* "ops" and "points": the segments and the bindings of their points. */
+static scm_status path_segments(loader *ld, const gbuild *gb, json_t *obj, scm_path_op *ops,
+                                scm_binding *pts, size_t *n_ops, size_t *n_points)
+{
+    json_t *points = json_object_get(obj, "points");
+    size_t i, got = 0;
+    scm_status st = SCM_OK;
+    TRY_MEMBER("ops", parse_ops(ld, v_, ops, MAX_SEG, n_ops, n_points));
     TRY_MEMBER("points", get_array(ld, v_, &got));
-    if (st == SCM_OK && got != n_points) {
+    if (st == SCM_OK && got != *n_points) {
         size_t old = enter_key(ld, "points");
-        st = fail_at(ld, SCM_ERR_SIZE, "the segments take %zu points, got %zu", n_points, got);
+        st = fail_at(ld, SCM_ERR_SIZE, "the segments take %zu points, got %zu", *n_points, got);
         leave(ld, old);
     }
-    for (i = 0; i < n_points && st == SCM_OK; i++) {
+    for (i = 0; i < *n_points && st == SCM_OK; i++) {
         size_t old = enter_key(ld, "points"), old2 = enter_index(ld, i);
         st = get_bindings(ld, gb, json_array_get(points, i), pts + 2 * i, 2);
         leave(ld, old2);
         leave(ld, old);
     }
-    d.frame = 0;
+    return st;
+}
+
+/* "frame" (the whole path's) or "frames" (one per point). */
+static scm_status path_frames(loader *ld, const gbuild *gb, json_t *obj, size_t n_points,
+                              size_t *frames, scm_path_def *d)
+{
+    size_t i, got = 0;
+    scm_status st = SCM_OK;
+    d->frame = 0;
     if (json_object_get(obj, "frame"))
-        TRY_MEMBER("frame", get_frame(ld, gb, v_, &d.frame));
+        TRY_MEMBER("frame", get_frame(ld, gb, v_, &d->frame));
     if (st == SCM_OK && json_object_get(obj, "frames")) {
         json_t *fr = json_object_get(obj, "frames");
         TRY_MEMBER("frames", get_array(ld, v_, &got));
@@ -291,48 +287,93 @@ static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
             leave(ld, old2);
             leave(ld, old);
         }
-        d.frames = frames;
+        d->frames = frames;
     }
+    return st;
+}
+
+/* "fill", "stroke" and "fill_rule"; gradients go to fill_g and stroke_g. */
+static scm_status path_paint(loader *ld, const gbuild *gb, json_t *obj, scm_path_def *d,
+                             scm_gradient_def *fill_g, scm_gradient_def *stroke_g)
+{
+    static const char *const rules[] = {"nonzero", "evenodd", NULL};
+    int e = 0; /* copied out even after an earlier member failed (then unused) */
+    scm_status st = SCM_OK;
     if (json_object_get(obj, "fill")) {
-        d.fill = 1;
-        TRY_MEMBER("fill", get_paint(ld, gb, v_, d.fill_rgba, &fill_g, &d.fill_gradient));
+        d->fill = 1;
+        TRY_MEMBER("fill", get_paint(ld, gb, v_, d->fill_rgba, fill_g, &d->fill_gradient));
     }
     if (json_object_get(obj, "stroke")) {
-        d.stroke = 1;
-        TRY_MEMBER("stroke", get_paint(ld, gb, v_, d.stroke_rgba, &stroke_g,
-                                       &d.stroke_gradient));
+        d->stroke = 1;
+        TRY_MEMBER("stroke", get_paint(ld, gb, v_, d->stroke_rgba, stroke_g,
+                                       &d->stroke_gradient));
     }
     if (json_object_get(obj, "fill_rule")) {
         TRY_MEMBER("fill_rule", get_enum(ld, v_, rules, &e));
-        d.fill_rule = (scm_fill_rule)e;
+        d->fill_rule = (scm_fill_rule)e;
     }
+    return st;
+}
+
+/* The stroke's line: miter limit, dashes, width, opacity, join and cap. */
+static scm_status path_line(loader *ld, const gbuild *gb, json_t *obj, scm_path_def *d,
+                            scm_binding *dashes)
+{
+    static const char *const joins[] = {"miter", "round", "bevel", NULL};
+    static const char *const caps[] = {"butt", "round", "square", NULL};
+    int e = 0; /* copied out even after an earlier member failed (then unused) */
+    scm_status st = SCM_OK;
     if (json_object_get(obj, "miter_limit"))
-        TRY_MEMBER("miter_limit", get_binding(ld, gb, v_, &d.miter_limit));
+        TRY_MEMBER("miter_limit", get_binding(ld, gb, v_, &d->miter_limit));
     if (json_object_get(obj, "dash_offset"))
-        TRY_MEMBER("dash_offset", get_binding(ld, gb, v_, &d.dash_offset));
+        TRY_MEMBER("dash_offset", get_binding(ld, gb, v_, &d->dash_offset));
     if (json_object_get(obj, "dashes")) {
-        TRY_MEMBER("dashes", get_array(ld, v_, &d.n_dashes));
-        if (st == SCM_OK && d.n_dashes > SCM_MAX_DASHES) {
+        TRY_MEMBER("dashes", get_array(ld, v_, &d->n_dashes));
+        if (st == SCM_OK && d->n_dashes > SCM_MAX_DASHES) {
             size_t old = enter_key(ld, "dashes");
-            st = fail_at(ld, SCM_ERR_LIMIT, "%zu dashes, at most %d", d.n_dashes,
+            st = fail_at(ld, SCM_ERR_LIMIT, "%zu dashes, at most %d", d->n_dashes,
                          SCM_MAX_DASHES);
             leave(ld, old);
         }
-        TRY_MEMBER("dashes", get_bindings(ld, gb, v_, dashes, d.n_dashes));
-        d.dashes = dashes;
+        TRY_MEMBER("dashes", get_bindings(ld, gb, v_, dashes, d->n_dashes));
+        d->dashes = dashes;
     }
     if (json_object_get(obj, "width"))
-        TRY_MEMBER("width", get_binding(ld, gb, v_, &d.stroke_width));
+        TRY_MEMBER("width", get_binding(ld, gb, v_, &d->stroke_width));
     if (json_object_get(obj, "opacity"))
-        TRY_MEMBER("opacity", get_binding(ld, gb, v_, &d.opacity));
+        TRY_MEMBER("opacity", get_binding(ld, gb, v_, &d->opacity));
     if (json_object_get(obj, "join")) {
         TRY_MEMBER("join", get_enum(ld, v_, joins, &e));
-        d.join = (scm_line_join)e;
+        d->join = (scm_line_join)e;
     }
     if (json_object_get(obj, "cap")) {
         TRY_MEMBER("cap", get_enum(ld, v_, caps, &e));
-        d.cap = (scm_line_cap)e;
+        d->cap = (scm_line_cap)e;
     }
+    return st;
+}
+
+static scm_status load_path(loader *ld, gbuild *gb, json_t *obj, size_t group)
+{
+    static const char *const allowed[] = {"ops",  "points", "frame", "frames",  "fill",
+                                          "stroke", "width", "join",  "cap", "opacity",
+                                          "fill_rule", "miter_limit", "dashes", "dash_offset",
+                                          NULL};
+    scm_gradient_def fill_g, stroke_g;
+    scm_binding dashes[SCM_MAX_DASHES];
+    static const char *const required[] = {"ops", "points", NULL};
+    scm_path_op *ops = scm__calloc(&ld->file->alloc, MAX_SEG, sizeof *ops);
+    scm_binding *pts = scm__calloc(&ld->file->alloc, 6 * MAX_SEG, sizeof *pts);
+    size_t *frames = scm__calloc(&ld->file->alloc, 3 * MAX_SEG, sizeof *frames);
+    scm_path_def d = scm_path_def_init();
+    size_t n_ops = 0, n_points = 0;
+    scm_status st = check_object(ld, obj, allowed, required);
+    if (ops == NULL || pts == NULL || frames == NULL)
+        st = scm__fail(ld->err, SCM_ERR_NO_MEMORY, "out of memory");
+    TRY(path_segments(ld, gb, obj, ops, pts, &n_ops, &n_points));
+    TRY(path_frames(ld, gb, obj, n_points, frames, &d));
+    TRY(path_paint(ld, gb, obj, &d, &fill_g, &stroke_g));
+    TRY(path_line(ld, gb, obj, &d, dashes));
     if (st == SCM_OK) {
         d.n_ops = n_ops;
         d.ops = ops;
