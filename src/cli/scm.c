@@ -576,20 +576,21 @@ static int eval_models(scm_file *f, const options *o)
     return 0;
 }
 
-#if SCM_HAS_CAIRO
 static const char *extension(const char *path)
 {
     const char *dot = strrchr(path, '.');
     return dot ? dot + 1 : "";
 }
 
-/* Whether path names a picture render_to writes (.png, .svg, .pdf). */
+/* Whether path names a picture render_to writes (.png, .svg, .pdf); tug
+ * asks it in every build, to refuse a bad -o before --animate writes. */
 static int is_picture_name(const char *path)
 {
     const char *ext = extension(path);
     return strcmp(ext, "png") == 0 || strcmp(ext, "svg") == 0 || strcmp(ext, "pdf") == 0;
 }
 
+#if SCM_HAS_CAIRO
 /* A path of constants into g: n points, stroked (or filled) in rgba. */
 static scm_status add_marker(scm_graphic *g, const scm_path_op *ops, size_t n_ops,
                              const double *xy, size_t n, const double rgba[4], double width,
