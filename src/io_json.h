@@ -1,6 +1,7 @@
 /* io_json.h: what the scene-file modules share: the file's layout, the
  * loader's state, jansson's allocator hooks (io_json_memory.c) and error
- * location (io_json_locate.c). io_json_read.c loads, io_json_write.c saves. */
+ * location (io_json_locate.c). io_json_read.c loads (through io_json_read.h's
+ * readers, one file per section), io_json_write.c saves. */
 #ifndef SCM_IO_JSON_H
 #define SCM_IO_JSON_H
 
