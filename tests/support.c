@@ -219,23 +219,6 @@ void random_state(test_rng *r, scm_state *state)
     }
 }
 
-int test_buffer_write(void *closure, const unsigned char *data, size_t len)
-{
-    test_buffer *b = closure;
-    if (b->len + len + 1 > b->cap) {
-        size_t cap = 2 * (b->len + len + 1);
-        char *grown = realloc(b->data, cap);
-        if (grown == NULL)
-            return 1;
-        b->data = grown;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, data, len);
-    b->len += len;
-    b->data[b->len] = '\0';
-    return 0;
-}
-
 #if SCM_HAS_JSON
 scm_file *load_example_file(const char *examples_dir, const char *name)
 {

@@ -12,6 +12,11 @@
 
 #include <scm/scm.h>
 
+/* memory_sink and memory_sink_write: a growing, NUL-terminated byte buffer
+ * for scm_write_fn callbacks (a failed realloc makes the write fail, as a
+ * host's would). */
+#include "../src/memory_sink.h"
+
 /* An allocator that counts, and fails once `fail_at` allocations have
  * succeeded (fail_at < 0: never): every allocation from then on
  * (persistent, the default), or with `transient` set only that one, the
@@ -40,15 +45,6 @@ void expect_error_(const scm_error *err, scm_status got, scm_status status,
         if (ok_st_ != SCM_OK)                                                 \
             fail_msg("%s returned %s", #call, scm_status_name(ok_st_));      \
     } while (0)
-
-/* A growing, NUL-terminated byte buffer for scm_write_fn callbacks (pass
- * test_buffer_write and a zeroed test_buffer; free data after). A failed
- * realloc makes the write fail, as a host's would. */
-typedef struct test_buffer {
-    char *data;
-    size_t len, cap;
-} test_buffer;
-int test_buffer_write(void *closure, const unsigned char *data, size_t len);
 
 #if SCM_HAS_JSON
 /* Loads examples_dir/name (a sample scene file), failing the test with the

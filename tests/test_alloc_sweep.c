@@ -121,9 +121,9 @@ static scm_status load(run *r, const char *text, size_t len)
 
 static scm_status save(run *r)
 {
-    test_buffer b = {NULL, 0, 0};
+    memory_sink b = {NULL, 0, 0};
     scm_error err;
-    scm_status st = scm_file_write(r->file, test_buffer_write, &b, &err);
+    scm_status st = scm_file_write(r->file, memory_sink_write, &b, &err);
     free(b.data);
     return message_says_out_of_memory(st, &err);
 }

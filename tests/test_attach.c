@@ -769,30 +769,15 @@ static void cartoon_turns_its_arm_behind(void **unused)
 
 /* ---- files ------------------------------------------------------------- */
 
-typedef struct buffer {
-    char *data;
-    size_t len;
-} buffer;
-
-static int to_buffer(void *closure, const unsigned char *data, size_t len)
-{
-    buffer *b = closure;
-    b->data = realloc(b->data, b->len + len + 1);
-    memcpy(b->data + b->len, data, len);
-    b->len += len;
-    b->data[b->len] = '\0';
-    return 0;
-}
-
 static void files_round_trip(void **unused)
 {
     scm_file *f = load_example("cartoon.json"), *g;
     scm_scene *a = scm_file_scene(f), *b;
-    buffer out = {NULL, 0};
+    memory_sink out = {NULL, 0, 0};
     size_t m, oa[32], ob[32];
     (void)unused;
     expect_ok(scm_scene_set_spec(a, "turn:three_quarter=0.5,side=0.5", NULL));
-    expect_ok(scm_file_write(f, to_buffer, &out, NULL));
+    expect_ok(scm_file_write(f, memory_sink_write, &out, NULL));
     expect_ok(scm_file_load_buffer(NULL, out.data, out.len, "saved", &g, NULL));
     b = scm_file_scene(g);
     for (m = 0; m < scm_scene_model_count(a); m++) {

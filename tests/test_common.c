@@ -1,4 +1,4 @@
-/* test_common.c: status codes, version, names. */
+/* test_common.c: status codes, version, names; src/memory_sink.h. */
 #include "support.h"
 
 #include <string.h>
@@ -103,6 +103,37 @@ static void error_message_is_cut_not_overrun(void **unused)
     assert_true(strlen(err.message) < SCM_ERROR_MESSAGE_SIZE);
 }
 
+/* src/memory_sink.h, the sink the tests, fuzz targets, scm and the JS glue
+ * save into: writes add up, NUL-terminated. */
+static void memory_sink_appends(void **unused)
+{
+    memory_sink b = {NULL, 0, 0};
+    (void)unused;
+    assert_int_equal(memory_sink_write(&b, (const unsigned char *)"ab", 2), 0);
+    assert_int_equal(memory_sink_write(&b, (const unsigned char *)"", 0), 0);
+    assert_int_equal(memory_sink_write(&b, (const unsigned char *)"cde", 3), 0);
+    assert_int_equal(b.len, 5);
+    assert_true(b.cap > b.len);
+    assert_string_equal(b.data, "abcde");
+    free(b.data);
+}
+
+/* A length whose sum with what is held (and the NUL) wraps around a size_t
+ * is refused and leaves the sink as it was (the four copies this header
+ * replaced computed a wrapped, small size and copied past its end). */
+static void memory_sink_refuses_a_length_that_wraps(void **unused)
+{
+    memory_sink b = {NULL, 0, 0};
+    const unsigned char byte = 'x';
+    (void)unused;
+    assert_int_equal(memory_sink_write(&b, &byte, 1), 0);
+    assert_int_not_equal(memory_sink_write(&b, &byte, SIZE_MAX - 1), 0);
+    assert_int_not_equal(memory_sink_write(&b, &byte, SIZE_MAX), 0);
+    assert_int_equal(b.len, 1);
+    assert_string_equal(b.data, "x");
+    free(b.data);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -111,6 +142,8 @@ int main(void)
         cmocka_unit_test(version),
         cmocka_unit_test(name_rules),
         cmocka_unit_test(error_message_is_cut_not_overrun),
+        cmocka_unit_test(memory_sink_appends),
+        cmocka_unit_test(memory_sink_refuses_a_length_that_wraps),
     };
     return cmocka_run_group_tests_name("common", tests, NULL, NULL);
 }

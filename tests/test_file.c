@@ -36,7 +36,7 @@ static void save_then_load_is_identical(void **unused)
     (void)unused;
     for (i = 0; i < N_NAMES; i++) {
         scm_file *a = load(names[i]), *b = NULL;
-        test_buffer first = {NULL, 0, 0}, second = {NULL, 0, 0};
+        memory_sink first = {NULL, 0, 0}, second = {NULL, 0, 0};
         char spec_a[4096], spec_b[4096];
         size_t m;
         /* Move the state first, so saving has something of its own. */
@@ -48,9 +48,9 @@ static void save_then_load_is_identical(void **unused)
             goal[1] = xy[1] - 1.0 / 3.0;
             expect_ok(scm_scene_tug(sc, 0, goal, NULL, 0, NULL, NULL, NULL));
         }
-        expect_ok(scm_file_write(a, test_buffer_write, &first, NULL));
+        expect_ok(scm_file_write(a, memory_sink_write, &first, NULL));
         expect_ok(scm_file_load_buffer(NULL, first.data, first.len, "saved", &b, NULL));
-        expect_ok(scm_file_write(b, test_buffer_write, &second, NULL));
+        expect_ok(scm_file_write(b, memory_sink_write, &second, NULL));
         assert_int_equal(first.len, second.len);
         assert_memory_equal(first.data, second.data, first.len);
         expect_ok(scm_scene_get_spec(scm_file_scene(a), spec_a, sizeof spec_a, NULL, NULL));
@@ -80,7 +80,7 @@ static void saving_keeps_accumulated_values(void **unused)
 {
     scm_file *a = load("wheel.json"), *b = NULL;
     scm_scene *sc = scm_file_scene(a);
-    test_buffer saved = {NULL, 0, 0};
+    memory_sink saved = {NULL, 0, 0};
     /* pos weight on L, and whether up in the air: roll right, lift, move
      * back, lower. */
     const double at_l[] = {0.2, 0.2, 0.9, 0.9};
@@ -104,7 +104,7 @@ static void saving_keeps_accumulated_values(void **unused)
         expect_ok(scm_scene_set_factor_weights(sc, pos, p, 2, NULL));
     }
     expect_ok(scm_instance_get_actual(scm_scene_model_instance(sc, 0), theta, &before, NULL));
-    expect_ok(scm_file_write(a, test_buffer_write, &saved, NULL));
+    expect_ok(scm_file_write(a, memory_sink_write, &saved, NULL));
     assert_non_null(strstr(saved.data, "\"actual\""));
     expect_ok(scm_file_load_buffer(NULL, saved.data, saved.len, "saved", &b, NULL));
     expect_ok(scm_instance_get_actual(scm_scene_model_instance(scm_file_scene(b), 0), theta,
@@ -222,8 +222,8 @@ static void allocation_failures_reach_jansson(void **unused)
         def.allocator = &ta.hooks;
         st = scm_file_load_buffer(&def, text, len, "walker", &f, &err);
         if (st == SCM_OK) {
-            test_buffer out = {NULL, 0, 0};
-            st = scm_file_write(f, test_buffer_write, &out, &err);
+            memory_sink out = {NULL, 0, 0};
+            st = scm_file_write(f, memory_sink_write, &out, &err);
             free(out.data);
             scm_file_destroy(f);
             if (st == SCM_OK) {

@@ -16,6 +16,8 @@
 #include <scm/scm_clip.h>
 #include <scm/scm_file.h>
 
+#include "../../src/memory_sink.h"
+
 #define SCM_JS_EXPORT __attribute__((visibility("default")))
 
 /* ---- memory and results --------------------------------------------- */
@@ -129,38 +131,16 @@ SCM_JS_EXPORT char *scm_js_load(const char *text, size_t length, const char *nam
 
 SCM_JS_EXPORT void scm_js_destroy(scm_file *f) { scm_file_destroy(f); }
 
-typedef struct text_buffer {
-    char *data;
-    size_t length, capacity;
-} text_buffer;
-
-static int append_text(void *closure, const unsigned char *data, size_t length)
-{
-    text_buffer *b = closure;
-    if (b->length + length + 1 > b->capacity) {
-        size_t cap = 2 * (b->length + length + 1);
-        char *bigger = realloc(b->data, cap);
-        if (bigger == NULL)
-            return -1;
-        b->data = bigger;
-        b->capacity = cap;
-    }
-    memcpy(b->data + b->length, data, length);
-    b->length += length;
-    b->data[b->length] = '\0';
-    return 0;
-}
-
 SCM_JS_EXPORT char *scm_js_save(scm_file *f)
 {
-    text_buffer b = {NULL, 0, 0};
+    memory_sink b = {NULL, 0, 0};
     scm_error err;
     char *result;
-    if (scm_file_write(f, append_text, &b, &err) != SCM_OK) {
+    if (scm_file_write(f, memory_sink_write, &b, &err) != SCM_OK) {
         free(b.data);
         return failed(&err);
     }
-    result = ok(json_pack("{s:s#}", "text", b.data ? b.data : "", b.length));
+    result = ok(json_pack("{s:s#}", "text", b.data ? b.data : "", b.len));
     free(b.data);
     return result;
 }

@@ -27,6 +27,7 @@
 #if SCM_HAS_CAIRO
 #include <scm/scm_cairo.h>
 
+#include "../memory_sink.h"
 #include "child.h"
 #include "os.h"
 #include "view.h"
@@ -853,28 +854,6 @@ static int tug(scm_file *f, const options *o)
 
 #if SCM_HAS_CAIRO
 /* Animated SVG: each frame's SVG (its ids made unique) shown for 1/fps s. */
-typedef struct buffer {
-    char *data;
-    size_t len, cap;
-} buffer;
-
-static int to_buffer(void *closure, const unsigned char *data, size_t len)
-{
-    buffer *b = closure;
-    if (b->len + len + 1 > b->cap) {
-        size_t cap = 2 * (b->len + len + 1);
-        char *grown = realloc(b->data, cap);
-        if (grown == NULL)
-            return 1;
-        b->data = grown;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, data, len);
-    b->len += len;
-    b->data[b->len] = '\0';
-    return 0;
-}
-
 static void write_frame_svg(FILE *out, const char *svg, int frame, double fps, int frames)
 {
     const char *body = strstr(svg, "<svg"), *p;
@@ -1147,8 +1126,8 @@ static int sink_frame(sink *k, const scm_display_list *dl, int i)
             return refused(&err);
         k->written = i + 1;
     } else if (k->svg != NULL) {
-        buffer b = {NULL, 0, 0};
-        scm_status st = scm_cairo_write(dl, SCM_FORMAT_SVG, &k->ro, to_buffer, &b, &err);
+        memory_sink b = {NULL, 0, 0};
+        scm_status st = scm_cairo_write(dl, SCM_FORMAT_SVG, &k->ro, memory_sink_write, &b, &err);
         if (st == SCM_OK)
             write_frame_svg(k->svg, b.data, i, k->fps, 0);
         free(b.data);

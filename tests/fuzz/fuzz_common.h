@@ -13,6 +13,8 @@
 #include <scm/scm_clip.h>
 #include <scm/scm_file.h>
 
+#include "../../src/memory_sink.h"
+
 /* A broken invariant: say which, then crash so libFuzzer keeps the input. */
 #define FUZZ_ASSERT(cond)                                                         \
     do {                                                                          \
@@ -21,28 +23,6 @@
             abort();                                                              \
         }                                                                         \
     } while (0)
-
-typedef struct fuzz_buffer {
-    char *data;
-    size_t len, cap;
-} fuzz_buffer;
-
-static inline int fuzz_append(void *closure, const unsigned char *data, size_t len)
-{
-    fuzz_buffer *b = closure;
-    if (b->len + len + 1 > b->cap) {
-        size_t cap = 2 * (b->len + len + 1);
-        char *grown = realloc(b->data, cap);
-        if (grown == NULL)
-            return 1;
-        b->data = grown;
-        b->cap = cap;
-    }
-    memcpy(b->data + b->len, data, len);
-    b->len += len;
-    b->data[b->len] = '\0';
-    return 0;
-}
 
 /* Every factor of the scene is a point of its complex. */
 static inline void fuzz_check_scene_state(const scm_scene *sc)

@@ -123,7 +123,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
 {
     scm_file_def def = scm_file_default_def();
     scm_file *f = NULL, *again = NULL;
-    fuzz_buffer saved = {NULL, 0, 0};
+    memory_sink saved = {NULL, 0, 0};
     char spec_a[4096], spec_b[4096];
     def.max_items = 4096; /* big scenes are slow, not wrong: keep runs fast */
     if (scm_file_load_buffer(&def, (const char *)data, size, "fuzz", &f, NULL) != SCM_OK) {
@@ -131,7 +131,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
         return 0;
     }
     /* Saving and loading again gives the same state. */
-    FUZZ_ASSERT(scm_file_write(f, fuzz_append, &saved, NULL) == SCM_OK);
+    FUZZ_ASSERT(scm_file_write(f, memory_sink_write, &saved, NULL) == SCM_OK);
     FUZZ_ASSERT(scm_file_load_buffer(NULL, saved.data, saved.len, "saved", &again, NULL) ==
                 SCM_OK);
     FUZZ_ASSERT(scm_scene_get_spec(scm_file_scene(f), spec_a, sizeof spec_a, NULL, NULL) ==
