@@ -26,6 +26,8 @@
 
 #include <scm/scm.h>
 
+#include "../src/cli/affine.h"
+
 #define HIT 12.0     /* pixels: how near the mouse picks a tug point */
 #define MARGIN 16.0  /* pixels round the picture */
 #define MAX_LAYERS 8 /* nested offscreen layers; deeper ones draw directly */
@@ -57,23 +59,6 @@ static int fail(const char *what, const scm_error *err)
 
 /* ---- the scene ------------------------------------------------------------ */
 
-static void to_window(const host *h, const double p[2], double w[2])
-{
-    const double *t = h->opts.transform;
-    w[0] = t[0] * p[0] + t[2] * p[1] + t[4];
-    w[1] = t[1] * p[0] + t[3] * p[1] + t[5];
-}
-
-static void to_picture(const host *h, double x, double y, double p[2])
-{
-    const double *t = h->opts.transform;
-    double det = t[0] * t[3] - t[1] * t[2];
-    x -= t[4];
-    y -= t[5];
-    p[0] = (t[3] * x - t[2] * y) / det;
-    p[1] = (-t[1] * x + t[0] * y) / det;
-}
-
 static void print_points(const host *h)
 {
     size_t p;
@@ -81,7 +66,7 @@ static void print_points(const host *h)
         double pos[2], w[2];
         if (scm_scene_tug_point_position(h->scene, p, pos, NULL) != SCM_OK)
             continue;
-        to_window(h, pos, w);
+        affine_to_window(h->opts.transform, pos, w);
         printf("point %s %.0f %.0f\n", scm_scene_tug_point_name(h->scene, p), w[0], w[1]);
     }
     fflush(stdout);
@@ -96,7 +81,7 @@ static int point_at(const host *h, double x, double y)
         double pos[2], w[2];
         if (scm_scene_tug_point_position(h->scene, p, pos, NULL) != SCM_OK)
             continue;
-        to_window(h, pos, w);
+        affine_to_window(h->opts.transform, pos, w);
         if (hypot(w[0] - x, w[1] - y) < best_d) {
             best_d = hypot(w[0] - x, w[1] - y);
             best = (int)p;
@@ -109,7 +94,7 @@ static void drag_to(host *h, double x, double y)
 {
     double goal[2];
     scm_error err;
-    to_picture(h, x, y, goal);
+    affine_to_picture(h->opts.transform, x, y, goal);
     if (scm_scene_tug(h->scene, (size_t)h->dragging, goal, NULL, 0, NULL, NULL, &err) != SCM_OK)
         fprintf(stderr, "gpu_host: %s\n", err.message);
 }

@@ -11,6 +11,7 @@
 #include <SDL.h>
 #include <cairo.h>
 
+#include "affine.h"
 #include "diagram.h"
 #include "os.h"
 #include "player.h"
@@ -119,24 +120,6 @@ static int load(viewer *v)
     return 1;
 }
 
-/* Window pixels <-> picture coordinates. */
-static void to_window(const viewer *v, const double p[2], double w[2])
-{
-    const double *t = v->ro.view;
-    w[0] = t[0] * p[0] + t[2] * p[1] + t[4];
-    w[1] = t[1] * p[0] + t[3] * p[1] + t[5];
-}
-
-static void to_picture(const viewer *v, double x, double y, double p[2])
-{
-    const double *t = v->ro.view;
-    double det = t[0] * t[3] - t[1] * t[2];
-    x -= t[4];
-    y -= t[5];
-    p[0] = (t[3] * x - t[2] * y) / det;
-    p[1] = (-t[1] * x + t[0] * y) / det;
-}
-
 /* The tug point under (x, y) in window pixels, or -1. */
 static int point_at(const viewer *v, double x, double y)
 {
@@ -147,7 +130,7 @@ static int point_at(const viewer *v, double x, double y)
         double pos[2], w[2], d;
         if (scm_scene_tug_point_position(v->sc, p, pos, NULL) != SCM_OK)
             continue;
-        to_window(v, pos, w);
+        affine_to_window(v->ro.view, pos, w);
         d = hypot(w[0] - x, w[1] - y);
         if (d < best_d) {
             best_d = d;
@@ -182,7 +165,7 @@ static void drag_to(viewer *v, double x, double y)
     for (f = 0; f < scm_scene_factor_count(v->sc) && f < 64; f++)
         if (v->locked >> f & 1)
             locks[n++] = f;
-    to_picture(v, x, y, goal);
+    affine_to_picture(v->ro.view, x, y, goal);
     if (scm_scene_tug(v->sc, (size_t)v->dragging, goal, locks, n, NULL, &r, &err) != SCM_OK) {
         say(v, "%s", err.message);
         return;
@@ -347,7 +330,7 @@ static void draw_points(viewer *v, cairo_t *cr)
         int hot = (int)p == v->hover || (int)p == v->dragging;
         if (scm_scene_tug_point_position(v->sc, p, pos, NULL) != SCM_OK)
             continue;
-        to_window(v, pos, w);
+        affine_to_window(v->ro.view, pos, w);
         cairo_new_path(cr);
         cairo_arc(cr, w[0], w[1], hot ? 7 : 3.5, 0, 2 * M_PI);
         cairo_set_source_rgba(cr, 0.95, 0.45, 0.1, hot ? 0.9 : 0.45);
@@ -391,7 +374,7 @@ static void print_points(const viewer *v)
         double pos[2], w[2];
         if (scm_scene_tug_point_position(v->sc, p, pos, NULL) != SCM_OK)
             continue;
-        to_window(v, pos, w);
+        affine_to_window(v->ro.view, pos, w);
         printf("point %s %.0f %.0f\n", scm_scene_tug_point_name(v->sc, p), w[0], w[1]);
     }
     fflush(stdout);
