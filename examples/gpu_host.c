@@ -59,19 +59,6 @@ static int fail(const char *what, const scm_error *err)
 
 /* ---- the scene ------------------------------------------------------------ */
 
-static void print_points(const host *h)
-{
-    size_t p;
-    for (p = 0; p < scm_scene_tug_point_count(h->scene); p++) {
-        double pos[2], w[2];
-        if (scm_scene_tug_point_position(h->scene, p, pos, NULL) != SCM_OK)
-            continue;
-        affine_to_window(h->opts.transform, pos, w);
-        printf("point %s %.0f %.0f\n", scm_scene_tug_point_name(h->scene, p), w[0], w[1]);
-    }
-    fflush(stdout);
-}
-
 static int point_at(const host *h, double x, double y)
 {
     size_t p;
@@ -480,7 +467,7 @@ int main(int argc, char **argv)
         SDL_Quit();
         return 3;
     }
-    print_points(&h);
+    print_window_points(h.scene, h.opts.transform);
     last = SDL_GetPerformanceCounter();
     while (go) {
         SDL_Event e;
@@ -520,7 +507,7 @@ int main(int argc, char **argv)
             SDL_RenderPresent(h.ren);
         SDL_Delay(go ? 15 : 0);
     }
-    print_points(&h);
+    print_window_points(h.scene, h.opts.transform);
     free(h.shorts);
     scm_mesh_destroy(h.mesh);
     scm_display_list_destroy(h.list);

@@ -367,19 +367,6 @@ static void draw(viewer *v, cairo_t *cr)
 
 /* ---- the loop ---------------------------------------------------------- */
 
-static void print_points(const viewer *v)
-{
-    size_t p;
-    for (p = 0; p < scm_scene_tug_point_count(v->sc); p++) {
-        double pos[2], w[2];
-        if (scm_scene_tug_point_position(v->sc, p, pos, NULL) != SCM_OK)
-            continue;
-        affine_to_window(v->ro.view, pos, w);
-        printf("point %s %.0f %.0f\n", scm_scene_tug_point_name(v->sc, p), w[0], w[1]);
-    }
-    fflush(stdout);
-}
-
 static int parse_args(int argc, char **argv, viewer *v, int *kiosk, double *seconds)
 {
     int i;
@@ -511,7 +498,7 @@ int main(int argc, char **argv)
     surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, v.width, v.height);
     cr = cairo_create(surface);
     player_open(&pl, v.sc, NULL, 0, 0, 60);
-    print_points(&v);
+    print_window_points(v.sc, v.ro.view);
     t0 = last = next_check = clock_now();
     while (go) {
         SDL_Event e;
@@ -547,7 +534,7 @@ int main(int argc, char **argv)
         SDL_RenderPresent(ren);
         sleep_until(now + 1.0 / 60); /* about the display's rate, without vsync */
     }
-    print_points(&v); /* where the hand left them */
+    print_window_points(v.sc, v.ro.view); /* where the hand left them */
     fprintf(stderr, "scm-view: %d frames, %.2f ms a frame to step and draw on average, %.2f "
             "at most\n", frames, frames ? work_ms / frames : 0.0, worst_ms);
     player_close(&pl);
