@@ -26,7 +26,7 @@
 
 #include <scm/scm.h>
 
-#include "../src/cli/affine.h"
+#include "../src/cli/view_map.h"
 
 #define HIT 12.0     /* pixels: how near the mouse picks a tug point */
 #define MARGIN 16.0  /* pixels round the picture */

@@ -11,7 +11,7 @@
 #include <SDL.h>
 #include <cairo.h>
 
-#include "affine.h"
+#include "view_map.h"
 #include "diagram.h"
 #include "os.h"
 #include "player.h"

@@ -1,4 +1,4 @@
-/* affine.h: window pixels <-> picture coordinates through a view, the six
+/* view_map.h: window pixels <-> picture coordinates through a view, the six
  * numbers (a b c d e f) of scm_render_options.view and
  * scm_mesh_options.transform: window = (a x + c y + e, b x + d y + f).
  * Shared by scm-view and examples/gpu_host.c, which map the pointer back
