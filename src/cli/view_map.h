@@ -4,8 +4,8 @@
  * Shared by scm-view and examples/gpu_host.c, which map the pointer back
  * into the picture to tug. Needs only the C library and scm.h (gpu_host
  * has no cairo). */
-#ifndef SCM_CLI_AFFINE_H
-#define SCM_CLI_AFFINE_H
+#ifndef SCM_CLI_VIEW_MAP_H
+#define SCM_CLI_VIEW_MAP_H
 
 #include <stdio.h>
 
