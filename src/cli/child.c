@@ -34,6 +34,28 @@ int child_finish(child *c)
 
 extern char **environ;
 
+/* posix_spawnp with SIGPIPE back to its default in the child: an ignored
+ * signal stays ignored across exec, and the child (ffmpeg) expects a
+ * broken pipe of its own to end it as it would end any program. */
+static int spawn_with_default_sigpipe(pid_t *pid, char *const argv[],
+                                      const posix_spawn_file_actions_t *actions)
+{
+    posix_spawnattr_t attr;
+    sigset_t defaults;
+    int rc = posix_spawnattr_init(&attr);
+    if (rc != 0)
+        return rc;
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGPIPE);
+    rc = posix_spawnattr_setsigdefault(&attr, &defaults);
+    if (rc == 0)
+        rc = posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+    if (rc == 0)
+        rc = posix_spawnp(pid, argv[0], actions, &attr, argv, environ);
+    posix_spawnattr_destroy(&attr);
+    return rc;
+}
+
 int child_start(char *const argv[], child *c)
 {
     posix_spawn_file_actions_t actions;
@@ -59,7 +81,7 @@ int child_start(char *const argv[], child *c)
         if (rc == 0 && fds[0] != 0) /* (fd 0 itself when stdin was closed) */
             rc = posix_spawn_file_actions_addclose(&actions, fds[0]);
         if (rc == 0)
-            rc = posix_spawnp(&pid, argv[0], &actions, NULL, argv, environ);
+            rc = spawn_with_default_sigpipe(&pid, argv, &actions);
         posix_spawn_file_actions_destroy(&actions);
     }
     close(fds[0]);

@@ -64,9 +64,10 @@ static const char *const usage_text =
     "  animate FILE (--clip NAME [--no-loop] | --behaviors) --seconds S --fps F\n"
     "          [--state SPEC] [--size WxH] -o OUT\n"
     "          OUT: a folder of PNG frames, an .svg (animated), or a video\n"
-    "          (.mp4, .webm, .gif) when ffmpeg is installed. The clip loops\n"
-    "          unless --no-loop (then it holds its last key). One view holds\n"
-    "          every frame. At most 100000 frames; on failure nothing is left.\n"
+    "          (.mp4, .webm, .gif) when ffmpeg is installed (not on Windows);\n"
+    "          any other extension is refused. The clip loops unless --no-loop\n"
+    "          (then it holds its last key). One view holds every frame. At most\n"
+    "          100000 frames; on failure nothing is left.\n"
     "\n"
     "SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the\n"
     "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr),\n"
@@ -1049,10 +1050,15 @@ static int video_open(sink *k, const char *out, const scm_render_options *ro, do
                         "folder of PNG frames or an .svg instead)\n", out);
         return EXIT_REFUSED;
     }
+    if (rc == ENOSYS) {
+        fprintf(stderr, "scm: cannot write %s: video output is not supported on Windows "
+                        "(write a folder of PNG frames or an .svg instead)\n", out);
+        return EXIT_REFUSED;
+    }
     if (rc != 0) {
         fprintf(stderr, "scm: cannot start ffmpeg for %s: %s (write a folder of PNG frames "
                         "or an .svg instead)\n", out, strerror(rc));
-        return rc == ENOSYS ? EXIT_REFUSED : EXIT_IO;
+        return EXIT_IO;
     }
     return 0;
 }
@@ -1077,6 +1083,34 @@ static int video_close(sink *k, int status)
     return status;
 }
 
+/* Whether an animation's OUT names a folder: no extension in its last
+ * part. */
+static int folder_name(const char *out)
+{
+    return strchr(out, '.') == NULL || strrchr(out, '/') > strrchr(out, '.');
+}
+
+/* OUT is a folder, an .svg or a video ffmpeg takes the format of from
+ * the extension; anything else is refused before a frame is drawn (ffmpeg
+ * would fail only at the end, naming the temporary). 0 or EXIT_USAGE
+ * (said). */
+static int check_animation_out(const char *option, const char *out)
+{
+    static const char *const kinds[] = {"svg", "mp4", "webm", "gif"};
+    const char *ext = extension(out);
+    char problem[4400];
+    size_t i;
+    if (folder_name(out))
+        return 0;
+    for (i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+        if (strcmp(ext, kinds[i]) == 0)
+            return 0;
+    snprintf(problem, sizeof problem,
+             "%s %s: unknown extension '.%s' (write a folder of PNG frames, an .svg, "
+             ".mp4, .webm or .gif)", option, out, ext);
+    return usage(problem);
+}
+
 /* Opens the sink for frames of ro's size; 0 or an exit status (said). */
 static int sink_open(sink *k, const char *out, const scm_render_options *ro, double fps,
                      double seconds, int loop)
@@ -1087,7 +1121,7 @@ static int sink_open(sink *k, const char *out, const scm_render_options *ro, dou
     k->out = out;
     k->ro = *ro;
     k->fps = fps;
-    k->folder = strchr(out, '.') == NULL || strrchr(out, '/') > strrchr(out, '.');
+    k->folder = folder_name(out);
     if (k->folder) {
         int made = make_folder(out);
         k->made_folder = made == 1;
@@ -1243,7 +1277,9 @@ static int tug_animation(scm_file *f, size_t point, const double from[2], const 
     scm_error err;
     sink k;
     double fps = o->fps > 0 ? o->fps : 15;
-    int status;
+    int status = check_animation_out("--animate", o->animate);
+    if (status != 0)
+        return status;
     memset(&d, 0, sizeof d);
     if (scm_file_load(NULL, o->file, &copy, &err) != SCM_OK ||
         (o->state && scm_scene_set_spec(scm_file_scene(copy), o->state, &err) != SCM_OK) ||
@@ -1299,6 +1335,8 @@ static int animate(scm_file *f, const options *o)
                  o->seconds, o->fps, MAX_FRAMES);
         return usage(problem);
     }
+    if ((status = check_animation_out("-o", o->out)) != 0)
+        return status;
     frames = (int)ceil(o->seconds * o->fps);
     if (start_animation(f, o, &err) != SCM_OK || animation_box(o, frames, box, &err) != SCM_OK)
         return refused(&err);

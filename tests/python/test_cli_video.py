@@ -140,3 +140,41 @@ def test_a_video_through_a_link_replaces_its_target(scm_tool, examples, tmp_path
     assert (tmp_path / "real.mp4").read_bytes() == b"fake video"
     [call] = calls(log)
     assert call["argv"][-1].startswith(f"file:{tmp_path / 'real.tmp-'}")
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="reads /proc")
+def test_ffmpeg_gets_sigpipe_at_its_default(scm_tool, examples, tmp_path):
+    # scm ignores SIGPIPE for itself; ffmpeg must not inherit that. A shell
+    # fake (Python would ignore SIGPIPE itself) records its ignored signals.
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "ffmpeg").write_text(
+        '#!/bin/sh\ngrep "^SigIgn:" /proc/$$/status > "$FAKE_FFMPEG_LOG"\n'
+        'cat > /dev/null\nfor last; do :; done\nprintf video > "${last#file:}"\n')
+    (bin_dir / "ffmpeg").chmod(0o755)
+    log = tmp_path / "sigign.txt"
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ['PATH']}",
+               FAKE_FFMPEG_LOG=str(log))
+    p = animate(scm_tool, examples, "walk.mp4", env, tmp_path)
+    assert p.returncode == 0, p.stderr
+    ignored = int(log.read_text().split()[1], 16)
+    assert not ignored & (1 << (13 - 1)), "ffmpeg started with SIGPIPE ignored"  # SIGPIPE is 13
+
+
+@pytest.mark.parametrize("command", ["animate", "tug"])
+def test_an_unknown_extension_is_refused_before_rendering(scm_tool, examples, tmp_path,
+                                                          fake_ffmpeg, command):
+    env, log = fake_ffmpeg
+    if command == "animate":
+        p = animate(scm_tool, examples, "x.xyz", env, tmp_path)
+    else:
+        p = subprocess.run([scm_tool, "tug", str(examples / "fern.json"), "--point", "tip",
+                            "--to", "40,-170", "--steps", "3", "--animate", "x.xyz"],
+                           capture_output=True, text=True, cwd=tmp_path, env=env, timeout=60)
+    assert p.returncode == 2, p.stderr
+    assert "x.xyz" in p.stderr and ".xyz" in p.stderr
+    for accepted in (".svg", ".mp4", ".webm", ".gif", "folder of PNG frames"):
+        assert accepted in p.stderr
+    assert "tmp-" not in p.stderr  # the user's name, not the temporary's
+    assert calls(log) == []  # ffmpeg never started
+    assert sorted(os.listdir(tmp_path)) == ["bin"]
