@@ -54,11 +54,14 @@ if lapacke_dep.found()
   lapacke_dep = declare_dependency(dependencies: [lapacke_dep, lapack_dep])
 endif
 
-# The sample scenes (examples/make_scenes.py writes them).
+# The sample scenes (examples/make_scenes.py writes them) and the trapeze's
+# script (docs/play.md). tests/consumer_check.sh fails if one of
+# examples/*.json is missing here.
 sample_scenes = files(
   'examples/arm.json', 'examples/beach.json', 'examples/bounce.json',
   'examples/cartoon.json', 'examples/fern.json', 'examples/s1xs2.json',
-  'examples/trapeze.json', 'examples/walker.json', 'examples/wheel.json')
+  'examples/trapeze.json', 'examples/walker.json', 'examples/wheel.json',
+  'examples/trapeze.script')
 
 subdir('include')
 subdir('src')
@@ -72,8 +75,11 @@ elif not meson.is_subproject()
     subdir('bench')
   endif
   subdir('examples')
-  # The sample scenes, for C hosts and the tools (the Python package ships
-  # its own copy): share/libscm/examples/*.json.
+endif
+# The sample scenes, for C hosts and the tools (the Python package ships
+# its own copy): share/libscm/examples. A subproject installs them only
+# with the tools it was asked for (-Dlibscm:tools=enabled).
+if build_tools or (not is_wasm and not meson.is_subproject())
   install_data(sample_scenes, install_dir: get_option('datadir') / 'libscm' / 'examples')
 endif
 if get_option('python').enabled()

@@ -32,9 +32,13 @@ cp "$repo/examples/s1xs2.c" "$work/"
 # scenes are in share/libscm/examples.
 unset LD_LIBRARY_PATH
 samples=$prefix/share/libscm/examples
-for name in arm beach bounce cartoon fern s1xs2 trapeze walker wheel; do
-    [ -f "$samples/$name.json" ] || fail "the sample $name.json is not installed in $samples"
-done
+# Every sample in the source tree (examples/*.json and the trapeze's script)
+# is installed, and nothing else: a new sample left out of meson.build's
+# list fails here.
+expected_samples() { (cd "$repo/examples" && ls -- *.json trapeze.script) | sort; }
+installed=$( (cd "$samples" 2>/dev/null && ls) | sort)
+[ "$installed" = "$(expected_samples)" ] ||
+    fail "$samples holds [$(echo $installed)], the source tree's samples are [$(echo $(expected_samples))]"
 tools=0
 for tool in "$prefix"/bin/*; do
     name=$(basename "$tool")
@@ -153,6 +157,12 @@ case " $(programs "$work/sub/tools") " in
     *" scm "*) ;;
     *) fail "-Dlibscm:tools=enabled builds no scm: $(programs "$work/sub/tools")" ;;
 esac
+# ... and installs the samples its tools' docs use.
+sub_samples=$(meson introspect "$work/sub/tools" --installed | python3 -c 'import json, os, sys
+print("\n".join(sorted(os.path.basename(d) for d in json.load(sys.stdin).values()
+                       if os.path.dirname(d).endswith("share/libscm/examples"))))')
+[ "$sub_samples" = "$(expected_samples)" ] ||
+    fail "-Dlibscm:tools=enabled installs the samples [$(echo $sub_samples)], not [$(echo $(expected_samples))]"
 passed=$((passed + 1))
 
 # What the options leave out is not built, nor looked for: no benchmarks
