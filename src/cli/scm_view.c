@@ -48,7 +48,8 @@ static const char help_text[] =
     "stdout, one a line ('point NAME X Y'), for scripts that drive it; a drag\n"
     "whose last tug stopped short of the hand prints why when it ends\n"
     "('stopped NAME REASON: MEANING', e.g. 'stalled: a local optimum ...').\n"
-    "Exit codes: 0 done, 1 refused (a bad file), 2 usage, 3 no display.\n";
+    "Exit codes: 0 done, 1 refused (a bad file), 2 usage, 3 input/output (the\n"
+    "file could not be read) or no display.\n";
 
 #define PANEL 280   /* the diagrams' width */
 #define HIT 12.0    /* pixels: how near the mouse picks a point */
@@ -71,6 +72,7 @@ typedef struct viewer {
     double frame_ms;
     time_t mtime;
     char message[SCM_ERROR_MESSAGE_SIZE + 64];
+    scm_status load_status; /* the last load's: SCM_ERR_IO exits 3, as scm's */
 } viewer;
 
 static void say(viewer *v, const char *fmt, const char *detail)
@@ -93,7 +95,8 @@ static int load(viewer *v)
     scm_file *f = NULL;
     scm_error err;
     size_t n;
-    if (scm_file_load(NULL, v->path, &f, &err) != SCM_OK) {
+    v->load_status = scm_file_load(NULL, v->path, &f, &err);
+    if (v->load_status != SCM_OK) {
         say(v, "%s", err.message);
         return 0;
     }
@@ -505,7 +508,7 @@ int main(int argc, char **argv)
     }
     if (scm_display_list_create(NULL, &v.dl, NULL) != SCM_OK || !load(&v)) {
         fprintf(stderr, "scm-view: %s\n", v.message);
-        return 1;
+        return v.load_status == SCM_ERR_IO ? 3 : 1;
     }
     if (SDL_Init(SDL_INIT_VIDEO) != 0) {
         fprintf(stderr, "scm-view: no display: %s\n", SDL_GetError());

@@ -4,7 +4,8 @@ scm (--help, docs/format.md): 0 success, 1 the scene or an argument was
 refused, 2 bad usage, 3 a file could not be read or written -- for every
 subcommand and output kind. scm-play (docs/play.md as it is): 1 a bad file,
 3 input/output, 130 on SIGINT (test_play.py has 0, 2, the script's 1, 143).
-scm-view (docs/view.md): 0 a run, 3 no display (test_view.py has 1, 2).
+scm-view (docs/view.md, --help): 0 a run, 1 a bad file, 2 usage, 3 the file
+could not be read or no display. A missing file is 3 for all three tools.
 scm-import-svg's codes are in its --help, tested by test_svg_import.py."""
 import json
 import os
@@ -262,3 +263,37 @@ def test_view_0_a_run_and_3_no_display(viewer, examples):
     env["SDL_VIDEODRIVER"] = "x11"
     p = run(viewer, examples / "arm.json", "--seconds", "0.1", env=env)
     assert p.returncode == 3, p.stderr
+
+
+def test_view_1_a_bad_file_and_2_usage(viewer, examples, tmp_path):
+    env = dict(os.environ, SDL_VIDEODRIVER="dummy")
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"version": 1}')
+    p = run(viewer, bad, "--seconds", "0.1", env=env)
+    assert p.returncode == 1, p.stderr
+    assert "bad.json" in p.stderr
+    for args in ([], ["--seconds", "0"], ["--size", "10x10", examples / "arm.json"],
+                 ["--frobnicate", examples / "arm.json"], [examples / "arm.json", "again"]):
+        p = run(viewer, *args, env=env)
+        assert p.returncode == 2, (args, p.stderr)
+        assert p.stderr.startswith("scm-view: ")
+
+
+def test_view_3_a_file_that_cannot_be_read(viewer, tmp_path):
+    folder = tmp_path / "folder.json"  # (root reads a chmod 0 file: a folder it cannot)
+    folder.mkdir()
+    p = run(viewer, folder, "--seconds", "0.1", env=dict(os.environ, SDL_VIDEODRIVER="dummy"))
+    assert p.returncode == 3, p.stderr
+    assert "folder.json" in p.stderr and "not a regular file" in p.stderr
+
+
+def test_a_missing_file_is_3_for_every_tool(scm_tool, viewer, tmp_path):
+    missing = tmp_path / "missing.json"
+    tools = {"scm": [scm_tool, "validate", missing],
+             "scm-play": [pathlib.Path(scm_tool).with_name("scm-play"), missing,
+                          "--seconds", "0.1"],
+             "scm-view": [viewer, missing, "--seconds", "0.1"]}
+    for name, args in tools.items():
+        p = run(*args, env=dict(os.environ, SDL_VIDEODRIVER="dummy"))
+        assert p.returncode == 3, (name, p.stderr)
+        assert p.stderr.startswith(f"{name}: ") and "missing.json" in p.stderr, p.stderr
