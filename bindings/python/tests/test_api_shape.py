@@ -10,6 +10,7 @@ import pathlib
 import re
 import subprocess
 import sys
+import typing
 
 import numpy as np
 import pytest
@@ -64,6 +65,29 @@ def test_the_sweep_sees_the_api():
             "Graphic.tug_point_position", "Model.eval", "Complex.__init__",
             "State.weights.setter"} <= names
     assert len(FUNCTIONS) > 150
+
+
+def forward_refs(annotation):
+    """The typing.ForwardRef objects anywhere inside an annotation."""
+    if isinstance(annotation, typing.ForwardRef):
+        return [annotation]
+    return [ref for arg in typing.get_args(annotation) for ref in forward_refs(arg)]
+
+
+def test_every_annotation_resolves_to_a_real_type():
+    # help() and inspect.signature show what a user reads: a real type, not
+    # ForwardRef('os.PathLike[str]'); typing.get_type_hints evaluates each.
+    unresolved = []
+    for name, fn in FUNCTIONS:
+        try:
+            typing.get_type_hints(fn)
+        except Exception as e:  # noqa: BLE001 (any failure is the finding)
+            unresolved.append(f"{name}: get_type_hints: {e!r}")
+        signature = inspect.signature(fn)
+        annotations = [(p.name, p.annotation) for p in signature.parameters.values()]
+        for where, annotation in annotations + [("return", signature.return_annotation)]:
+            unresolved += [f"{name}({where}): {ref}" for ref in forward_refs(annotation)]
+    assert unresolved == []
 
 
 def test_every_public_parameter_and_result_has_a_type_hint():

@@ -4,6 +4,7 @@ the Python layer over libscm's core. Arrays cross into C without copies
 depends on, so objects can be dropped in any order."""
 import inspect
 import math
+import sys
 from typing import (TYPE_CHECKING, Any, Callable, Dict, Iterable, List, Optional, Sequence,
                     Tuple, TypedDict, TypeVar, Union, cast)
 
@@ -12,10 +13,13 @@ import numpy.typing as npt
 
 from ._scm_cffi import ffi, lib
 
-if TYPE_CHECKING:  # for the annotations only: _graphic imports this module
+# Imported at run time, not only for a type checker, so that
+# typing.get_type_hints resolves every annotation (DisplayList and Graphic
+# are imported at the end: _graphic imports this module).
+if sys.version_info >= (3, 11):
+    from typing import Unpack
+else:
     from typing_extensions import Unpack
-
-    from ._graphic import DisplayList, Graphic
 
 __all__ = ["Error", "Complex", "Space", "State", "Model", "Tugger", "Report", "Instance",
            "EvalPlan", "TugPlan", "live_allocations"]
@@ -1191,7 +1195,7 @@ def _plan_tug(fn: Any, head: Tuple[Any, ...], goal: Optional[FloatArray],
 class Instance:
     """A model's state and the actual values of its hysteretic parameters."""
 
-    def __init__(self, model: Model, state: Optional["State"] = None) -> None:
+    def __init__(self, model: Model, state: Optional[State] = None) -> None:
         """Starts at `state` (default: the first vertex), its actual values
         the map's values there."""
         self.model = model
@@ -1322,3 +1326,7 @@ class Instance:
         dl = DisplayList()
         _call(lib.scm_instance_render, self._ptr, graphic._ptr, dl._ptr)
         return dl
+
+
+# At the end, for the annotations that name them: _graphic imports this module.
+from ._graphic import DisplayList, Graphic  # noqa: E402

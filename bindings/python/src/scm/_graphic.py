@@ -2,7 +2,7 @@
 SVG, PDF or a numpy RGBA array through the cairo backend."""
 import os
 from dataclasses import dataclass
-from typing import (TYPE_CHECKING, Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple,
+from typing import (Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple,
                     Union, overload)
 
 import numpy as np
@@ -10,12 +10,8 @@ import numpy.typing as npt
 
 from ._core import (FloatArray, Key, NoOtherKeywords, Numbers, UnknownName, Unsupported, _call,
                     _def, _in, _name_list, _out, _real, _refuse, _refusing_others, _sequence,
-                    _string, _whole, ffi, lib)
+                    _string, _whole, ffi, lib, Unpack)
 
-if TYPE_CHECKING:
-    from typing_extensions import Unpack
-
-    from ._mesh import Mesh
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
 
@@ -585,7 +581,7 @@ class DisplayList:
         _call(lib.scm_cairo_draw, self._ptr, ffi.cast("cairo_t *", address))
 
     @_refusing_others
-    def save(self, path: Union[str, "os.PathLike[str]"], *, width: int = 256,
+    def save(self, path: Union[str, os.PathLike[str]], *, width: int = 256,
              height: int = 256, fit: Optional[bool] = None, margin: float = 8.0,
              view: Optional[Numbers] = None, background: Optional[Numbers] = None,
             **refused: "Unpack[NoOtherKeywords]") -> None:
@@ -610,3 +606,7 @@ class DisplayList:
 
     def __repr__(self) -> str:
         return f"DisplayList({len(self)} items)"
+
+
+# At the end, for the annotations that name it: _mesh imports this module.
+from ._mesh import Mesh  # noqa: E402

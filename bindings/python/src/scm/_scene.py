@@ -1,17 +1,14 @@
 """Scenes (shared factors, tug points, time), clips, behaviours and scene
 files. Objects borrowed from a scene or file keep it alive."""
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from ._core import (Complex, FloatArray, Key, Model, NoOtherKeywords, Numbers, Report, State,
                     UnknownName, Unsupported, _call, _def, _in, _name_list, _names, _options, _out,
-                    _refuse, _refusing_others, _report_out, _sequence, _string, ffi, lib)
+                    _refuse, _refusing_others, _report_out, _sequence, _string, ffi, lib, Unpack)
 from ._graphic import DisplayList, Graphic, HAS_CAIRO, NO_INDEX
-
-if TYPE_CHECKING:
-    from typing_extensions import Unpack
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]
 
@@ -594,7 +591,7 @@ class File:
     """A scene file (docs/format.md): its scene and named clips. save()
     writes the document back with the scene's current factor states."""
 
-    def __init__(self, path: Union[str, "os.PathLike[str]"], max_bytes: Optional[int] = None
+    def __init__(self, path: Union[str, os.PathLike[str]], max_bytes: Optional[int] = None
                  ) -> None:
         self._open(lambda d, out: _call(lib.scm_file_load, d, os.fsencode(path), out),
                    max_bytes)
@@ -640,7 +637,7 @@ class File:
         _call(lib.scm_file_write, self._ptr, lib.scm_py_write, ffi.new_handle(chunks))
         return b"".join(chunks).decode("utf-8")
 
-    def save(self, path: Union[str, "os.PathLike[str]"]) -> None:
+    def save(self, path: Union[str, os.PathLike[str]]) -> None:
         """Writes the document with the scene's current factor states."""
         _call(lib.scm_file_save, self._ptr, os.fsencode(path))
 
