@@ -1304,7 +1304,8 @@ static int tug_animation(scm_file *f, size_t point, const double from[2], const 
     }
     scm_display_list_destroy(d.dl);
     if (status == 0 && !o->json)
-        printf("%d frames written to %s (the drag)\n", o->steps + 1, o->animate);
+        printf("%d frame%s written to %s (the drag)\n", o->steps + 1, o->steps + 1 == 1 ? "" : "s",
+               o->animate);
     return status;
 }
 #else
@@ -1357,7 +1358,7 @@ static int animate(scm_file *f, const options *o)
     status = sink_close(&k, status);
     scm_display_list_destroy(dl);
     if (status == 0)
-        printf("%d frames written to %s (%s)\n", frames, o->out,
+        printf("%d frame%s written to %s (%s)\n", frames, frames == 1 ? "" : "s", o->out,
                o->clip == NULL ? "behaviours" : o->loop ? "the clip loops" : "the clip once");
     return status;
 #else
@@ -1416,7 +1417,7 @@ static int finish_output(int status)
 {
     if (fflush(stdout) == 0 && !ferror(stdout))
         return status;
-    fprintf(stderr, "scm: writing the output failed: %s\n", strerror(errno));
+    fprintf(stderr, "scm: writing to stdout failed: %s\n", strerror(errno));
     return status == 0 ? EXIT_IO : status;
 }
 

@@ -515,3 +515,11 @@ def test_video_needs_ffmpeg_or_says_so(scm_tool, examples, tmp_path):
         assert p.returncode == 1 and "needs ffmpeg" in p.stderr and not out.exists()
     else:
         assert p.returncode == 0 and out.stat().st_size > 0
+
+
+def test_one_frame_is_said_in_the_singular(scm_tool, examples, tmp_path):
+    p = run(scm_tool, "animate", examples / "walker.json", "--clip", "stroll", "--seconds",
+            "0.25", "--fps", "4", "--size", "40x30", "-o", tmp_path / "one.svg")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.startswith("1 frame written to ")
+    assert (tmp_path / "one.svg").read_text().count("<g visibility") == 1

@@ -170,7 +170,7 @@ def test_scm_3_stdout_full(scm_tool, examples, args):
         p = subprocess.run([scm_tool, *args], stdout=full, stderr=subprocess.PIPE, text=True,
                            timeout=60)
     assert p.returncode == 3, p.stderr
-    assert "writing the output failed: No space left on device" in p.stderr
+    assert "scm: writing to stdout failed: No space left on device" in p.stderr
 
 
 @pytest.fixture

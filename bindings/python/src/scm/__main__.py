@@ -13,6 +13,7 @@ import numpy as np
 
 from . import Error, File, InvalidArgument, IOFailure
 from ._graphic import HAS_CAIRO, Graphic
+from ._scm_cffi import lib
 
 EXIT_REFUSED, EXIT_USAGE, EXIT_IO = 1, 2, 3
 COMMANDS = ("validate", "info", "eval", "render", "tug", "animate")
@@ -133,7 +134,8 @@ def _member(entry, key):
 def _behavior_line(b, i):
     head = f"behaviour {b['name']}" if b["name"] is not None else f"behaviour #{i}"
     if b["kind"] == "oscillator":
-        what = f"on factor {_member(b, 'factor')}, period {b.get('period', 2):g} s"
+        period = b.get("period", lib.scm_oscillator_default_def().period)  # the library's
+        what = f"on factor {_member(b, 'factor')}, period {period:g} s"
     elif b["kind"] == "mass_spring":
         anchor = _member(b, "anchor") if "anchor" in b else "where the mass starts"
         what = f"on tug point {_member(b, 'tug_point')}, anchor {anchor}"
