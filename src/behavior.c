@@ -23,6 +23,12 @@ scm_oscillator_def scm_oscillator_default_def(void)
     return d;
 }
 
+/* The rule's name (docs/design.md); scm_oscillator_default_def stays for 0.1's hosts. */
+scm_oscillator_def scm_oscillator_def_init(void)
+{
+    return scm_oscillator_default_def();
+}
+
 scm_mass_spring_def scm_mass_spring_default_def(void)
 {
     scm_mass_spring_def d;
@@ -35,6 +41,12 @@ scm_mass_spring_def scm_mass_spring_default_def(void)
     d.substep = 1.0 / 240.0;
     d.anchor_point = SCM_SCENE_NONE;
     return d;
+}
+
+/* The rule's name (docs/design.md); scm_mass_spring_default_def stays for 0.1's hosts. */
+scm_mass_spring_def scm_mass_spring_def_init(void)
+{
+    return scm_mass_spring_default_def();
 }
 
 scm_squash_def scm_squash_default_def(void)
@@ -53,6 +65,12 @@ scm_squash_def scm_squash_default_def(void)
     d.substep = 1.0 / 240.0;
     d.ground_point = SCM_SCENE_NONE;
     return d;
+}
+
+/* The rule's name (docs/design.md); scm_squash_default_def stays for 0.1's hosts. */
+scm_squash_def scm_squash_def_init(void)
+{
+    return scm_squash_default_def();
 }
 
 enum { BEHAVIOR_OSCILLATOR, BEHAVIOR_MASS_SPRING, BEHAVIOR_SQUASH };

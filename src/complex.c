@@ -14,6 +14,12 @@ scm_complex_def scm_complex_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_complex_default_def stays for 0.1's hosts. */
+scm_complex_def scm_complex_def_init(void)
+{
+    return scm_complex_default_def();
+}
+
 static void complex_free(scm_complex *c)
 {
     size_t i;

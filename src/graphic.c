@@ -17,6 +17,12 @@ scm_graphic_def scm_graphic_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_graphic_default_def stays for 0.1's hosts. */
+scm_graphic_def scm_graphic_def_init(void)
+{
+    return scm_graphic_default_def();
+}
+
 scm_path_def scm_path_def_init(void)
 {
     scm_path_def d;

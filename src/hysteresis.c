@@ -458,6 +458,12 @@ scm_instance_def scm_instance_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_instance_default_def stays for 0.1's hosts. */
+scm_instance_def scm_instance_def_init(void)
+{
+    return scm_instance_default_def();
+}
+
 static int is_hysteretic(const scm_model *m, size_t p)
 {
     return m->param_mode[p] != SCM_PARAM_CONSERVATIVE;

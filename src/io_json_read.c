@@ -1872,6 +1872,12 @@ scm_file_def scm_file_default_def(void)
     return d;
 }
 
+/* The rule's name (docs/design.md); scm_file_default_def stays for 0.1's hosts. */
+scm_file_def scm_file_def_init(void)
+{
+    return scm_file_default_def();
+}
+
 /* Each top-level section through its loader, entry by entry. */
 static scm_status load_section(loader *ld, const char *key,
                                scm_status (*each)(loader *, json_t *, size_t))

@@ -44,6 +44,12 @@ scm_mesh_options scm_mesh_default_options(void)
     return o;
 }
 
+/* The rule's name (docs/design.md); scm_mesh_default_options stays for 0.1's hosts. */
+scm_mesh_options scm_mesh_options_init(void)
+{
+    return scm_mesh_default_options();
+}
+
 scm_mesh_report scm_mesh_report_init(void)
 {
     scm_mesh_report r;

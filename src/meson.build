@@ -16,7 +16,7 @@ scm_sources = files(
   'graphic.c',
   'mesh.c', 'mesh_buffer.c', 'mesh_flatten.c', 'mesh_stroke.c',
   'frames.c',
-  'scene.c', 'scene_attach.c', 'scene_clone.c',
+  'scene.c', 'scene_attach.c', 'scene_clone.c', 'scene_def_0_1.c',
   'clip.c',
   'behavior.c',
 )

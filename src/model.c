@@ -13,6 +13,12 @@ scm_model_def scm_model_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_model_default_def stays for 0.1's hosts. */
+scm_model_def scm_model_def_init(void)
+{
+    return scm_model_default_def();
+}
+
 static void model_free(scm_model *m)
 {
     size_t i;

@@ -22,6 +22,12 @@ scm_render_options scm_render_default_options(void)
     return o;
 }
 
+/* The rule's name (docs/design.md); scm_render_default_options stays for 0.1's hosts. */
+scm_render_options scm_render_options_init(void)
+{
+    return scm_render_default_options();
+}
+
 static void trace(cairo_t *cr, const scm_display_item *it)
 {
     size_t i, p = 0;

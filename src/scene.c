@@ -11,7 +11,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-scm_scene_def scm_scene_default_def(void)
+/* scm_scene_default_def, 0.1's name, is a macro for this one since the
+ * struct grew past 16 bytes; its exported function is scene_def_0_1.c. */
+scm_scene_def scm_scene_def_init(void)
 {
     scm_scene_def def;
     memset(&def, 0, sizeof def);

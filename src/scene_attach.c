@@ -24,6 +24,12 @@ scm_attach_def scm_attach_default_def(void)
     return d;
 }
 
+/* The rule's name (docs/design.md); scm_attach_default_def stays for 0.1's hosts. */
+scm_attach_def scm_attach_def_init(void)
+{
+    return scm_attach_default_def();
+}
+
 /* ---- world transforms -------------------------------------------------- */
 
 /* Every position in the scene -- a model's world transform, a tug point's

@@ -12,6 +12,12 @@ scm_space_def scm_space_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_space_default_def stays for 0.1's hosts. */
+scm_space_def scm_space_def_init(void)
+{
+    return scm_space_default_def();
+}
+
 static scm_status set_names(scm_space *sp, const char *const *names, const char *fn,
                             scm_error *err)
 {

@@ -13,6 +13,12 @@ scm_state_def scm_state_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_state_default_def stays for 0.1's hosts. */
+scm_state_def scm_state_def_init(void)
+{
+    return scm_state_default_def();
+}
+
 /* Puts factor i at the symbol at position `pos` of `simplex`. */
 static void put_vertex(scm_state *s, size_t i, size_t simplex, size_t pos)
 {

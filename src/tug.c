@@ -13,6 +13,12 @@ scm_tugger_def scm_tugger_default_def(void)
     return def;
 }
 
+/* The rule's name (docs/design.md); scm_tugger_default_def stays for 0.1's hosts. */
+scm_tugger_def scm_tugger_def_init(void)
+{
+    return scm_tugger_default_def();
+}
+
 scm_tug_options scm_tug_default_options(void)
 {
     scm_tug_options o;
@@ -27,6 +33,12 @@ scm_tug_options scm_tug_default_options(void)
     o.stationarity_tol = 1e-7;
     o.max_restarts = 16;
     return o;
+}
+
+/* The rule's name (docs/design.md); scm_tug_default_options stays for 0.1's hosts. */
+scm_tug_options scm_tug_options_init(void)
+{
+    return scm_tug_default_options();
 }
 
 scm_tug_report scm_tug_report_init(void)

@@ -72,6 +72,38 @@ cc -std=c99 -Wall -Werror "$work/s1xs2.c" $(pkg-config --cflags --libs-only-L sc
 "$work/static" >/dev/null
 passed=$((passed + 1))
 
+# A host built against 0.1 runs against this library (docs/design.md,
+# "Versions and the ABI"): tests/abi/host_0_1.c compiled with 0.1's headers,
+# read from the commit that first stored the ABI baseline (0.1's), their
+# scm_features.h made from that commit's template with this build's options.
+first=$(git -C "$repo" log --diff-filter=A --format=%H -- tests/abi/libscm.abi | tail -n 1)
+[ -n "$first" ] || fail "no git history of tests/abi/libscm.abi: 0.1's headers come from it"
+mkdir -p "$work/h01/scm"
+for header in $(git -C "$repo" ls-tree --name-only "$first" include/scm/ | grep '\.h$'); do
+    git -C "$repo" show "$first:$header" >"$work/h01/scm/$(basename "$header")"
+done
+features=$(find "$work/root" -name scm_features.h | head -n 1)
+git -C "$repo" show "$first:include/scm/scm_features.h.in" |
+    while IFS= read -r line; do
+        case "$line" in
+        *@SCM_HAS_*@*)
+            name=$(printf '%s\n' "$line" | sed 's/.*@\(SCM_HAS_[A-Z]*\)@.*/\1/')
+            value=$(awk -v n="$name" '$1 == "#define" && $2 == n {print $3}' "$features")
+            printf '%s\n' "$line" | sed "s/@$name@/${value:-0}/" ;;
+        *) printf '%s\n' "$line" | sed 's/@SCM_VERSION_MAJOR@/0/; s/@SCM_VERSION_MINOR@/1/;
+                                       s/@SCM_VERSION_MICRO@/0/; s/@SCM_VERSION_STRING@/"0.1.0"/' ;;
+        esac
+    done >"$work/h01/scm/scm_features.h"
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Werror -I"$work/h01" "$repo/tests/abi/host_0_1.c" \
+    $(pkg-config --libs scm) -o "$work/host_0_1"
+LD_LIBRARY_PATH="$libdir" "$work/host_0_1" || fail "a host built against 0.1's headers failed"
+# It asks only for 0.1's symbol versions: nothing 0.1 had moved node.
+if objdump -T "$work/host_0_1" | grep ' scm_' | grep -v '(SCM_0\.1)' >&2; then
+    fail "a host built against 0.1 asks for symbols outside SCM_0.1 (above)"
+fi
+passed=$((passed + 1))
+
 # cairo is private: a shared link of a cairo-free program does not need it,
 # and a host that draws with cairo itself names it (the README's
 # `pkg-config --libs scm cairo`).

@@ -10,6 +10,9 @@
 #if SCM_HAS_JSON
 #include <scm/scm_file.h>
 #endif
+#if SCM_HAS_CAIRO
+#include <scm/scm_cairo.h>
+#endif
 
 typedef struct fixture {
     scm_complex *c;
@@ -175,10 +178,51 @@ static void every_constructor_checks_its_def(void **unused)
     scm_complex_destroy(fx.c);
 }
 
+/* The initialiser rule (docs/design.md): every struct's <type>_init, and
+ * 0.1's *_default_def and *_default_options names as aliases returning the
+ * same bytes (each initialiser clears its struct before it sets it). */
+#define SAME(type, init, alias)                                               \
+    do {                                                                      \
+        type a_ = init(), b_ = alias();                                       \
+        assert_int_equal(a_.struct_size, sizeof(type));                       \
+        assert_memory_equal(&a_, &b_, sizeof(type));                          \
+    } while (0)
+
+static void every_alias_returns_its_initialisers_defaults(void **unused)
+{
+    (void)unused;
+    SAME(scm_attach_def, scm_attach_def_init, scm_attach_default_def);
+    SAME(scm_complex_def, scm_complex_def_init, scm_complex_default_def);
+    SAME(scm_graphic_def, scm_graphic_def_init, scm_graphic_default_def);
+    SAME(scm_instance_def, scm_instance_def_init, scm_instance_default_def);
+    SAME(scm_mass_spring_def, scm_mass_spring_def_init, scm_mass_spring_default_def);
+    SAME(scm_mesh_options, scm_mesh_options_init, scm_mesh_default_options);
+    SAME(scm_model_def, scm_model_def_init, scm_model_default_def);
+    SAME(scm_oscillator_def, scm_oscillator_def_init, scm_oscillator_default_def);
+    SAME(scm_scene_def, scm_scene_def_init, scm_scene_default_def);
+    SAME(scm_space_def, scm_space_def_init, scm_space_default_def);
+    SAME(scm_squash_def, scm_squash_def_init, scm_squash_default_def);
+    SAME(scm_state_def, scm_state_def_init, scm_state_default_def);
+    SAME(scm_tug_options, scm_tug_options_init, scm_tug_default_options);
+    SAME(scm_tugger_def, scm_tugger_def_init, scm_tugger_default_def);
+#if SCM_HAS_JSON
+    SAME(scm_file_def, scm_file_def_init, scm_file_default_def);
+#endif
+#if SCM_HAS_CAIRO
+    SAME(scm_render_options, scm_render_options_init, scm_render_default_options);
+#endif
+    /* The three that were always named by the rule. */
+    assert_int_equal(scm_gradient_def_init().struct_size, sizeof(scm_gradient_def));
+    assert_int_equal(scm_path_def_init().struct_size, sizeof(scm_path_def));
+    assert_int_equal(scm_mesh_report_init().struct_size, sizeof(scm_mesh_report));
+}
+#undef SAME
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_constructor_checks_its_def),
+        cmocka_unit_test(every_alias_returns_its_initialisers_defaults),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

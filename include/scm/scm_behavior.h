@@ -59,6 +59,9 @@ typedef struct scm_oscillator_def {
 } scm_oscillator_def;
 
 SCM_API scm_oscillator_def scm_oscillator_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_oscillator_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_oscillator_def scm_oscillator_def_init(void);
 /* The oscillator acts at once: the factor shows its pose at the scene's
  * current time (phase included), so the first frame does not jump.
  * SCM_ERR_INVALID_ARGUMENT when the factor is neither ring nor chain and
@@ -74,7 +77,8 @@ typedef struct scm_mass_spring_def {
     double damping;     /* spring damping (relative velocity); default 2 */
     double viscosity;   /* drag of the medium (absolute velocity); default 0.5 */
     double substep;     /* integration step, seconds; default 1/240 */
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     size_t anchor_point; /* SCM_SCENE_NONE (default): the anchor is where
                             scm_scene_set_anchor puts it (at first the
                             mass's start); else it follows this scene tug
@@ -86,6 +90,9 @@ typedef struct scm_mass_spring_def {
 } scm_mass_spring_def;
 
 SCM_API scm_mass_spring_def scm_mass_spring_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_mass_spring_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_mass_spring_def scm_mass_spring_def_init(void);
 /* On a scene tug point: the mass starts at its position, and so does the
  * anchor unless the def places it (anchor_point, anchor_given). Moving the
  * anchor later (scm_scene_set_anchor) gives it a velocity, which the
@@ -116,13 +123,17 @@ typedef struct scm_squash_def {
                             stopped bouncing sits on the ground neutral */
     double velocity[2];  /* starting velocity, for ballistic */
     double substep;      /* seconds; default 1/240 */
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     size_t ground_point; /* SCM_SCENE_NONE (default): the ground line is
                             `ground`; else the y of this scene tug point,
                             read every step (a floor another model moves) */
 } scm_squash_def;
 
 SCM_API scm_squash_def scm_squash_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_squash_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_squash_def scm_squash_def_init(void);
 SCM_API scm_status scm_scene_add_squash_stretch(scm_scene *scene, size_t model,
                                                 size_t factor, const scm_squash_def *def,
                                                 size_t *behavior, scm_error *err);
@@ -136,7 +147,7 @@ SCM_API scm_status scm_scene_enable_behavior(scm_scene *scene, size_t behavior,
 /* Why the behaviour stopped itself ("mass-spring stopped at 1.250 s: its
  * mass's position or velocity went non-finite"), or NULL while it runs, is
  * off by the host's choice, or does not exist. The text lives until the
- * behaviour is turned on again or the scene is destroyed. */
+ * behaviour is turned on again or the scene is destroyed. Since 0.2. */
 SCM_API const char *scm_scene_behavior_fault(const scm_scene *scene, size_t behavior);
 
 #ifdef __cplusplus

@@ -48,6 +48,9 @@ typedef struct scm_render_options {
 } scm_render_options;
 
 SCM_API scm_render_options scm_render_default_options(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_render_default_options is its 0.1 name, kept as an alias. */
+SCM_API scm_render_options scm_render_options_init(void);
 
 /* cairo allocates its surfaces and contexts with malloc, not with the
  * list's allocator (cairo has no hooks); its running out of memory is

@@ -28,6 +28,9 @@ typedef struct scm_complex_def {
 } scm_complex_def;
 
 SCM_API scm_complex_def scm_complex_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_complex_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_complex_def scm_complex_def_init(void);
 
 /* Creates a complex from symbol names and simplices given as symbol indices.
  *   def             options, or NULL for the defaults

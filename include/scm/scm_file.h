@@ -59,6 +59,9 @@ typedef struct scm_file_def {
  * of memory anywhere, jansson included, is SCM_ERR_NO_MEMORY. */
 
 SCM_API scm_file_def scm_file_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_file_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_file_def scm_file_def_init(void);
 
 /* Loads and builds the scene in the file at path, or in len bytes of
  * memory (name is used in messages; NULL: "(buffer)"). path must be a regular file: a FIFO,

@@ -148,6 +148,9 @@ typedef struct scm_graphic_def {
 } scm_graphic_def;
 
 SCM_API scm_graphic_def scm_graphic_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_graphic_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_graphic_def scm_graphic_def_init(void);
 
 /* Creates an empty graphic over configurations of n_params parameters (0
  * is allowed: a fixed picture), with its root frame 0. */
@@ -188,7 +191,8 @@ typedef struct scm_path_def {
     scm_line_cap cap;
     scm_binding opacity;         /* default 1 */
     size_t group;                /* default SCM_NO_GROUP */
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     scm_fill_rule fill_rule;     /* default SCM_FILL_NONZERO */
     scm_binding miter_limit;     /* default SCM_MITER_LIMIT; at least 1 */
     size_t n_dashes;             /* 0 (default): a solid stroke; else dash and
@@ -383,7 +387,8 @@ typedef struct scm_display_item {
     scm_line_join join;
     scm_line_cap cap;
     double opacity;              /* of the path, or of the group it begins */
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     size_t model;                /* scene model index, or SCM_NO_MODEL */
     size_t n_nesting;
     const size_t *nesting;       /* n_nesting top-level item indices */
@@ -408,7 +413,7 @@ SCM_API scm_status scm_display_list_bounds(const scm_display_list *list, double 
 /* The view that scales the list's bounds uniformly into width x height
  * less margin all round, centred (an affine a, b, c, d, e, f; what
  * scm_render_options' fit draws with, and what a mesh host passes as
- * scm_mesh_options.transform). An empty list gives SCM_ERR_SIZE. */
+ * scm_mesh_options.transform). An empty list gives SCM_ERR_SIZE. Since 0.2. */
 SCM_API scm_status scm_display_list_fit(const scm_display_list *list, double width,
                                         double height, double margin, double view[6],
                                         scm_error *err);

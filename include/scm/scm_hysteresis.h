@@ -94,12 +94,16 @@ typedef struct scm_instance scm_instance;
 typedef struct scm_instance_def {
     size_t struct_size;              /* sizeof(scm_instance_def) */
     const scm_allocator *allocator;  /* NULL: the model's allocator */
-    /* Added after 0.1 (appended; older callers keep the default). */
+    /* Since 0.2 (appended; older callers keep the default; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     const scm_state *state;          /* where it starts (copied; a state of the
                                         model's space); NULL: the first vertex */
 } scm_instance_def;
 
 SCM_API scm_instance_def scm_instance_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_instance_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_instance_def scm_instance_def_init(void);
 
 /* Creates an instance of model (it takes a reference) at def->state (or
  * the space's first vertex), each actual value starting at the map's

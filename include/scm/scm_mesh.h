@@ -1,6 +1,7 @@
 /* scm_mesh.h: display lists as triangle meshes, for hosts that draw with
  * the GPU (SDL_RenderGeometry, OpenGL ES, Vulkan, a game engine's own
- * batcher) instead of cairo.
+ * batcher) instead of cairo. Since 0.2 (every function here, and
+ * scm_display_list_flatten).
  *
  * A mesh is built from a display list (scm_graphic.h) through a transform
  * into device pixels: every cubic segment is flattened within a tolerance
@@ -89,6 +90,9 @@ typedef struct scm_mesh_options {
 #define SCM_MESH_DEFAULT_MAX_VERTICES ((size_t)1 << 24)
 
 SCM_API scm_mesh_options scm_mesh_default_options(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_mesh_default_options is its 0.1 name, kept as an alias. */
+SCM_API scm_mesh_options scm_mesh_options_init(void);
 
 /* What a build did (struct_size set by the caller, as
  * scm_mesh_report_init does; fields are only appended). */

@@ -37,6 +37,9 @@ typedef struct scm_model_def {
 } scm_model_def;
 
 SCM_API scm_model_def scm_model_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_model_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_model_def scm_model_def_init(void);
 
 /* Creates a model over space with n_params parameters (at least one) named by
  * param_names (distinct, copied). All vertex configurations start at 0, the

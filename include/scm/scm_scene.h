@@ -41,7 +41,8 @@ typedef struct scm_scene scm_scene;
 typedef struct scm_scene_def {
     size_t struct_size;              /* sizeof(scm_scene_def) */
     const scm_allocator *allocator;  /* NULL: malloc and free */
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     int share_scratch;  /* scm_scene_clone only: 1 puts the clone in a
                            family of scenes that share their tugging
                            scratch (tuggers and tug points' chains, which
@@ -54,7 +55,15 @@ typedef struct scm_scene_def {
                            leaves its family. Default 0: the clone's own. */
 } scm_scene_def;
 
-SCM_API scm_scene_def scm_scene_default_def(void);
+/* The defaults (the initialiser rule: a type's name with _init,
+ * docs/design.md; since 0.2). */
+SCM_API scm_scene_def scm_scene_def_init(void);
+/* 0.1's name, an alias. Not a declaration of the exported function of that
+ * name: 0.1's scm_scene_def was 16 bytes, returned in registers, this one
+ * is larger and returned through memory, so the exported
+ * scm_scene_default_def keeps returning 0.1's struct for hosts built
+ * against 0.1, and code built against these headers calls the new one. */
+#define scm_scene_default_def scm_scene_def_init
 SCM_API scm_status scm_scene_create(const scm_scene_def *def, scm_scene **out,
                                     scm_error *err);
 /* Frees the scene; NULL is fine. A file's scene (scm_file_scene) is the
@@ -74,7 +83,7 @@ SCM_API void scm_scene_destroy(scm_scene *scene);
  * allocator and scratch of its own; else def's allocator (its NULL: malloc
  * and free; a family's shared scratch comes from the allocator of the
  * scene that began it).
- * On error *out is unchanged and scene untouched. */
+ * On error *out is unchanged and scene untouched. Since 0.2. */
 SCM_API scm_status scm_scene_clone(const scm_scene *scene, const scm_scene_def *def,
                                    scm_scene **out, scm_error *err);
 
@@ -179,6 +188,9 @@ typedef struct scm_attach_def {
 } scm_attach_def;
 
 SCM_API scm_attach_def scm_attach_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_attach_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_attach_def scm_attach_def_init(void);
 /* Attaches model child to model parent (replacing any attachment child
  * had): child's world transform becomes parent's world transform, then
  * the frame as parent's picture draws it at parent's configuration (a

@@ -29,6 +29,9 @@ typedef struct scm_space_def {
 } scm_space_def;
 
 SCM_API scm_space_def scm_space_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_space_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_space_def scm_space_def_init(void);
 
 /* Creates the cross product of n_factors complexes (1 to SCM_MAX_FACTORS).
  *   factors       the complexes; the space takes a reference to each, so the

@@ -31,6 +31,9 @@ typedef struct scm_state_def {
 } scm_state_def;
 
 SCM_API scm_state_def scm_state_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_state_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_state_def scm_state_def_init(void);
 
 /* Creates a state of space at its first vertex: in every factor, weight 1 on
  * the first symbol of simplex 0. *out is owned by the caller. */

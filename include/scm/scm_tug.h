@@ -116,6 +116,9 @@ typedef struct scm_tugger_def {
 } scm_tugger_def;
 
 SCM_API scm_tugger_def scm_tugger_default_def(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_tugger_default_def is its 0.1 name, kept as an alias. */
+SCM_API scm_tugger_def scm_tugger_def_init(void);
 
 /* Creates a tugger for states of space, for up to max_rows tugged quantities
  * per call (at least 1). Besides its scratch it holds room for the tugged
@@ -145,7 +148,8 @@ typedef struct scm_tug_options {
     scm_svd_backend svd;     /* default SCM_SVD_AUTO */
     const size_t *locked_factors; /* factors that must not move; may be NULL */
     size_t n_locked_factors;
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     size_t max_face_moves;   /* steps that end on a face, zone changes and hold
                                 hops; 0 (default): 100 + 4 x the simplices of
                                 the free factors */
@@ -159,6 +163,9 @@ typedef struct scm_tug_options {
 } scm_tug_options;
 
 SCM_API scm_tug_options scm_tug_default_options(void);
+/* The same defaults under the initialiser rule (a type's name with _init,
+ * docs/design.md), since 0.2; scm_tug_default_options is its 0.1 name, kept as an alias. */
+SCM_API scm_tug_options scm_tug_options_init(void);
 
 /* Why a tug call stopped. */
 typedef enum scm_tug_stop {
@@ -178,7 +185,8 @@ typedef struct scm_tug_report {
     size_t zones_entered;    /* zone changes */
     int on_boundary;         /* a free factor ended with a zero weight */
     scm_tug_stop stop;
-    /* Added after 0.1 (appended; older callers keep the defaults). */
+    /* Since 0.2 (appended; older callers keep the defaults; a host tests
+     * SCM_VERSION >= SCM_VERSION_ENCODE(0, 2, 0), scm_features.h). */
     size_t face_moves;       /* steps that ended on a face, zone changes and
                                 hold hops: what max_face_moves counts */
     double stationarity;     /* at a stop short of the goal, the steepest

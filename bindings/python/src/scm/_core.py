@@ -273,9 +273,9 @@ def _out_flat(out, n: int, name: str):
 
 
 def _def(ctype):
-    """A def struct from the library's own scm_X_default_def(), with the
-    counting allocator where it takes one."""
-    d = ffi.new(ctype + " *", getattr(lib, ctype[:-len("_def")] + "_default_def")())
+    """A def struct from the library's own initialiser (scm_X_def_init(),
+    docs/design.md's rule), with the counting allocator where it takes one."""
+    d = ffi.new(ctype + " *", getattr(lib, ctype + "_init")())
     if hasattr(d, "allocator"):
         d.allocator = lib.scm_py_allocator()
     return d
@@ -925,7 +925,7 @@ def _options(space: Optional["Space"], max_iterations: Optional[int], tolerance:
             and svd is None and max_face_moves is None and stationarity_tol is None
             and max_restarts is None and isinstance(locked, (tuple, list)) and not locked):
         return ffi.NULL, None
-    o = ffi.new("scm_tug_options *", lib.scm_tug_default_options())
+    o = ffi.new("scm_tug_options *", lib.scm_tug_options_init())
     values = (max_iterations, tolerance, svd_rtol, damping, max_face_moves, stationarity_tol,
               max_restarts)
     for (field, check), value in zip(_TUG_OPTIONS, values):

@@ -382,7 +382,7 @@ def _render_options(width: object, height: object, fit: object, margin: object,
     """scm_render_options from to_png's and save's options, each checked
     here (the library checks the sizes' and margin's ranges). fit None:
     fit unless a view is given."""
-    o = ffi.new("scm_render_options *", lib.scm_render_default_options())
+    o = ffi.new("scm_render_options *", lib.scm_render_options_init())
     o.width, o.height = _pixels(width, "width"), _pixels(height, "height")
     o.margin = _real(margin, "margin")
     if fit is None:

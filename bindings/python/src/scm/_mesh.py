@@ -16,7 +16,7 @@ _KINDS = {lib.SCM_MESH_TRIANGLES: "triangles", lib.SCM_MESH_LAYER_BEGIN: "layer_
 
 
 def _options(tolerance, transform):
-    opts = ffi.new("scm_mesh_options *", lib.scm_mesh_default_options())
+    opts = ffi.new("scm_mesh_options *", lib.scm_mesh_options_init())
     opts.tolerance = float(tolerance)
     if transform is not None:
         arr, _ = _in(transform, "transform", 6)
