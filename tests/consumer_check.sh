@@ -77,18 +77,14 @@ cc -std=c99 -Wall -Werror "$work/s1xs2.c" $(pkg-config --cflags --libs-only-L sc
 passed=$((passed + 1))
 
 # A host built against 0.1 runs against this library (docs/design.md,
-# "Versions and the ABI"): tests/abi/host_0_1.c compiled with 0.1's headers,
-# read from the commit that first stored the ABI baseline (0.1's), their
-# scm_features.h made from that commit's template with this build's options.
-first=$(git -C "$repo" log --diff-filter=A --format=%H -- tests/abi/libscm.abi | tail -n 1)
-[ -n "$first" ] || fail "no git history of tests/abi/libscm.abi: 0.1's headers come from it"
+# "Versions and the ABI"): tests/abi/host_0_1.c compiled with 0.1's headers
+# (tests/abi/0.1/scm/, copied from eaac5bc, the commit that first stored the
+# ABI baseline: a checkout without history has them too), their
+# scm_features.h made from 0.1's template with this build's options.
 mkdir -p "$work/h01/scm"
-for header in $(git -C "$repo" ls-tree --name-only "$first" include/scm/ | grep '\.h$'); do
-    git -C "$repo" show "$first:$header" >"$work/h01/scm/$(basename "$header")"
-done
+cp "$repo"/tests/abi/0.1/scm/*.h "$work/h01/scm/"
 features=$(find "$work/root" -name scm_features.h | head -n 1)
-git -C "$repo" show "$first:include/scm/scm_features.h.in" |
-    while IFS= read -r line; do
+while IFS= read -r line; do
         case "$line" in
         *@SCM_HAS_*@*)
             name=$(printf '%s\n' "$line" | sed 's/.*@\(SCM_HAS_[A-Z]*\)@.*/\1/')
@@ -97,7 +93,7 @@ git -C "$repo" show "$first:include/scm/scm_features.h.in" |
         *) printf '%s\n' "$line" | sed 's/@SCM_VERSION_MAJOR@/0/; s/@SCM_VERSION_MINOR@/1/;
                                        s/@SCM_VERSION_MICRO@/0/; s/@SCM_VERSION_STRING@/"0.1.0"/' ;;
         esac
-    done >"$work/h01/scm/scm_features.h"
+    done <"$repo/tests/abi/0.1/scm/scm_features.h.in" >"$work/h01/scm/scm_features.h"
 # shellcheck disable=SC2046
 cc -std=c99 -Wall -Werror -I"$work/h01" "$repo/tests/abi/host_0_1.c" \
     $(pkg-config --libs scm) -o "$work/host_0_1"
