@@ -33,6 +33,7 @@ py.extension_module('_scm_cffi', cffi_source,
 py.install_sources(
   'src/scm/__init__.py',
   'src/scm/__main__.py',
+  'src/scm/_base.py',
   'src/scm/_core.py',
   'src/scm/_graphic.py',
   'src/scm/_mesh.py',

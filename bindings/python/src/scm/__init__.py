@@ -12,14 +12,24 @@ through cairo. Scene files (docs/format.md) load with scm.File.
     3
 
 See docs/tutorial.md for the paper's S1 x S2 example."""
-from ._core import (Complex, Error, EvalPlan, InvalidArgument, InvalidComplex, IOFailure,
-                    LimitExceeded, Instance, Mismatch, Model, NoMemory, NotFinite, NotInComplex,
-                    NumericError, OutOfRange, Report, SizeMismatch, Space, State, Tugger,
-                    TugPlan, UnknownName, Unsupported, live_allocations)
+# The modules import downward only, in the C pipeline's order (scm_complex.h
+# ... scm_hysteresis.h, scm_graphic.h, scm_mesh.h, scm_scene.h):
+#
+#     _base -> _core -> _graphic -> _mesh -> _scene -> widget, __main__
+#
+# _base (errors, ffi/lib, argument helpers) imports nothing of the package;
+# each module imports only from modules to its left (tests/test_layers.py
+# checks it). A convenience that builds a higher layer's object lives in
+# that layer and is put on the lower class there: Instance.render and
+# Instance.tug_points in _graphic, DisplayList.to_mesh and .flatten in _mesh
+# (annotation-only imports under TYPE_CHECKING type them in the lower one).
+from ._base import (Error, InvalidArgument, InvalidComplex, IOFailure, LimitExceeded, Mismatch,
+                    NoMemory, NotFinite, NotInComplex, NumericError, OutOfRange, SizeMismatch,
+                    UnknownName, Unsupported, ffi as _ffi, lib as _lib, live_allocations)
+from ._core import Complex, EvalPlan, Instance, Model, Report, Space, State, Tugger, TugPlan
 from ._graphic import HAS_CAIRO, DisplayItem, DisplayList, Graphic, param
 from ._mesh import HAS_GLU, Mesh, MeshBatch
 from ._scene import HAS_JSON, Clip, File, Scene
-from ._scm_cffi import ffi as _ffi, lib as _lib
 
 __version__ = _ffi.string(_lib.scm_version_string()).decode()
 HAS_LAPACKE = bool(_lib.SCM_HAS_LAPACKE)

@@ -2,15 +2,19 @@
 SVG, PDF or a numpy RGBA array through the cairo backend."""
 import os
 from dataclasses import dataclass
-from typing import (Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple,
+from typing import (TYPE_CHECKING, Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple,
                     Union, overload)
 
 import numpy as np
 import numpy.typing as npt
 
-from ._core import (FloatArray, Key, NoOtherKeywords, Numbers, UnknownName, Unsupported, _call,
+from ._base import (FloatArray, Key, NoOtherKeywords, Numbers, UnknownName, Unsupported, _call,
                     _def, _in, _name_list, _out, _real, _refuse, _refusing_others, _sequence,
                     _string, _whole, ffi, lib, Unpack)
+from ._core import Instance, Report, Tugger, _options, _tug
+
+if TYPE_CHECKING:  # for the to_mesh stub only (never run: _mesh imports this module)
+    from ._mesh import Mesh
 
 
 __all__ = ["param", "Graphic", "DisplayList", "DisplayItem", "HAS_CAIRO"]
@@ -486,21 +490,12 @@ class DisplayList:
               ffi.cast("double *", ffi.from_buffer(view, require_writable=True)))
         return view
 
-    def to_mesh(self, tolerance: float = 0.25, transform: Optional[Numbers] = None) -> "Mesh":
-        """This list as triangles (scm.Mesh) through transform (None:
-        identity), within tolerance pixels of its curves."""
-        from ._mesh import Mesh
-        return Mesh(self, tolerance, transform)
+    if TYPE_CHECKING:  # the mesh layer's conveniences: _mesh defines them on this class
+        def to_mesh(self, tolerance: float = 0.25, transform: Optional[Numbers] = None
+                    ) -> "Mesh": ...
 
-    def flatten(self, index: int, tolerance: float = 0.25, transform: Optional[Numbers] = None
-                ) -> List[Tuple[FloatArray, bool]]:
-        """Item index's path as polylines through transform (None:
-        identity), within tolerance of its curves: a list of ((n, 2)
-        points, closed), one a subpath."""
-        from ._mesh import flatten
-        if index < 0:
-            index += len(self)
-        return flatten(self, index, tolerance, transform)
+        def flatten(self, index: int, tolerance: float = 0.25,
+                    transform: Optional[Numbers] = None) -> List[Tuple[FloatArray, bool]]: ...
 
     def _write(self, format, width, height, fit, margin, view, background) -> bytes:
         _need_cairo()
@@ -608,5 +603,41 @@ class DisplayList:
         return f"DisplayList({len(self)} items)"
 
 
-# At the end, for the annotations that name it: _mesh imports this module.
-from ._mesh import Mesh  # noqa: E402
+# Instance.tug_points and Instance.render take a graphic, so they are this
+# layer's (the C library's scm_instance_tug_points and scm_instance_render
+# are in scm_graphic.h, above scm_hysteresis.h): defined here and put on the
+# core's Instance, so that _core never imports _graphic.
+@_refusing_others
+def _tug_points(self: Instance, tugger: Tugger, graphic: Graphic, points: Sequence[Key],
+                goals: Numbers, weights: Optional[Numbers] = None,
+                report: Optional[Report] = None, *, max_iterations: Optional[int] = None,
+                tolerance: Optional[float] = None, svd_rtol: Optional[float] = None,
+                damping: Optional[float] = None, svd: Optional[str] = None,
+                locked: Sequence[Key] = (), max_face_moves: Optional[int] = None,
+                stationarity_tol: Optional[float] = None, max_restarts: Optional[int] = None,
+                **refused: "Unpack[NoOtherKeywords]") -> Report:
+    """Tugs tug points of graphic (names or indices) toward goals
+    ((x, y) per point, flat): image-space tugging (options as
+    Tugger.tug)."""
+    if refused:  # a keyword it does not take: say which it does
+        _refuse(Instance.tug_points, refused)
+    idx = [graphic.tug_point_index(p) for p in _sequence(points, "points")]
+    pts = ffi.new("size_t[]", idx or [0])
+    options = _options(self.model.space, max_iterations, tolerance, svd_rtol, damping, svd,
+                       locked, max_face_moves, stationarity_tol, max_restarts)
+    return _tug(lib.scm_instance_tug_points,
+                (self._ptr, tugger._ptr, graphic._ptr, pts, len(idx)), goals, weights,
+                2 * len(idx), options, report)
+
+
+def _render(self: Instance, graphic: Graphic) -> DisplayList:
+    """The display list of graphic at the instance's configuration and zone's draw order."""
+    dl = DisplayList()
+    _call(lib.scm_instance_render, self._ptr, graphic._ptr, dl._ptr)
+    return dl
+
+
+_tug_points.__name__, _tug_points.__qualname__ = "tug_points", "Instance.tug_points"
+_render.__name__, _render.__qualname__ = "render", "Instance.render"
+Instance.tug_points = _tug_points  # type: ignore[method-assign]
+Instance.render = _render  # type: ignore[method-assign]

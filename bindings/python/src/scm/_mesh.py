@@ -1,11 +1,11 @@
 """Display lists as triangle meshes for GPU hosts (scm_mesh.h): numpy
 arrays a renderer uploads as they are, and the batches that say how to
 draw them."""
-from typing import Any, List, NamedTuple, Optional, Tuple
+from typing import List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
-from ._core import FloatArray, Numbers, _call, _check, _in, ffi, lib
+from ._base import FloatArray, Numbers, _call, _check, _in, ffi, lib
 from ._graphic import DisplayList, _drawn_gradient
 
 __all__ = ["Mesh", "MeshBatch", "HAS_GLU"]
@@ -143,3 +143,29 @@ class Mesh:
     def __repr__(self) -> str:
         return (f"Mesh({len(self)} triangles, {lib.scm_mesh_vertex_count(self._ptr)} vertices, "
                 f"{lib.scm_mesh_batch_count(self._ptr)} batches)")
+
+
+# DisplayList.to_mesh and .flatten are this layer's conveniences (the C
+# library has scm_mesh_build and scm_display_list_flatten in scm_mesh.h,
+# above scm_graphic.h): defined here, so that _graphic never imports _mesh.
+def _to_mesh(self: DisplayList, tolerance: float = 0.25,
+             transform: Optional[Numbers] = None) -> Mesh:
+    """This list as triangles (scm.Mesh) through transform (None:
+    identity), within tolerance pixels of its curves."""
+    return Mesh(self, tolerance, transform)
+
+
+def _flatten(self: DisplayList, index: int, tolerance: float = 0.25,
+             transform: Optional[Numbers] = None) -> List[Tuple[FloatArray, bool]]:
+    """Item index's path as polylines through transform (None:
+    identity), within tolerance of its curves: a list of ((n, 2)
+    points, closed), one a subpath."""
+    if index < 0:
+        index += len(self)
+    return flatten(self, index, tolerance, transform)
+
+
+_to_mesh.__name__, _to_mesh.__qualname__ = "to_mesh", "DisplayList.to_mesh"
+_flatten.__name__, _flatten.__qualname__ = "flatten", "DisplayList.flatten"
+DisplayList.to_mesh = _to_mesh  # type: ignore[method-assign]
+DisplayList.flatten = _flatten  # type: ignore[method-assign]

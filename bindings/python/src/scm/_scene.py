@@ -5,9 +5,10 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._core import (Complex, FloatArray, Key, Model, NoOtherKeywords, Numbers, Report, State,
-                    UnknownName, Unsupported, _call, _def, _in, _name_list, _names, _options, _out,
-                    _refuse, _refusing_others, _report_out, _sequence, _string, ffi, lib, Unpack)
+from ._base import (FloatArray, Key, NoOtherKeywords, Numbers, UnknownName, Unsupported, _call,
+                    _def, _in, _name_list, _names, _out, _refuse, _refusing_others, _sequence,
+                    _string, ffi, lib, Unpack)
+from ._core import Complex, Model, Report, State, _options, _report_out
 from ._graphic import DisplayList, Graphic, HAS_CAIRO, NO_INDEX
 
 __all__ = ["Scene", "Clip", "File", "HAS_JSON"]

@@ -35,7 +35,7 @@ except ImportError as e:  # an optional dependency: say how to get it
     raise ImportError("scm.Widget needs anywidget: pip install anywidget "
                       "(or pip install 'libscm[widget]')") from e
 
-from ._core import Error, _sequence
+from ._base import Error, _sequence
 from ._graphic import HAS_CAIRO, DisplayList
 from ._scene import Scene
 
