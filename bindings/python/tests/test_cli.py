@@ -1,5 +1,6 @@
-"""python -m scm mirrors the scm command: same output, files and exit
-codes. scm-import-svg is a console entry point of the package."""
+"""python -m scm mirrors the scm command, which is the reference
+(src/cli/scm.c): same output, files and exit codes, for every command
+both have. scm-import-svg is a console entry point of the package."""
 import json
 import os
 import pathlib
@@ -69,10 +70,23 @@ def test_same_json_output(args):
     ["tug", "arm.json", "--point", "hand", "--to", "1,2", "--state", "elbow:e1=0.5,e1=0.5"],
     ["tug", "arm.json", "--point", "hand", "--to", "1e308,-1e308"],
     ["render", "arm.json", "-o", "x.bmp"],
+    ["render", "arm.json", "--size", "0x3", "-o", "x.png"],
+    ["render", "missing.json", "-o", "x.png"],
+    ["validate", "missing.json"],
+    ["validate", "arm.json", "--steps", "x"],
+    ["eval", "missing.json", "--json"],
+    ["info", "arm.json", "--state", "elbow:zz=1"],
+    ["animate", "walker.json", "--clip", "nope", "--seconds", "1", "--fps", "4", "-o", "f"],
+    ["animate", "walker.json", "--seconds", "1", "--fps", "4", "-o", "f"],
+    ["animate", "walker.json", "--clip", "stroll", "--seconds", "1", "--fps", "0", "-o", "f"],
+    ["info", "walker.json", "--fps", "500"],  # checked as parsed, for any command
+    ["animate", "walker.json", "--clip", "stroll", "--seconds", "4000", "--fps", "4", "-o", "f"],
+    ["animate", "missing.json", "--clip", "stroll", "--seconds", "1", "--fps", "4", "-o", "f"],
     ["frobnicate", "arm.json"],
 ])
 def test_same_exit_codes(args, tmp_path):
     args = [EXAMPLES / a if a.endswith(".json") else a for a in args]
+    args = [tmp_path / a if a in ("f", "x.png", "x.bmp") else a for a in args]  # never the repo
     a, b = py(*args, cwd=tmp_path), c(*args)
     assert a.returncode == b.returncode != 0
     assert a.stderr.startswith("scm: ") or a.returncode == 2
@@ -92,6 +106,8 @@ def test_same_pictures(tmp_path):
     pa = py(*args, "-o", tmp_path / "pf")
     ca = c(*args, "-o", tmp_path / "cf")
     assert pa.returncode == ca.returncode == 0
+    assert pa.stdout.replace(str(tmp_path / "pf"), "OUT") == \
+        ca.stdout.replace(str(tmp_path / "cf"), "OUT")
     frames = sorted(p.name for p in (tmp_path / "pf").iterdir())
     assert frames == sorted(p.name for p in (tmp_path / "cf").iterdir()) and len(frames) == 4
     for name in frames:
@@ -133,3 +149,18 @@ def test_validate_warns_of_symmetric_differences(tmp_path):
     assert "model 'walker', parameter 'X'" in a.stderr and "not antisymmetric" in a.stderr
     assert "dx + dx' = 0.5" in a.stderr
     assert "warning" not in c("validate", EXAMPLES / "walker.json").stderr
+
+
+@needs_tool
+def test_the_commands_are_the_c_tools_and_each_is_compared():
+    # The C tool's --help is the reference list; every command there is
+    # python -m scm's too, and each is in this file's agreement tests.
+    import scm.__main__ as main
+    usage = c("--help").stdout + c("--help").stderr
+    listed = {line.split()[0] for line in usage.splitlines()
+              if line.startswith("  ") and not line.startswith("   ")}
+    assert listed == set(main.COMMANDS)
+    compared = {str(args[0]) for test in (test_same_text_output, test_same_json_output,
+                                          test_same_exit_codes)
+                for m in test.pytestmark if m.name == "parametrize" for args in m.args[1]}
+    assert set(main.COMMANDS) <= compared

@@ -1,5 +1,6 @@
 """python -m scm: the scm command (src/cli/scm.c) over the Python bindings,
-with the same commands, options, output and exit codes."""
+with the same commands, options, output and exit codes. The C tool is the
+reference; bindings/python/tests/test_cli.py checks that they agree."""
 import argparse
 import errno
 import json
@@ -30,7 +31,8 @@ def _parser():
         prog="python -m scm",
         description="Scene files (docs/format.md): check, inspect, evaluate, render, tug "
                     "and animate. The same commands, options, output and exit codes as "
-                    "the scm tool.",
+                    "the scm tool (src/cli/scm.c), which is the reference: where they "
+                    "differ, this one is wrong.",
         epilog="SPEC: factor:symbol=weight,symbol=weight;factor2:symbol=1 (default: the "
                "scene's own state). Exit codes: 0 success, 1 refused (reason on stderr), "
                "2 bad usage, 3 a file could not be read or written.")
@@ -586,13 +588,9 @@ def animate(f, args):
     if not HAS_CAIRO:
         print("scm: this libscm was built without cairo: cannot animate", file=sys.stderr)
         return EXIT_REFUSED
-    if not args.output or not (args.fps and args.fps > 0) or \
-            not (args.seconds and args.seconds > 0) or (not args.clip and not args.behaviors):
+    if not args.output or args.fps is None or args.seconds is None or \
+            (not args.clip and not args.behaviors):  # their values were checked in _run
         raise Usage("animate needs (--clip NAME | --behaviors) --seconds S --fps F -o OUT")
-    if not 0 < args.seconds <= 3600:
-        raise Usage("--seconds takes a duration in (0, 3600]")
-    if not 1 <= args.fps <= 240:
-        raise Usage("--fps takes a frame rate from 1 to 240")
     if not args.seconds * args.fps <= MAX_FRAMES:
         raise Usage(f"--seconds {args.seconds:g} x --fps {args.fps:g} is more than "
                     f"{MAX_FRAMES} frames")
@@ -705,6 +703,10 @@ def _run(argv):
         args.moves = _count("--steps", args.steps, 1, 100000)
         args.max_iter = _count("--max-iterations", args.max_iterations, 1, 1000000)
         args.to_xy = _pair(args.to) if args.to is not None else None
+        if args.seconds is not None and not 0 < args.seconds <= 3600:
+            raise Usage("--seconds takes a duration in (0, 3600]")
+        if args.fps is not None and not 1 <= args.fps <= 240:
+            raise Usage("--fps takes a frame rate from 1 to 240")
     except Usage as e:
         print(f"scm: {e} (scm --help lists the options)", file=sys.stderr)
         return EXIT_USAGE
