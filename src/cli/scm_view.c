@@ -501,6 +501,7 @@ int main(int argc, char **argv)
     surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, v.width, v.height);
     cr = cairo_create(surface);
     player_open(&pl, v.sc, NULL, 0, 0, 60);
+    pl.tool = "scm-view"; /* its kiosk mode's problems are the viewer's */
     print_window_points(v.sc, v.ro.view);
     t0 = last = next_check = clock_now();
     while (go) {
@@ -516,6 +517,7 @@ int main(int argc, char **argv)
             if (modified(v.path) != v.mtime && load(&v)) {
                 player_close(&pl);
                 player_open(&pl, v.sc, NULL, 0, 0, 60);
+                pl.tool = "scm-view";
             }
         }
         start = clock_now();
